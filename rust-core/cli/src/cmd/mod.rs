@@ -1,0 +1,6 @@
+//! One module per subcommand.
+
+pub mod args;
+pub mod sim;
+
+pub use args::CliError;

@@ -1,0 +1,47 @@
+//! `stride`: the command-line face of the core. Every subcommand reports bad input as a message
+//! on stderr and a non-zero exit, never a panic.
+
+mod cmd;
+
+use std::process::ExitCode;
+
+const USAGE: &str = "\
+stride - locomotion planning with fuzzy and reinforcement-learned planners
+
+USAGE:
+    stride <COMMAND> [ARGS]
+
+COMMANDS:
+    sim SCENE.json [--json]     run one scene with the point agent and print the outcome
+    help                        print this message
+
+Run `stride <COMMAND> --help` for a command's options.";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some((command, rest)) = args.split_first() else {
+        eprintln!("{USAGE}");
+        return ExitCode::from(2);
+    };
+    let result = match command.as_str() {
+        "sim" => cmd::sim::run(rest),
+        "help" | "--help" | "-h" => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        other => Err(cmd::CliError::Usage(format!(
+            "unknown command '{other}'\n\n{USAGE}"
+        ))),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(cmd::CliError::Usage(msg)) => {
+            eprintln!("stride: {msg}");
+            ExitCode::from(2)
+        }
+        Err(cmd::CliError::Failed(msg)) => {
+            eprintln!("stride: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}

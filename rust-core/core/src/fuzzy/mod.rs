@@ -1,0 +1,1 @@
+//! Fuzzy inference with fuzzylite's semantics, read from and written to FLL.

@@ -1,0 +1,1 @@
+//! Ground-plane geometry: obstacle shapes, nearest points, perception, collision.

@@ -1,0 +1,1 @@
+//! File formats: glTF/GLB and BVH import, glTF export, JSON documents.

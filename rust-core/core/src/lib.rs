@@ -1,0 +1,24 @@
+//! Stride core: the numeric heart of the locomotion simulator, in plain Rust.
+//!
+//! Nothing here knows about WebAssembly or the browser; the `stride-wasm` crate is a thin
+//! binding over these types and the `stride` CLI drives them natively.
+//!
+//! Conventions (see `docs/conventions.md`): metres, seconds and degrees at every interface;
+//! ground-plane coordinates `[x, y]`; angles positive to the left (counter-clockwise seen from
+//! above); characters are glTF-style, +Y up and +Z forward.
+
+pub mod error;
+pub mod fuzzy;
+pub mod geometry;
+pub mod io;
+pub mod motion;
+pub mod policy;
+pub mod sim;
+
+#[cfg(test)]
+pub(crate) mod test_support;
+
+pub use error::{Error, Result};
+
+#[cfg(all(test, target_family = "wasm"))]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);

@@ -1,0 +1,5 @@
+//! Skeletons, clips, poses and the motion database of animation intervals.
+
+pub mod clip;
+pub mod database;
+pub mod skeleton;

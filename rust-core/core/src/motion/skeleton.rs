@@ -1,0 +1,68 @@
+//! A joint hierarchy with its bind pose: the contract between importers, the motion
+//! synthesiser, the database and the front end (which maps joints to three.js bones by name).
+
+use glam::{Quat, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// One joint: its name, its parent (an index into [`Skeleton::joints`], always smaller than
+/// the joint's own index) and its local bind transform relative to the parent.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Joint {
+    pub name: String,
+    pub parent: Option<usize>,
+    pub bind_translation: Vec3,
+    pub bind_rotation: Quat,
+}
+
+/// Joints in topological order (parents before children); joint 0 is the root (hips).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Skeleton {
+    pub joints: Vec<Joint>,
+}
+
+impl Skeleton {
+    pub fn len(&self) -> usize {
+        self.joints.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.joints.is_empty()
+    }
+
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Depth of each joint in the hierarchy (root = 0).
+    pub fn depths(&self) -> Vec<usize> {
+        let mut depth = vec![0usize; self.joints.len()];
+        for (i, joint) in self.joints.iter().enumerate() {
+            if let Some(p) = joint.parent {
+                depth[i] = depth[p] + 1;
+            }
+        }
+        depth
+    }
+
+    /// Checks the invariants the rest of the core relies on.
+    pub fn validate(&self) -> crate::Result<()> {
+        if self.joints.is_empty() {
+            crate::bail!("skeleton has no joints");
+        }
+        for (i, joint) in self.joints.iter().enumerate() {
+            match joint.parent {
+                None if i != 0 => {
+                    crate::bail!("joint {i} ({}) has no parent but is not the root", joint.name)
+                }
+                Some(p) if p >= i => {
+                    crate::bail!(
+                        "joint {i} ({}) has parent {p}, which does not come before it",
+                        joint.name
+                    )
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,20 @@
+//! WebAssembly binding of `stride-core`: thin newtypes that copy plain numbers and typed arrays
+//! out. Errors cross as JavaScript `Error`s carrying the core's message; nothing here panics on
+//! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
+
+mod world;
+
+pub use world::RawWorld;
+
+use wasm_bindgen::prelude::*;
+
+/// Converts a core error into a JavaScript `Error` with the same message.
+pub(crate) fn js_error(e: stride_core::Error) -> JsError {
+    JsError::new(e.message())
+}
+
+/// The version of the core, for the page's about box and for checking the bridge matches.
+#[wasm_bindgen(js_name = coreVersion)]
+pub fn core_version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
