@@ -9,7 +9,9 @@ let ready: Promise<void> | undefined;
 
 /** Loads and instantiates the WebAssembly core (idempotent). */
 export function loadCore(wasmUrl?: string | URL): Promise<void> {
-  ready ??= init(wasmUrl ? { module_or_path: wasmUrl } : undefined).then(() => undefined);
+  if (!ready) {
+    ready = init(wasmUrl ? { module_or_path: wasmUrl } : undefined).then(() => undefined);
+  }
   return ready;
 }
 
