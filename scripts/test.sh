@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # Every check of the project, in order, stopping at the first failure (`npm test`).
 set -euo pipefail
+shopt -s inherit_errexit 2>/dev/null || true
 cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
 export CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
 
 step() { printf '\n=== %s\n' "$*" >&2; }
+
+# Every runner's output is kept so that the last line can add up what ran.
+log_dir=$(mktemp -d)
+trap 'rm -rf "$log_dir"' EXIT
+keep() { local name=$1; shift; "$@" 2>&1 | tee "$log_dir/$name.log"; }
 
 step "cargo fmt --check"
 cargo fmt --manifest-path rust-core/Cargo.toml --all -- --check
@@ -14,12 +20,12 @@ step "cargo clippy -D warnings"
 cargo clippy --manifest-path rust-core/Cargo.toml --workspace --all-targets -- -D warnings
 
 step "cargo test (native)"
-cargo test --manifest-path rust-core/Cargo.toml --workspace
+keep cargo-native cargo test --manifest-path rust-core/Cargo.toml --workspace
 
 step "wasm-pack test --headless --chrome (the core's tests as WebAssembly in Chromium)"
 # webdriver.json passes --no-sandbox etc. to Chromium (root in CI has no sandbox).
 for crate in core wasm; do
-  (cd "rust-core/$crate" && wasm-pack test --headless --chrome)
+  keep "wasm-$crate" bash -c "cd rust-core/$crate && wasm-pack test --headless --chrome"
 done
 
 step "build the WebAssembly core"
@@ -30,4 +36,7 @@ npx tsc --noEmit -p tsconfig.json
 
 step "vitest: unit, browser mode and end-to-end (headless Chromium)"
 npx vite build --logLevel warn
-npx vitest run
+npx vitest run --reporter=default --reporter=json --outputFile.json="$log_dir/vitest.json"
+
+# One plain closing line over every runner: cargo's "test result" lines and vitest's JSON report.
+node scripts/sum-test-results.mjs "$log_dir"

@@ -21,12 +21,18 @@ describe('the built page', () => {
     expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
 
     const shot = PNG.sync.read(await page.locator('#viewport canvas').screenshot());
-    const colours = new Set<number>();
-    for (let i = 0; i < shot.data.length; i += 4 * 97) {
-      colours.add((shot.data[i]! << 16) | (shot.data[i + 1]! << 8) | shot.data[i + 2]!);
+    const counts = new Map<number, number>();
+    let samples = 0;
+    for (let i = 0; i < shot.data.length; i += 4 * 7) {
+      const rgb = (shot.data[i]! << 16) | (shot.data[i + 1]! << 8) | shot.data[i + 2]!;
+      counts.set(rgb, (counts.get(rgb) ?? 0) + 1);
+      samples++;
     }
-    // A blank canvas has one colour; the ground, grid, obstacles, goal and agent give many.
-    expect(colours.size).toBeGreaterThan(20);
+    // A blank canvas is one colour; ground, grid, obstacles, goal and agent give several, and no
+    // single colour covers nearly everything.
+    const dominant = Math.max(...counts.values()) / samples;
+    expect(counts.size).toBeGreaterThan(8);
+    expect(dominant).toBeLessThan(0.97);
     expect(errors).toEqual([]);
   });
 });
