@@ -90,6 +90,44 @@ fn check_name(name: &str, what: &str, line: usize) -> Result<()> {
     Ok(())
 }
 
+fn check_new_variable(
+    name: &str,
+    inputs: &[InputVariable],
+    outputs: &[OutputVariable],
+    lines: &Lines,
+    line: usize,
+) -> Result<()> {
+    let earlier = inputs
+        .iter()
+        .zip(&lines.inputs)
+        .map(|(v, l)| (v.name.as_str(), l.0))
+        .chain(
+            outputs
+                .iter()
+                .zip(&lines.outputs)
+                .map(|(v, l)| (v.name.as_str(), l.0)),
+        )
+        .find(|(n, _)| *n == name);
+    match earlier {
+        Some((_, first)) => Err(at(
+            line,
+            format!("variable '{name}' declared twice (first on line {first})"),
+        )),
+        None => Ok(()),
+    }
+}
+
+fn push_term(terms: &mut Vec<Term>, term: Term, variable: &str, line: usize) -> Result<()> {
+    if terms.iter().any(|t| t.name == term.name) {
+        return Err(at(
+            line,
+            format!("variable '{variable}' has two terms named '{}'", term.name),
+        ));
+    }
+    terms.push(term);
+    Ok(())
+}
+
 pub fn parse(text: &str) -> Result<Engine> {
     let mut name = String::new();
     let mut description = String::new();
@@ -124,6 +162,7 @@ pub fn parse(text: &str) -> Result<Engine> {
             }
             "InputVariable" => {
                 check_name(value, "InputVariable", line)?;
+                check_new_variable(value, &inputs, &outputs, &lines, line)?;
                 inputs.push(InputVariable {
                     name: value.to_string(),
                     description: String::new(),
@@ -139,6 +178,7 @@ pub fn parse(text: &str) -> Result<Engine> {
             }
             "OutputVariable" => {
                 check_name(value, "OutputVariable", line)?;
+                check_new_variable(value, &inputs, &outputs, &lines, line)?;
                 outputs.push(OutputVariable {
                     name: value.to_string(),
                     description: String::new(),
@@ -194,7 +234,7 @@ pub fn parse(text: &str) -> Result<Engine> {
                         lines.inputs[i].1 = true;
                     }
                     "lock-range" => v.lock_range = parse_bool(value, key, line)?,
-                    "term" => v.terms.push(parse_term(value, line)?),
+                    "term" => push_term(&mut v.terms, parse_term(value, line)?, &v.name, line)?,
                     _ => {
                         return Err(at(
                             line,
@@ -222,7 +262,7 @@ pub fn parse(text: &str) -> Result<Engine> {
                     }
                     "default" => v.default_value = parse_number(value, "default", line)?,
                     "lock-previous" | "lock-valid" => v.lock_previous = parse_bool(value, key, line)?,
-                    "term" => v.terms.push(parse_term(value, line)?),
+                    "term" => push_term(&mut v.terms, parse_term(value, line)?, &v.name, line)?,
                     _ => {
                         return Err(at(
                             line,

@@ -111,3 +111,35 @@ fn golden_shapes_product() {
 fn golden_tsk() {
     run("tsk");
 }
+
+#[test]
+fn reference_engines_round_trip_through_fll() {
+    let Some(dir) = crate::test_support::shared_dir() else {
+        return;
+    };
+    for name in ["nav_bench", "layered_nav", "shapes_product", "tsk"] {
+        let dir = dir.join("fuzzy-reference");
+        let fll = std::fs::read_to_string(dir.join(format!("{name}.fll"))).expect("read FLL");
+        let mut original = Engine::from_fll(&fll).expect("reads");
+        let written = original.to_fll();
+        let mut again = Engine::from_fll(&written).unwrap_or_else(|e| panic!("{name}: {e}\n{written}"));
+        assert_eq!(again.to_fll(), written, "{name}: writing is not stable");
+        let csv = std::fs::read_to_string(dir.join(format!("{name}.golden.csv"))).expect("read CSV");
+        for line in csv.lines().skip(1) {
+            let values: Vec<f64> = line.split(',').map(parse_value).collect();
+            for engine in [&mut original, &mut again] {
+                for (i, v) in values.iter().take(engine.input_count()).enumerate() {
+                    engine.set_input(i, *v);
+                }
+                engine.process();
+            }
+            for o in 0..original.output_count() {
+                assert_eq!(
+                    original.output(o).to_bits(),
+                    again.output(o).to_bits(),
+                    "{name}: {line}"
+                );
+            }
+        }
+    }
+}

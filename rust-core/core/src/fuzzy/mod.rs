@@ -14,3 +14,6 @@ pub use engine::Engine;
 
 #[cfg(all(test, not(target_family = "wasm")))]
 mod golden_tests;
+
+#[cfg(test)]
+mod fll_tests;
