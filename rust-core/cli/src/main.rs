@@ -13,6 +13,9 @@ USAGE:
 
 COMMANDS:
     sim SCENE.json [--json]     run one scene with the point agent and print the outcome
+    fuzzy eval ENGINE.fll INPUTS.csv            evaluate an FLL engine on every input row (CSV out)
+    fuzzy bench ENGINE.fll INPUTS [--runs N] [--json]   mean nanoseconds per evaluation
+    fuzzy inputs ENGINE.fll [--count N] [--fld] deterministic input rows for eval/bench
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -25,6 +28,7 @@ fn main() -> ExitCode {
     };
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
+        "fuzzy" => cmd::fuzzy::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
