@@ -114,14 +114,7 @@ impl Defuzzifier {
         let support = support.start.min(xs.len())..support.end.min(xs.len()).min(ys.len());
         let (xs, ys) = (&xs[support.clone()], &ys[support]);
         match self {
-            Defuzzifier::Centroid(_) => {
-                let (mut area, mut moment) = (0.0, 0.0);
-                for (&x, &y) in xs.iter().zip(ys) {
-                    moment += x * y;
-                    area += y;
-                }
-                moment / area
-            }
+            Defuzzifier::Centroid(_) => centroid(xs, ys),
             Defuzzifier::Bisector(_) => bisector(xs, ys),
             Defuzzifier::MeanOfMaximum(_) => of_maximum(xs, ys, Extremum::Mean),
             Defuzzifier::SmallestOfMaximum(_) => of_maximum(xs, ys, Extremum::Smallest),
@@ -129,6 +122,26 @@ impl Defuzzifier {
             Defuzzifier::WeightedAverage(_) | Defuzzifier::WeightedSum(_) => f64::NAN,
         }
     }
+}
+
+/// `sum(x y) / sum(y)`, summed in four interleaved lanes: four independent chains of additions
+/// run about four times faster than one, and the order is fixed, so results are the same on
+/// every platform (they differ from a single running sum by rounding only, ~1e-16 relative).
+fn centroid(xs: &[f64], ys: &[f64]) -> f64 {
+    let (mut area, mut moment) = ([0.0; 4], [0.0; 4]);
+    let (x4, y4) = (xs.chunks_exact(4), ys.chunks_exact(4));
+    let (x_rest, y_rest) = (x4.remainder(), y4.remainder());
+    for (x, y) in x4.zip(y4) {
+        for k in 0..4 {
+            moment[k] += x[k] * y[k];
+            area[k] += y[k];
+        }
+    }
+    for (&x, &y) in x_rest.iter().zip(y_rest) {
+        moment[0] += x * y;
+        area[0] += y;
+    }
+    ((moment[0] + moment[1]) + (moment[2] + moment[3])) / ((area[0] + area[1]) + (area[2] + area[3]))
 }
 
 /// pyfuzzylite's bisector: the sample(s) where the normalised cumulative area is closest to

@@ -72,6 +72,8 @@ pub struct Engine {
     activated: Vec<Vec<Activated>>,
     sampling: Vec<Option<Sampling>>,
     aggregates: Vec<Vec<f64>>,
+    /// Per output and term, the largest degree it was activated with (see `aggregate`).
+    merged: Vec<Vec<f64>>,
     output_values: Vec<f64>,
     previous_values: Vec<f64>,
     stack: Vec<f64>,
@@ -275,6 +277,7 @@ impl Engine {
                 .collect(),
             sampling,
             aggregates,
+            merged: outputs.iter().map(|v| vec![0.0; v.terms.len()]).collect(),
             output_values: vec![f64::NAN; outputs.len()],
             previous_values: vec![f64::NAN; outputs.len()],
             stack: Vec::with_capacity(stack_depth),
@@ -496,6 +499,7 @@ impl Engine {
             activated,
             sampling,
             aggregates,
+            merged,
             output_values,
             previous_values,
             stack,
@@ -580,40 +584,14 @@ impl Engine {
                     let aggregation = v.aggregation.unwrap_or(SNorm::Maximum);
                     let agg = &mut aggregates[o];
                     agg.fill(0.0);
-                    let n = agg.len();
-                    let mut support = n..0;
-                    for a in acts {
-                        let term = &v.terms[a.term];
-                        let range = if term.kind.is_dynamic() {
-                            let value = term.membership(f64::NAN, input_values);
-                            accumulate_constant(agg, value, a.degree, a.implication, aggregation);
-                            0..n
-                        } else {
-                            let exact_skip = s.unit[a.term]
-                                && (0.0..=1.0).contains(&a.degree)
-                                && a.implication.compute(0.0, a.degree) == 0.0;
-                            let range = if exact_skip {
-                                s.supports[a.term].clone()
-                            } else {
-                                0..n
-                            };
-                            accumulate(
-                                &mut agg[range.clone()],
-                                &s.tables[a.term][range.clone()],
-                                a.degree,
-                                a.implication,
-                                aggregation,
-                            );
-                            range
-                        };
-                        support = support.start.min(range.start)..support.end.max(range.end);
-                    }
+                    let support =
+                        aggregate(agg, s, &v.terms, acts, aggregation, &mut merged[o], input_values);
                     if acts.is_empty() {
                         f64::NAN
+                    } else if matches!(defuzzifier, Defuzzifier::Bisector(_)) {
+                        // its tie rule looks at every sample, zeros included
+                        defuzzifier.integrate(&s.xs, agg, 0..agg.len())
                     } else {
-                        if matches!(defuzzifier, Defuzzifier::Bisector(_)) {
-                            support = 0..n; // its tie rule looks at every sample
-                        }
                         defuzzifier.integrate(&s.xs, agg, support)
                     }
                 }
@@ -696,6 +674,97 @@ fn sample_output(v: &OutputVariable) -> Option<Sampling> {
         supports,
         unit,
     })
+}
+
+/// Aggregates the activated terms of an integral output into `agg` (all zeros on entry) and
+/// returns the index range outside which `agg` stayed zero.
+///
+/// With Maximum aggregation and a Minimum or AlgebraicProduct implication shared by every
+/// activation, a term activated several times is drawn once with its largest degree:
+/// `max_k imp(t, d_k) = imp(t, max_k d_k)` holds exactly in floating point because both
+/// implications are monotone in `d` and correctly rounded; the result is bit for bit the one
+/// of drawing each activation in turn.
+fn aggregate(
+    agg: &mut [f64],
+    s: &Sampling,
+    terms: &[super::term::Term],
+    acts: &[Activated],
+    aggregation: SNorm,
+    merged: &mut [f64],
+    input_values: &[f64],
+) -> Range<usize> {
+    let n = agg.len();
+    let mut support = n..0;
+    let widen = |support: &mut Range<usize>, r: &Range<usize>| {
+        *support = support.start.min(r.start)..support.end.max(r.end);
+    };
+    let implication = acts.first().map(|a| a.implication);
+    let mergeable = aggregation == SNorm::Maximum
+        && matches!(implication, Some(TNorm::Minimum | TNorm::AlgebraicProduct))
+        && acts
+            .iter()
+            .all(|a| Some(a.implication) == implication && (0.0..=1.0).contains(&a.degree) && s.unit[a.term]);
+    if mergeable {
+        let implication = implication.unwrap_or(TNorm::Minimum);
+        merged.fill(0.0);
+        for a in acts {
+            merged[a.term] = merged[a.term].max(a.degree);
+        }
+        for (t, &degree) in merged.iter().enumerate() {
+            if degree > 0.0 {
+                let r = s.supports[t].clone();
+                max_implied(&mut agg[r.clone()], &s.tables[t][r.clone()], degree, implication);
+                widen(&mut support, &r);
+            }
+        }
+        return support;
+    }
+    for a in acts {
+        let term = &terms[a.term];
+        if term.kind.is_dynamic() {
+            let value = term.membership(f64::NAN, input_values);
+            accumulate_constant(agg, value, a.degree, a.implication, aggregation);
+            widen(&mut support, &(0..n));
+        } else {
+            // Skipping samples where the table is 0 is exact when implication(0, d) = 0 and the
+            // values stay in [0, 1], where every S-norm has S(a, 0) = a.
+            let exact_skip = s.unit[a.term]
+                && (0.0..=1.0).contains(&a.degree)
+                && a.implication.compute(0.0, a.degree) == 0.0;
+            let r = if exact_skip {
+                s.supports[a.term].clone()
+            } else {
+                0..n
+            };
+            accumulate(
+                &mut agg[r.clone()],
+                &s.tables[a.term][r.clone()],
+                a.degree,
+                a.implication,
+                aggregation,
+            );
+            widen(&mut support, &r);
+        }
+    }
+    support
+}
+
+/// `agg[i] = max(agg[i], implication(table[i], degree))` for tables and degrees in [0, 1], where
+/// no NaN can occur and a plain comparison is the same as fuzzylite's NaN-aware max/min (and
+/// compiles to one instruction per operation).
+#[inline]
+fn max_implied(agg: &mut [f64], table: &[f64], degree: f64, implication: TNorm) {
+    if implication == TNorm::Minimum {
+        for (a, &t) in agg.iter_mut().zip(table) {
+            let b = if t < degree { t } else { degree };
+            *a = if b > *a { b } else { *a };
+        }
+    } else {
+        for (a, &t) in agg.iter_mut().zip(table) {
+            let b = t * degree;
+            *a = if b > *a { b } else { *a };
+        }
+    }
 }
 
 /// `agg[i] = aggregation(agg[i], implication(table[i], degree))`, with the common operator
