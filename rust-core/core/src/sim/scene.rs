@@ -4,6 +4,14 @@
 use serde::{Deserialize, Serialize};
 
 pub const SCENE_VERSION: u32 = 1;
+/// Most obstacles a scene may hold (the page and the CLI stay responsive below this).
+pub const MAX_OBSTACLES: usize = 500;
+/// Most extra agents a scene may hold (besides `agent`).
+pub const MAX_AGENTS: usize = 2000;
+/// Most vertices of one polygon obstacle.
+pub const MAX_POLYGON_POINTS: usize = 64;
+/// Largest coordinate magnitude, m: keeps grids and path searches finite and sane.
+pub const MAX_COORDINATE: f64 = 1.0e5;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -27,6 +35,38 @@ pub enum Obstacle {
         center: [f64; 2],
         radius: f64,
     },
+    /// A convex polygon, vertices in either winding.
+    Polygon {
+        points: Vec<[f64; 2]>,
+    },
+}
+
+/// One more agent, with its own goal.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AgentSpec {
+    pub position: [f64; 2],
+    #[serde(default)]
+    pub heading_deg: f64,
+    pub goal: [f64; 2],
+}
+
+/// Optional planner settings; absent fields take the planner's defaults.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerSettings {
+    /// Radius of the agents' disks (capsules seen from above), m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub agent_radius: Option<f64>,
+    /// Half angle of the forward sector in which obstacles are avoided, degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sector_half_angle_deg: Option<f64>,
+    /// How far obstacles are seen, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensing_range: Option<f64>,
+    /// An FLL engine to use instead of the shipped `layered_nav.fll` (the text itself).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine_fll: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,15 +79,37 @@ pub struct Scene {
     pub goal: [f64; 2],
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
+    /// More agents besides `agent` (crowd scenes); each is an obstacle to the others.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub agents: Vec<AgentSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planner: Option<PlannerSettings>,
 }
 
 impl Scene {
     /// Parses and validates a scene, naming the offending field on error.
     pub fn from_json(text: &str) -> crate::Result<Scene> {
-        let scene: Scene =
+        let mut value: serde_json::Value =
             serde_json::from_str(text).map_err(|e| crate::Error::new(format!("scene: {e}")))?;
+        // Lists are read element by element so an error names the element
+        // (`scene.obstacles[3]: unknown variant `cone``), which serde alone would not.
+        let obstacles = take_list::<Obstacle>(&mut value, "obstacles", MAX_OBSTACLES)?;
+        let agents = take_list::<AgentSpec>(&mut value, "agents", MAX_AGENTS)?;
+        let mut scene: Scene =
+            serde_json::from_value(value).map_err(|e| crate::Error::new(format!("scene: {e}")))?;
+        scene.obstacles = obstacles;
+        scene.agents = agents;
         scene.validate()?;
         Ok(scene)
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_default()
+    }
+
+    /// Pretty-printed JSON (the preset scene files).
+    pub fn to_json_pretty(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
     }
 
     pub fn validate(&self) -> crate::Result<()> {
@@ -60,6 +122,36 @@ impl Scene {
         check_point(&self.agent.position, "scene.agent.position")?;
         check_finite(self.agent.heading_deg, "scene.agent.heading_deg")?;
         check_point(&self.goal, "scene.goal")?;
+        if self.obstacles.len() > MAX_OBSTACLES {
+            crate::bail!(
+                "scene.obstacles: {} obstacles is more than the maximum {MAX_OBSTACLES}",
+                self.obstacles.len()
+            );
+        }
+        if self.agents.len() > MAX_AGENTS {
+            crate::bail!(
+                "scene.agents: {} agents is more than the maximum {MAX_AGENTS}",
+                self.agents.len()
+            );
+        }
+        for (i, agent) in self.agents.iter().enumerate() {
+            check_point(&agent.position, &format!("scene.agents[{i}].position"))?;
+            check_finite(agent.heading_deg, &format!("scene.agents[{i}].heading_deg"))?;
+            check_point(&agent.goal, &format!("scene.agents[{i}].goal"))?;
+        }
+        if let Some(planner) = &self.planner {
+            check_optional_positive(planner.agent_radius, "scene.planner.agent_radius")?;
+            check_optional_positive(planner.sensing_range, "scene.planner.sensing_range")?;
+            check_optional_positive(
+                planner.sector_half_angle_deg,
+                "scene.planner.sector_half_angle_deg",
+            )?;
+            if let Some(a) = planner.sector_half_angle_deg {
+                if a > 180.0 {
+                    crate::bail!("scene.planner.sector_half_angle_deg: {a} is more than 180");
+                }
+            }
+        }
         for (i, obstacle) in self.obstacles.iter().enumerate() {
             let place = format!("scene.obstacles[{i}]");
             match obstacle {
@@ -82,6 +174,20 @@ impl Scene {
                         crate::bail!("{place}.radius: {radius} must be a positive number");
                     }
                 }
+                Obstacle::Polygon { points } => {
+                    if points.len() > MAX_POLYGON_POINTS {
+                        crate::bail!(
+                            "{place}.points: {} vertices is more than the maximum {MAX_POLYGON_POINTS}",
+                            points.len()
+                        );
+                    }
+                    for (k, p) in points.iter().enumerate() {
+                        check_point(p, &format!("{place}.points[{k}]"))?;
+                    }
+                    let pts: Vec<glam::DVec2> = points.iter().map(|p| glam::DVec2::from(*p)).collect();
+                    crate::geometry::ConvexPolygon::new(&pts)
+                        .map_err(|e| e.context(format!("{place}.points")))?;
+                }
             }
         }
         Ok(())
@@ -96,6 +202,129 @@ fn check_finite(v: f64, place: &str) -> crate::Result<()> {
 }
 
 fn check_point(p: &[f64; 2], place: &str) -> crate::Result<()> {
-    check_finite(p[0], &format!("{place}[0]"))?;
-    check_finite(p[1], &format!("{place}[1]"))
+    for (axis, v) in p.iter().enumerate() {
+        check_finite(*v, &format!("{place}[{axis}]"))?;
+        if v.abs() > MAX_COORDINATE {
+            crate::bail!("{place}[{axis}]: {v} is farther than {MAX_COORDINATE} m from the origin");
+        }
+    }
+    Ok(())
+}
+
+fn check_optional_positive(v: Option<f64>, place: &str) -> crate::Result<()> {
+    match v {
+        Some(v) if !(v.is_finite() && v > 0.0) => crate::bail!("{place}: {v} must be a positive number"),
+        _ => Ok(()),
+    }
+}
+
+/// Removes `value[key]` (a JSON array, or absent) and reads each element, naming it on error.
+fn take_list<T: serde::de::DeserializeOwned>(
+    value: &mut serde_json::Value,
+    key: &str,
+    max: usize,
+) -> crate::Result<Vec<T>> {
+    let Some(object) = value.as_object_mut() else {
+        crate::bail!("scene: expected a JSON object");
+    };
+    let items = match object.remove(key) {
+        None | Some(serde_json::Value::Null) => return Ok(Vec::new()),
+        Some(serde_json::Value::Array(items)) => items,
+        Some(other) => crate::bail!("scene.{key}: expected an array, found {other}"),
+    };
+    if items.len() > max {
+        crate::bail!(
+            "scene.{key}: {} entries is more than the maximum {max}",
+            items.len()
+        );
+    }
+    items
+        .into_iter()
+        .enumerate()
+        .map(|(i, item)| {
+            serde_json::from_value(item).map_err(|e| crate::Error::new(format!("scene.{key}[{i}]: {e}")))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    const ISSUE_EXAMPLE: &str = r#"{"version": 1, "seed": 5, "agent": {"position": [0, 0], "heading_deg": 0}, "goal": [12, 3], "obstacles": [{"shape": "cylinder", "center": [5, 0.5], "radius": 0.6}, {"shape": "box", "center": [8.5, 2], "size": [1, 2.5], "rotation_deg": 35}]}"#;
+
+    fn error_of(text: &str) -> String {
+        Scene::from_json(text).unwrap_err().to_string()
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_issue_example_round_trips() {
+        let scene = Scene::from_json(ISSUE_EXAMPLE).unwrap();
+        assert_eq!(scene.obstacles.len(), 2);
+        assert!(scene.agents.is_empty() && scene.planner.is_none());
+        let again = Scene::from_json(&scene.to_json()).unwrap();
+        assert_eq!(scene, again);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn optional_fields_parse() {
+        let text = r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],
+            "obstacles":[{"shape":"polygon","points":[[1,1],[2,1],[1.5,2]]}],
+            "agents":[{"position":[1,-3],"heading_deg":90,"goal":[1,3]}],
+            "planner":{"agent_radius":0.35,"sensing_range":8}}"#;
+        let scene = Scene::from_json(text).unwrap();
+        assert_eq!(scene.agents[0].goal, [1.0, 3.0]);
+        assert_eq!(scene.planner.as_ref().unwrap().agent_radius, Some(0.35));
+        assert_eq!(Scene::from_json(&scene.to_json()).unwrap(), scene);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn errors_name_the_field() {
+        let base = |obstacles: &str| {
+            format!(r#"{{"version":1,"agent":{{"position":[0,0]}},"goal":[5,0],"obstacles":[{obstacles}]}}"#)
+        };
+        let e = error_of(&base(
+            r#"{"shape":"cylinder","center":[1,1],"radius":1},{"shape":"cone","center":[1,1]}"#,
+        ));
+        assert!(e.contains("scene.obstacles[1]") && e.contains("cone"), "{e}");
+        let e = error_of(&base(r#"{"shape":"box","center":[1,1],"size":[1,-2]}"#));
+        assert!(e.contains("scene.obstacles[0].size[1]"), "{e}");
+        let e = error_of(&base(
+            r#"{"shape":"polygon","points":[[0,0],[2,1],[0,2],[0.5,1]]}"#,
+        ));
+        assert!(
+            e.contains("scene.obstacles[0].points") && e.contains("not convex"),
+            "{e}"
+        );
+        let e = error_of(&base(r#"{"shape":"cylinder","center":[1e300,1],"radius":1}"#));
+        assert!(e.contains("scene.obstacles[0].center[0]"), "{e}");
+        let e = error_of(
+            r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],"agents":[{"position":[0,0]}]}"#,
+        );
+        assert!(e.contains("scene.agents[0]") && e.contains("goal"), "{e}");
+        let e = error_of(
+            r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],"planner":{"agent_radius":-1}}"#,
+        );
+        assert!(e.contains("scene.planner.agent_radius"), "{e}");
+        let e = error_of(r#"{"version":2,"agent":{"position":[0,0]},"goal":[5,0]}"#);
+        assert!(e.contains("scene.version"), "{e}");
+        let many = vec![r#"{"shape":"cylinder","center":[1,1],"radius":1}"#; MAX_OBSTACLES + 1].join(",");
+        let e = error_of(&base(&many));
+        assert!(e.contains("scene.obstacles") && e.contains("maximum"), "{e}");
+        assert!(error_of("[1,2]").contains("object"));
+        assert!(error_of("{").starts_with("scene:"));
+        // Non-finite numbers cannot be written in JSON, but a struct built in code can hold one.
+        let mut scene = Scene::from_json(ISSUE_EXAMPLE).unwrap();
+        scene.goal[1] = f64::NAN;
+        assert!(scene
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("scene.goal[1]"));
+    }
 }
