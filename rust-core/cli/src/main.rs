@@ -13,6 +13,8 @@ USAGE:
 
 COMMANDS:
     sim SCENE.json [--json]     run one scene with the point agent and print the outcome
+    scene-gen DENSITY [--seed S] [-o FILE]
+                                a seeded random scene: sparse, semi-cluttered or cluttered
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -25,6 +27,7 @@ fn main() -> ExitCode {
     };
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
+        "scene-gen" => cmd::scene_gen::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

@@ -85,8 +85,8 @@ pub fn generate(density: Density, seed: u64) -> Scene {
 }
 
 fn attempt(density: Density, seed: u64, rng: &mut Rng) -> Option<Scene> {
-    let start = DVec2::new(-HALF_AREA + 1.0, rng.range(-7.0, 7.0));
-    let goal = DVec2::new(HALF_AREA - 1.0, rng.range(-7.0, 7.0));
+    let start = DVec2::new(-HALF_AREA + 1.0, round_to(rng.range(-7.0, 7.0), 1e-3));
+    let goal = DVec2::new(HALF_AREA - 1.0, round_to(rng.range(-7.0, 7.0), 1e-3));
     let to_goal = (goal - start).y.atan2((goal - start).x).to_degrees();
     let heading_deg = round_to(to_goal + rng.range(-45.0, 45.0), 1e-3);
     let mut shapes: Vec<Shape> = Vec::new();
@@ -188,6 +188,23 @@ mod tests {
             generate(Density::Sparse, 1).obstacles,
             generate(Density::Cluttered, 1).obstacles
         );
+    }
+
+    #[cfg(not(target_family = "wasm"))]
+    #[test]
+    fn preset_scene_files_are_the_generator_at_seed_2026() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../public/scenes");
+        for density in Density::ALL {
+            let path = dir.join(format!("{}.json", density.name()));
+            let text = std::fs::read_to_string(&path).unwrap();
+            let scene = Scene::from_json(&text).unwrap();
+            assert_eq!(
+                scene,
+                generate(density, 2026),
+                "{} is stale: regenerate with `stride scene-gen`",
+                path.display()
+            );
+        }
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
