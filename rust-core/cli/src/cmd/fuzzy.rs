@@ -257,3 +257,69 @@ fn inputs(args: &[String]) -> CliResult {
     }
     out.flush().map_err(write_failed)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ENGINE: &str = "\
+Engine: t
+InputVariable: a
+  range: 0 1
+  term: lo Ramp 1 0
+OutputVariable: y
+  range: 0 1
+  aggregation: Maximum
+  defuzzifier: Centroid 10
+  term: small Triangle 0 0 0.5
+RuleBlock: r
+  implication: Minimum
+  rule: if a is lo then y is small
+";
+
+    fn table(name: &str, text: &str) -> String {
+        let path = std::env::temp_dir().join(format!("stride-fuzzy-{}-{name}", std::process::id()));
+        std::fs::write(&path, text).expect("write temp table");
+        path.to_string_lossy().into_owned()
+    }
+
+    #[test]
+    fn tables_read_csv_and_fld_with_nan_and_extra_columns() {
+        let engine = Engine::from_fll(ENGINE).unwrap();
+        let csv = table("ok.csv", "y,a\n0.3,0.25\nnan,nan\n");
+        let rows = read_table(&csv, &engine).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[0], vec![0.25]);
+        assert!(rows[1][0].is_nan());
+        let fld = table("ok.fld", "a y\n0.5 1\n\n0.75 2\n");
+        assert_eq!(read_table(&fld, &engine).unwrap(), vec![vec![0.5], vec![0.75]]);
+    }
+
+    #[test]
+    fn bad_tables_are_errors_naming_the_place() {
+        let engine = Engine::from_fll(ENGINE).unwrap();
+        let message = |r: CliResult<Vec<Vec<f64>>>| match r {
+            Err(CliError::Failed(m)) => m,
+            other => panic!("expected a failure, got {other:?}"),
+        };
+        let m = message(read_table(&table("word.csv", "a\n0.5\nabc\n"), &engine));
+        assert!(
+            m.contains("line 3") && m.contains("'abc' for 'a' is not a number"),
+            "{m}"
+        );
+        let m = message(read_table(&table("column.csv", "b\n0.5\n"), &engine));
+        assert!(m.contains("no column 'a'"), "{m}");
+        let m = message(read_table(&table("short.csv", "y,a\n0.5\n"), &engine));
+        assert!(m.contains("no value for 'a'"), "{m}");
+        let m = message(read_table(&table("empty.csv", ""), &engine));
+        assert!(m.contains("empty"), "{m}");
+    }
+
+    #[test]
+    fn numbers_print_in_full_precision() {
+        assert_eq!(format_number(0.1 + 0.2), "0.30000000000000004");
+        assert_eq!(format_number(f64::NAN), "nan");
+        assert_eq!(format_number(f64::NEG_INFINITY), "-inf");
+        assert_eq!(format_number(-180.0), "-180");
+    }
+}
