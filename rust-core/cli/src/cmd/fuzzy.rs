@@ -44,14 +44,15 @@ fn load_engine(path: &str) -> CliResult<Engine> {
     Engine::from_fll(&read_text(path)?).map_err(|e| CliError::Failed(format!("{path}: {e}")))
 }
 
-/// `nan`, `inf`, `-inf`, else the shortest text that reads back to the same number.
+/// `nan`, `inf`, `-inf`, else the shortest text that reads back to the same number, with an
+/// exponent for very small or large magnitudes (as Python's `repr`, which wrote the golden files).
 fn format_number(x: f64) -> String {
     if x.is_nan() {
         "nan".into()
     } else if x.is_infinite() {
         if x > 0.0 { "inf" } else { "-inf" }.into()
     } else {
-        format!("{x}")
+        format!("{x:?}")
     }
 }
 
@@ -320,6 +321,7 @@ RuleBlock: r
         assert_eq!(format_number(0.1 + 0.2), "0.30000000000000004");
         assert_eq!(format_number(f64::NAN), "nan");
         assert_eq!(format_number(f64::NEG_INFINITY), "-inf");
-        assert_eq!(format_number(-180.0), "-180");
+        assert_eq!(format_number(-180.0), "-180.0");
+        assert_eq!(format_number(-9.6968185115496e-16), "-9.6968185115496e-16");
     }
 }
