@@ -1,0 +1,135 @@
+//! Every knob of training, recorded in the policy file so that a policy says how it was made
+//! and `stride train` with the same values reproduces it byte for byte.
+
+use serde::{Deserialize, Serialize};
+
+use super::mdp::TaskScales;
+
+/// Which value equation (5) bootstraps from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Algorithm {
+    /// `Q(s_t, a_t)` with `a_t` the action actually taken next (on-policy SARSA).
+    Sarsa,
+    /// `max_a Q(s_t, a)`: what the paper's equation (5) writes (off-policy Q-learning).
+    Q,
+}
+
+impl Algorithm {
+    pub fn parse(name: &str) -> crate::Result<Self> {
+        match name {
+            "sarsa" => Ok(Algorithm::Sarsa),
+            "q" => Ok(Algorithm::Q),
+            other => crate::bail!("unknown algorithm '{other}' (expected 'sarsa' or 'q')"),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Sarsa => "sarsa",
+            Algorithm::Q => "q",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hyperparameters {
+    pub algorithm: Algorithm,
+    pub seed: u64,
+    pub episodes: u32,
+    /// Decisions (interval switches) per episode.
+    pub steps_per_episode: u32,
+    /// A command is held for `hold_min..=hold_max` decisions, then changed.
+    pub hold_min: u32,
+    pub hold_max: u32,
+    /// Learning rate α of equation (5).
+    pub alpha: f64,
+    /// Discount γ of equation (5).
+    pub gamma: f64,
+    /// ε of ε-greedy exploration, decayed linearly from `epsilon_start` to `epsilon_end`.
+    pub epsilon_start: f64,
+    pub epsilon_end: f64,
+    /// β and δ of equation (4).
+    pub beta: f64,
+    pub delta: f64,
+    /// Error that counts as one unit in the task error (reward and score).
+    pub speed_scale_mps: f64,
+    pub heading_scale_deg: f64,
+    /// Size of the cells in which visited states are sampled: one sampled state per cell.
+    pub state_cell_mps: f64,
+    pub state_cell_deg: f64,
+    /// Start each new sampled state's Q values from the one-move model value (reward of the
+    /// move plus the discounted value of average weights thereafter) instead of 0.
+    pub model_prior: bool,
+}
+
+impl Hyperparameters {
+    /// The defaults. `δ` is chosen so that, with the improvement-shaped task success, the
+    /// expected return weighs a unit of task error against a switch of average cost the way
+    /// the evaluation score does (docs/policy.md, "Choosing β and δ").
+    pub fn defaults_for_k(k: usize) -> Self {
+        let gamma = 0.8;
+        let k = k.max(1) as f64;
+        Self {
+            algorithm: Algorithm::Q,
+            seed: 1,
+            episodes: 100_000,
+            steps_per_episode: 48,
+            hold_min: 2,
+            hold_max: 8,
+            alpha: 0.2,
+            gamma,
+            epsilon_start: 0.3,
+            epsilon_end: 0.02,
+            beta: 1.0,
+            delta: gamma / ((1.0 - gamma) * k),
+            speed_scale_mps: 0.5,
+            heading_scale_deg: 30.0,
+            state_cell_mps: 0.5,
+            state_cell_deg: 20.0,
+            model_prior: true,
+        }
+    }
+
+    pub fn scales(&self) -> TaskScales {
+        TaskScales {
+            speed_mps: self.speed_scale_mps,
+            heading_deg: self.heading_scale_deg,
+        }
+    }
+
+    /// Refuses values that would make training meaningless or unbounded.
+    pub fn validate(&self) -> crate::Result<()> {
+        let unit = |name: &str, v: f64, lo: f64, hi: f64| -> crate::Result<()> {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                crate::bail!("hyperparameter {name} = {v} is outside [{lo}, {hi}]");
+            }
+            Ok(())
+        };
+        unit("alpha", self.alpha, 1e-9, 1.0)?;
+        unit("gamma", self.gamma, 0.0, 0.999_999)?;
+        unit("epsilon_start", self.epsilon_start, 0.0, 1.0)?;
+        unit("epsilon_end", self.epsilon_end, 0.0, 1.0)?;
+        unit("beta", self.beta, -1e6, 1e6)?;
+        unit("delta", self.delta, -1e6, 1e6)?;
+        unit("speed_scale_mps", self.speed_scale_mps, 1e-6, 1e3)?;
+        unit("heading_scale_deg", self.heading_scale_deg, 1e-6, 1e3)?;
+        unit("state_cell_mps", self.state_cell_mps, 0.01, 10.0)?;
+        unit("state_cell_deg", self.state_cell_deg, 0.1, 360.0)?;
+        if self.steps_per_episode == 0 || self.steps_per_episode > 100_000 {
+            crate::bail!(
+                "hyperparameter steps_per_episode = {} is outside [1, 100000]",
+                self.steps_per_episode
+            );
+        }
+        if self.hold_min == 0 || self.hold_max < self.hold_min {
+            crate::bail!(
+                "hyperparameters hold_min = {}, hold_max = {}: need 1 <= hold_min <= hold_max",
+                self.hold_min,
+                self.hold_max
+            );
+        }
+        Ok(())
+    }
+}

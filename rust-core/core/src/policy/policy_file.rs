@@ -1,0 +1,197 @@
+//! The policy JSON document `stride-policy` v1 (schema: `docs/schemas/stride-policy.schema.json`):
+//! the database it was trained on (fingerprint), the hyperparameters, and the per-interval
+//! tables of sampled states and Q values. Reading refuses anything malformed, truncated,
+//! oversized or made for another database with a message saying what is wrong.
+
+use serde::{Deserialize, Serialize};
+
+use super::fingerprint::db_fingerprint;
+use super::hyperparameters::Hyperparameters;
+use super::mdp::check_db;
+use crate::motion::database::MotionDb;
+
+pub const POLICY_FORMAT: &str = "stride-policy";
+pub const POLICY_VERSION: u32 = 1;
+/// Larger documents are refused before parsing (the default policy is well under 1 MiB).
+pub const MAX_POLICY_BYTES: usize = 64 * 1024 * 1024;
+/// Sampled states per interval table, and in total, beyond which a policy is refused.
+pub const MAX_STATES_PER_TABLE: usize = 100_000;
+pub const MAX_STATES_TOTAL: usize = 4_000_000;
+
+/// Which database a policy belongs to.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DatabaseRef {
+    /// [`db_fingerprint`] of the database.
+    pub fingerprint: String,
+    pub intervals: usize,
+    pub k: usize,
+}
+
+/// How training went (deterministic figures only, so files are byte-identical per seed).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainingSummary {
+    pub steps: u64,
+    pub sampled_states: usize,
+}
+
+/// The table of one interval: sampled states `[speed error m/s, heading error deg]` and, for
+/// each, one Q value per neighbour of the interval (in the database's neighbour order).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolicyTable {
+    pub interval: usize,
+    pub states: Vec<[f64; 2]>,
+    pub q: Vec<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolicyFile {
+    pub format: String,
+    pub version: u32,
+    pub database: DatabaseRef,
+    pub hyperparameters: Hyperparameters,
+    pub training: TrainingSummary,
+    pub tables: Vec<PolicyTable>,
+}
+
+/// Just enough of a document to say what it is before reading it fully.
+#[derive(Deserialize)]
+struct Header {
+    format: Option<serde_json::Value>,
+    version: Option<serde_json::Value>,
+}
+
+impl PolicyFile {
+    /// Parses and validates a policy document against the database it is to drive.
+    pub fn from_json(text: &str, db: &MotionDb) -> crate::Result<Self> {
+        let policy = Self::parse(text).map_err(|e| e.context("policy"))?;
+        policy.validate_against(db).map_err(|e| e.context("policy"))?;
+        Ok(policy)
+    }
+
+    /// Parses a policy document and checks it on its own (format, version, shapes, numbers),
+    /// without a database.
+    pub fn parse(text: &str) -> crate::Result<Self> {
+        if text.len() > MAX_POLICY_BYTES {
+            crate::bail!(
+                "document is {} bytes, more than the {} allowed",
+                text.len(),
+                MAX_POLICY_BYTES
+            );
+        }
+        let header: Header = serde_json::from_str(text).map_err(|e| {
+            let hint = if e.is_eof() {
+                " (the file looks truncated)"
+            } else {
+                ""
+            };
+            crate::Error::new(format!("not valid JSON{hint}: {e}"))
+        })?;
+        match header.format {
+            Some(serde_json::Value::String(f)) if f == POLICY_FORMAT => {}
+            Some(other) => crate::bail!("format is {other}, expected \"{POLICY_FORMAT}\""),
+            None => crate::bail!("no \"format\" field: not a {POLICY_FORMAT} document"),
+        }
+        match header.version.as_ref().and_then(|v| v.as_u64()) {
+            Some(v) if v == u64::from(POLICY_VERSION) => {}
+            _ => crate::bail!(
+                "version is {}, this program reads version {POLICY_VERSION}",
+                header.version.map_or("missing".to_string(), |v| v.to_string())
+            ),
+        }
+        let policy: PolicyFile = serde_json::from_str(text).map_err(|e| crate::Error::new(e.to_string()))?;
+        policy.check_shapes()?;
+        Ok(policy)
+    }
+
+    fn check_shapes(&self) -> crate::Result<()> {
+        self.hyperparameters.validate()?;
+        if self.tables.len() != self.database.intervals {
+            crate::bail!(
+                "has {} tables but says its database has {} intervals",
+                self.tables.len(),
+                self.database.intervals
+            );
+        }
+        let mut total = 0usize;
+        for (index, table) in self.tables.iter().enumerate() {
+            let place = format!("tables[{index}]");
+            if table.interval != index {
+                crate::bail!("{place}: interval is {}, expected {index}", table.interval);
+            }
+            if table.states.len() > MAX_STATES_PER_TABLE {
+                crate::bail!(
+                    "{place}: {} sampled states, more than the {MAX_STATES_PER_TABLE} allowed",
+                    table.states.len()
+                );
+            }
+            total += table.states.len();
+            if total > MAX_STATES_TOTAL {
+                crate::bail!("more than {MAX_STATES_TOTAL} sampled states in all");
+            }
+            if table.q.len() != table.states.len() {
+                crate::bail!(
+                    "{place}: {} states but {} rows of Q values",
+                    table.states.len(),
+                    table.q.len()
+                );
+            }
+            if let Some(s) = table
+                .states
+                .iter()
+                .position(|s| !(s[0].is_finite() && s[1].is_finite()))
+            {
+                crate::bail!("{place}.states[{s}] is not finite");
+            }
+            if let Some(r) = table.q.iter().position(|row| row.iter().any(|x| !x.is_finite())) {
+                crate::bail!("{place}.q[{r}] holds a value that is not finite");
+            }
+        }
+        Ok(())
+    }
+
+    /// Refuses a policy made for another database, naming both fingerprints.
+    pub fn validate_against(&self, db: &MotionDb) -> crate::Result<()> {
+        check_db(db)?;
+        let fingerprint = db_fingerprint(db);
+        if self.database.fingerprint != fingerprint {
+            crate::bail!(
+                "was trained on a different motion database (fingerprint {}, {} intervals, k = {}) \
+                 than the one given (fingerprint {fingerprint}, {} intervals, k = {}); retrain it with `stride train`",
+                self.database.fingerprint,
+                self.database.intervals,
+                self.database.k,
+                db.intervals.len(),
+                db.k
+            );
+        }
+        if self.tables.len() != db.intervals.len() {
+            crate::bail!(
+                "has {} tables but the database has {} intervals",
+                self.tables.len(),
+                db.intervals.len()
+            );
+        }
+        for (table, interval) in self.tables.iter().zip(&db.intervals) {
+            let k = interval.neighbors.len();
+            if let Some(r) = table.q.iter().position(|row| row.len() != k) {
+                crate::bail!(
+                    "tables[{}].q[{r}] has {} values but interval {} has {k} neighbours",
+                    table.interval,
+                    table.q[r].len(),
+                    interval.id
+                );
+            }
+        }
+        Ok(())
+    }
+
+    pub fn to_json(&self) -> String {
+        let mut text = serde_json::to_string(self).unwrap_or_default();
+        text.push('\n');
+        text
+    }
+}

@@ -1,0 +1,160 @@
+//! The Q tables learned during training (paper §3.2.3): one table per interval, holding the
+//! states sampled while learning and one Q value per neighbour action for each.
+//!
+//! Visited states are sampled on a regular grid of the continuous parameters (speed error x
+//! heading error): the first visit to a cell creates a sampled state at the cell's centre.
+//! Because the Voronoi cells of a rectangular lattice are its rectangles, the nearest sampled
+//! state of a query (the run-time rule) is its own cell's whenever that cell was visited.
+
+use super::mdp::TaskState;
+use super::policy_file::PolicyTable;
+use crate::motion::database::MotionDb;
+
+/// Speed errors beyond this are clamped into the edge cells (commands are at most 6 m/s).
+pub const SPEED_ERROR_LIMIT_MPS: f64 = 8.0;
+const HEADING_ERROR_LIMIT_DEG: f64 = 180.0;
+const EMPTY: u32 = u32::MAX;
+
+#[derive(Debug, Clone)]
+pub struct QTables {
+    cell_mps: f64,
+    cell_deg: f64,
+    cells_v: usize,
+    cells_h: usize,
+    /// For interval `i` and cell `c`: the sample index at `i * cells + c`, or `EMPTY`.
+    slots: Vec<u32>,
+    tables: Vec<IntervalTable>,
+}
+
+#[derive(Debug, Clone)]
+struct IntervalTable {
+    actions: usize,
+    /// Cell of each sample, in creation order.
+    cells: Vec<u32>,
+    /// `cells.len() * actions` values, row-major.
+    q: Vec<f64>,
+}
+
+impl QTables {
+    pub fn new(db: &MotionDb, cell_mps: f64, cell_deg: f64) -> Self {
+        let cells_v = ((2.0 * SPEED_ERROR_LIMIT_MPS / cell_mps).ceil() as usize).max(1);
+        let cells_h = ((2.0 * HEADING_ERROR_LIMIT_DEG / cell_deg).ceil() as usize).max(1);
+        Self {
+            cell_mps,
+            cell_deg,
+            cells_v,
+            cells_h,
+            slots: vec![EMPTY; db.intervals.len() * cells_v * cells_h],
+            tables: db
+                .intervals
+                .iter()
+                .map(|i| IntervalTable {
+                    actions: i.neighbors.len(),
+                    cells: Vec::new(),
+                    q: Vec::new(),
+                })
+                .collect(),
+        }
+    }
+
+    fn cell_of(&self, state: TaskState) -> usize {
+        // Clamp before the float-to-int cast so NaN-free out-of-range values land on an edge.
+        let v = ((state.speed_error_mps + SPEED_ERROR_LIMIT_MPS) / self.cell_mps).floor();
+        let h = ((state.heading_error_deg + HEADING_ERROR_LIMIT_DEG) / self.cell_deg).floor();
+        let v = v.clamp(0.0, (self.cells_v - 1) as f64) as usize;
+        let h = h.clamp(0.0, (self.cells_h - 1) as f64) as usize;
+        v * self.cells_h + h
+    }
+
+    fn centre_of(&self, cell: usize) -> [f64; 2] {
+        let (v, h) = (cell / self.cells_h, cell % self.cells_h);
+        [
+            -SPEED_ERROR_LIMIT_MPS + (v as f64 + 0.5) * self.cell_mps,
+            -HEADING_ERROR_LIMIT_DEG + (h as f64 + 0.5) * self.cell_deg,
+        ]
+    }
+
+    /// The sampled state of `interval` whose cell holds `state`, and whether it was created
+    /// just now (with Q = 0, for the caller to initialize).
+    pub fn sample(&mut self, interval: usize, state: TaskState) -> (usize, bool) {
+        let cell = self.cell_of(state);
+        let slot = interval * self.cells_v * self.cells_h + cell;
+        if self.slots[slot] != EMPTY {
+            return (self.slots[slot] as usize, false);
+        }
+        let table = &mut self.tables[interval];
+        let index = table.cells.len();
+        table.cells.push(cell as u32);
+        table.q.resize(table.q.len() + table.actions, 0.0);
+        self.slots[slot] = index as u32;
+        (index, true)
+    }
+
+    /// The sampled state (its cell centre) of a sample.
+    pub fn state_of(&self, interval: usize, sample: usize) -> TaskState {
+        let [speed_error_mps, heading_error_deg] =
+            self.centre_of(self.tables[interval].cells[sample] as usize);
+        TaskState {
+            speed_error_mps,
+            heading_error_deg,
+        }
+    }
+
+    pub fn q(&self, interval: usize, sample: usize) -> &[f64] {
+        let t = &self.tables[interval];
+        &t.q[sample * t.actions..(sample + 1) * t.actions]
+    }
+
+    pub fn q_mut(&mut self, interval: usize, sample: usize) -> &mut [f64] {
+        let t = &mut self.tables[interval];
+        &mut t.q[sample * t.actions..(sample + 1) * t.actions]
+    }
+
+    pub fn sampled_states(&self) -> usize {
+        self.tables.iter().map(|t| t.cells.len()).sum()
+    }
+
+    /// The tables as stored in a policy file: states at their cell centres, sorted by cell so
+    /// the file does not depend on visiting order; Q rounded to `decimals` places.
+    pub fn to_policy_tables(&self, decimals: i32) -> Vec<PolicyTable> {
+        let scale = 10f64.powi(decimals);
+        self.tables
+            .iter()
+            .enumerate()
+            .map(|(interval, t)| {
+                let mut order: Vec<usize> = (0..t.cells.len()).collect();
+                order.sort_by_key(|&s| t.cells[s]);
+                PolicyTable {
+                    interval,
+                    states: order
+                        .iter()
+                        .map(|&s| self.centre_of(t.cells[s] as usize))
+                        .collect(),
+                    q: order
+                        .iter()
+                        .map(|&s| {
+                            t.q[s * t.actions..(s + 1) * t.actions]
+                                .iter()
+                                // +0.0 turns a rounded -0 into 0 so the JSON never says "-0.0".
+                                .map(|&x| (x * scale).round() / scale + 0.0)
+                                .collect()
+                        })
+                        .collect(),
+                }
+            })
+            .collect()
+    }
+}
+
+/// Index of the largest value, the lowest index on ties (neighbours are sorted by cost, so a
+/// tie goes to the most similar one). `None` for an empty slice.
+pub fn argmax(values: &[f64]) -> Option<usize> {
+    let mut best: Option<usize> = None;
+    for (i, &v) in values.iter().enumerate() {
+        match best {
+            Some(b) if v <= values[b] => {}
+            _ => best = Some(i),
+        }
+    }
+    best
+}

@@ -1,0 +1,335 @@
+//! Learning the Q tables with equation (5) (paper §3.2.3):
+//! `Q(s_{t−1}, a_{t−1}) ← (1 − α)·Q(s_{t−1}, a_{t−1}) + α·(R + γ·Q(s_t, a_t))`,
+//! where the bootstrap value is `Q(s_t, a_t)` of the action actually taken (on-policy SARSA) or
+//! `max_a Q(s_t, a)` (the paper's written form, Q-learning), with ε-greedy exploration.
+//!
+//! Training runs in slices ([`Trainer::train_episodes`]) so that a Web Worker can report
+//! progress; the result depends only on the database and the hyperparameters, never on how
+//! the episodes were sliced.
+
+use super::command::CommandSampler;
+use super::environment::TaskEnv;
+use super::fingerprint::db_fingerprint;
+use super::hyperparameters::{Algorithm, Hyperparameters};
+use super::mdp::{check_db, reward, task_success, TaskScales, TaskState};
+use super::policy_file::{DatabaseRef, PolicyFile, TrainingSummary, POLICY_FORMAT, POLICY_VERSION};
+use super::q_table::{argmax, QTables};
+use super::rng::PolicyRng;
+use crate::motion::database::MotionDb;
+
+/// Decimal places of the Q values written to a policy file (keeps files small; far finer
+/// than the differences between actions).
+const Q_DECIMALS: i32 = 5;
+/// Learning-curve points over a whole run.
+const CURVE_POINTS: u32 = 200;
+/// Stream labels, so that commands, start intervals and exploration never share random numbers.
+const LABEL_COMMANDS: u64 = 1;
+const LABEL_STARTS: u64 = 2;
+const LABEL_EXPLORATION: u64 = 3;
+
+/// One learning-curve point: means over the episodes since the previous point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvePoint {
+    /// Episodes done when the point was taken.
+    pub episode: u32,
+    pub mean_reward: f64,
+    pub heading_error_deg: f64,
+    pub speed_error_mps: f64,
+    pub transition_cost: f64,
+    pub epsilon: f64,
+    pub sampled_states: usize,
+}
+
+impl CurvePoint {
+    pub const CSV_HEADER: &'static str =
+        "episode,mean_reward,heading_error_deg,speed_error_mps,transition_cost,epsilon,sampled_states";
+
+    pub fn csv_row(&self) -> String {
+        format!(
+            "{},{:.6},{:.4},{:.5},{:.6},{:.5},{}",
+            self.episode,
+            self.mean_reward,
+            self.heading_error_deg,
+            self.speed_error_mps,
+            self.transition_cost,
+            self.epsilon,
+            self.sampled_states
+        )
+    }
+}
+
+#[derive(Debug, Default, Clone, Copy)]
+struct Block {
+    steps: u64,
+    reward: f64,
+    heading: f64,
+    speed: f64,
+    cost: f64,
+}
+
+/// The previous decision, waiting for the next state to complete its update.
+#[derive(Debug, Clone, Copy)]
+struct Pending {
+    interval: usize,
+    sample: usize,
+    action: usize,
+    reward: f64,
+}
+
+#[derive(Debug, Clone)]
+pub struct Trainer {
+    db: MotionDb,
+    hp: Hyperparameters,
+    scales: TaskScales,
+    tables: QTables,
+    env: TaskEnv,
+    exploration: PolicyRng,
+    episodes_done: u32,
+    steps_done: u64,
+    block: Block,
+    curve_every: u32,
+    curve: Vec<CurvePoint>,
+    /// Mean equation (3) weight over all neighbour links.
+    mean_weight: f64,
+}
+
+impl Trainer {
+    pub fn new(db: MotionDb, hp: Hyperparameters) -> crate::Result<Self> {
+        check_db(&db)?;
+        hp.validate()?;
+        let tables = QTables::new(&db, hp.state_cell_mps, hp.state_cell_deg);
+        Ok(Self {
+            scales: hp.scales(),
+            tables,
+            env: TaskEnv::new(
+                CommandSampler::new(
+                    PolicyRng::derived(hp.seed, LABEL_COMMANDS),
+                    hp.hold_min,
+                    hp.hold_max,
+                ),
+                PolicyRng::derived(hp.seed, LABEL_STARTS),
+            ),
+            exploration: PolicyRng::derived(hp.seed, LABEL_EXPLORATION),
+            episodes_done: 0,
+            steps_done: 0,
+            block: Block::default(),
+            curve_every: (hp.episodes / CURVE_POINTS).max(1),
+            curve: Vec::new(),
+            mean_weight: mean_weight(&db),
+            db,
+            hp,
+        })
+    }
+
+    pub fn db(&self) -> &MotionDb {
+        &self.db
+    }
+
+    pub fn hyperparameters(&self) -> &Hyperparameters {
+        &self.hp
+    }
+
+    pub fn episodes_done(&self) -> u32 {
+        self.episodes_done
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.episodes_done >= self.hp.episodes
+    }
+
+    /// Fraction of the configured episodes done, in `[0, 1]`.
+    pub fn progress(&self) -> f64 {
+        if self.hp.episodes == 0 {
+            1.0
+        } else {
+            f64::from(self.episodes_done.min(self.hp.episodes)) / f64::from(self.hp.episodes)
+        }
+    }
+
+    pub fn curve(&self) -> &[CurvePoint] {
+        &self.curve
+    }
+
+    /// ε for the current episode: linear from `epsilon_start` to `epsilon_end`.
+    fn epsilon(&self) -> f64 {
+        let span = self.hp.episodes.saturating_sub(1).max(1);
+        let t = (f64::from(self.episodes_done) / f64::from(span)).min(1.0);
+        self.hp.epsilon_start + (self.hp.epsilon_end - self.hp.epsilon_start) * t
+    }
+
+    /// Runs up to `n` more episodes (never past the configured number) and returns the
+    /// progress afterwards.
+    pub fn train_episodes(&mut self, n: u32) -> f64 {
+        let todo = n.min(self.hp.episodes.saturating_sub(self.episodes_done));
+        for _ in 0..todo {
+            self.run_episode();
+            self.episodes_done += 1;
+            if self.episodes_done.is_multiple_of(self.curve_every) || self.episodes_done == self.hp.episodes {
+                self.close_block();
+            }
+        }
+        self.progress()
+    }
+
+    /// Trains all remaining episodes.
+    pub fn train_all(&mut self) {
+        self.train_episodes(u32::MAX);
+    }
+
+    /// The sample of `state` in `interval`'s table. A new sample starts from the value the
+    /// known, deterministic model gives without lookahead: the reward of each action from the
+    /// sample's state plus the discounted value of carrying on with average weights and no
+    /// further task progress. Learning then adds what lies beyond one move.
+    fn sample(&mut self, interval: usize, state: TaskState) -> usize {
+        let (sample, created) = self.tables.sample(interval, state);
+        if created && self.hp.model_prior {
+            let centre = self.tables.state_of(interval, sample);
+            let from = &self.db.intervals[interval];
+            let carry_on = self.hp.gamma * self.hp.beta * self.mean_weight / (1.0 - self.hp.gamma);
+            for (a, q) in self.tables.q_mut(interval, sample).iter_mut().enumerate() {
+                let nb = from.neighbors[a];
+                let after = centre.after(from, &self.db.intervals[nb.id]);
+                let t = task_success(centre, after, self.scales);
+                *q = reward(self.hp.beta, nb.weight, self.hp.delta, t) + carry_on;
+            }
+        }
+        sample
+    }
+
+    fn choose(&mut self, interval: usize, sample: usize, epsilon: f64) -> usize {
+        let q = self.tables.q(interval, sample);
+        if self.exploration.next_f64() < epsilon {
+            self.exploration.below(q.len())
+        } else {
+            argmax(q).unwrap_or(0)
+        }
+    }
+
+    /// Equation (5) for the pending decision, bootstrapping from `next_value`.
+    fn update(&mut self, pending: Pending, next_value: f64) {
+        let (alpha, gamma) = (self.hp.alpha, self.hp.gamma);
+        let q = &mut self.tables.q_mut(pending.interval, pending.sample)[pending.action];
+        *q = (1.0 - alpha) * *q + alpha * (pending.reward + gamma * next_value);
+    }
+
+    fn run_episode(&mut self) {
+        let epsilon = self.epsilon();
+        self.env.reset(&self.db);
+        let mut pending: Option<Pending> = None;
+        for _ in 0..self.hp.steps_per_episode {
+            let (interval, state) = self.env.observe(&self.db);
+            if self.db.intervals[interval].neighbors.is_empty() {
+                // A dead end: the episode ends and the last move's return is its reward.
+                if let Some(p) = pending.take() {
+                    self.update(p, 0.0);
+                }
+                break;
+            }
+            let sample = self.sample(interval, state);
+            let action = self.choose(interval, sample, epsilon);
+            if let Some(p) = pending.take() {
+                let q = self.tables.q(interval, sample);
+                let next_value = match self.hp.algorithm {
+                    Algorithm::Sarsa => q[action],
+                    Algorithm::Q => q.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                };
+                self.update(p, next_value);
+            }
+            let Some(mv) = self.env.step(&self.db, action) else {
+                break;
+            };
+            let t = task_success(mv.before, mv.after, self.scales);
+            let r = reward(self.hp.beta, mv.weight, self.hp.delta, t);
+            self.block.steps += 1;
+            self.block.reward += r;
+            self.block.heading += mv.after.heading_error_deg.abs();
+            self.block.speed += mv.after.speed_error_mps.abs();
+            self.block.cost += mv.cost;
+            self.steps_done += 1;
+            pending = Some(Pending {
+                interval,
+                sample,
+                action,
+                reward: r,
+            });
+        }
+        // The episode is cut off, not over: bootstrap the last decision from where it led.
+        if let Some(p) = pending {
+            let (interval, state) = self.env.peek();
+            let next_value = if self.db.intervals[interval].neighbors.is_empty() {
+                0.0
+            } else {
+                let sample = self.sample(interval, state);
+                match self.hp.algorithm {
+                    Algorithm::Sarsa => {
+                        let action = self.choose(interval, sample, epsilon);
+                        self.tables.q(interval, sample)[action]
+                    }
+                    Algorithm::Q => {
+                        let q = self.tables.q(interval, sample);
+                        q.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                    }
+                }
+            };
+            self.update(p, next_value);
+        }
+    }
+
+    fn close_block(&mut self) {
+        let b = self.block;
+        let n = b.steps.max(1) as f64;
+        self.curve.push(CurvePoint {
+            episode: self.episodes_done,
+            mean_reward: b.reward / n,
+            heading_error_deg: b.heading / n,
+            speed_error_mps: b.speed / n,
+            transition_cost: b.cost / n,
+            epsilon: self.epsilon(),
+            sampled_states: self.tables.sampled_states(),
+        });
+        self.block = Block::default();
+    }
+
+    /// The policy document for what has been learned so far.
+    pub fn to_policy(&self) -> PolicyFile {
+        PolicyFile {
+            format: POLICY_FORMAT.to_string(),
+            version: POLICY_VERSION,
+            database: DatabaseRef {
+                fingerprint: db_fingerprint(&self.db),
+                intervals: self.db.intervals.len(),
+                k: self.db.k,
+            },
+            hyperparameters: self.hp,
+            training: TrainingSummary {
+                steps: self.steps_done,
+                sampled_states: self.tables.sampled_states(),
+            },
+            tables: self.tables.to_policy_tables(Q_DECIMALS),
+        }
+    }
+
+    /// The learning curve as CSV (header + one row per point).
+    pub fn curve_csv(&self) -> String {
+        let mut out = String::from(CurvePoint::CSV_HEADER);
+        out.push('\n');
+        for p in &self.curve {
+            out.push_str(&p.csv_row());
+            out.push('\n');
+        }
+        out
+    }
+}
+
+fn mean_weight(db: &MotionDb) -> f64 {
+    let (sum, n) = db
+        .intervals
+        .iter()
+        .flat_map(|i| i.neighbors.iter())
+        .fold((0.0, 0usize), |(s, n), nb| (s + nb.weight, n + 1));
+    if n == 0 {
+        0.0
+    } else {
+        sum / n as f64
+    }
+}
