@@ -211,7 +211,12 @@ mod scratch {
     #[test]
     #[ignore]
     fn scratch_tune() {
-        let db = synthetic_db(env("NS", 7.0) as usize, env("NT", 7.0) as usize, env("K", 6.0) as usize, 11);
+        let db = synthetic_db(
+            env("NS", 7.0) as usize,
+            env("NT", 7.0) as usize,
+            env("K", 6.0) as usize,
+            11,
+        );
         let mut hp = Hyperparameters::defaults_for_k(db.k);
         hp.episodes = env("EP", 20000.0) as u32;
         hp.state_cell_mps = env("CV", 0.5);

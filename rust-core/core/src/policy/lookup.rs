@@ -254,3 +254,155 @@ fn grid_cell(p: &[f64; 2], origin: [f64; 2], cell: f64, nx: usize, ny: usize) ->
     let fy = ((p[1] - origin[1]) / cell).floor().clamp(0.0, (ny - 1) as f64);
     (fx as usize, fy as usize)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::fingerprint::db_fingerprint;
+    use crate::policy::hyperparameters::Hyperparameters;
+    use crate::policy::policy_file::{
+        DatabaseRef, PolicyTable, TrainingSummary, POLICY_FORMAT, POLICY_VERSION,
+    };
+    use crate::policy::rng::PolicyRng;
+    use crate::policy::synthetic_db::synthetic_db;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// A policy over `db` whose tables hold random states: some uniform, some clustered,
+    /// some on a lattice (exact ties), of sizes from 0 to a few thousand.
+    fn random_policy(db: &MotionDb, rng: &mut PolicyRng) -> PolicyFile {
+        let tables = db
+            .intervals
+            .iter()
+            .map(|interval| {
+                let n = match interval.id % 5 {
+                    0 => 0,
+                    1 => 1 + rng.below(LINEAR_SCAN_MAX),
+                    2 => 200 + rng.below(3000),
+                    _ => 30 + rng.below(300),
+                };
+                let states: Vec<[f64; 2]> = (0..n)
+                    .map(|i| match interval.id % 3 {
+                        0 => [rng.uniform(-7.0, 7.0), rng.uniform(-180.0, 180.0)],
+                        1 => [
+                            rng.uniform(-0.3, 0.4) + (i % 3) as f64,
+                            rng.uniform(-5.0, 5.0) * 0.5,
+                        ],
+                        _ => [
+                            (rng.below(20) as f64) * 0.5 - 5.0,
+                            (rng.below(18) as f64) * 20.0 - 170.0,
+                        ],
+                    })
+                    .collect();
+                let k = interval.neighbors.len();
+                let q = states
+                    .iter()
+                    .map(|_| (0..k).map(|_| rng.uniform(-1.0, 1.0)).collect())
+                    .collect();
+                PolicyTable {
+                    interval: interval.id,
+                    states,
+                    q,
+                }
+            })
+            .collect();
+        PolicyFile {
+            format: POLICY_FORMAT.into(),
+            version: POLICY_VERSION,
+            database: DatabaseRef {
+                fingerprint: db_fingerprint(db),
+                intervals: db.intervals.len(),
+                k: db.k,
+            },
+            hyperparameters: Hyperparameters::defaults_for_k(db.k),
+            training: TrainingSummary {
+                steps: 0,
+                sampled_states: 0,
+            },
+            tables,
+        }
+    }
+
+    fn brute_force(policy: &PolicyFile, interval: usize, s: TaskState) -> Option<usize> {
+        let hp = &policy.hyperparameters;
+        let table = &policy.tables[interval];
+        let mut best: Option<(f64, usize)> = None;
+        for (i, p) in table.states.iter().enumerate() {
+            let d = ((p[0] - s.speed_error_mps) / hp.speed_scale_mps).powi(2)
+                + ((p[1] - s.heading_error_deg) / hp.heading_scale_deg).powi(2);
+            if best.is_none_or(|b| d < b.0) {
+                best = Some((d, i));
+            }
+        }
+        best.map(|b| b.1)
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn grid_lookup_equals_brute_force_nearest_state() {
+        let db = synthetic_db(3, 5, 4, 8);
+        let mut rng = PolicyRng::new(99);
+        let policy = random_policy(&db, &mut rng);
+        let lookup = PolicyLookup::new(&policy, &db).unwrap();
+        let mut gridded = 0;
+        for interval in 0..db.intervals.len() {
+            gridded += usize::from(lookup.tables[interval].cells_x > 0);
+            let range = lookup.table_range(interval).unwrap();
+            for _ in 0..300 {
+                // Inside the tables' span, far outside it, and exactly on sampled states.
+                let s = match rng.below(3) {
+                    0 => TaskState {
+                        speed_error_mps: rng.uniform(-8.0, 8.0),
+                        heading_error_deg: rng.uniform(-180.0, 180.0),
+                    },
+                    1 => TaskState {
+                        speed_error_mps: rng.uniform(-60.0, 60.0),
+                        heading_error_deg: rng.uniform(-900.0, 900.0),
+                    },
+                    _ if !range.is_empty() => {
+                        let p = policy.tables[interval].states[rng.below(range.len())];
+                        TaskState {
+                            speed_error_mps: p[0],
+                            heading_error_deg: p[1],
+                        }
+                    }
+                    _ => TaskState {
+                        speed_error_mps: 0.0,
+                        heading_error_deg: 0.0,
+                    },
+                };
+                let expected = brute_force(&policy, interval, s);
+                let got = lookup.nearest_state(interval, s).map(|i| i - range.start);
+                assert_eq!(got, expected, "interval {interval}, query {s:?}");
+                // And the action is that state's most valuable neighbour.
+                if let Some(i) = expected {
+                    let q = &policy.tables[interval].q[i];
+                    assert_eq!(lookup.best_action(interval, s), argmax(q));
+                    let next = lookup.choose_next(interval, s).unwrap();
+                    assert_eq!(next, db.intervals[interval].neighbors[argmax(q).unwrap()].id);
+                }
+            }
+        }
+        assert!(gridded >= 10, "only {gridded} tables used the grid");
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn unknown_intervals_empty_tables_and_nan_give_none() {
+        let db = synthetic_db(2, 3, 3, 8);
+        let policy = random_policy(&db, &mut PolicyRng::new(1));
+        let lookup = PolicyLookup::new(&policy, &db).unwrap();
+        let s = TaskState {
+            speed_error_mps: 0.0,
+            heading_error_deg: 0.0,
+        };
+        assert_eq!(lookup.choose_next(db.intervals.len(), s), None);
+        assert_eq!(lookup.choose_next(0, s), None, "table 0 is empty");
+        let nan = TaskState {
+            speed_error_mps: f64::NAN,
+            heading_error_deg: 0.0,
+        };
+        assert_eq!(lookup.choose_next(1, nan), None);
+        assert!(lookup.choose_next(1, s).is_some());
+    }
+}

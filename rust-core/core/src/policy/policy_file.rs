@@ -82,6 +82,9 @@ impl PolicyFile {
                 MAX_POLICY_BYTES
             );
         }
+        if !text.trim_start().starts_with('{') && !text.trim().is_empty() {
+            crate::bail!("not valid JSON for a policy: the document must be a JSON object");
+        }
         let header: Header = serde_json::from_str(text).map_err(|e| {
             let hint = if e.is_eof() {
                 " (the file looks truncated)"
@@ -193,5 +196,136 @@ impl PolicyFile {
         let mut text = serde_json::to_string(self).unwrap_or_default();
         text.push('\n');
         text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::synthetic_db::synthetic_db;
+    use crate::policy::trainer::Trainer;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn trained() -> (MotionDb, String) {
+        let db = synthetic_db(2, 3, 3, 6);
+        let mut hp = Hyperparameters::defaults_for_k(db.k);
+        hp.episodes = 50;
+        let mut trainer = Trainer::new(db.clone(), hp).unwrap();
+        trainer.train_all();
+        (db, trainer.to_policy().to_json())
+    }
+
+    fn refused(text: &str, db: &MotionDb) -> String {
+        match PolicyFile::from_json(text, db) {
+            Ok(_) => panic!("accepted: {}", &text[..text.len().min(200)]),
+            Err(e) => e.message().to_string(),
+        }
+    }
+
+    /// `text` with its JSON value edited by `edit`.
+    fn edited(text: &str, edit: impl FnOnce(&mut serde_json::Value)) -> String {
+        let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+        edit(&mut v);
+        v.to_string()
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn a_written_policy_reads_back_identically() {
+        let (db, text) = trained();
+        let policy = PolicyFile::from_json(&text, &db).unwrap();
+        assert_eq!(policy.to_json(), text);
+        assert!(!text.contains("-0.0"));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn malformed_and_truncated_documents_are_refused() {
+        let (db, text) = trained();
+        let m = refused(&text[..text.len() / 2], &db);
+        assert!(m.contains("truncated"), "{m}");
+        assert!(refused("", &db).contains("not valid JSON"));
+        assert!(refused("[1, 2]", &db).contains("not valid JSON"));
+        let m = refused(r#"{"format":"stride-motion-db","version":1}"#, &db);
+        assert!(m.contains("expected \"stride-policy\""), "{m}");
+        assert!(refused(r#"{"version":1}"#, &db).contains("no \"format\""));
+        let m = refused(&edited(&text, |v| v["version"] = 2.into()), &db);
+        assert!(m.contains("version is 2"), "{m}");
+        let m = refused(
+            &edited(&text, |v| {
+                v.as_object_mut().unwrap().remove("tables").map(|_| ()).unwrap()
+            }),
+            &db,
+        );
+        assert!(m.contains("missing field `tables`"), "{m}");
+        let m = refused(&edited(&text, |v| v["surprise"] = true.into()), &db);
+        assert!(m.contains("unknown field `surprise`"), "{m}");
+        let m = refused(
+            &edited(&text, |v| v["hyperparameters"]["alpha"] = (-1.0).into()),
+            &db,
+        );
+        assert!(m.contains("alpha"), "{m}");
+        let m = refused(&edited(&text, |v| v["tables"][1]["interval"] = 7.into()), &db);
+        assert!(m.contains("tables[1]: interval is 7"), "{m}");
+        let m = refused(
+            &edited(&text, |v| v["tables"][2]["q"].as_array_mut().unwrap().clear()),
+            &db,
+        );
+        assert!(m.contains("tables[2]") && m.contains("rows of Q"), "{m}");
+        let m = refused(
+            &edited(&text, |v| v["tables"][3]["q"][0] = serde_json::json!([1.0])),
+            &db,
+        );
+        assert!(
+            m.contains("tables[3].q[0] has 1 values but interval 3 has 3 neighbours"),
+            "{m}"
+        );
+        let m = refused(
+            &edited(&text, |v| {
+                v["tables"].as_array_mut().unwrap().pop().map(|_| ()).unwrap()
+            }),
+            &db,
+        );
+        assert!(m.contains("tables but says its database has"), "{m}");
+        let m = refused(&text.replacen("[[", "[[1e999,", 1), &db);
+        assert!(m.starts_with("policy: "), "{m}");
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn a_policy_for_another_database_is_refused() {
+        let (db, text) = trained();
+        let mut other = db.clone();
+        other.intervals[0].neighbors[0].cost *= 1.01;
+        let m = refused(&text, &other);
+        assert!(m.contains("different motion database"), "{m}");
+        assert!(
+            m.contains(&db_fingerprint(&db)) && m.contains(&db_fingerprint(&other)),
+            "{m}"
+        );
+        let bigger = synthetic_db(3, 3, 3, 6);
+        assert!(refused(&text, &bigger).contains("different motion database"));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn oversized_tables_are_refused() {
+        let (db, text) = trained();
+        let many = vec![[0.0, 0.0]; MAX_STATES_PER_TABLE + 1];
+        let m = refused(
+            &edited(&text, |v| v["tables"][0]["states"] = serde_json::json!(many)),
+            &db,
+        );
+        assert!(m.contains("more than the 100000 allowed"), "{m}");
+    }
+
+    #[cfg(not(target_family = "wasm"))]
+    #[test]
+    fn oversized_documents_are_refused_before_parsing() {
+        let (db, _) = trained();
+        let huge = " ".repeat(MAX_POLICY_BYTES + 1);
+        let m = refused(&huge, &db);
+        assert!(m.contains("more than the"), "{m}");
     }
 }

@@ -209,7 +209,7 @@ impl Trainer {
     fn update(&mut self, pending: Pending, next_value: f64) {
         let (alpha, gamma) = (self.hp.alpha, self.hp.gamma);
         let q = &mut self.tables.q_mut(pending.interval, pending.sample)[pending.action];
-        *q = (1.0 - alpha) * *q + alpha * (pending.reward + gamma * next_value);
+        *q = equation_5(*q, alpha, gamma, pending.reward, next_value);
     }
 
     fn run_episode(&mut self) {
@@ -228,11 +228,7 @@ impl Trainer {
             let sample = self.sample(interval, state);
             let action = self.choose(interval, sample, epsilon);
             if let Some(p) = pending.take() {
-                let q = self.tables.q(interval, sample);
-                let next_value = match self.hp.algorithm {
-                    Algorithm::Sarsa => q[action],
-                    Algorithm::Q => q.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                };
+                let next_value = bootstrap_value(self.hp.algorithm, self.tables.q(interval, sample), action);
                 self.update(p, next_value);
             }
             let Some(mv) = self.env.step(&self.db, action) else {
@@ -260,16 +256,13 @@ impl Trainer {
                 0.0
             } else {
                 let sample = self.sample(interval, state);
-                match self.hp.algorithm {
-                    Algorithm::Sarsa => {
-                        let action = self.choose(interval, sample, epsilon);
-                        self.tables.q(interval, sample)[action]
-                    }
-                    Algorithm::Q => {
-                        let q = self.tables.q(interval, sample);
-                        q.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-                    }
-                }
+                // SARSA needs the action it would take next; Q-learning ignores it, so only
+                // SARSA draws exploration numbers here.
+                let action = match self.hp.algorithm {
+                    Algorithm::Sarsa => self.choose(interval, sample, epsilon),
+                    Algorithm::Q => 0,
+                };
+                bootstrap_value(self.hp.algorithm, self.tables.q(interval, sample), action)
             };
             self.update(p, next_value);
         }
@@ -321,6 +314,22 @@ impl Trainer {
     }
 }
 
+/// Equation (5): `Q ← (1 − α)·Q + α·(R + γ·Q_next)`.
+pub fn equation_5(q: f64, alpha: f64, gamma: f64, reward: f64, next_value: f64) -> f64 {
+    (1.0 - alpha) * q + alpha * (reward + gamma * next_value)
+}
+
+/// The `Q(s_t, a_t)` equation (5) bootstraps from: the taken action's value for SARSA, the
+/// largest value for the paper's max form.
+pub fn bootstrap_value(algorithm: Algorithm, q: &[f64], taken: usize) -> f64 {
+    match algorithm {
+        Algorithm::Sarsa => q.get(taken).copied().unwrap_or(0.0),
+        // An interval without neighbours never reaches here; 0 keeps the function total.
+        Algorithm::Q if q.is_empty() => 0.0,
+        Algorithm::Q => q.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    }
+}
+
 fn mean_weight(db: &MotionDb) -> f64 {
     let (sum, n) = db
         .intervals
@@ -331,5 +340,166 @@ fn mean_weight(db: &MotionDb) -> f64 {
         0.0
     } else {
         sum / n as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assert_approx;
+    use crate::policy::synthetic_db::synthetic_db;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn quick(db: &MotionDb, seed: u64, algorithm: Algorithm) -> Hyperparameters {
+        let mut hp = Hyperparameters::defaults_for_k(db.k);
+        hp.seed = seed;
+        hp.algorithm = algorithm;
+        hp.episodes = 300;
+        hp
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn equation_5_on_hand_computed_values() {
+        // Q = 2, α = 0.25, γ = 0.9, R = 1.5, Q_next = 4: 0.75·2 + 0.25·(1.5 + 3.6) = 2.775.
+        assert_approx!(equation_5(2.0, 0.25, 0.9, 1.5, 4.0), 2.775, 1e-12);
+        // α = 1 forgets the old value entirely; γ = 0 ignores the future.
+        assert_approx!(equation_5(-7.0, 1.0, 0.5, 1.0, 2.0), 2.0, 1e-12);
+        assert_approx!(equation_5(3.0, 0.5, 0.0, 1.0, 100.0), 2.0, 1e-12);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn sarsa_bootstraps_from_the_taken_action_and_q_from_the_best() {
+        let q = [0.5, 2.0, -1.0];
+        assert_approx!(bootstrap_value(Algorithm::Sarsa, &q, 2), -1.0, 0.0);
+        assert_approx!(bootstrap_value(Algorithm::Q, &q, 2), 2.0, 0.0);
+        // Worked update: Q = 1, α = 0.5, γ = 0.8, R = 0.2 after taking action 2.
+        let sarsa = equation_5(1.0, 0.5, 0.8, 0.2, bootstrap_value(Algorithm::Sarsa, &q, 2));
+        let max = equation_5(1.0, 0.5, 0.8, 0.2, bootstrap_value(Algorithm::Q, &q, 2));
+        assert_approx!(sarsa, 0.5 + 0.5 * (0.2 - 0.8), 1e-12);
+        assert_approx!(max, 0.5 + 0.5 * (0.2 + 1.6), 1e-12);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn one_update_by_hand_through_the_trainer() {
+        let db = synthetic_db(2, 2, 2, 5);
+        let mut hp = quick(&db, 1, Algorithm::Q);
+        hp.alpha = 0.5;
+        hp.gamma = 0.5;
+        hp.model_prior = false;
+        let mut trainer = Trainer::new(db, hp).unwrap();
+        let state = TaskState {
+            speed_error_mps: 0.3,
+            heading_error_deg: -12.0,
+        };
+        let sample = trainer.sample(1, state);
+        trainer.tables.q_mut(1, sample)[0] = 4.0;
+        trainer.update(
+            Pending {
+                interval: 1,
+                sample,
+                action: 0,
+                reward: 2.0,
+            },
+            6.0,
+        );
+        // 0.5·4 + 0.5·(2 + 0.5·6) = 4.5
+        assert_approx!(trainer.tables.q(1, sample)[0], 4.5, 1e-12);
+        assert_approx!(trainer.tables.q(1, sample)[1], 0.0, 0.0);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_model_prior_is_the_one_move_value() {
+        let db = synthetic_db(3, 3, 3, 2);
+        let hp = quick(&db, 1, Algorithm::Q);
+        let mut trainer = Trainer::new(db.clone(), hp).unwrap();
+        let state = TaskState {
+            speed_error_mps: 1.1,
+            heading_error_deg: 33.0,
+        };
+        let sample = trainer.sample(4, state);
+        let centre = trainer.tables.state_of(4, sample);
+        // Cells are 0.5 m/s x 20 deg, so the centre is (1.25, 30).
+        assert_approx!(centre.speed_error_mps, 1.25, 1e-12);
+        assert_approx!(centre.heading_error_deg, 30.0, 1e-12);
+        let from = &db.intervals[4];
+        let carry_on = hp.gamma * hp.beta * mean_weight(&db) / (1.0 - hp.gamma);
+        for (a, nb) in from.neighbors.iter().enumerate() {
+            let after = centre.after(from, &db.intervals[nb.id]);
+            let expected =
+                hp.beta * nb.weight + hp.delta * task_success(centre, after, hp.scales()) + carry_on;
+            assert_approx!(trainer.tables.q(4, sample)[a], expected, 1e-12);
+        }
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn training_is_deterministic_per_seed_and_independent_of_slicing() {
+        let db = synthetic_db(3, 4, 4, 9);
+        let hp = quick(&db, 42, Algorithm::Q);
+        let mut whole = Trainer::new(db.clone(), hp).unwrap();
+        whole.train_all();
+        let mut sliced = Trainer::new(db.clone(), hp).unwrap();
+        let mut last = 0.0;
+        while !sliced.is_done() {
+            let p = sliced.train_episodes(37);
+            assert!(p > last && p <= 1.0);
+            last = p;
+        }
+        assert_eq!(whole.to_policy().to_json(), sliced.to_policy().to_json());
+        assert_eq!(whole.curve_csv(), sliced.curve_csv());
+        let mut other_seed = Trainer::new(db, quick(&whole.db, 43, Algorithm::Q)).unwrap();
+        other_seed.train_all();
+        assert_ne!(whole.to_policy().to_json(), other_seed.to_policy().to_json());
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn sarsa_and_q_learn_different_tables() {
+        let db = synthetic_db(3, 3, 3, 4);
+        let mut q = Trainer::new(db.clone(), quick(&db, 7, Algorithm::Q)).unwrap();
+        let mut sarsa = Trainer::new(db.clone(), quick(&db, 7, Algorithm::Sarsa)).unwrap();
+        q.train_all();
+        sarsa.train_all();
+        assert_ne!(q.to_policy().tables, sarsa.to_policy().tables);
+        assert_eq!(sarsa.to_policy().hyperparameters.algorithm, Algorithm::Sarsa);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_learning_curve_improves() {
+        let db = synthetic_db(4, 4, 4, 3);
+        let mut hp = quick(&db, 5, Algorithm::Q);
+        hp.episodes = 4000;
+        hp.model_prior = false;
+        let mut trainer = Trainer::new(db, hp).unwrap();
+        trainer.train_all();
+        let curve = trainer.curve();
+        assert_eq!(curve.len(), 200);
+        assert_eq!(curve.last().unwrap().episode, 4000);
+        let mean =
+            |points: &[CurvePoint]| points.iter().map(|p| p.mean_reward).sum::<f64>() / points.len() as f64;
+        let (early, late) = (mean(&curve[..20]), mean(&curve[180..]));
+        assert!(late > early, "mean reward early {early}, late {late}");
+        let csv = trainer.curve_csv();
+        assert!(csv.starts_with(CurvePoint::CSV_HEADER));
+        assert_eq!(csv.lines().count(), 201);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn bad_hyperparameters_are_refused() {
+        let db = synthetic_db(2, 2, 2, 1);
+        let mut hp = Hyperparameters::defaults_for_k(db.k);
+        hp.alpha = f64::NAN;
+        let err = Trainer::new(db.clone(), hp).unwrap_err();
+        assert!(err.message().contains("alpha"), "{err}");
+        hp = Hyperparameters::defaults_for_k(db.k);
+        hp.gamma = 1.0;
+        assert!(Trainer::new(db, hp).unwrap_err().message().contains("gamma"));
     }
 }
