@@ -13,6 +13,12 @@ USAGE:
 
 COMMANDS:
     sim SCENE.json [--json]     run one scene with the point agent and print the outcome
+    train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q]
+                                train the animation controller (writes POLICY.curve.csv too)
+    eval-policy DB.json POLICY.json [--json]
+                                score a policy against the random and greedy baselines
+    plot-curve CURVE.csv -o CURVE.svg
+                                draw a learning curve from `stride train` as an SVG
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -25,6 +31,9 @@ fn main() -> ExitCode {
     };
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
+        "train" => cmd::train::run(rest),
+        "eval-policy" => cmd::eval_policy::run(rest),
+        "plot-curve" => cmd::plot_curve::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

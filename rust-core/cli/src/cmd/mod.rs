@@ -1,6 +1,9 @@
 //! One module per subcommand.
 
 pub mod args;
+pub mod eval_policy;
+pub mod plot_curve;
 pub mod sim;
+pub mod train;
 
 pub use args::CliError;
