@@ -13,6 +13,9 @@ USAGE:
 
 COMMANDS:
     sim SCENE.json [--json]     run one scene with the point agent and print the outcome
+    fuzzy eval ENGINE.fll INPUTS.csv            evaluate an FLL engine on every input row (CSV out)
+    fuzzy bench ENGINE.fll INPUTS [--runs N] [--json]   mean nanoseconds per evaluation
+    fuzzy inputs ENGINE.fll [--count N] [--fld] deterministic input rows for eval/bench
     train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q]
                                 train the animation controller (writes POLICY.curve.csv too)
     eval-policy DB.json POLICY.json [--json]
@@ -31,6 +34,7 @@ fn main() -> ExitCode {
     };
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
+        "fuzzy" => cmd::fuzzy::run(rest),
         "train" => cmd::train::run(rest),
         "eval-policy" => cmd::eval_policy::run(rest),
         "plot-curve" => cmd::plot_curve::run(rest),

@@ -2,9 +2,11 @@
 //! out. Errors cross as JavaScript `Error`s carrying the core's message; nothing here panics on
 //! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
 
+mod fuzzy;
 mod policy;
 mod world;
 
+pub use fuzzy::RawEngine;
 pub use policy::{RawPolicy, RawTrainer};
 pub use world::RawWorld;
 

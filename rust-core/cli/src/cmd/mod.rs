@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod eval_policy;
+pub mod fuzzy;
 pub mod plot_curve;
 pub mod sim;
 pub mod train;
