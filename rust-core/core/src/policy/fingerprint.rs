@@ -31,6 +31,13 @@ pub fn db_fingerprint(db: &MotionDb) -> String {
     format!("fnv1a64:{:016x}", h.0)
 }
 
+/// FNV-1a (64 bit) of a byte string.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h = Fnv1a::new();
+    h.bytes(bytes);
+    h.0
+}
+
 struct Fnv1a(u64);
 
 impl Fnv1a {

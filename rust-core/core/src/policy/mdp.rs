@@ -15,7 +15,7 @@ use crate::motion::database::{Interval, MotionDb};
 pub struct TaskState {
     /// Commanded minus current ground speed, m/s.
     pub speed_error_mps: f64,
-    /// Turn still to make to face the commanded heading, degrees in `[-180, 180]`, + = left.
+    /// Turn still to make to face the commanded heading, degrees in `(-180, 180]`, + = left.
     pub heading_error_deg: f64,
 }
 
@@ -27,10 +27,10 @@ pub struct TaskScales {
     pub heading_deg: f64,
 }
 
-/// Wraps an angle into `[-180, 180]` degrees.
+/// Wraps an angle into `(-180, 180]` degrees (the project's convention).
 pub fn wrap_deg(angle: f64) -> f64 {
-    let wrapped = (angle + 180.0).rem_euclid(360.0) - 180.0;
-    // rem_euclid can return 360 - tiny for tiny negative inputs; keep the interval closed.
+    let wrapped = 180.0 - (180.0 - angle).rem_euclid(360.0);
+    // rem_euclid can round up to exactly 360 for tiny inputs; keep within the interval.
     wrapped.clamp(-180.0, 180.0)
 }
 
@@ -154,6 +154,8 @@ mod tests {
         assert_approx!(wrap_deg(-190.0), 170.0, 1e-12);
         assert_approx!(wrap_deg(45.0), 45.0, 1e-12);
         assert_approx!(wrap_deg(720.0 + 10.0), 10.0, 1e-9);
+        assert_approx!(wrap_deg(-180.0), 180.0, 0.0);
+        assert_approx!(wrap_deg(180.0), 180.0, 0.0);
         assert!((-180.0..=180.0).contains(&wrap_deg(-1e-300)));
     }
 

@@ -457,6 +457,23 @@ mod tests {
         assert_ne!(whole.to_policy().to_json(), other_seed.to_policy().to_json());
     }
 
+    /// The same bytes natively and as WebAssembly: this hash is checked on both targets.
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn training_output_is_pinned_across_targets() {
+        let db = synthetic_db(3, 4, 4, 9);
+        for (algorithm, expected) in [
+            (Algorithm::Q, 0x9d2f_37c8_a75e_2ba9_u64),
+            (Algorithm::Sarsa, 0x7faf_3fe7_0cb3_d826),
+        ] {
+            let mut trainer = Trainer::new(db.clone(), quick(&db, 2024, algorithm)).unwrap();
+            trainer.train_all();
+            let text = trainer.to_policy().to_json() + &trainer.curve_csv();
+            let hash = crate::policy::fingerprint::fnv1a64(text.as_bytes());
+            assert_eq!(hash, expected, "{algorithm:?}: {hash:#018x}");
+        }
+    }
+
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn sarsa_and_q_learn_different_tables() {
