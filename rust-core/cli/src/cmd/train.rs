@@ -31,13 +31,19 @@ pub fn run(args: &[String]) -> CliResult {
     let ([db_path], Some(out)) = (args.positional.as_slice(), args.value("-o")) else {
         return Err(CliError::Usage(USAGE.into()));
     };
+    // The command line is checked before any file is read.
+    let defaults = Hyperparameters::defaults_for_k(1);
+    let seed = args.parsed("--seed", defaults.seed)?;
+    let episodes = args.parsed("--episodes", defaults.episodes)?;
+    let algorithm = match args.value("--algorithm") {
+        Some(name) => Algorithm::parse(name).map_err(|e| CliError::Usage(e.to_string()))?,
+        None => defaults.algorithm,
+    };
     let db = load_db(db_path)?;
     let mut hp = Hyperparameters::defaults_for_k(db.k);
-    hp.seed = args.parsed("--seed", hp.seed)?;
-    hp.episodes = args.parsed("--episodes", hp.episodes)?;
-    if let Some(name) = args.value("--algorithm") {
-        hp.algorithm = Algorithm::parse(name).map_err(|e| CliError::Usage(e.to_string()))?;
-    }
+    hp.seed = seed;
+    hp.episodes = episodes;
+    hp.algorithm = algorithm;
     let started = Instant::now();
     let mut trainer = Trainer::new(db, hp).map_err(|e| CliError::Failed(format!("{db_path}: {e}")))?;
     let show_progress = !args.has("--quiet") && std::io::stderr().is_terminal();
@@ -116,4 +122,93 @@ fn draw_progress(progress: f64, done: u32, total: u32) {
         progress * 100.0
     );
     let _ = err.flush();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use stride_core::policy::synthetic_db::synthetic_db;
+
+    fn scratch_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("stride-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn strings(args: &[&str]) -> Vec<String> {
+        args.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn train_is_byte_identical_per_seed_and_eval_reads_it() {
+        let dir = scratch_dir("train");
+        let db = dir.join("db.json");
+        std::fs::write(&db, serde_json::to_string(&synthetic_db(3, 3, 3, 1)).unwrap()).unwrap();
+        let db = db.to_str().unwrap();
+        let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+        for out in [&a, &b] {
+            run(&strings(&[
+                db,
+                "-o",
+                out.to_str().unwrap(),
+                "--seed",
+                "9",
+                "--episodes",
+                "200",
+            ]))
+            .unwrap();
+        }
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+        let curve = std::fs::read_to_string(dir.join("a.curve.csv")).unwrap();
+        assert!(curve.starts_with("episode,mean_reward,"));
+        run(&strings(&[
+            db,
+            "-o",
+            b.to_str().unwrap(),
+            "--seed",
+            "10",
+            "--episodes",
+            "200",
+        ]))
+        .unwrap();
+        assert_ne!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+        super::super::eval_policy::run(&strings(&[db, a.to_str().unwrap(), "--json", "--sequences", "3"]))
+            .unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn bad_command_lines_and_files_are_errors() {
+        assert!(matches!(run(&strings(&["db.json"])), Err(CliError::Usage(_))));
+        let bad_algorithm = run(&strings(&["db.json", "-o", "p.json", "--algorithm", "td"]));
+        assert!(matches!(bad_algorithm, Err(CliError::Usage(m)) if m.contains("unknown algorithm")));
+        assert!(matches!(
+            run(&strings(&["db.json", "-o", "p.json", "--episodes", "x"])),
+            Err(CliError::Usage(_))
+        ));
+        let missing = run(&strings(&["/nonexistent/db.json", "-o", "p.json"]));
+        assert!(matches!(missing, Err(CliError::Failed(m)) if m.contains("cannot read")));
+        let dir = scratch_dir("bad");
+        let db = dir.join("db.json");
+        std::fs::write(&db, "{\"format\":\"stride-motion-db\"").unwrap();
+        let truncated = run(&strings(&[db.to_str().unwrap(), "-o", "p.json"]));
+        assert!(matches!(truncated, Err(CliError::Failed(m)) if m.contains("not a motion database")));
+        std::fs::write(&db, serde_json::to_string(&synthetic_db(2, 2, 2, 1)).unwrap()).unwrap();
+        let policy = dir.join("p.json");
+        std::fs::write(
+            &policy,
+            "{\"format\":\"stride-policy\",\"version\":1,\"tables\":[",
+        )
+        .unwrap();
+        let eval =
+            super::super::eval_policy::run(&strings(&[db.to_str().unwrap(), policy.to_str().unwrap()]));
+        assert!(matches!(eval, Err(CliError::Failed(m)) if m.contains("truncated")));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn the_curve_sits_beside_the_policy() {
+        assert_eq!(curve_path(Path::new("out/p.json")), Path::new("out/p.curve.csv"));
+        assert_eq!(curve_path(Path::new("p")), Path::new("p.curve.csv"));
+    }
 }

@@ -2,6 +2,7 @@
 //! equation (5), the policy file, the run-time lookup and the evaluation against baselines.
 
 pub mod command;
+mod default_policy;
 pub mod environment;
 pub mod evaluation;
 pub mod fingerprint;
