@@ -18,6 +18,12 @@ COMMANDS:
     fuzzy inputs ENGINE.fll [--count N] [--fld] deterministic input rows for eval/bench
     scene-gen DENSITY [--seed S] [-o FILE]
                                 a seeded random scene: sparse, semi-cluttered or cluttered
+    train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q]
+                                train the animation controller (writes POLICY.curve.csv too)
+    eval-policy DB.json POLICY.json [--json]
+                                score a policy against the random and greedy baselines
+    plot-curve CURVE.csv -o CURVE.svg
+                                draw a learning curve from `stride train` as an SVG
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -32,6 +38,9 @@ fn main() -> ExitCode {
         "sim" => cmd::sim::run(rest),
         "fuzzy" => cmd::fuzzy::run(rest),
         "scene-gen" => cmd::scene_gen::run(rest),
+        "train" => cmd::train::run(rest),
+        "eval-policy" => cmd::eval_policy::run(rest),
+        "plot-curve" => cmd::plot_curve::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

@@ -3,9 +3,11 @@
 //! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
 
 mod fuzzy;
+mod policy;
 mod world;
 
 pub use fuzzy::RawEngine;
+pub use policy::{RawPolicy, RawTrainer};
 pub use world::RawWorld;
 
 use wasm_bindgen::prelude::*;

@@ -1,8 +1,11 @@
 //! One module per subcommand.
 
 pub mod args;
+pub mod eval_policy;
 pub mod fuzzy;
+pub mod plot_curve;
 pub mod scene_gen;
 pub mod sim;
+pub mod train;
 
 pub use args::CliError;
