@@ -13,6 +13,7 @@ USAGE:
 
 COMMANDS:
     sim SCENE.json [--json]     run one scene with the point agent and print the outcome
+    assets [-o DIR]             write the default character DIR/character.glb (public/models)
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -25,6 +26,7 @@ fn main() -> ExitCode {
     };
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
+        "assets" => cmd::assets::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

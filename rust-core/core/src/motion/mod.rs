@@ -3,3 +3,4 @@
 pub mod clip;
 pub mod database;
 pub mod skeleton;
+pub mod synth;
