@@ -330,6 +330,20 @@ mod tests {
 
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_skate_measure_catches_a_sliding_foot() {
+        let skeleton = humanoid_skeleton();
+        let (walk, _) = library().iter().find(|(c, _)| c.name == "walk_1.3").unwrap();
+        let mut sliding = walk.clone();
+        // Drag the whole body (feet included) 3 mm per frame sideways.
+        for f in 0..sliding.frames {
+            sliding.translations[f * sliding.joint_count].x += 0.003 * f as f32;
+        }
+        let m = ClipMetrics::measure(&skeleton, &sliding);
+        assert!(m.max_skate > 0.01, "skate {} not detected", m.max_skate);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn measured_speed_and_turn_rate_match_the_names() {
         let skeleton = humanoid_skeleton();
         for (clip, info) in library() {

@@ -221,16 +221,24 @@ fn skin_weights(capsule: &Capsule, along: f32) -> ([u16; 4], [f32; 4]) {
         None => 0.0,
     };
     let own = 1.0 - w_start - w_end;
-    let j = |o: Option<usize>| o.unwrap_or(capsule.joint) as u16;
-    (
-        [
-            capsule.joint as u16,
-            j(capsule.blend_start),
-            j(capsule.blend_end),
-            0,
-        ],
-        [own, w_start, w_end, 0.0],
-    )
+    // Influences with weight, heaviest first; unused slots are joint 0 with weight 0 (glTF
+    // wants a zero joint index wherever the weight is zero).
+    let mut influences: Vec<(u16, f32)> = [
+        (Some(capsule.joint), own),
+        (capsule.blend_start, w_start),
+        (capsule.blend_end, w_end),
+    ]
+    .into_iter()
+    .filter_map(|(j, w)| j.filter(|_| w > 0.0).map(|j| (j as u16, w)))
+    .collect();
+    influences.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    let mut joints = [0u16; 4];
+    let mut weights = [0f32; 4];
+    for (slot, (j, w)) in influences.into_iter().enumerate() {
+        joints[slot] = j;
+        weights[slot] = w;
+    }
+    (joints, weights)
 }
 
 /// The mannequin: one vertex set shared by three primitives (body, dark parts, visor).
