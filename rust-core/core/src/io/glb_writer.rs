@@ -5,7 +5,7 @@
 //! motion), each with optional `extras`. The JSON is written compactly with sorted keys and the
 //! binary chunk laid out in a fixed order, so the same input always gives the same bytes.
 
-use glam::{Mat4, Quat, Vec3};
+use glam::{DMat4, DQuat, Quat, Vec3};
 use serde_json::{json, Value};
 
 use crate::motion::clip::Clip;
@@ -178,11 +178,15 @@ fn validate(skeleton: &Skeleton, mesh: &SkinnedMesh, clips: &[GlbClip]) -> crate
     Ok(())
 }
 
-/// World bind matrices of every joint (parents come first, so one pass).
-fn bind_world_matrices(skeleton: &Skeleton) -> Vec<Mat4> {
-    let mut world: Vec<Mat4> = Vec::with_capacity(skeleton.len());
+/// World bind matrices of every joint (parents come first, so one pass). In f64: glam's f32
+/// matrices are SIMD natively and scalar in WebAssembly, which would round differently.
+fn bind_world_matrices(skeleton: &Skeleton) -> Vec<DMat4> {
+    let mut world: Vec<DMat4> = Vec::with_capacity(skeleton.len());
     for joint in &skeleton.joints {
-        let local = Mat4::from_rotation_translation(joint.bind_rotation, joint.bind_translation);
+        let local = DMat4::from_rotation_translation(
+            joint.bind_rotation.as_dquat().normalize(),
+            joint.bind_translation.as_dvec3(),
+        );
         let m = match joint.parent {
             Some(p) => world[p] * local,
             None => local,
@@ -190,6 +194,11 @@ fn bind_world_matrices(skeleton: &Skeleton) -> Vec<Mat4> {
         world.push(m);
     }
     world
+}
+
+/// `q` normalised in f64 (bit-identical on every target).
+fn unit(q: Quat) -> DQuat {
+    q.as_dquat().normalize()
 }
 
 /// Writes the character as GLB bytes. Errors name what is inconsistent (sizes, joint indices,
@@ -204,11 +213,11 @@ pub fn write_glb(skeleton: &Skeleton, mesh: &SkinnedMesh, clips: &[GlbClip]) -> 
         .joints
         .iter()
         .map(|j| {
-            let r = j.bind_rotation.normalize();
+            let r = unit(j.bind_rotation);
             json!({
                 "name": j.name,
                 "translation": vec3_json(j.bind_translation),
-                "rotation": [r.x as f64, r.y as f64, r.z as f64, r.w as f64],
+                "rotation": [r.x as f32 as f64, r.y as f32 as f64, r.z as f32 as f64, r.w as f32 as f64],
             })
         })
         .collect();
@@ -313,7 +322,7 @@ pub fn write_glb(skeleton: &Skeleton, mesh: &SkinnedMesh, clips: &[GlbClip]) -> 
     // Skin.
     let inverse_bind: Vec<f32> = bind_world_matrices(skeleton)
         .iter()
-        .flat_map(|m| m.inverse().to_cols_array())
+        .flat_map(|m| m.inverse().to_cols_array().map(|x| x as f32))
         .collect();
     let v = b.view(&f32_bytes(inverse_bind), None);
     let ibm =
@@ -371,16 +380,16 @@ fn animation(b: &mut Builder, skeleton: &Skeleton, glb_clip: &GlbClip) -> Value 
         let rotations: Vec<Quat> = (0..clip.frames).map(|f| clip.rotations[f * n + j]).collect();
         if rotations.iter().any(|q| *q != joint.bind_rotation) {
             let offset = bytes.len();
-            let mut previous = Quat::IDENTITY;
+            let mut previous = DQuat::IDENTITY;
             for (f, q) in rotations.iter().enumerate() {
-                let mut q = q.normalize();
+                let mut q = unit(*q);
                 // q and -q are the same rotation; keep neighbours in one hemisphere so
                 // interpolating between keys takes the short way.
                 if f > 0 && q.dot(previous) < 0.0 {
                     q = -q;
                 }
                 previous = q;
-                bytes.extend(f32_bytes(q.to_array()));
+                bytes.extend(f32_bytes(q.as_quat().to_array()));
             }
             outputs.push((j, "rotation", offset, "VEC4"));
         }
@@ -395,7 +404,9 @@ fn animation(b: &mut Builder, skeleton: &Skeleton, glb_clip: &GlbClip) -> Value 
         // glTF requires at least one channel: a motionless clip keeps the root's rotation.
         let offset = bytes.len();
         for _ in 0..clip.frames {
-            bytes.extend(f32_bytes(skeleton.joints[0].bind_rotation.normalize().to_array()));
+            bytes.extend(f32_bytes(
+                unit(skeleton.joints[0].bind_rotation).as_quat().to_array(),
+            ));
         }
         outputs.push((0, "rotation", offset, "VEC4"));
     }

@@ -513,16 +513,20 @@ mod tests {
     }
 
     /// "The generated files are reproduced exactly by the command": the committed asset is
-    /// byte for byte what the generator makes now.
-    #[cfg(not(target_family = "wasm"))]
-    #[test]
+    /// byte for byte what the generator makes now. The file is compiled into the test, so the
+    /// WebAssembly run checks that the browser build generates the very same bytes.
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn committed_character_matches_the_generator() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../public/models/character.glb");
-        let committed =
-            std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        let committed: &[u8] = include_bytes!("../../../../../public/models/character.glb");
+        let generated = glb();
+        let first_difference = committed.iter().zip(generated).position(|(a, b)| a != b);
         assert!(
-            committed == glb(),
-            "public/models/character.glb is stale: run `stride assets` from the repository root"
+            committed == generated,
+            "public/models/character.glb is stale ({} bytes committed, {} generated, first difference at byte \
+             {first_difference:?}): run `stride assets` from the repository root",
+            committed.len(),
+            generated.len()
         );
     }
 }

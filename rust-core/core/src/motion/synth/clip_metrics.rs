@@ -29,7 +29,7 @@ pub struct ClipMetrics {
 /// Heading (rad about +Y, 0 = +Z) of a rotation's forward axis projected on the ground.
 pub fn heading_of(rotation: Quat) -> f32 {
     let f = rotation * Vec3::Z;
-    f.x.atan2(f.z)
+    libm::atan2f(f.x, f.z)
 }
 
 impl ClipMetrics {
@@ -63,7 +63,7 @@ impl ClipMetrics {
             previous = Some((root, heading));
             for side in Side::BOTH {
                 let (ankle, foot_rot) = world[side.foot()];
-                let heel = ankle + foot_rot * HEEL_FROM_ANKLE;
+                let heel = ankle + foot_rot * HEEL_FROM_ANKLE.as_vec3();
                 let ball = world[side.toes()].0;
                 for (k, (point, rest)) in [(heel, 0.0), (ball, ball_rest)].into_iter().enumerate() {
                     let slot = &mut open[side as usize][k];

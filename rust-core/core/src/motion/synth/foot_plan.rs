@@ -3,7 +3,7 @@
 //! root path, and swings between consecutive stances. A stance foot does not move: it rolls
 //! over the heel at touchdown and over the ball (toes joint) at liftoff, each pivot fixed.
 
-use glam::{Quat, Vec3};
+use glam::{DQuat, DVec3};
 
 use super::gait_params::GaitParams;
 use super::humanoid::{Side, ANKLE_HEIGHT, BALL_FROM_ANKLE, HEEL_FROM_ANKLE};
@@ -15,7 +15,7 @@ pub const GRAVITY: f64 = 9.81;
 /// (m): the body leans in, so its support is outside the hips' path.
 const TURN_FOOT_SHIFT: f64 = 0.3;
 /// Toe-out of each foot (rad).
-const TOE_OUT: f32 = 0.07;
+const TOE_OUT: f64 = 0.07;
 
 /// One foot plant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,39 +25,39 @@ pub struct Stance {
     pub t_on: f64,
     pub t_off: f64,
     /// Position of the ball (toes joint) with the foot flat, and the foot's heading.
-    pub ball: Vec3,
-    pub yaw: f32,
-    pub pitch_touchdown: f32,
-    pub pitch_liftoff: f32,
+    pub ball: DVec3,
+    pub yaw: f64,
+    pub pitch_touchdown: f64,
+    pub pitch_liftoff: f64,
     /// Seconds of rolling over the heel (or forefoot) after touchdown and over the ball
     /// before liftoff.
     pub rocker_in: f64,
     pub rocker_out: f64,
     /// Lift and peak time of the swing that ends in this stance.
-    pub clearance: f32,
-    pub lift_peak: f32,
+    pub clearance: f64,
+    pub lift_peak: f64,
 }
 
 /// A foot's pose: the flat-foot ball position it is rolled about, heading and pitch
 /// (positive = heel up, rolling about the ball; negative = toes up, rolling about the heel).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FootPose {
-    pub ball_flat: Vec3,
-    pub yaw: f32,
-    pub pitch: f32,
+    pub ball_flat: DVec3,
+    pub yaw: f64,
+    pub pitch: f64,
     /// Local pitch of the toes joint (keeps the toes flat while the heel is up).
-    pub toe_pitch: f32,
+    pub toe_pitch: f64,
     pub in_contact: bool,
 }
 
 impl FootPose {
-    pub fn rotation(&self) -> Quat {
-        Quat::from_rotation_y(self.yaw) * Quat::from_rotation_x(self.pitch)
+    pub fn rotation(&self) -> DQuat {
+        DQuat::from_rotation_y(self.yaw) * DQuat::from_rotation_x(self.pitch)
     }
 
     /// Where the ankle joint is.
-    pub fn ankle(&self) -> Vec3 {
-        let flat = Quat::from_rotation_y(self.yaw);
+    pub fn ankle(&self) -> DVec3 {
+        let flat = DQuat::from_rotation_y(self.yaw);
         let rolled = self.rotation();
         if self.pitch >= 0.0 {
             self.ball_flat - rolled * BALL_FROM_ANKLE
@@ -75,10 +75,10 @@ pub struct FootPlan {
 }
 
 /// Smallest signed difference of two angles (rad).
-fn angle_difference(to: f32, from: f32) -> f32 {
-    let d = (to - from).rem_euclid(std::f32::consts::TAU);
-    if d > std::f32::consts::PI {
-        d - std::f32::consts::TAU
+fn angle_difference(to: f64, from: f64) -> f64 {
+    let d = (to - from).rem_euclid(std::f64::consts::TAU);
+    if d > std::f64::consts::PI {
+        d - std::f64::consts::TAU
     } else {
         d
     }
@@ -86,7 +86,7 @@ fn angle_difference(to: f32, from: f32) -> f32 {
 
 /// Quintic ease (minimum jerk): zero velocity and acceleration at both ends, so a foot
 /// arrives at its plant without sliding into it.
-fn minimum_jerk(s: f32) -> f32 {
+fn minimum_jerk(s: f64) -> f64 {
     let s = s.clamp(0.0, 1.0);
     s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
 }
@@ -128,7 +128,7 @@ impl FootPlan {
             (Some(a), None) => stance_pose(a, a.t_off),
             (None, Some(b)) => stance_pose(b, b.t_on),
             (None, None) => FootPose {
-                ball_flat: Vec3::new(
+                ball_flat: DVec3::new(
                     side.sign() * 0.09,
                     ANKLE_HEIGHT + BALL_FROM_ANKLE.y,
                     BALL_FROM_ANKLE.z,
@@ -179,15 +179,14 @@ fn plant(trajectory: &RootTrajectory, side: Side, t_on: f64, t_off: f64) -> Stan
         nominal(anchor)
     };
     let centripetal = root.speed * root.turn_rate / GRAVITY;
-    let lateral = side.sign() * params.stance_width - (TURN_FOOT_SHIFT * centripetal) as f32;
-    let heading = Quat::from_rotation_y(root.yaw as f32);
-    let ankle =
-        Vec3::new(root.x as f32, ANKLE_HEIGHT, root.z as f32) + heading * Vec3::new(lateral, 0.0, 0.0);
-    let yaw = root.yaw as f32 + side.sign() * TOE_OUT;
+    let lateral = side.sign() * params.stance_width - TURN_FOOT_SHIFT * centripetal;
+    let heading = DQuat::from_rotation_y(root.yaw);
+    let ankle = DVec3::new(root.x, ANKLE_HEIGHT, root.z) + heading * DVec3::new(lateral, 0.0, 0.0);
+    let yaw = root.yaw + side.sign() * TOE_OUT;
     Stance {
         t_on,
         t_off,
-        ball: ankle + Quat::from_rotation_y(yaw) * BALL_FROM_ANKLE,
+        ball: ankle + DQuat::from_rotation_y(yaw) * BALL_FROM_ANKLE,
         yaw,
         pitch_touchdown: if t_on.is_finite() {
             params.pitch_touchdown
@@ -210,9 +209,9 @@ fn stance_pose(stance: &Stance, t: f64) -> FootPose {
     let since_on = t - stance.t_on;
     let until_off = stance.t_off - t;
     let pitch = if stance.rocker_in > 0.0 && since_on < stance.rocker_in {
-        stance.pitch_touchdown * (1.0 - smoothstep(since_on / stance.rocker_in)) as f32
+        stance.pitch_touchdown * (1.0 - smoothstep(since_on / stance.rocker_in))
     } else if stance.rocker_out > 0.0 && until_off < stance.rocker_out {
-        stance.pitch_liftoff * (1.0 - smoothstep(until_off / stance.rocker_out)) as f32
+        stance.pitch_liftoff * (1.0 - smoothstep(until_off / stance.rocker_out))
     } else {
         0.0
     };
@@ -226,18 +225,19 @@ fn stance_pose(stance: &Stance, t: f64) -> FootPose {
 }
 
 fn swing_pose(from: &Stance, to: &Stance, t: f64) -> FootPose {
-    let s = ((t - from.t_off) / (to.t_on - from.t_off)).clamp(0.0, 1.0) as f32;
-    let ease = smoothstep(s as f64) as f32;
+    let s = ((t - from.t_off) / (to.t_on - from.t_off)).clamp(0.0, 1.0);
+    let ease = smoothstep(s);
     // Warp time so the lift peaks at `lift_peak` (early for runs: the heel kicks up behind).
-    let exponent = 0.5f32.ln() / to.lift_peak.clamp(0.05, 0.95).ln();
-    let bump = (std::f32::consts::PI * s.powf(exponent)).sin().powi(2);
+    let exponent = libm::log(0.5) / libm::log(to.lift_peak.clamp(0.05, 0.95));
+    let lift = libm::sin(std::f64::consts::PI * libm::pow(s, exponent));
+    let bump = lift * lift;
     let mut ball = from.ball.lerp(to.ball, minimum_jerk(s));
     ball.y += to.clearance * bump;
     FootPose {
         ball_flat: ball,
         yaw: from.yaw + angle_difference(to.yaw, from.yaw) * ease,
         pitch: from.pitch_liftoff + (to.pitch_touchdown - from.pitch_liftoff) * ease,
-        toe_pitch: -from.pitch_liftoff.max(0.0) * (1.0 - smoothstep((s / 0.5) as f64) as f32),
+        toe_pitch: -from.pitch_liftoff.max(0.0) * (1.0 - smoothstep(s / 0.5)),
         in_contact: false,
     }
 }
@@ -275,7 +275,7 @@ mod tests {
             // The rolled foot's pivot (ball when the heel is up, heel when the toes are up)
             // is where the flat foot put it.
             let ankle = pose.ankle();
-            let flat = Quat::from_rotation_y(st.yaw);
+            let flat = DQuat::from_rotation_y(st.yaw);
             if pose.pitch >= 0.0 {
                 assert!((ankle + pose.rotation() * BALL_FROM_ANKLE - st.ball).length() < 1e-5);
             } else {

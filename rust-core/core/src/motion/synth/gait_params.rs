@@ -11,37 +11,37 @@ pub struct GaitParams {
     /// Fraction of a cycle each foot is on the ground; below 0.5 there is a flight phase.
     pub duty: f64,
     /// Nominal hips height (m); the reach limit of the legs may lower it.
-    pub pelvis_height: f32,
+    pub pelvis_height: f64,
     /// Vertical bob amplitude (m): positive = highest at mid-stance (walking, vaulting over
     /// a stiff leg), negative = lowest at mid-stance (running, the leg compresses).
-    pub bob: f32,
+    pub bob: f64,
     /// Lateral sway of the pelvis towards the stance foot (m).
-    pub sway: f32,
+    pub sway: f64,
     /// Pelvic list: the swing side drops (rad).
-    pub list: f32,
+    pub list: f64,
     /// Pelvic twist: the hip of the forward leg comes forward (rad).
-    pub twist: f32,
+    pub twist: f64,
     /// Total forward lean of the trunk with speed (rad).
-    pub lean: f32,
+    pub lean: f64,
     /// Arm swing amplitude at the shoulder (rad).
-    pub arm_swing: f32,
+    pub arm_swing: f64,
     /// Mean elbow flexion (rad) and its swing with the arm (rad).
-    pub elbow_flex: f32,
-    pub elbow_swing: f32,
+    pub elbow_flex: f64,
+    pub elbow_swing: f64,
     /// Swing foot lift (m) and where in the swing (0..1) it peaks.
-    pub clearance: f32,
-    pub lift_peak: f32,
+    pub clearance: f64,
+    pub lift_peak: f64,
     /// Foot pitch at touchdown (negative = toes up, heel strike; positive = forefoot strike)
     /// and at liftoff (heel up, rolling over the ball), rad.
-    pub pitch_touchdown: f32,
-    pub pitch_liftoff: f32,
+    pub pitch_touchdown: f64,
+    pub pitch_liftoff: f64,
     /// Fractions of the stance spent rolling in (touchdown rocker) and out (heel-off).
     pub rocker_in: f64,
     pub rocker_out: f64,
     /// Lateral distance of each ankle from the path (m).
-    pub stance_width: f32,
+    pub stance_width: f64,
     /// Fraction of the full leg length the legs may extend to.
-    pub reach: f32,
+    pub reach: f64,
     /// Where in the stance (0..1) the foot is under the hip: before the middle, because the
     /// foot rolling over the ball extends the leg at liftoff but not at touchdown.
     pub plant_fraction: f64,
@@ -114,27 +114,27 @@ impl GaitParams {
     /// The parameters at `speed` (m/s).
     pub fn for_speed(speed: f64) -> GaitParams {
         let t = &TABLE;
-        let deg = |values: &[f64; 7]| row(values, speed).to_radians() as f32;
+        let deg = |values: &[f64; 7]| row(values, speed).to_radians();
         GaitParams {
             step_frequency: row(&t.step_frequency, speed),
             duty: row(&t.duty, speed),
-            pelvis_height: row(&t.pelvis_height, speed) as f32,
-            bob: row(&t.bob, speed) as f32,
-            sway: row(&t.sway, speed) as f32,
+            pelvis_height: row(&t.pelvis_height, speed),
+            bob: row(&t.bob, speed),
+            sway: row(&t.sway, speed),
             list: deg(&t.list_deg),
             twist: deg(&t.twist_deg),
             lean: deg(&t.lean_deg),
             arm_swing: deg(&t.arm_swing_deg),
             elbow_flex: deg(&t.elbow_flex_deg),
             elbow_swing: deg(&t.elbow_swing_deg),
-            clearance: row(&t.clearance, speed) as f32,
-            lift_peak: row(&t.lift_peak, speed) as f32,
+            clearance: row(&t.clearance, speed),
+            lift_peak: row(&t.lift_peak, speed),
             pitch_touchdown: deg(&t.pitch_touchdown_deg),
             pitch_liftoff: deg(&t.pitch_liftoff_deg),
             rocker_in: row(&t.rocker_in, speed),
             rocker_out: row(&t.rocker_out, speed),
-            stance_width: row(&t.stance_width, speed) as f32,
-            reach: row(&t.reach, speed) as f32,
+            stance_width: row(&t.stance_width, speed),
+            reach: row(&t.reach, speed),
             plant_fraction: row(&t.plant_fraction, speed),
         }
     }

@@ -3,7 +3,7 @@
 //! character standing on the ground at the origin facing +Z with +Y up (glTF conventions).
 //! Its left side is +X.
 
-use glam::{Quat, Vec3};
+use glam::{DVec3, Quat, Vec3};
 
 use crate::motion::skeleton::{Joint, Skeleton};
 
@@ -44,7 +44,7 @@ impl Side {
     pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
 
     /// +1 for the left side (+X), -1 for the right.
-    pub fn sign(self) -> f32 {
+    pub fn sign(self) -> f64 {
         match self {
             Side::Left => 1.0,
             Side::Right => -1.0,
@@ -78,25 +78,25 @@ impl Side {
 }
 
 /// Bind-pose hip height above the ground (m).
-pub const HIPS_HEIGHT: f32 = 0.95;
+pub const HIPS_HEIGHT: f64 = 0.95;
 /// Thigh length: hip joint to knee (m).
-pub const THIGH_LENGTH: f32 = 0.42;
+pub const THIGH_LENGTH: f64 = 0.42;
 /// Shin length: knee to ankle (m).
-pub const SHIN_LENGTH: f32 = 0.42;
+pub const SHIN_LENGTH: f64 = 0.42;
 /// Height of the ankle joint above the ground with the foot flat (m).
-pub const ANKLE_HEIGHT: f32 = 0.08;
+pub const ANKLE_HEIGHT: f64 = 0.08;
 /// Half the distance between the hip joints (m).
-pub const HIP_HALF_WIDTH: f32 = 0.09;
+pub const HIP_HALF_WIDTH: f64 = 0.09;
 /// Hip joint below the hips (root) joint (m).
-pub const HIP_DROP: f32 = 0.03;
+pub const HIP_DROP: f64 = 0.03;
 /// Toes joint (the ball of the foot, the pivot of heel-off) relative to the ankle.
-pub const BALL_FROM_ANKLE: Vec3 = Vec3::new(0.0, -0.05, 0.13);
+pub const BALL_FROM_ANKLE: DVec3 = DVec3::new(0.0, -0.05, 0.13);
 /// The heel's sole point (the pivot of a heel strike) relative to the ankle.
-pub const HEEL_FROM_ANKLE: Vec3 = Vec3::new(0.0, -ANKLE_HEIGHT, -0.05);
+pub const HEEL_FROM_ANKLE: DVec3 = DVec3::new(0.0, -ANKLE_HEIGHT, -0.05);
 
 /// Bind positions in the world (m), parents given by index; the names follow the usual
 /// humanoid convention (hips as root, spine, chest, neck, head, then the limbs).
-const JOINTS: [(&str, Option<usize>, [f32; 3]); joint::COUNT] = [
+const JOINTS: [(&str, Option<usize>, [f64; 3]); joint::COUNT] = [
     ("hips", None, [0.0, HIPS_HEIGHT, 0.0]),
     ("spine", Some(joint::HIPS), [0.0, 1.05, 0.0]),
     ("chest", Some(joint::SPINE), [0.0, 1.20, 0.0]),
@@ -166,7 +166,10 @@ const JOINTS: [(&str, Option<usize>, [f32; 3]); joint::COUNT] = [
 
 /// World-space bind position of every joint.
 pub fn bind_world_positions() -> Vec<Vec3> {
-    JOINTS.iter().map(|(_, _, p)| Vec3::from_array(*p)).collect()
+    JOINTS
+        .iter()
+        .map(|(_, _, p)| DVec3::from_array(*p).as_vec3())
+        .collect()
 }
 
 /// The default character's skeleton (bind rotations all identity).

@@ -112,7 +112,7 @@ fn capsules() -> Vec<Capsule> {
         },
     ];
     for side in Side::BOTH {
-        let s = side.sign();
+        let s = side.sign() as f32;
         let ankle = p[side.foot()];
         let ball = p[side.toes()];
         list.extend([
@@ -261,7 +261,7 @@ pub fn mannequin_mesh() -> SkinnedMesh {
         let cap_end = 0.5 * (capsule.radius_end.0 + capsule.radius_end.1);
         for i in 1..=CAP_RINGS {
             let theta = std::f32::consts::FRAC_PI_2 * i as f32 / (CAP_RINGS + 1) as f32;
-            rings.push((-cap_start * theta.cos(), theta.sin(), 0.0));
+            rings.push((-cap_start * libm::cosf(theta), libm::sinf(theta), 0.0));
         }
         for i in 0..BODY_RINGS {
             let s = i as f32 / (BODY_RINGS - 1) as f32;
@@ -269,7 +269,7 @@ pub fn mannequin_mesh() -> SkinnedMesh {
         }
         for i in (1..=CAP_RINGS).rev() {
             let theta = std::f32::consts::FRAC_PI_2 * i as f32 / (CAP_RINGS + 1) as f32;
-            rings.push((length + cap_end * theta.cos(), theta.sin(), 1.0));
+            rings.push((length + cap_end * libm::cosf(theta), libm::sinf(theta), 1.0));
         }
         let mut push_vertex = |p: Vec3, along_m: f32| {
             let (j, w) = skin_weights(&capsule, along_m / length);
@@ -285,7 +285,7 @@ pub fn mannequin_mesh() -> SkinnedMesh {
                 let phi = std::f32::consts::TAU * k as f32 / SIDES as f32;
                 let p = capsule.start
                     + u * along
-                    + scale * (side * (r_side * phi.cos()) + other * (r_other * phi.sin()));
+                    + scale * (side * (r_side * libm::cosf(phi)) + other * (r_other * libm::sinf(phi)));
                 push_vertex(p, along);
             }
         }

@@ -227,8 +227,8 @@ impl RootTrajectory {
             let mid = t + 0.5 * SUBSTEP;
             let (v, w) = (profile.speed(mid), profile.turn_rate(mid));
             let yaw_mid = yaw + 0.5 * w * SUBSTEP;
-            x += v * SUBSTEP * yaw_mid.sin();
-            z += v * SUBSTEP * yaw_mid.cos();
+            x += v * SUBSTEP * libm::sin(yaw_mid);
+            z += v * SUBSTEP * libm::cos(yaw_mid);
             yaw += w * SUBSTEP;
             if frozen || mid < gait_begin {
                 continue;
@@ -265,7 +265,7 @@ impl RootTrajectory {
     /// Moves and turns the samples so that the root is at the origin facing +Z at time 0.
     fn recentre(&mut self) {
         let at0 = self.sample(0.0);
-        let (s, c) = (-at0.yaw).sin_cos();
+        let (s, c) = (libm::sin(-at0.yaw), libm::cos(-at0.yaw));
         for sample in &mut self.samples {
             let (dx, dz) = (sample.x - at0.x, sample.z - at0.z);
             // Rotation about +Y by -yaw0: x' = x cos + z sin, z' = -x sin + z cos.
@@ -326,7 +326,7 @@ impl RootTrajectory {
 
     /// 0 while standing, 1 while stepping, ramped smoothly in between: scales the pelvis and
     /// arm oscillations so a clip that starts or ends standing has no pop.
-    pub fn activity(&self, t: f64) -> f32 {
+    pub fn activity(&self, t: f64) -> f64 {
         let rise = if self.gait_begin.is_finite() {
             smoothstep((t - self.gait_begin) / ACTIVITY_RAMP)
         } else if self.gait_begin == f64::INFINITY {
@@ -341,7 +341,7 @@ impl RootTrajectory {
         } else {
             1.0
         };
-        rise.min(fall) as f32
+        rise.min(fall)
     }
 }
 
