@@ -330,6 +330,32 @@ mod tests {
 
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn loops_end_in_their_first_pose_moved_by_the_root_motion() {
+        for (clip, info) in library().iter().filter(|(_, i)| i.looping) {
+            let last = clip.frames - 1;
+            for j in 1..clip.joint_count {
+                let (a, b) = (clip.rotation(0, j), clip.rotation(last, j));
+                assert!(
+                    a.dot(b).abs() > 1.0 - 1e-6,
+                    "{}: joint {j} does not close the loop",
+                    clip.name
+                );
+            }
+            let (h0, h1) = (clip.translation(0, 0), clip.translation(last, 0));
+            crate::assert_approx!(h0.y, h1.y, 1e-4);
+            // The root turned by the clip's heading change and nothing else.
+            let turn = glam::Quat::from_rotation_y(info.heading_change.to_radians() as f32);
+            let expected = turn * clip.rotation(0, 0);
+            assert!(
+                expected.dot(clip.rotation(last, 0)).abs() > 1.0 - 1e-5,
+                "{}: root rotation",
+                clip.name
+            );
+        }
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn the_skate_measure_catches_a_sliding_foot() {
         let skeleton = humanoid_skeleton();
         let (walk, _) = library().iter().find(|(c, _)| c.name == "walk_1.3").unwrap();
