@@ -43,7 +43,8 @@ pub struct GaitParams {
     /// Fraction of the full leg length the legs may extend to.
     pub reach: f64,
     /// Where in the stance (0..1) the foot is under the hip: before the middle, because the
-    /// foot rolling over the ball extends the leg at liftoff but not at touchdown.
+    /// foot rolling over the ball extends the leg at liftoff but not at touchdown (values
+    /// chosen to keep the hips highest where the reach limit binds).
     pub plant_fraction: f64,
 }
 
@@ -75,7 +76,7 @@ struct Table {
 }
 
 const TABLE: Table = Table {
-    step_frequency: [1.5, 1.65, 1.9, 2.15, 2.7, 2.9, 3.8],
+    step_frequency: [1.5, 1.65, 1.9, 2.2, 2.7, 2.9, 3.8],
     duty: [0.65, 0.62, 0.60, 0.58, 0.38, 0.32, 0.22],
     pelvis_height: [0.94, 0.935, 0.93, 0.925, 0.905, 0.90, 0.89],
     bob: [0.004, 0.012, 0.018, 0.022, -0.025, -0.03, -0.025],
@@ -94,7 +95,7 @@ const TABLE: Table = Table {
     rocker_out: [0.35, 0.45, 0.5, 0.5, 0.55, 0.55, 0.6],
     stance_width: [0.09, 0.085, 0.08, 0.075, 0.06, 0.05, 0.04],
     reach: [0.99, 0.99, 0.99, 0.99, 0.99, 0.99, 0.99],
-    plant_fraction: [0.5, 0.42, 0.4, 0.36, 0.38, 0.36, 0.34],
+    plant_fraction: [0.5, 0.42, 0.4, 0.41, 0.32, 0.3, 0.26],
 };
 
 /// Linear interpolation in a row at `speed`, clamped to the table's ends.
