@@ -1,16 +1,31 @@
 //! `Engine::process` must not allocate once the engine is built: an instrumented global
 //! allocator counts every allocation made during many evaluations.
-#![cfg(not(target_family = "wasm"))] // native only: a global allocator / proptest
+//!
+//! The allocator counts every thread, so this test runs without libtest's harness
+//! (`harness = false` in Cargo.toml): with it, the harness's own thread allocates now and then
+//! while the test runs (output capture, the slow-test watchdog) and the count is flaky.
 
-use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
-use std::alloc::System;
-use stride_core::fuzzy::Engine;
+fn main() {
+    #[cfg(not(target_family = "wasm"))]
+    {
+        native::process_allocates_nothing();
+        println!("test result: ok. 1 passed; 0 failed; 0 ignored; 0 measured; 0 filtered out");
+    }
+}
 
-#[global_allocator]
-static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+/// Native only: a global allocator.
+#[cfg(not(target_family = "wasm"))]
+mod native {
 
-/// Mamdani with several rule blocks, hedges and Linear terms, plus a Takagi-Sugeno output.
-const ENGINE: &str = "\
+    use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
+    use std::alloc::System;
+    use stride_core::fuzzy::Engine;
+
+    #[global_allocator]
+    static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+    /// Mamdani with several rule blocks, hedges and Linear terms, plus a Takagi-Sugeno output.
+    const ENGINE: &str = "\
 Engine: alloc_probe
 InputVariable: a
   range: 0 10
@@ -57,39 +72,39 @@ RuleBlock: two
   rule: if a is seldom hi and b is extremely pos then c is y
 ";
 
-#[test]
-fn process_allocates_nothing() {
-    let mut engine = Engine::from_fll(ENGINE).expect("test engine reads");
-    let mut inputs = Vec::with_capacity(2000);
-    for i in 0..1000 {
-        let t = i as f64 / 999.0;
-        inputs.push([-1.0 + 12.0 * t, (7.0 * t).sin()]);
-    }
-    inputs.push([f64::NAN, 0.3]);
-    inputs.push([f64::NAN, f64::NAN]);
-    inputs.push([f64::INFINITY, f64::NEG_INFINITY]);
-    let mut checksum = 0.0;
-    let region = Region::new(GLOBAL);
-    for [a, b] in &inputs {
-        engine.set_input(0, *a);
-        engine.set_input(1, *b);
-        engine.process();
-        for v in [
-            engine.output(0),
-            engine.output(1),
-            engine.output(2),
-            engine.rule_activations()[0],
-        ] {
-            if v.is_finite() {
-                checksum += v;
+    pub fn process_allocates_nothing() {
+        let mut engine = Engine::from_fll(ENGINE).expect("test engine reads");
+        let mut inputs = Vec::with_capacity(2000);
+        for i in 0..1000 {
+            let t = i as f64 / 999.0;
+            inputs.push([-1.0 + 12.0 * t, (7.0 * t).sin()]);
+        }
+        inputs.push([f64::NAN, 0.3]);
+        inputs.push([f64::NAN, f64::NAN]);
+        inputs.push([f64::INFINITY, f64::NEG_INFINITY]);
+        let mut checksum = 0.0;
+        let region = Region::new(GLOBAL);
+        for [a, b] in &inputs {
+            engine.set_input(0, *a);
+            engine.set_input(1, *b);
+            engine.process();
+            for v in [
+                engine.output(0),
+                engine.output(1),
+                engine.output(2),
+                engine.rule_activations()[0],
+            ] {
+                if v.is_finite() {
+                    checksum += v;
+                }
             }
         }
+        let stats = region.change();
+        assert_eq!(
+            (stats.allocations, stats.reallocations),
+            (0, 0),
+            "process() allocated: {stats:?}"
+        );
+        assert!(checksum.is_finite() && checksum > 0.0, "checksum {checksum}");
     }
-    let stats = region.change();
-    assert_eq!(
-        (stats.allocations, stats.reallocations),
-        (0, 0),
-        "process() allocated: {stats:?}"
-    );
-    assert!(checksum.is_finite() && checksum > 0.0, "checksum {checksum}");
 }

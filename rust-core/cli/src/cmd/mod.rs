@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod args;
+pub mod assets;
 pub mod eval_policy;
 pub mod fuzzy;
 pub mod plot_curve;
