@@ -111,7 +111,8 @@ impl Defuzzifier {
     /// (the caller knows where the activated terms live); zeros add nothing to any sum, so
     /// restricting the loops to it gives the same result bit for bit.
     pub fn integrate(self, xs: &[f64], ys: &[f64], support: std::ops::Range<usize>) -> f64 {
-        let support = support.start.min(xs.len())..support.end.min(xs.len()).min(ys.len());
+        let end = support.end.min(xs.len()).min(ys.len());
+        let support = support.start.min(end)..end; // an empty support may come as n..0
         let (xs, ys) = (&xs[support.clone()], &ys[support]);
         match self {
             Defuzzifier::Centroid(_) => centroid(xs, ys),

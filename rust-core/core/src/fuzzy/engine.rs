@@ -74,6 +74,8 @@ pub struct Engine {
     aggregates: Vec<Vec<f64>>,
     /// Per output and term, the largest degree it was activated with (see `aggregate`).
     merged: Vec<Vec<f64>>,
+    /// Per output, the samples of the aggregated set that may be non-zero.
+    dirty: Vec<Range<usize>>,
     output_values: Vec<f64>,
     previous_values: Vec<f64>,
     stack: Vec<f64>,
@@ -278,6 +280,7 @@ impl Engine {
             sampling,
             aggregates,
             merged: outputs.iter().map(|v| vec![0.0; v.terms.len()]).collect(),
+            dirty: vec![0..0; outputs.len()],
             output_values: vec![f64::NAN; outputs.len()],
             previous_values: vec![f64::NAN; outputs.len()],
             stack: Vec::with_capacity(stack_depth),
@@ -500,6 +503,7 @@ impl Engine {
             sampling,
             aggregates,
             merged,
+            dirty,
             output_values,
             previous_values,
             stack,
@@ -583,9 +587,14 @@ impl Engine {
                 (Some(s), Some(defuzzifier)) => {
                     let aggregation = v.aggregation.unwrap_or(SNorm::Maximum);
                     let agg = &mut aggregates[o];
-                    agg.fill(0.0);
+                    // Only the samples the previous evaluation touched can be non-zero.
+                    let stale = dirty[o].start.min(agg.len())..dirty[o].end.min(agg.len());
+                    if stale.start < stale.end {
+                        agg[stale].fill(0.0);
+                    }
                     let support =
                         aggregate(agg, s, &v.terms, acts, aggregation, &mut merged[o], input_values);
+                    dirty[o] = support.clone();
                     if acts.is_empty() {
                         f64::NAN
                     } else if matches!(defuzzifier, Defuzzifier::Bisector(_)) {

@@ -286,3 +286,64 @@ RuleBlock: r
     assert_eq!(e.membership("y", "a", 1.0), Some(0.5));
     assert_eq!(e.membership("x", "nope", 1.0), None);
 }
+
+#[cfg_attr(not(target_family = "wasm"), test)]
+#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+fn aggregate_samples_match_a_direct_evaluation_after_every_process() {
+    use super::norm::{SNorm, TNorm};
+    // Max/min (merged path) and AlgebraicSum/min (per-activation path), inputs moving so that
+    // supports grow and shrink between evaluations.
+    let max_min = MIXED.replace("aggregation: AlgebraicSum", "aggregation: Maximum");
+    for (text, aggregation) in [
+        (MIXED.to_string(), SNorm::AlgebraicSum),
+        (max_min, SNorm::Maximum),
+    ] {
+        let mut e = Engine::from_fll(&text).unwrap();
+        for (d, b) in [
+            (0.2, -80.0),
+            (9.0, 80.0),
+            (2.0, 0.0),
+            (11.0, 0.0),
+            (0.5, 40.0),
+            (f64::NAN, f64::NAN),
+        ] {
+            e.set_input(0, d);
+            e.set_input(1, b);
+            e.process();
+            let xs = e.output_sample_points(0).to_vec();
+            let activations: Vec<(usize, f64)> = e.output_activations(0).collect();
+            for (i, &x) in xs.iter().enumerate() {
+                let want = activations.iter().fold(0.0, |acc, &(t, degree)| {
+                    aggregation.compute(acc, TNorm::Minimum.compute(e.output_membership(0, t, x), degree))
+                });
+                let got = e.output_aggregate_samples(0)[i];
+                crate::assert_approx!(got, want, 1e-12);
+            }
+        }
+    }
+}
+
+#[cfg_attr(not(target_family = "wasm"), test)]
+#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+fn a_term_outside_the_output_range_gives_the_default() {
+    let text = "\
+Engine: outside
+InputVariable: x
+  range: 0 1
+  term: any_x Rectangle 0 1
+OutputVariable: y
+  range: 0 1
+  aggregation: Maximum
+  defuzzifier: Centroid 50
+  default: 0.25
+  term: far_away Triangle 5 6 7
+RuleBlock: r
+  implication: Minimum
+  rule: if x is any_x then y is far_away
+";
+    let mut e = Engine::from_fll(text).unwrap();
+    e.set_input(0, 0.5);
+    e.process();
+    assert_eq!(e.rule_activations(), &[1.0]);
+    assert_eq!(e.output(0), 0.25);
+}
