@@ -24,6 +24,10 @@ COMMANDS:
                                 score a policy against the random and greedy baselines
     plot-curve CURVE.csv -o CURVE.svg
                                 draw a learning curve from `stride train` as an SVG
+    planner-eval [--runs N] [--seed S] [--json]
+                                the fuzzy planner alone over N random scenes of each density
+    perception-bench [--agents N] [--obstacles M] [--steps S] [--json]
+                                ns per agent-step of perception and of a fuzzy decision
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -41,6 +45,8 @@ fn main() -> ExitCode {
         "train" => cmd::train::run(rest),
         "eval-policy" => cmd::eval_policy::run(rest),
         "plot-curve" => cmd::plot_curve::run(rest),
+        "perception-bench" => cmd::perception_bench::run(rest),
+        "planner-eval" => cmd::planner_eval::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

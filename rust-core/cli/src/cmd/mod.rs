@@ -3,6 +3,8 @@
 pub mod args;
 pub mod eval_policy;
 pub mod fuzzy;
+pub mod perception_bench;
+pub mod planner_eval;
 pub mod plot_curve;
 pub mod scene_gen;
 pub mod sim;

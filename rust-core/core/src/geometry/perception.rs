@@ -16,6 +16,10 @@ pub struct PerceptionSettings {
     pub sector_half_angle_deg: f64,
     /// Obstacles farther than this (surface distance) are not seen, m.
     pub sensing_range: f64,
+    /// Fill `Perception::sightings` with every obstacle in range (the nearest ones are always
+    /// computed). Crowds that only need the planner's inputs can turn this off: it saves an
+    /// `atan2` per obstacle.
+    pub record_sightings: bool,
 }
 
 impl Default for PerceptionSettings {
@@ -24,6 +28,7 @@ impl Default for PerceptionSettings {
             agent_radius: 0.3,
             sector_half_angle_deg: 100.0,
             sensing_range: 10.0,
+            record_sightings: true,
         }
     }
 }
@@ -60,7 +65,9 @@ pub struct Perception {
     pub goal_path_free: f64,
     /// Every obstacle within the sensing range, in ascending shape index.
     pub sightings: Vec<Sighting>,
-    candidates: Vec<usize>,
+    /// Shapes the grid offered last time (a buffer reused between calls; its contents are
+    /// informative only).
+    pub candidates: Vec<usize>,
 }
 
 /// The agent doing the perceiving.
@@ -124,6 +131,28 @@ pub fn perceive_into(
     let goal_dir = (viewer.goal - p).normalize_or_zero();
     let goal_reach = out.goal_distance.min(range);
     let mut goal_free = goal_reach;
+    let forward = heading_vector(viewer.heading_deg);
+    // |bearing| <= half angle  <=>  cos(bearing) >= cos(half angle): no atan2 per obstacle.
+    let sector_cos = settings
+        .sector_half_angle_deg
+        .clamp(0.0, 180.0)
+        .to_radians()
+        .cos();
+    let in_sector = |point: DVec2| {
+        let d = point - p;
+        let len = d.length();
+        len == 0.0 || d.dot(forward) >= sector_cos * len
+    };
+    let sighting_of = |index: usize, point: DVec2, distance: f64| Sighting {
+        index,
+        point,
+        distance,
+        clearance: distance - radius,
+        bearing_deg: bearing_deg(p, viewer.heading_deg, point),
+    };
+    // (index, point, distance) of the nearest overall and in the sector; bearings at the end.
+    let mut nearest: Option<(usize, DVec2, f64)> = None;
+    let mut nearest_front: Option<(usize, DVec2, f64)> = None;
     for &index in &candidates {
         if Some(index) == viewer.skip {
             continue;
@@ -135,47 +164,43 @@ pub fn perceive_into(
             continue;
         }
         let point = shape.nearest_surface_point(p);
-        let sighting = Sighting {
-            index,
-            point,
-            distance,
-            clearance: distance - radius,
-            bearing_deg: bearing_deg(p, viewer.heading_deg, point),
-        };
-        out.sightings.push(sighting);
-        if out.nearest.is_none_or_far(distance) {
-            out.nearest = Some(sighting);
+        if settings.record_sightings {
+            out.sightings.push(sighting_of(index, point, distance));
         }
-        if sighting.bearing_deg.abs() <= settings.sector_half_angle_deg
-            && out.nearest_in_sector.is_none_or_far(distance)
+        // Strictly nearer replaces: ties keep the lower index, whatever the query order.
+        if nearest.is_none_or(|n| distance < n.2) {
+            nearest = Some((index, point, distance));
+        }
+        if in_sector(point) && nearest_front.is_none_or(|n| distance < n.2) {
+            nearest_front = Some((index, point, distance));
+        }
+        if goal_dir != DVec2::ZERO
+            && distance - radius < goal_free
+            && could_block(shape, p, goal_dir, radius, goal_free)
         {
-            out.nearest_in_sector = Some(sighting);
-        }
-        if goal_dir != DVec2::ZERO && distance - radius < goal_free {
             if let Some(t) = shape.sweep_circle(p, goal_dir, radius, goal_free) {
                 goal_free = goal_free.min(t);
             }
         }
     }
+    out.nearest = nearest.map(|(i, q, d)| sighting_of(i, q, d));
+    out.nearest_in_sector = nearest_front.map(|(i, q, d)| sighting_of(i, q, d));
     out.goal_path_free = goal_free;
     out.candidates = candidates;
 }
 
-trait NearerThan {
-    fn is_none_or_far(&self, distance: f64) -> bool;
-}
-
-impl NearerThan for Option<Sighting> {
-    /// True when there is no sighting yet or the kept one is strictly farther (ties keep the
-    /// lower index, so results do not depend on the query order).
-    fn is_none_or_far(&self, distance: f64) -> bool {
-        self.is_none_or(|s| distance < s.distance)
+/// Can the disk moving from `p` along `dir` for `reach` metres touch `shape` at all? A cheap
+/// bounding-circle test that saves the exact sweep for shapes off to the side.
+fn could_block(shape: &Shape, p: DVec2, dir: DVec2, radius: f64, reach: f64) -> bool {
+    let (lo, hi) = shape.aabb();
+    let center = (lo + hi) * 0.5;
+    let bound = (hi - lo).length() * 0.5 + radius;
+    let rel = center - p;
+    let along = rel.dot(dir);
+    if along < -bound || along > reach + bound {
+        return false;
     }
-}
-
-/// The unit vector of the viewer's heading.
-pub fn forward(viewer: &Viewer) -> DVec2 {
-    heading_vector(viewer.heading_deg)
+    rel.perp_dot(dir).abs() <= bound
 }
 
 #[cfg(test)]

@@ -1,0 +1,299 @@
+//! The layered fuzzy planner: perception -> (goal seeking, obstacle avoidance, mask, speed)
+//! through an FLL engine -> a desired turn and speed, with the dead-ahead tie break and the
+//! wall-following escape around it.
+
+use crate::fuzzy::Engine;
+use crate::geometry::{Perception, Sighting};
+
+use super::dead_ahead::{DeadAheadSettings, DeadAheadTieBreak};
+use super::trap_escape::{EscapeState, TrapEscape, TrapEscapeSettings};
+
+/// The shipped engine (`public/engines/layered_nav.fll`), embedded so WebAssembly has it too.
+pub const DEFAULT_ENGINE_FLL: &str = include_str!("../../../../public/engines/layered_nav.fll");
+
+/// Clearance fed when no obstacle is in front, m (the top of `obstacle_distance`'s range).
+pub const NO_OBSTACLE_DISTANCE: f64 = 10.0;
+
+/// The planner's navigation command for the animation controller.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Command {
+    /// Desired change of heading, degrees, positive = turn left.
+    pub turn_deg: f64,
+    /// Desired speed, m/s (about 0.8 walk to 6 sprint).
+    pub speed_mps: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerConfig {
+    pub dead_ahead: DeadAheadSettings,
+    pub escape: TrapEscapeSettings,
+    /// Turn off the wall-following escape (to measure the plain layers).
+    pub disable_escape: bool,
+    /// Turn off the dead-ahead hysteresis (to measure the plain layers).
+    pub disable_tie_break: bool,
+    /// Which obstacle in the forward sector the avoidance layer reacts to: the one with the
+    /// smallest `clearance * (1 + side_weight * |bearing| / 90)`. With 0 it is simply the nearest;
+    /// with 1 a wall 3 m straight ahead outranks a wall 1.8 m abeam, so a corridor's end is
+    /// seen before it is nearer than the corridor's sides.
+    pub side_weight: f64,
+    /// Obstacles with |bearing| up to this are avoided, degrees.
+    pub sector_half_angle_deg: f64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            dead_ahead: DeadAheadSettings::default(),
+            escape: TrapEscapeSettings::default(),
+            disable_escape: false,
+            disable_tie_break: false,
+            side_weight: 1.0,
+            sector_half_angle_deg: 100.0,
+        }
+    }
+}
+
+/// Everything the last `plan` computed, for plots and tests.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlanTrace {
+    pub goal_angle_deg: f64,
+    /// Inputs as fed to the engine (obstacle bearing after the tie break).
+    pub obstacle_distance: f64,
+    pub obstacle_bearing_deg: f64,
+    /// The goal-seeking layer's turn, degrees.
+    pub goal_turn_deg: f64,
+    /// The obstacle-avoidance layer's turn, degrees.
+    pub avoid_turn_deg: f64,
+    /// How much avoidance masks goal seeking, 0 (not at all) to 1 (completely). NaN for a
+    /// single-output engine whose rules blend the layers themselves.
+    pub mask: f64,
+    /// The speed layer's output, m/s.
+    pub layer_speed_mps: f64,
+    /// The committed dead-ahead side (+1 left, -1 right), if any.
+    pub committed_side: Option<f64>,
+    /// True while the wall-following escape overrides the layers.
+    pub wall_following: bool,
+    pub command: Command,
+}
+
+/// Which outputs the engine has.
+#[derive(Debug, Clone, Copy)]
+enum Outputs {
+    /// `goal_turn`, `avoid_turn`, `mask`, `speed`: the planner blends the layers.
+    Layered {
+        goal_turn: usize,
+        avoid_turn: usize,
+        mask: usize,
+        speed: usize,
+    },
+    /// `turn` and `speed`: the rules blend the layers (like the reference `layered_nav.fll`).
+    Single { turn: usize, speed: usize },
+}
+
+#[derive(Debug, Clone)]
+pub struct FuzzyPlanner {
+    engine: Engine,
+    goal_angle: usize,
+    obstacle_distance: usize,
+    obstacle_bearing: usize,
+    outputs: Outputs,
+    pub config: PlannerConfig,
+    tie_break: DeadAheadTieBreak,
+    escape: TrapEscape,
+    trace: PlanTrace,
+}
+
+impl Default for FuzzyPlanner {
+    /// The planner with the shipped engine (which the core's tests parse, so this cannot fail
+    /// in a released build; should it, the message says so).
+    fn default() -> Self {
+        match FuzzyPlanner::new(DEFAULT_ENGINE_FLL) {
+            Ok(planner) => planner,
+            Err(e) => panic!("the shipped public/engines/layered_nav.fll is broken: {e}"),
+        }
+    }
+}
+
+fn input(engine: &Engine, name: &str) -> crate::Result<usize> {
+    engine
+        .input_index(name)
+        .ok_or_else(|| crate::Error::new(format!("planner engine: no input variable `{name}`")))
+}
+
+impl FuzzyPlanner {
+    /// A planner from FLL text. The engine needs inputs `goal_angle` (deg), `obstacle_distance`
+    /// (clearance, m) and `obstacle_bearing` (deg), and either outputs `goal_turn`,
+    /// `avoid_turn`, `mask` and `speed` (layers blended by the planner) or `turn` and `speed`.
+    pub fn new(engine_fll: &str) -> crate::Result<FuzzyPlanner> {
+        let engine = Engine::from_fll(engine_fll).map_err(|e| e.context("planner engine"))?;
+        let goal_angle = input(&engine, "goal_angle")?;
+        let obstacle_distance = input(&engine, "obstacle_distance")?;
+        let obstacle_bearing = input(&engine, "obstacle_bearing")?;
+        let out = |name: &str| engine.output_index(name);
+        let outputs = match (
+            out("goal_turn"),
+            out("avoid_turn"),
+            out("mask"),
+            out("turn"),
+            out("speed"),
+        ) {
+            (Some(goal_turn), Some(avoid_turn), Some(mask), _, Some(speed)) => Outputs::Layered {
+                goal_turn,
+                avoid_turn,
+                mask,
+                speed,
+            },
+            (_, _, _, Some(turn), Some(speed)) => Outputs::Single { turn, speed },
+            (_, _, _, _, None) => crate::bail!("planner engine: no output variable `speed`"),
+            _ => crate::bail!(
+                "planner engine: needs output variables `goal_turn`, `avoid_turn` and `mask`, or `turn`"
+            ),
+        };
+        Ok(FuzzyPlanner {
+            engine,
+            goal_angle,
+            obstacle_distance,
+            obstacle_bearing,
+            outputs,
+            config: PlannerConfig::default(),
+            tie_break: DeadAheadTieBreak::default(),
+            escape: TrapEscape::default(),
+            trace: PlanTrace::default(),
+        })
+    }
+
+    /// Forgets the hysteresis and the progress monitor (call when the goal changes).
+    pub fn reset(&mut self) {
+        self.tie_break.reset();
+        self.escape.reset();
+        self.trace = PlanTrace::default();
+    }
+
+    pub fn engine(&self) -> &Engine {
+        &self.engine
+    }
+
+    /// What the last `plan` computed.
+    pub fn trace(&self) -> &PlanTrace {
+        &self.trace
+    }
+
+    pub fn mask(&self) -> f64 {
+        self.trace.mask
+    }
+
+    pub fn escape_state(&self) -> EscapeState {
+        self.escape.state()
+    }
+
+    /// One decision. Non-finite perception values give a "stop, straight" command rather
+    /// than NaN.
+    pub fn plan(&mut self, perception: &Perception) -> Command {
+        let sighting = self.most_threatening(perception);
+        let sighting = sighting.as_ref();
+        let goal_angle = finite_or(perception.goal_angle_deg, 0.0);
+        let distance = match sighting {
+            Some(s) => finite_or(s.clearance, 0.0).clamp(0.0, NO_OBSTACLE_DISTANCE),
+            None => NO_OBSTACLE_DISTANCE,
+        };
+        let bearing = if self.config.disable_tie_break {
+            sighting.map_or(0.0, |s| s.bearing_deg)
+        } else {
+            self.tie_break
+                .bearing_to_feed(sighting, goal_angle, &self.config.dead_ahead)
+        };
+        let bearing = finite_or(bearing, 0.0);
+        self.engine.set_input(self.goal_angle, goal_angle);
+        self.engine.set_input(self.obstacle_distance, distance);
+        self.engine.set_input(self.obstacle_bearing, bearing);
+        self.engine.process();
+        let value = |i: usize, fallback: f64| finite_or(self.engine.output(i), fallback);
+        let (goal_turn, avoid_turn, mask, turn, speed) = match self.outputs {
+            Outputs::Layered {
+                goal_turn,
+                avoid_turn,
+                mask,
+                speed,
+            } => {
+                let (g, a) = (value(goal_turn, 0.0), value(avoid_turn, 0.0));
+                let m = value(mask, 0.0).clamp(0.0, 1.0);
+                // The paper's masking: avoidance overrides goal seeking by the mask's degree.
+                (g, a, m, m * a + (1.0 - m) * g, value(speed, 0.0))
+            }
+            Outputs::Single { turn, speed } => {
+                let t = value(turn, 0.0);
+                (f64::NAN, f64::NAN, f64::NAN, t, value(speed, 0.0))
+            }
+        };
+        let mut command = Command {
+            turn_deg: turn,
+            speed_mps: speed.max(0.0),
+        };
+        let preferred_side = self.tie_break.committed_side().or_else(|| {
+            // Avoidance turning one way means the wall is on the other: follow it there.
+            (mask > 0.2 && avoid_turn.abs() > 1.0).then(|| avoid_turn.signum())
+        });
+        let mut wall_following = false;
+        if !self.config.disable_escape {
+            if let Some((t, s)) = self
+                .escape
+                .update(perception, preferred_side, &self.config.escape)
+            {
+                command = Command {
+                    turn_deg: t,
+                    speed_mps: s.min(speed.max(self.config.escape.speed * 0.5)),
+                };
+                wall_following = true;
+            }
+        }
+        if !(command.turn_deg.is_finite() && command.speed_mps.is_finite()) {
+            command = Command::default();
+        }
+        self.trace = PlanTrace {
+            goal_angle_deg: goal_angle,
+            obstacle_distance: distance,
+            obstacle_bearing_deg: bearing,
+            goal_turn_deg: goal_turn,
+            avoid_turn_deg: avoid_turn,
+            mask,
+            layer_speed_mps: speed,
+            committed_side: self.tie_break.committed_side(),
+            wall_following,
+            command,
+        };
+        command
+    }
+}
+
+impl FuzzyPlanner {
+    /// The obstacle the avoidance layer reacts to (see `PlannerConfig::side_weight`), from the
+    /// sightings in the forward sector; the nearest in the sector when sightings are not recorded.
+    fn most_threatening(&self, p: &Perception) -> Option<Sighting> {
+        let nearest = p.nearest_in_sector?;
+        // Never narrower than the perception's own sector, which chose `nearest`.
+        let half = self.config.sector_half_angle_deg.max(nearest.bearing_deg.abs());
+        let weight = |s: &Sighting| {
+            s.clearance.max(0.0) * (1.0 + self.config.side_weight * s.bearing_deg.abs() / 90.0)
+        };
+        let mut best = nearest;
+        let mut best_w = weight(&nearest);
+        for s in &p.sightings {
+            if s.bearing_deg.abs() <= half {
+                let w = weight(s);
+                if w < best_w {
+                    best = *s;
+                    best_w = w;
+                }
+            }
+        }
+        Some(best)
+    }
+}
+
+fn finite_or(v: f64, fallback: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        fallback
+    }
+}
