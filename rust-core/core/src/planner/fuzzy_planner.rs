@@ -38,6 +38,11 @@ pub struct PlannerConfig {
     pub side_weight: f64,
     /// Obstacles with |bearing| up to this are avoided, degrees.
     pub sector_half_angle_deg: f64,
+    /// Boxed in: obstacles on both sides ahead within this clearance, m, whose bearings are less
+    /// than `boxed_in_spread_deg` apart (a corner, not a gap one passes through). Avoiding one at
+    /// a time would swing between them, so the wall follower takes over at once.
+    pub boxed_in_clearance: f64,
+    pub boxed_in_spread_deg: f64,
 }
 
 impl Default for PlannerConfig {
@@ -49,6 +54,8 @@ impl Default for PlannerConfig {
             disable_tie_break: false,
             side_weight: 1.0,
             sector_half_angle_deg: 100.0,
+            boxed_in_clearance: 0.5,
+            boxed_in_spread_deg: 140.0,
         }
     }
 }
@@ -235,6 +242,9 @@ impl FuzzyPlanner {
         });
         let mut wall_following = false;
         if !self.config.disable_escape {
+            if let Some(side) = self.boxed_in(perception) {
+                self.escape.start_following(perception, side);
+            }
             if let Some((t, s)) = self
                 .escape
                 .update(perception, preferred_side, &self.config.escape)
@@ -266,6 +276,37 @@ impl FuzzyPlanner {
 }
 
 impl FuzzyPlanner {
+    /// When boxed in, the wall-following side: turn away from the obstacle more in front (a
+    /// wall kept on the left means turning right, side -1).
+    fn boxed_in(&self, p: &Perception) -> Option<f64> {
+        let near = |s: &&Sighting| {
+            s.clearance < self.config.boxed_in_clearance
+                && s.bearing_deg.abs() <= self.config.sector_half_angle_deg
+        };
+        // Only when the way to the goal is blocked: passing through a gap is not being boxed in.
+        if p.goal_path_free >= p.goal_distance.min(2.0) {
+            return None;
+        }
+        let left = p
+            .sightings
+            .iter()
+            .filter(near)
+            .filter(|s| s.bearing_deg > 0.0)
+            .map(|s| s.bearing_deg)
+            .reduce(f64::min)?;
+        let right = p
+            .sightings
+            .iter()
+            .filter(near)
+            .filter(|s| s.bearing_deg <= 0.0)
+            .map(|s| s.bearing_deg)
+            .reduce(f64::max)?;
+        if left - right >= self.config.boxed_in_spread_deg {
+            return None;
+        }
+        Some(if left < -right { -1.0 } else { 1.0 })
+    }
+
     /// The obstacle the avoidance layer reacts to (see `PlannerConfig::side_weight`), from the
     /// sightings in the forward sector; the nearest in the sector when sightings are not recorded.
     fn most_threatening(&self, p: &Perception) -> Option<Sighting> {

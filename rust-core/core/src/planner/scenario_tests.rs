@@ -211,3 +211,77 @@ fn many_random_scenes() {
         assert!(s.success_rate() >= 0.95, "{}: {s:?}", density.name());
     }
 }
+
+/// U-shaped traps of several widths and depths, approached at several headings, with and
+/// without the escape; prints the counts (`--nocapture`) and asserts the escape gets out.
+#[cfg_attr(not(target_family = "wasm"), test)]
+#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+fn u_traps_of_several_shapes() {
+    let mut cases = 0;
+    let (mut plain_ok, mut escape_ok) = (0, 0);
+    for (width, depth) in [(3.0, 3.0), (4.6, 4.0), (6.0, 5.0)] {
+        for heading in [-30.0, 0.0, 30.0] {
+            let t = 0.4;
+            let obstacles = vec![
+                wall(depth / 2.0, 0.0, t, width + t),
+                wall(0.0, width / 2.0, depth, t),
+                wall(0.0, -width / 2.0, depth, t),
+            ];
+            let s = scene(
+                [-depth / 2.0 - 3.0, 0.3],
+                heading,
+                [depth / 2.0 + 4.0, 0.0],
+                obstacles,
+            );
+            let mut plain = FuzzyPlanner::default();
+            plain.config.disable_escape = true;
+            let mut planner = FuzzyPlanner::default();
+            let (a, b) = (run(&s, &mut plain), run(&s, &mut planner));
+            cases += 1;
+            plain_ok += usize::from(a.outcome == Outcome::Reached);
+            escape_ok += usize::from(b.outcome == Outcome::Reached);
+            println!(
+                "U {width} x {depth} m, heading {heading}: plain {} / escape {} in {:.1} s (wall following {:.1} s, ratio {:.2})",
+                a.outcome.name(),
+                b.outcome.name(),
+                b.time_s,
+                b.wall_following_s,
+                b.path_length_ratio()
+            );
+        }
+    }
+    println!("U traps: plain layers {plain_ok}/{cases}, with wall following {escape_ok}/{cases}");
+    assert_eq!(escape_ok, cases);
+}
+
+/// The dead-ahead and two-obstacle cases with and without the tie break, printed.
+#[cfg_attr(not(target_family = "wasm"), test)]
+#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+fn dead_ahead_with_and_without_the_tie_break() {
+    let mut reached = [0, 0];
+    let mut cases = 0;
+    for offset in [0.0, 0.02, -0.05, 0.1] {
+        for obstacle in [
+            cylinder(0.0, offset, 1.0),
+            wall(0.0, offset, 0.6, 2.5),
+            cylinder(0.0, offset, 0.3),
+        ] {
+            let s = scene([-5.0, 0.0], 0.0, [5.0, 0.0], vec![obstacle]);
+            cases += 1;
+            for (k, disable) in [true, false].into_iter().enumerate() {
+                let mut planner = FuzzyPlanner::default();
+                planner.config.disable_tie_break = disable;
+                let r = run(&s, &mut planner);
+                reached[k] += usize::from(r.outcome == Outcome::Reached);
+                if r.outcome != Outcome::Reached {
+                    println!("offset {offset}, tie break {}: {}", !disable, r.outcome.name());
+                }
+            }
+        }
+    }
+    println!(
+        "dead ahead: without tie break {}/{cases}, with {}/{cases}",
+        reached[0], reached[1]
+    );
+    assert_eq!(reached[1], cases);
+}

@@ -93,6 +93,20 @@ impl TrapEscape {
         matches!(self.state, EscapeState::Following { .. })
     }
 
+    /// Starts following the wall now, keeping it on the right (`side` = +1) or left (-1); used
+    /// when the agent is boxed in (obstacles close on both sides ahead), where waiting for
+    /// the progress monitor would mean touching one of them.
+    pub fn start_following(&mut self, p: &Perception, side: f64) {
+        if !self.is_following() {
+            self.attempts += 1;
+            self.state = EscapeState::Following {
+                side: if side < 0.0 { -1.0 } else { 1.0 },
+                entry_goal_distance: p.goal_distance,
+                travel: 0.0,
+            };
+        }
+    }
+
     /// Updates the monitor with a new perception; returns the wall-following turn and speed
     /// while following. `preferred_side` (+1 left, -1 right) is the side avoidance was already
     /// turning to, used for the first attempt.
@@ -180,7 +194,9 @@ impl TrapEscape {
         let heading_error = wrap_deg(wall.bearing_deg - target_bearing);
         let clearance_error = settings.wall_clearance - wall.clearance;
         let turn = (heading_error + side * settings.clearance_gain * clearance_error).clamp(-90.0, 90.0);
-        Some((turn, settings.speed))
+        // Slower when squeezed, so the turn rate can take the corner.
+        let speed = settings.speed * (wall.clearance / settings.wall_clearance).clamp(0.5, 1.0);
+        Some((turn, speed))
     }
 }
 
