@@ -54,8 +54,8 @@ impl Default for PlannerConfig {
             disable_tie_break: false,
             side_weight: 1.0,
             sector_half_angle_deg: 100.0,
-            boxed_in_clearance: 0.5,
-            boxed_in_spread_deg: 140.0,
+            boxed_in_clearance: 0.3,
+            boxed_in_spread_deg: 110.0,
         }
     }
 }
@@ -284,7 +284,7 @@ impl FuzzyPlanner {
                 && s.bearing_deg.abs() <= self.config.sector_half_angle_deg
         };
         // Only when the way to the goal is blocked: passing through a gap is not being boxed in.
-        if p.goal_path_free >= p.goal_distance.min(2.0) {
+        if p.goal_path_free >= p.goal_distance.min(1.0) {
             return None;
         }
         let left = p
