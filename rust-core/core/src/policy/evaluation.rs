@@ -167,7 +167,7 @@ fn best_one_step(db: &MotionDb, interval: usize, state: TaskState) -> usize {
 mod tests {
     use super::*;
     use crate::policy::hyperparameters::Hyperparameters;
-    use crate::policy::synthetic_db::synthetic_db;
+    use crate::policy::synthetic_db::{clip_db, synthetic_db};
     use crate::policy::trainer::Trainer;
     #[cfg(target_family = "wasm")]
     use wasm_bindgen_test::wasm_bindgen_test;
@@ -175,9 +175,37 @@ mod tests {
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn trained_policy_beats_every_baseline_on_a_synthetic_db() {
-        let db = synthetic_db(5, 5, 4, 11);
+        beats_every_baseline(synthetic_db(5, 5, 4, 11), 10_000);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn trained_policy_beats_every_baseline_on_a_clip_shaped_db() {
+        beats_every_baseline(clip_db(12, 6, 5, 11), 10_000);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn every_controller_sees_the_same_sequences() {
+        let db = clip_db(4, 3, 3, 1);
+        let config = EvalConfig {
+            sequences: 10,
+            ..EvalConfig::default()
+        };
+        let a = evaluate(&db, Controller::GreedyTask, config).unwrap();
+        assert_eq!(a, evaluate(&db, Controller::GreedyTask, config).unwrap());
+        assert_eq!(a.decisions, 10 * 48);
+        // greedy_task minimizes the one-move task error, so no controller beats it on that
+        // for the first move; over whole sequences random is far worse.
+        let r = evaluate(&db, Controller::Random, config).unwrap();
+        assert!(r.speed_error_mps > a.speed_error_mps);
+        let s = evaluate(&db, Controller::GreedySimilarity, config).unwrap();
+        assert!(s.transition_cost < r.transition_cost);
+    }
+
+    fn beats_every_baseline(db: MotionDb, episodes: u32) {
         let mut hp = Hyperparameters::defaults_for_k(db.k);
-        hp.episodes = 10_000;
+        hp.episodes = episodes;
         let mut trainer = Trainer::new(db.clone(), hp).unwrap();
         trainer.train_all();
         let policy = trainer.to_policy();

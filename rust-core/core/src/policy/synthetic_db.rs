@@ -68,6 +68,77 @@ pub fn synthetic_db(speeds: usize, turns: usize, k: usize, seed: u64) -> MotionD
             })
             .collect();
     }
+    assemble(k, intervals)
+}
+
+/// A database shaped like one built from clips: `clips` looping clips of `per_clip` intervals,
+/// each clip at its own speed (0-6 m/s) and turn rate (−90..90 deg/s). An interval's first
+/// neighbour is its natural successor in the clip (nearly free); the other `k − 1` are the
+/// cheapest intervals of other clips on the opposite foot, costing more the more the motion
+/// differs.
+pub fn clip_db(clips: usize, per_clip: usize, k: usize, seed: u64) -> MotionDb {
+    let mut rng = PolicyRng::new(seed);
+    let per_clip = per_clip.max(2);
+    let mut intervals = Vec::new();
+    for clip in 0..clips {
+        let speed = if clip == 0 { 0.0 } else { rng.uniform(0.5, 6.0) };
+        let turn_rate = if clip % 3 == 0 {
+            0.0
+        } else {
+            rng.uniform(-90.0, 90.0)
+        };
+        let duration = 0.55 - 0.04 * speed;
+        for f in 0..per_clip {
+            let id = intervals.len();
+            intervals.push(Interval {
+                id,
+                clip,
+                start: f as f64 * duration,
+                end: (f + 1) as f64 * duration,
+                contact: if f % 2 == 0 {
+                    ContactPhase::LeftStance
+                } else {
+                    ContactPhase::RightStance
+                },
+                speed,
+                turn_rate,
+                heading_change: turn_rate * duration,
+                neighbors: Vec::new(),
+            });
+        }
+    }
+    let n = intervals.len();
+    for i in 0..n {
+        let a = &intervals[i];
+        let successor = a.clip * per_clip + (i - a.clip * per_clip + 1) % per_clip;
+        let mut candidates: Vec<(f64, usize)> = (0..n)
+            .filter(|&j| intervals[j].clip != a.clip && intervals[j].contact != a.contact)
+            .map(|j| {
+                let b = &intervals[j];
+                let cost = (a.speed - b.speed).abs() / 0.6
+                    + (a.turn_rate - b.turn_rate).abs() / 30.0
+                    + 0.5
+                    + 0.3 * rng.next_f64();
+                (cost, j)
+            })
+            .collect();
+        candidates.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        candidates.truncate(k.saturating_sub(1));
+        candidates.insert(0, (0.05 + 0.1 * rng.next_f64(), successor));
+        let total: f64 = candidates.iter().map(|c| c.0).sum();
+        intervals[i].neighbors = candidates
+            .iter()
+            .map(|&(cost, id)| Neighbor {
+                id,
+                cost,
+                weight: 1.0 - cost / total,
+            })
+            .collect();
+    }
+    assemble(k, intervals)
+}
+
+fn assemble(k: usize, intervals: Vec<Interval>) -> MotionDb {
     MotionDb {
         format: MOTION_DB_FORMAT.to_string(),
         version: MOTION_DB_VERSION,
