@@ -16,12 +16,15 @@ COMMANDS:
     fuzzy eval ENGINE.fll INPUTS.csv            evaluate an FLL engine on every input row (CSV out)
     fuzzy bench ENGINE.fll INPUTS [--runs N] [--json]   mean nanoseconds per evaluation
     fuzzy inputs ENGINE.fll [--count N] [--fld] deterministic input rows for eval/bench
+    scene-gen DENSITY [--seed S] [-o FILE]
+                                a seeded random scene: sparse, semi-cluttered or cluttered
     train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q]
                                 train the animation controller (writes POLICY.curve.csv too)
     eval-policy DB.json POLICY.json [--json]
                                 score a policy against the random and greedy baselines
     plot-curve CURVE.csv -o CURVE.svg
                                 draw a learning curve from `stride train` as an SVG
+    assets [-o DIR]             write the default character DIR/character.glb (public/models)
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -35,9 +38,11 @@ fn main() -> ExitCode {
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
         "fuzzy" => cmd::fuzzy::run(rest),
+        "scene-gen" => cmd::scene_gen::run(rest),
         "train" => cmd::train::run(rest),
         "eval-policy" => cmd::eval_policy::run(rest),
         "plot-curve" => cmd::plot_curve::run(rest),
+        "assets" => cmd::assets::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
