@@ -7,7 +7,6 @@ use super::rng::PolicyRng;
 use crate::motion::database::{
     ContactPhase, Interval, MotionDb, Neighbor, MOTION_DB_FORMAT, MOTION_DB_VERSION,
 };
-use crate::motion::skeleton::{Joint, Skeleton};
 
 /// `speeds x turns` grid points, two intervals each (left and right stance), `k` neighbours.
 pub fn synthetic_db(speeds: usize, turns: usize, k: usize, seed: u64) -> MotionDb {
@@ -138,24 +137,28 @@ pub fn clip_db(clips: usize, per_clip: usize, k: usize, seed: u64) -> MotionDb {
     assemble(k, intervals)
 }
 
+/// Builds the database through its JSON form, so this module depends only on the documented
+/// fields of `stride-motion-db` and not on how the struct is laid out in memory.
 fn assemble(k: usize, intervals: Vec<Interval>) -> MotionDb {
-    MotionDb {
-        format: MOTION_DB_FORMAT.to_string(),
-        version: MOTION_DB_VERSION,
-        skeleton: Skeleton {
-            joints: vec![Joint {
-                name: "hips".to_string(),
-                parent: None,
-                bind_translation: glam::Vec3::ZERO,
-                bind_rotation: glam::Quat::IDENTITY,
-            }],
-        },
-        clips: Vec::new(),
-        k,
-        samples: 8,
-        transition_time: 0.2,
-        intervals,
-    }
+    let doc = serde_json::json!({
+        "format": MOTION_DB_FORMAT,
+        "version": MOTION_DB_VERSION,
+        "source": { "file": "synthetic.glb", "kind": "glb", "fps": 30.0 },
+        "skeleton": { "joints": [{
+            "name": "hips", "parent": null,
+            "bind_translation": [0.0, 0.9, 0.0], "bind_rotation": [0.0, 0.0, 0.0, 1.0]
+        }] },
+        "clips": [],
+        "k": k,
+        "samples": 8,
+        "transition_time": 0.2,
+        "root_weight": 1.0,
+        "joint_weights": [1.0],
+        "intervals": intervals,
+    });
+    // The document is built right here from plain numbers; failing to read it back would be a
+    // bug in this function, not bad input.
+    serde_json::from_value(doc).expect("synthetic motion database matches the stride-motion-db format")
 }
 
 fn lerp(lo: f64, hi: f64, i: usize, n: usize) -> f64 {
