@@ -115,8 +115,6 @@ impl Defuzzifier {
         // support (no term activated inside the range) must give an empty slice, not a panic.
         let end = support.end.min(xs.len()).min(ys.len());
         let support = support.start.min(end)..end;
-        let end = support.end.min(xs.len()).min(ys.len());
-        let support = support.start.min(end)..end; // an empty support may come as n..0
         let (xs, ys) = (&xs[support.clone()], &ys[support]);
         match self {
             Defuzzifier::Centroid(_) => centroid(xs, ys),
