@@ -41,6 +41,10 @@ pub struct PolicyLookup {
     states: Vec<[f64; 2]>,
     /// Best neighbour (index into the interval's neighbour list) of each state.
     best: Vec<u16>,
+    /// Q-values of every state's actions, state by state (`q_starts[s]..q_starts[s + 1]`),
+    /// kept for inspection (the page shows them beside the neighbours).
+    q_values: Vec<f64>,
+    q_starts: Vec<u32>,
     /// Neighbour ids of each interval, copied so a lookup needs no database.
     neighbor_ids: Vec<Vec<usize>>,
     /// Per grid cell, where its states start in `cell_items` (global indices into `states`).
@@ -59,6 +63,8 @@ impl PolicyLookup {
             tables: Vec::with_capacity(policy.tables.len()),
             states: Vec::new(),
             best: Vec::new(),
+            q_values: Vec::new(),
+            q_starts: vec![0],
             neighbor_ids: db
                 .intervals
                 .iter()
@@ -77,6 +83,8 @@ impl PolicyLookup {
                     .states
                     .push([state[0] * inv_scale[0], state[1] * inv_scale[1]]);
                 lookup.best.push(argmax(q).unwrap_or(0) as u16);
+                lookup.q_values.extend_from_slice(q);
+                lookup.q_starts.push(lookup.q_values.len() as u32);
             }
             let index = lookup.index_table(first, table.states.len());
             lookup.tables.push(index);
@@ -225,6 +233,14 @@ impl PolicyLookup {
     pub fn choose_next(&self, interval: usize, state: TaskState) -> Option<usize> {
         let action = self.best_action(interval, state)?;
         Some(self.neighbor_ids[interval][action])
+    }
+
+    /// The Q-value of action `action` (index into the interval's neighbour list) at the
+    /// sampled state with flat index `state` (as [`Self::nearest_state`] returns it).
+    pub fn q_value(&self, state: usize, action: usize) -> Option<f64> {
+        let start = *self.q_starts.get(state)? as usize;
+        let end = *self.q_starts.get(state + 1)? as usize;
+        self.q_values[start..end].get(action).copied()
     }
 
     /// The sampled state at a flat index, in physical units (for tests and inspection).
@@ -380,6 +396,12 @@ mod tests {
                     assert_eq!(lookup.best_action(interval, s), argmax(q));
                     let next = lookup.choose_next(interval, s).unwrap();
                     assert_eq!(next, db.intervals[interval].neighbors[argmax(q).unwrap()].id);
+                    // The kept Q-values are the file's, action by action.
+                    let flat = range.start + i;
+                    for (action, value) in q.iter().enumerate() {
+                        assert_eq!(lookup.q_value(flat, action), Some(*value));
+                    }
+                    assert_eq!(lookup.q_value(flat, q.len()), None);
                 }
             }
         }
