@@ -1,4 +1,4 @@
-//! `stride perception-bench [--agents N] [--obstacles M] [--steps S] [--json]`: the cost of one
+//! `stride perception-bench [--agents N] [--obstacles M] [--steps S] [--range R] [--no-sightings] [--json]`: the cost of one
 //! agent's perception (grid query, nearest surface points, goal sweep) among M random
 //! obstacles, and of a perception plus a fuzzy planner decision, in nanoseconds per agent-step.
 
@@ -12,13 +12,14 @@ use stride_core::sim::rng::Rng;
 
 use super::args::{Args, CliError, CliResult};
 
-const USAGE: &str = "usage: stride perception-bench [--agents N] [--obstacles M] [--steps S] [--json]";
+const USAGE: &str =
+    "usage: stride perception-bench [--agents N] [--obstacles M] [--steps S] [--range R] [--no-sightings] [--json]";
 
 pub fn run(args: &[String]) -> CliResult {
     let args = Args::parse(
         args,
-        &["--agents", "--obstacles", "--steps"],
-        &["--json", "--help"],
+        &["--agents", "--obstacles", "--steps", "--range"],
+        &["--json", "--no-sightings", "--help"],
     )?;
     if args.has("--help") {
         println!("{USAGE}");
@@ -48,7 +49,12 @@ pub fn run(args: &[String]) -> CliResult {
         })
         .collect();
     let grid = SpatialGrid::new(&shapes, 2.0);
-    let settings = PerceptionSettings::default();
+    let defaults = PerceptionSettings::default();
+    let settings = PerceptionSettings {
+        sensing_range: args.parsed("--range", defaults.sensing_range)?,
+        record_sightings: !args.has("--no-sightings"),
+        ..defaults
+    };
     let viewers: Vec<Viewer> = (0..agents)
         .map(|_| Viewer {
             position: DVec2::new(rng.range(-10.0, 10.0), rng.range(-10.0, 10.0)),
