@@ -5,7 +5,7 @@ use glam::DVec2;
 
 use super::*;
 use crate::geometry::perception::Viewer;
-use crate::geometry::{perceive, Perception, PerceptionSettings, Shape};
+use crate::geometry::{perceive, PerceptionSettings, Shape};
 use crate::sim::scene::{AgentStart, Obstacle, Scene, SCENE_VERSION};
 use crate::sim::scene_gen::Density;
 #[cfg(target_family = "wasm")]
@@ -102,7 +102,7 @@ fn the_shipped_engine_file_loads() {
     if let Some(shared) = crate::test_support::shared_dir() {
         let reference = std::fs::read_to_string(shared.join("fuzzy-reference/layered_nav.fll")).unwrap();
         let mut planner = FuzzyPlanner::new(&reference).unwrap();
-        let cmd = planner.plan(&Perception {
+        let cmd = planner.plan(&crate::geometry::Perception {
             goal_angle_deg: 90.0,
             goal_distance: 5.0,
             ..Default::default()
