@@ -129,6 +129,8 @@ fn push_term(terms: &mut Vec<Term>, term: Term, variable: &str, line: usize) -> 
 }
 
 pub fn parse(text: &str) -> Result<Engine> {
+    // Editors on Windows may start the file with a byte-order mark.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut name = String::new();
     let mut description = String::new();
     let mut inputs: Vec<InputVariable> = Vec::new();
