@@ -20,7 +20,7 @@ use std::ops::Range;
 use super::defuzzifier::{Defuzzifier, WeightedType};
 use super::hedge;
 use super::norm::{SNorm, TNorm};
-use super::rule::{RuleBlock, Step};
+use super::rule::{Activation, RuleBlock, Step};
 use super::term::TermKind;
 use super::variable::{bound, InputVariable, OutputVariable};
 use crate::{Error, Result};
@@ -76,6 +76,8 @@ pub struct Engine {
     merged: Vec<Vec<f64>>,
     /// Per output, the samples of the aggregated set that may be non-zero.
     dirty: Vec<Range<usize>>,
+    /// Scratch flags for the Highest and Lowest activations, one per rule of the largest block.
+    chosen: Vec<bool>,
     output_values: Vec<f64>,
     previous_values: Vec<f64>,
     stack: Vec<f64>,
@@ -281,6 +283,7 @@ impl Engine {
             aggregates,
             merged: outputs.iter().map(|v| vec![0.0; v.terms.len()]).collect(),
             dirty: vec![0..0; outputs.len()],
+            chosen: vec![false; blocks.iter().map(|b| b.rules.len()).max().unwrap_or(0)],
             output_values: vec![f64::NAN; outputs.len()],
             previous_values: vec![f64::NAN; outputs.len()],
             stack: Vec::with_capacity(stack_depth),
@@ -504,6 +507,7 @@ impl Engine {
             aggregates,
             merged,
             dirty,
+            chosen,
             output_values,
             previous_values,
             stack,
@@ -557,21 +561,67 @@ impl Engine {
                         }
                     }
                 }
-                let degree = rule.weight * stack.pop().unwrap_or(f64::NAN);
-                *slot = degree;
+                *slot = rule.weight * stack.pop().unwrap_or(f64::NAN);
+            }
+            let mut fire = |r: usize, degree: f64| {
                 // NaN > 0 is false: a rule whose degree is undefined does not fire.
                 if degree > 0.0 {
-                    let mut running = degree;
-                    for c in &rule.conclusions {
-                        if outputs[c.output].enabled {
-                            // fuzzylite modifies the running degree, so a hedge on one
-                            // conclusion carries to the next ones.
-                            running = hedge::apply_all(&c.hedges, running);
-                            activated[c.output].push(Activated {
-                                term: c.term,
-                                degree: running,
-                                implication,
-                            });
+                    fire_rule(&block.rules[r], degree, implication, outputs, activated);
+                }
+            };
+            match block.activation {
+                Activation::General => {
+                    for (r, &d) in activations.iter().enumerate() {
+                        fire(r, d);
+                    }
+                }
+                Activation::First { rules, threshold } | Activation::Last { rules, threshold } => {
+                    let first = matches!(block.activation, Activation::First { .. });
+                    let mut fired = 0;
+                    for k in 0..activations.len() {
+                        let r = if first { k } else { activations.len() - 1 - k };
+                        let d = activations[r];
+                        if fired < rules && d > 0.0 && d >= threshold {
+                            fire(r, d);
+                            fired += 1;
+                        }
+                    }
+                }
+                Activation::Highest { rules } | Activation::Lowest { rules } => {
+                    let highest = matches!(block.activation, Activation::Highest { .. });
+                    let chosen = &mut chosen[..activations.len()];
+                    chosen.fill(false);
+                    for _ in 0..rules {
+                        let mut best: Option<usize> = None;
+                        for (r, &d) in activations.iter().enumerate() {
+                            if chosen[r] || d.is_nan() || d <= 0.0 {
+                                continue;
+                            }
+                            let better = match best {
+                                None => true,
+                                Some(b) if highest => d > activations[b],
+                                Some(b) => d < activations[b],
+                            };
+                            if better {
+                                best = Some(r);
+                            }
+                        }
+                        let Some(r) = best else { break };
+                        chosen[r] = true;
+                        fire(r, activations[r]);
+                    }
+                }
+                Activation::Proportional => {
+                    let sum: f64 = activations.iter().filter(|d| !d.is_nan()).sum();
+                    for (r, d) in activations.iter_mut().enumerate() {
+                        *d /= sum;
+                        fire(r, *d);
+                    }
+                }
+                Activation::Threshold { comparison, value } => {
+                    for (r, &d) in activations.iter().enumerate() {
+                        if comparison.holds(d, value) {
+                            fire(r, d);
                         }
                     }
                 }
@@ -772,6 +822,29 @@ fn max_implied(agg: &mut [f64], table: &[f64], degree: f64, implication: TNorm) 
         for (a, &t) in agg.iter_mut().zip(table) {
             let b = t * degree;
             *a = if b > *a { b } else { *a };
+        }
+    }
+}
+
+/// Adds one activated term per conclusion of a fired rule on an enabled output.
+fn fire_rule(
+    rule: &super::rule::Rule,
+    degree: f64,
+    implication: TNorm,
+    outputs: &[OutputVariable],
+    activated: &mut [Vec<Activated>],
+) {
+    let mut running = degree;
+    for c in &rule.conclusions {
+        if outputs[c.output].enabled {
+            // fuzzylite modifies the running degree, so a hedge on one conclusion carries to
+            // the next ones.
+            running = hedge::apply_all(&c.hedges, running);
+            activated[c.output].push(Activated {
+                term: c.term,
+                degree: running,
+                implication,
+            });
         }
     }
 }

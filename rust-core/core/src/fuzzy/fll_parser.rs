@@ -287,15 +287,7 @@ pub fn parse(text: &str) -> Result<Engine> {
                     "implication" => {
                         block.implication = TNorm::parse_optional(value).map_err(|e| at(line, e))?
                     }
-                    "activation" => match value {
-                        "" | "none" | "General" => block.activation = Activation::General,
-                        other => {
-                            return Err(at(
-                                line,
-                                format!("activation '{other}' is not supported (only General)"),
-                            ))
-                        }
-                    },
+                    "activation" => block.activation = Activation::parse(value).map_err(|e| at(line, e))?,
                     "rule" => lines.rules.push((b, line, value.to_string())),
                     _ => {
                         return Err(at(

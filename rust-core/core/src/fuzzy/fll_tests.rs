@@ -347,3 +347,54 @@ RuleBlock: r
     assert_eq!(e.rule_activations(), &[1.0]);
     assert_eq!(e.output(0), 0.25);
 }
+
+#[cfg_attr(not(target_family = "wasm"), test)]
+#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+fn activation_methods_choose_rules_as_fuzzylite() {
+    let engine = |activation: &str| {
+        let text = format!(
+            "Engine: act
+InputVariable: x
+  range: 0 1
+  term: all Rectangle 0 1
+OutputVariable: y
+  range: 0 3
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  term: one Constant 1
+  term: two Constant 2
+  term: three Constant 3
+RuleBlock: r
+  implication: none
+  activation: {activation}
+  rule: if x is all then y is one with 0.2
+  rule: if x is all then y is two with 0.9
+  rule: if x is all then y is three with 0.5
+"
+        );
+        let mut e = Engine::from_fll(&text).unwrap_or_else(|err| panic!("{activation}: {err}"));
+        let again = Engine::from_fll(&e.to_fll()).unwrap();
+        assert_eq!(again.to_fll(), e.to_fll());
+        e.set_input(0, 0.5);
+        e.process();
+        let fired: Vec<(usize, f64)> = e.output_activations(0).collect();
+        fired
+    };
+    assert_eq!(engine("General"), vec![(0, 0.2), (1, 0.9), (2, 0.5)]);
+    assert_eq!(engine("First 2 0.3"), vec![(1, 0.9), (2, 0.5)]);
+    assert_eq!(engine("First"), vec![(0, 0.2)]);
+    assert_eq!(engine("Last 1 0.0"), vec![(2, 0.5)]);
+    assert_eq!(engine("Highest 2"), vec![(1, 0.9), (2, 0.5)]);
+    assert_eq!(engine("Lowest"), vec![(0, 0.2)]);
+    assert_eq!(engine("Threshold > 0.4"), vec![(1, 0.9), (2, 0.5)]);
+    assert_eq!(engine("Threshold < 0.4"), vec![(0, 0.2)]);
+    let proportional = engine("Proportional");
+    let sum = 0.2 + 0.9 + 0.5;
+    for ((_, got), want) in proportional.iter().zip([0.2 / sum, 0.9 / sum, 0.5 / sum]) {
+        crate::assert_approx!(*got, want, 1e-15);
+    }
+    let e = error_of(&MIXED.replace("activation: General", "activation: Strongest 2"));
+    assert!(e.contains("unknown activation 'Strongest'"), "{e}");
+    let e = error_of(&MIXED.replace("activation: General", "activation: Highest two"));
+    assert!(e.contains("'two' is not a number of rules"), "{e}");
+}

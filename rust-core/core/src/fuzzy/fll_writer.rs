@@ -104,7 +104,7 @@ pub fn write(engine: &Engine) -> String {
             "  implication: {}",
             optional(block.implication.map(|n| n.name()))
         );
-        let _ = writeln!(out, "  activation: General");
+        let _ = writeln!(out, "  activation: {}", block.activation.to_fll());
         for rule in &block.rules {
             let _ = writeln!(out, "  rule: {}", rule.to_text(engine.inputs(), engine.outputs()));
         }

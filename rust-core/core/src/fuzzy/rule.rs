@@ -37,11 +37,159 @@ pub struct Rule {
     pub weight: f64,
 }
 
-/// The rule-activation method; fuzzylite's default `General` fires every rule with a positive
-/// degree, which is the only one supported.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a rule block decides which rules fire, as fuzzylite's activation methods. In every one a
+/// rule fires only with a degree > 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Activation {
+    /// Every rule (fuzzylite's default).
     General,
+    /// The first `rules` rules, in order, whose degree is at least `threshold`.
+    First { rules: usize, threshold: f64 },
+    /// The last `rules` rules, in reverse order, whose degree is at least `threshold`.
+    Last { rules: usize, threshold: f64 },
+    /// The `rules` rules of highest degree, highest first.
+    Highest { rules: usize },
+    /// The `rules` rules of lowest (positive) degree, lowest first.
+    Lowest { rules: usize },
+    /// Every rule, its degree divided by the sum of the block's degrees.
+    Proportional,
+    /// The rules whose degree compares with `value` as `comparison` says.
+    Threshold { comparison: Comparison, value: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Comparison {
+    Less,
+    LessOrEqual,
+    Equal,
+    NotEqual,
+    GreaterOrEqual,
+    Greater,
+}
+
+const COMPARISONS: [(Comparison, &str); 6] = [
+    (Comparison::Less, "<"),
+    (Comparison::LessOrEqual, "<="),
+    (Comparison::Equal, "=="),
+    (Comparison::NotEqual, "!="),
+    (Comparison::GreaterOrEqual, ">="),
+    (Comparison::Greater, ">"),
+];
+
+impl Comparison {
+    pub fn holds(self, a: f64, b: f64) -> bool {
+        match self {
+            Comparison::Less => a < b,
+            Comparison::LessOrEqual => a <= b,
+            Comparison::Equal => a == b,
+            Comparison::NotEqual => a != b,
+            Comparison::GreaterOrEqual => a >= b,
+            Comparison::Greater => a > b,
+        }
+    }
+
+    fn symbol(self) -> &'static str {
+        COMPARISONS
+            .iter()
+            .find(|(c, _)| *c == self)
+            .map_or(">=", |(_, s)| s)
+    }
+}
+
+impl Activation {
+    /// Reads `General`, `First 2 0.1`, `Highest 3`, `Threshold >= 0.5`, ... (fuzzylite's
+    /// defaults for omitted parameters: 1 rule, threshold 0, `>=`).
+    pub fn parse(text: &str) -> Result<Activation> {
+        let words: Vec<&str> = text.split_whitespace().collect();
+        let Some((&name, params)) = words.split_first() else {
+            return Ok(Activation::General);
+        };
+        let count = |i: usize| -> Result<usize> {
+            match params.get(i) {
+                None => Ok(1),
+                Some(p) => p.parse::<usize>().map_err(|_| {
+                    crate::Error::new(format!("activation {name}: '{p}' is not a number of rules"))
+                }),
+            }
+        };
+        let number = |i: usize| -> Result<f64> {
+            match params.get(i) {
+                None => Ok(0.0),
+                Some(p) => match p.parse::<f64>() {
+                    Ok(v) if !v.is_nan() => Ok(v),
+                    _ => crate::bail!("activation {name}: '{p}' is not a threshold"),
+                },
+            }
+        };
+        let most = |n: usize| -> Result<()> {
+            if params.len() > n {
+                crate::bail!("activation {name}: unexpected '{}'", params[n]);
+            }
+            Ok(())
+        };
+        Ok(match name {
+            "General" | "none" => {
+                most(0)?;
+                Activation::General
+            }
+            "First" | "Last" => {
+                most(2)?;
+                let (rules, threshold) = (count(0)?, number(1)?);
+                if name == "First" {
+                    Activation::First { rules, threshold }
+                } else {
+                    Activation::Last { rules, threshold }
+                }
+            }
+            "Highest" | "Lowest" => {
+                most(1)?;
+                let rules = count(0)?;
+                if name == "Highest" {
+                    Activation::Highest { rules }
+                } else {
+                    Activation::Lowest { rules }
+                }
+            }
+            "Proportional" => {
+                most(0)?;
+                Activation::Proportional
+            }
+            "Threshold" => {
+                most(2)?;
+                let (comparison, value) = match params {
+                    [] => (Comparison::GreaterOrEqual, 0.0),
+                    [one] => match COMPARISONS.iter().find(|(_, s)| s == one) {
+                        Some((c, _)) => (*c, 0.0),
+                        None => (Comparison::GreaterOrEqual, number(0)?),
+                    },
+                    [c, _] => match COMPARISONS.iter().find(|(_, s)| s == c) {
+                        Some((c, _)) => (*c, number(1)?),
+                        None => crate::bail!("activation Threshold: unknown comparison '{c}' (<, <=, ==, !=, >=, >)"),
+                    },
+                    _ => crate::bail!("activation Threshold: too many parameters"),
+                };
+                Activation::Threshold { comparison, value }
+            }
+            other => crate::bail!(
+                "unknown activation '{other}' (expected General, First, Last, Highest, Lowest, Proportional or Threshold)"
+            ),
+        })
+    }
+
+    pub fn to_fll(self) -> String {
+        use super::fll_writer::format_number as n;
+        match self {
+            Activation::General => "General".into(),
+            Activation::First { rules, threshold } => format!("First {rules} {}", n(threshold)),
+            Activation::Last { rules, threshold } => format!("Last {rules} {}", n(threshold)),
+            Activation::Highest { rules } => format!("Highest {rules}"),
+            Activation::Lowest { rules } => format!("Lowest {rules}"),
+            Activation::Proportional => "Proportional".into(),
+            Activation::Threshold { comparison, value } => {
+                format!("Threshold {} {}", comparison.symbol(), n(value))
+            }
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq)]
