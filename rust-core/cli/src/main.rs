@@ -13,6 +13,9 @@ USAGE:
 
 COMMANDS:
     sim SCENE.json [--json]     run one scene with the point agent and print the outcome
+    motion build INPUT -o DB.json    build a motion database from a .glb/.gltf/.bvh file
+    motion inspect INPUT        summarize joints, clips, intervals and foot-skate
+    motion bench-knn INPUT      time the K-nearest-neighbour search (--intervals 5000)
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -25,6 +28,7 @@ fn main() -> ExitCode {
     };
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
+        "motion" => cmd::motion::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

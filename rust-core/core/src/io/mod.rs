@@ -1,1 +1,3 @@
 //! File formats: glTF/GLB and BVH import, glTF export, JSON documents.
+pub mod bvh;
+pub mod gltf_import;

@@ -39,6 +39,77 @@ impl Clip {
         self.translations[frame * self.joint_count + joint]
     }
 
+    /// Frame pair and blend factor for time `t` seconds, clamped to the clip.
+    pub fn frame_at(&self, t: f64) -> (usize, usize, f32) {
+        if self.frames < 2 || !t.is_finite() {
+            return (0, 0, 0.0);
+        }
+        let x = (t * self.fps as f64).clamp(0.0, (self.frames - 1) as f64);
+        let f0 = (x.floor() as usize).min(self.frames - 2);
+        (f0, f0 + 1, (x - f0 as f64) as f32)
+    }
+
+    /// Local rotation of `joint` at time `t` (seconds), interpolated along the shortest arc.
+    pub fn sample_rotation(&self, t: f64, joint: usize) -> Quat {
+        let (a, b, s) = self.frame_at(t);
+        self.rotation(a, joint)
+            .slerp(self.rotation(b, joint), s)
+            .normalize()
+    }
+
+    /// Local translation of `joint` at time `t` (seconds), linearly interpolated.
+    pub fn sample_translation(&self, t: f64, joint: usize) -> Vec3 {
+        let (a, b, s) = self.frame_at(t);
+        self.translation(a, joint).lerp(self.translation(b, joint), s)
+    }
+
+    /// A looping clip played twice in a row, with the root motion of the second cycle
+    /// continuing from where the first ends (the root's last-frame transform relative to its
+    /// first). Interval detection runs on this form so a step across the loop point is found
+    /// whole; the sample at frame `frames - 1` is the loop seam.
+    pub fn unrolled_twice(&self) -> Clip {
+        if self.frames < 2 {
+            return self.clone();
+        }
+        let n = self.frames;
+        let j = self.joint_count;
+        let last = n - 1;
+        // Cycle transform C with root(last) = C * root(0); yaw only, so the second cycle stays
+        // upright even when the first and last root tilts differ slightly.
+        let r0 = self.rotation(0, 0);
+        let r1 = self.rotation(last, 0);
+        let yaw = crate::motion::heading::yaw_of(r1 * r0.inverse());
+        let c_rot = Quat::from_rotation_y(yaw);
+        let t0 = self.translation(0, 0);
+        let t1 = self.translation(last, 0);
+        let mut rotations = Vec::with_capacity((2 * last + 1) * j);
+        let mut translations = Vec::with_capacity((2 * last + 1) * j);
+        rotations.extend_from_slice(&self.rotations);
+        translations.extend_from_slice(&self.translations);
+        for f in 1..n {
+            for k in 0..j {
+                if k == 0 {
+                    let t = self.translation(f, 0);
+                    let rel = c_rot * Vec3::new(t.x - t0.x, 0.0, t.z - t0.z);
+                    translations.push(Vec3::new(t1.x + rel.x, t.y, t1.z + rel.z));
+                    rotations.push((c_rot * self.rotation(f, 0)).normalize());
+                } else {
+                    translations.push(self.translation(f, k));
+                    rotations.push(self.rotation(f, k));
+                }
+            }
+        }
+        Clip {
+            name: self.name.clone(),
+            fps: self.fps,
+            frames: 2 * last + 1,
+            joint_count: j,
+            rotations,
+            translations,
+            looping: self.looping,
+        }
+    }
+
     /// Checks sizes and finiteness so that later indexing cannot fail.
     pub fn validate(&self) -> crate::Result<()> {
         let n = self.frames * self.joint_count;

@@ -2,13 +2,32 @@
 //! successors (paper §3.2.1, eqs. 1-3). Serialized as `stride-motion-db` v1
 //! (schema: `docs/schemas/stride-motion-db.schema.json`).
 
+use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
+use super::analysis::ClipAnalysis;
 use super::clip::Clip;
+use super::footskate::{clip_slides, transition_slide, SkateStats};
+use super::humanoid::HumanoidMap;
+use super::intervals::{detect_cuts, interpolate, is_locomotion, segments, Segment};
+use super::knn::{neighbors, Search, SearchStats};
+use super::manifest::{ClipManifest, Manifest};
+use super::root_motion::{apply_speed, infer_from_feet, is_in_place, RootMotionSource};
+use super::similarity::{
+    joint_weights, CostWeights, IntervalFeatures, StartFrame, DEFAULT_ROOT_WEIGHT, DEFAULT_SAMPLES,
+};
 use super::skeleton::Skeleton;
+use super::source::{import, ImportedMotion, SourceKind, DEFAULT_FPS};
 
 pub const MOTION_DB_FORMAT: &str = "stride-motion-db";
 pub const MOTION_DB_VERSION: u32 = 1;
+/// K of the paper's K nearest neighbours.
+pub const DEFAULT_K: usize = 6;
+/// Crossfade duration between two intervals, seconds.
+pub const DEFAULT_TRANSITION_TIME: f64 = 0.2;
+/// Largest K and sample count accepted (guards against absurd arguments).
+pub const MAX_K: usize = 64;
+pub const MAX_SAMPLES: usize = 64;
 
 /// Which feet are on the ground at the start of an interval.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -38,6 +57,9 @@ pub struct Interval {
     /// Start and end in seconds within the clip.
     pub start: f64,
     pub end: f64,
+    /// `end - start`, seconds.
+    #[serde(default)]
+    pub duration: f64,
     pub contact: ContactPhase,
     /// Mean ground speed over the interval, m/s.
     pub speed: f64,
@@ -55,17 +77,697 @@ impl Interval {
     }
 }
 
+/// Where the clips of a database come from: they are not stored in the JSON (that would make
+/// it megabytes); the run time re-imports them from this file with the same frame rate and
+/// manifest, which is deterministic.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SourceInfo {
+    /// File name only (no directories), e.g. `character.glb`.
+    pub file: String,
+    pub kind: SourceKind,
+    /// Resampling rate of the clips, frames per second.
+    pub fps: f32,
+}
+
+/// What the database knows about a clip without its samples.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClipInfo {
+    pub name: String,
+    /// Index of the clip among the file's clips (after merging per-joint animations).
+    pub source_index: usize,
+    pub fps: f32,
+    /// Frames of the clip as used (a looping clip is unrolled to two cycles).
+    pub frames: usize,
+    /// Length of one cycle / of the clip, seconds.
+    pub duration: f64,
+    pub looping: bool,
+    pub root_motion: RootMotionSource,
+}
+
 /// Everything the animation controller needs at run time.
+///
+/// The JSON document holds the skeleton, clip metadata (`clips`: [`ClipInfo`]), the
+/// parameters and the intervals with their neighbours. The clip samples (`clips` here, and the
+/// per-frame analysis) are filled by [`MotionDb::attach_source`] from the source file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MotionDb {
     pub format: String,
     pub version: u32,
+    pub source: SourceInfo,
+    /// The manifest the database was built with (needed to rebuild the same clips).
+    #[serde(default)]
+    pub manifest: Manifest,
     pub skeleton: Skeleton,
+    /// Clip samples, index = [`Interval::clip`]. Not serialized: see [`MotionDb::attach_source`].
+    #[serde(skip)]
     pub clips: Vec<Clip>,
+    #[serde(rename = "clips")]
+    pub clip_info: Vec<ClipInfo>,
     pub k: usize,
     /// Normalized-time samples per interval used by equation (2).
     pub samples: usize,
     /// Crossfade duration between two intervals, seconds.
     pub transition_time: f64,
+    /// Equation (1) weight of the root position term, per metre.
+    pub root_weight: f64,
+    /// Equation (1) joint weights, one per skeleton joint.
+    pub joint_weights: Vec<f64>,
     pub intervals: Vec<Interval>,
+    #[serde(skip)]
+    analyses: Vec<ClipAnalysis>,
+}
+
+/// Options of [`MotionDb::build`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuildOptions {
+    pub k: usize,
+    pub samples: usize,
+    pub manifest: Manifest,
+    pub search: Search,
+}
+
+impl Default for BuildOptions {
+    fn default() -> Self {
+        BuildOptions {
+            k: DEFAULT_K,
+            samples: DEFAULT_SAMPLES,
+            manifest: Manifest::default(),
+            search: Search::Pruned { threads: 2 },
+        }
+    }
+}
+
+/// What happened to each clip during a build, for `stride motion inspect`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClipOutcome {
+    pub name: String,
+    /// Intervals contributed; 0 with `reason` when the clip was left out.
+    pub intervals: usize,
+    pub reason: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuildReport {
+    pub clips: Vec<ClipOutcome>,
+    pub notes: Vec<String>,
+    pub search: SearchStats,
+}
+
+/// A clip ready for interval detection.
+#[derive(Debug)]
+pub(crate) struct PreparedClip {
+    pub(crate) clip: Clip,
+    pub(crate) info: ClipInfo,
+    pub(crate) analysis: ClipAnalysis,
+    facts: ClipManifest,
+}
+
+/// A pose of an interval, in the heading frame at the interval's start (x = left, y = up,
+/// z = forward, origin on the ground under the root at the start).
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntervalPose {
+    /// Local rotation of every joint; joint 0's is relative to the start heading frame.
+    pub rotations: Vec<Quat>,
+    /// Joint 0's local translations are the skeleton's (bind) ones except joint 0, whose
+    /// position is `root_position`.
+    pub root_position: Vec3,
+    /// Smoothed heading change since the interval start, degrees, positive = left.
+    pub heading_delta_deg: f64,
+}
+
+/// One frame of a clip's root trajectory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RootSample {
+    /// Ground position `[x, y]` = world (x, z), metres.
+    pub position: [f64; 2],
+    /// Heading, degrees, 0 = facing +Z, positive = left (continuous, not wrapped).
+    pub heading_deg: f64,
+}
+
+/// Per-clip and per-transition foot-skate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkateReport {
+    /// One per clip (over the clip's intervals).
+    pub clips: Vec<SkateStats>,
+    pub transitions: SkateStats,
+}
+
+/// Whether the first and last frames match (a loop): every joint's local rotation within
+/// 10 degrees and the root height within 2 cm.
+fn looks_looping(clip: &Clip) -> bool {
+    if clip.frames < 3 {
+        return false;
+    }
+    let last = clip.frames - 1;
+    let angle_ok = (1..clip.joint_count).all(|j| {
+        let dot = clip.rotation(0, j).dot(clip.rotation(last, j)).abs().min(1.0);
+        2.0 * dot.acos() < 10f32.to_radians()
+    });
+    angle_ok && (clip.translation(0, 0).y - clip.translation(last, 0).y).abs() < 0.02
+}
+
+/// Applies looping, root motion and unrolling to every clip, in a fixed way so that a build
+/// and a later [`MotionDb::attach_source`] produce the same samples.
+pub(crate) fn prepare(
+    imported: &ImportedMotion,
+    manifest: &Manifest,
+    map: &HumanoidMap,
+) -> (Vec<PreparedClip>, Vec<ClipOutcome>) {
+    let skeleton = &imported.skeleton;
+    let mut prepared = Vec::new();
+    let mut outcomes = Vec::new();
+    for (index, ic) in imported.clips.iter().enumerate() {
+        let name = ic.clip.name.clone();
+        let listed = manifest.clips.get(&name);
+        let mut facts = ic.stated.clone();
+        if let Some(m) = listed {
+            facts.speed = m.speed.or(facts.speed);
+            facts.turn_rate = m.turn_rate.or(facts.turn_rate);
+            facts.looping = m.looping.or(facts.looping);
+            facts.cuts = m.cuts.clone();
+            facts.skip = m.skip;
+        }
+        let leave = |reason: &str| ClipOutcome {
+            name: name.clone(),
+            intervals: 0,
+            reason: Some(reason.to_string()),
+        };
+        if facts.skip {
+            outcomes.push(leave("skipped by the manifest"));
+            continue;
+        }
+        if manifest.only_listed && listed.is_none() {
+            outcomes.push(leave("not listed in the manifest (only_listed)"));
+            continue;
+        }
+        if ic.clip.frames < 3 {
+            outcomes.push(leave("a single pose, not a motion"));
+            continue;
+        }
+        let looping = facts.looping.unwrap_or_else(|| looks_looping(&ic.clip));
+        let mut clip = ic.clip.clone();
+        clip.looping = looping;
+        let duration = clip.duration() as f64;
+        let root_motion = if let Some(speed) = facts.speed {
+            let raw = ClipAnalysis::new(skeleton, map, &clip);
+            let h0 = raw.heading.first().copied().unwrap_or(0.0) as f32;
+            clip = apply_speed(&clip, h0, speed, facts.turn_rate.unwrap_or(0.0));
+            RootMotionSource::Given
+        } else if is_in_place(&clip) {
+            clip = infer_from_feet(skeleton, map, &clip);
+            RootMotionSource::Feet
+        } else {
+            RootMotionSource::Clip
+        };
+        if looping {
+            clip = clip.unrolled_twice();
+        }
+        let analysis = ClipAnalysis::new(skeleton, map, &clip);
+        let info = ClipInfo {
+            name: name.clone(),
+            source_index: index,
+            fps: clip.fps,
+            frames: clip.frames,
+            duration,
+            looping,
+            root_motion,
+        };
+        outcomes.push(ClipOutcome {
+            name,
+            intervals: 0,
+            reason: None,
+        });
+        prepared.push(PreparedClip {
+            clip,
+            info,
+            analysis,
+            facts,
+        });
+    }
+    (prepared, outcomes)
+}
+
+impl MotionDb {
+    /// Builds the database: clips -> intervals -> equation (2) -> K nearest neighbours with
+    /// equation (3) weights.
+    pub fn build(
+        imported: &ImportedMotion,
+        source: SourceInfo,
+        options: &BuildOptions,
+    ) -> crate::Result<(MotionDb, BuildReport)> {
+        if options.k == 0 || options.k > MAX_K {
+            crate::bail!("k = {} must be between 1 and {MAX_K}", options.k);
+        }
+        if options.samples < 2 || options.samples > MAX_SAMPLES {
+            crate::bail!(
+                "samples = {} must be between 2 and {MAX_SAMPLES}",
+                options.samples
+            );
+        }
+        options.manifest.validate()?;
+        let skeleton = &imported.skeleton;
+        let map = HumanoidMap::find(skeleton)?;
+        let (prepared, mut outcomes) = prepare(imported, &options.manifest, &map);
+
+        let mut weights = joint_weights(skeleton);
+        for (name, w) in &options.manifest.joint_weights {
+            let j = skeleton.index_of(name).ok_or_else(|| {
+                crate::Error::new(format!(
+                    "manifest: joint_weights names '{name}', which is not a joint"
+                ))
+            })?;
+            weights[j] = *w;
+        }
+        let cost_weights = CostWeights {
+            root: options.manifest.root_weight.unwrap_or(DEFAULT_ROOT_WEIGHT),
+            joints: weights.clone(),
+        };
+
+        let mut intervals: Vec<Interval> = Vec::new();
+        let mut features = IntervalFeatures::new(options.samples, skeleton.len());
+        let mut clips = Vec::new();
+        let mut infos = Vec::new();
+        let mut analyses = Vec::new();
+        for p in prepared {
+            let fps = p.clip.fps;
+            let used_duration = p.clip.duration() as f64;
+            let segs: Vec<Segment> = match &p.facts.cuts {
+                Some(cuts) => {
+                    if let Some(bad) = cuts.iter().find(|&&t| t > used_duration + 1e-6) {
+                        crate::bail!(
+                            "manifest: clips.{}.cuts: {bad} s is past the clip's end ({used_duration:.3} s)",
+                            p.info.name
+                        );
+                    }
+                    segments(&p.analysis, fps, cuts, None)
+                }
+                None => {
+                    let cuts = detect_cuts(&p.analysis, fps);
+                    let period = p.info.looping.then_some(p.info.duration);
+                    segments(&p.analysis, fps, &cuts, period)
+                        .into_iter()
+                        .filter(is_locomotion)
+                        .collect()
+                }
+            };
+            let outcome = outcomes
+                .iter_mut()
+                .find(|o| o.name == p.info.name && o.reason.is_none() && o.intervals == 0);
+            if segs.is_empty() {
+                if let Some(o) = outcome {
+                    o.reason =
+                        Some("no locomotion: no foot plant starts a step that travels or turns".into());
+                }
+                continue;
+            }
+            if let Some(o) = outcome {
+                o.intervals = segs.len();
+            }
+            let clip_index = clips.len();
+            for s in segs {
+                features.push(&p.clip, &p.analysis, s.start, s.end);
+                intervals.push(Interval {
+                    id: intervals.len(),
+                    clip: clip_index,
+                    start: s.start,
+                    end: s.end,
+                    duration: s.end - s.start,
+                    contact: s.contact,
+                    speed: s.speed,
+                    turn_rate: s.turn_rate,
+                    heading_change: s.heading_change,
+                    neighbors: Vec::new(),
+                });
+            }
+            clips.push(p.clip);
+            infos.push(p.info);
+            analyses.push(p.analysis);
+        }
+        if intervals.is_empty() {
+            let reasons: Vec<String> = outcomes
+                .iter()
+                .map(|o| format!("{}: {}", o.name, o.reason.as_deref().unwrap_or("no intervals")))
+                .collect();
+            crate::bail!(
+                "no locomotion found in {} clip(s) ({})",
+                outcomes.len(),
+                if reasons.is_empty() {
+                    "the file has no animations".to_string()
+                } else {
+                    reasons.join("; ")
+                }
+            );
+        }
+        if intervals.len() < 2 {
+            crate::bail!("only one locomotion interval found: at least two are needed to link neighbours");
+        }
+        let (rows, stats) = neighbors(&features, &cost_weights, options.k, options.search);
+        for (interval, row) in intervals.iter_mut().zip(rows) {
+            interval.neighbors = row;
+        }
+        let db = MotionDb {
+            format: MOTION_DB_FORMAT.into(),
+            version: MOTION_DB_VERSION,
+            source,
+            manifest: options.manifest.clone(),
+            skeleton: skeleton.clone(),
+            clips,
+            clip_info: infos,
+            k: options.k.min(intervals.len() - 1),
+            samples: options.samples,
+            transition_time: options
+                .manifest
+                .transition_time
+                .unwrap_or(DEFAULT_TRANSITION_TIME),
+            root_weight: cost_weights.root,
+            joint_weights: weights,
+            intervals,
+            analyses,
+        };
+        db.validate()?;
+        Ok((
+            db,
+            BuildReport {
+                clips: outcomes,
+                notes: imported.notes.clone(),
+                search: stats,
+            },
+        ))
+    }
+
+    /// Imports `bytes` and builds.
+    pub fn build_from_bytes(
+        bytes: &[u8],
+        file: &str,
+        base_dir: Option<&std::path::Path>,
+        options: &BuildOptions,
+    ) -> crate::Result<(MotionDb, BuildReport)> {
+        let kind = SourceKind::from_path(file)?;
+        let fps = options.manifest.fps.map_or(DEFAULT_FPS, |f| f as f32);
+        let imported = import(bytes, kind, base_dir, fps).map_err(|e| e.context(file))?;
+        let name = file.rsplit(['/', '\\']).next().unwrap_or(file).to_string();
+        MotionDb::build(
+            &imported,
+            SourceInfo {
+                file: name,
+                kind,
+                fps,
+            },
+            options,
+        )
+        .map_err(|e| e.context(file))
+    }
+
+    /// Parses and validates a `stride-motion-db` document (without clip samples).
+    pub fn from_json(text: &str) -> crate::Result<MotionDb> {
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| crate::Error::new(format!("motion database: invalid JSON: {e}")))?;
+        match value.get("format").and_then(|f| f.as_str()) {
+            Some(MOTION_DB_FORMAT) => {}
+            Some(other) => {
+                crate::bail!("motion database: format is '{other}', expected '{MOTION_DB_FORMAT}'")
+            }
+            None => crate::bail!("motion database: missing \"format\": \"{MOTION_DB_FORMAT}\""),
+        }
+        match value.get("version").and_then(|v| v.as_u64()) {
+            Some(v) if v == MOTION_DB_VERSION as u64 => {}
+            Some(v) => crate::bail!("motion database: version {v} is not supported (this build reads version {MOTION_DB_VERSION})"),
+            None => crate::bail!("motion database: missing a numeric \"version\""),
+        }
+        let db: MotionDb =
+            serde_json::from_value(value).map_err(|e| crate::Error::new(format!("motion database: {e}")))?;
+        db.validate()?;
+        Ok(db)
+    }
+
+    pub fn to_json(&self) -> String {
+        // Serializing plain data with string keys cannot fail.
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Checks every index and number a consumer relies on.
+    pub fn validate(&self) -> crate::Result<()> {
+        self.skeleton
+            .validate()
+            .map_err(|e| e.context("motion database: skeleton"))?;
+        let n = self.intervals.len();
+        if self.joint_weights.len() != self.skeleton.len() {
+            crate::bail!(
+                "motion database: {} joint weights for {} joints",
+                self.joint_weights.len(),
+                self.skeleton.len()
+            );
+        }
+        if self.joint_weights.iter().any(|w| !(w.is_finite() && *w >= 0.0))
+            || !(self.root_weight.is_finite() && self.root_weight >= 0.0)
+        {
+            crate::bail!("motion database: weights must be finite and non-negative");
+        }
+        if !(self.transition_time.is_finite() && self.transition_time >= 0.0) {
+            crate::bail!(
+                "motion database: transition_time {} is not a non-negative number",
+                self.transition_time
+            );
+        }
+        if self.samples < 2 || self.samples > MAX_SAMPLES {
+            crate::bail!(
+                "motion database: samples {} must be between 2 and {MAX_SAMPLES}",
+                self.samples
+            );
+        }
+        if self.k > MAX_K {
+            crate::bail!("motion database: k {} is over {MAX_K}", self.k);
+        }
+        for (c, info) in self.clip_info.iter().enumerate() {
+            if !(info.fps.is_finite() && info.fps > 0.0 && info.duration.is_finite() && info.duration >= 0.0)
+            {
+                crate::bail!(
+                    "motion database: clips[{c}] ('{}') has a bad fps or duration",
+                    info.name
+                );
+            }
+        }
+        for (i, it) in self.intervals.iter().enumerate() {
+            let place = format!("motion database: intervals[{i}]");
+            if it.id != i {
+                crate::bail!("{place}: id {} should be {i} (ids are positions)", it.id);
+            }
+            let Some(info) = self.clip_info.get(it.clip) else {
+                crate::bail!(
+                    "{place}: clip {} is out of range ({} clips)",
+                    it.clip,
+                    self.clip_info.len()
+                );
+            };
+            let clip_len = (info.frames.saturating_sub(1)) as f64 / info.fps as f64;
+            let nums = [
+                it.start,
+                it.end,
+                it.speed,
+                it.turn_rate,
+                it.heading_change,
+                it.duration,
+            ];
+            if nums.iter().any(|x| !x.is_finite()) {
+                crate::bail!("{place}: a number is not finite");
+            }
+            if !(it.start >= 0.0 && it.end > it.start && it.end <= clip_len + 1e-6) {
+                crate::bail!(
+                    "{place}: start {} / end {} must satisfy 0 <= start < end <= {clip_len:.4}",
+                    it.start,
+                    it.end
+                );
+            }
+            if it.neighbors.len() > self.k {
+                crate::bail!(
+                    "{place}: {} neighbours, more than k = {}",
+                    it.neighbors.len(),
+                    self.k
+                );
+            }
+            let mut last = f64::NEG_INFINITY;
+            for (m, nb) in it.neighbors.iter().enumerate() {
+                if nb.id >= n {
+                    crate::bail!(
+                        "{place}.neighbors[{m}]: id {} is out of range ({n} intervals)",
+                        nb.id
+                    );
+                }
+                if nb.id == i {
+                    crate::bail!("{place}.neighbors[{m}]: an interval cannot be its own neighbour");
+                }
+                if !(nb.cost.is_finite() && nb.cost >= 0.0 && nb.weight.is_finite()) {
+                    crate::bail!(
+                        "{place}.neighbors[{m}]: cost {} and weight {} must be finite (cost >= 0)",
+                        nb.cost,
+                        nb.weight
+                    );
+                }
+                if nb.cost < last {
+                    crate::bail!("{place}.neighbors: not sorted nearest first");
+                }
+                last = nb.cost;
+            }
+        }
+        Ok(())
+    }
+
+    /// Re-imports the source file (same frame rate and manifest as the build) and attaches the
+    /// clip samples and per-frame analysis. Fails if the file does not match the database.
+    pub fn attach_source(&mut self, bytes: &[u8], base_dir: Option<&std::path::Path>) -> crate::Result<()> {
+        let imported = import(bytes, self.source.kind, base_dir, self.source.fps)
+            .map_err(|e| e.context(&self.source.file))?;
+        if imported.skeleton.len() != self.skeleton.len()
+            || imported
+                .skeleton
+                .joints
+                .iter()
+                .zip(&self.skeleton.joints)
+                .any(|(a, b)| a.name != b.name || a.parent != b.parent)
+        {
+            crate::bail!("{}: its skeleton differs from the database's", self.source.file);
+        }
+        let map = HumanoidMap::find(&imported.skeleton)?;
+        let (prepared, _) = prepare(&imported, &self.manifest, &map);
+        let mut clips = Vec::with_capacity(self.clip_info.len());
+        let mut analyses = Vec::with_capacity(self.clip_info.len());
+        for info in &self.clip_info {
+            let Some(p) = prepared.iter().find(|p| p.info.source_index == info.source_index) else {
+                crate::bail!("{}: clip '{}' is missing", self.source.file, info.name);
+            };
+            if p.info.name != info.name || p.clip.frames != info.frames {
+                crate::bail!(
+                    "{}: clip {} is '{}' with {} frames, the database expects '{}' with {}",
+                    self.source.file,
+                    info.source_index,
+                    p.info.name,
+                    p.clip.frames,
+                    info.name,
+                    info.frames
+                );
+            }
+            clips.push(p.clip.clone());
+            analyses.push(p.analysis.clone());
+        }
+        self.clips = clips;
+        self.analyses = analyses;
+        Ok(())
+    }
+
+    /// Parses a database and attaches its source file in one go.
+    pub fn load(json: &str, source_bytes: &[u8]) -> crate::Result<MotionDb> {
+        let mut db = MotionDb::from_json(json)?;
+        db.attach_source(source_bytes, None)?;
+        Ok(db)
+    }
+
+    fn require_clips(&self) -> crate::Result<()> {
+        if self.clips.len() != self.clip_info.len() || self.analyses.len() != self.clip_info.len() {
+            crate::bail!("the motion database has no clip samples yet: attach its source file first");
+        }
+        Ok(())
+    }
+
+    fn interval(&self, id: usize) -> crate::Result<&Interval> {
+        self.intervals.get(id).ok_or_else(|| {
+            crate::Error::new(format!(
+                "interval {id} is out of range ({} intervals)",
+                self.intervals.len()
+            ))
+        })
+    }
+
+    /// The pose at local time `t` seconds into interval `id` (clamped to the interval).
+    pub fn interval_pose(&self, id: usize, t: f64) -> crate::Result<IntervalPose> {
+        self.require_clips()?;
+        let it = self.interval(id)?;
+        if !t.is_finite() {
+            crate::bail!("interval time {t} is not a number");
+        }
+        let clip = &self.clips[it.clip];
+        let analysis = &self.analyses[it.clip];
+        let frame = StartFrame::at(analysis, clip.fps, it.start);
+        let time = (it.start + t).clamp(it.start, it.end);
+        let mut rotations: Vec<Quat> = (0..clip.joint_count)
+            .map(|j| clip.sample_rotation(time, j))
+            .collect();
+        if let Some(r) = rotations.first_mut() {
+            *r = frame.root_rotation(*r);
+        }
+        let heading = interpolate(&analysis.heading, clip.fps, time);
+        Ok(IntervalPose {
+            rotations,
+            root_position: frame.root_position(clip.sample_translation(time, 0)),
+            heading_delta_deg: (heading - frame.heading).to_degrees(),
+        })
+    }
+
+    /// The root's ground position and heading at every frame of clip `clip`.
+    pub fn root_trajectory(&self, clip: usize) -> crate::Result<Vec<RootSample>> {
+        self.require_clips()?;
+        let a = self.analyses.get(clip).ok_or_else(|| {
+            crate::Error::new(format!(
+                "clip {clip} is out of range ({} clips)",
+                self.clips.len()
+            ))
+        })?;
+        Ok(a.ground
+            .iter()
+            .zip(&a.heading)
+            .map(|(g, h)| RootSample {
+                position: *g,
+                heading_deg: h.to_degrees(),
+            })
+            .collect())
+    }
+
+    /// Foot contact flags `[left, right]` at every frame of clip `clip`.
+    pub fn foot_contacts(&self, clip: usize) -> crate::Result<&[[bool; 2]]> {
+        self.require_clips()?;
+        self.analyses
+            .get(clip)
+            .map(|a| a.contacts.as_slice())
+            .ok_or_else(|| {
+                crate::Error::new(format!(
+                    "clip {clip} is out of range ({} clips)",
+                    self.clips.len()
+                ))
+            })
+    }
+
+    /// Foot-skate of every clip (over its intervals) and of every stored transition.
+    pub fn skate_report(&self) -> crate::Result<SkateReport> {
+        self.require_clips()?;
+        let mut per_clip: Vec<Vec<f64>> = vec![Vec::new(); self.clips.len()];
+        for it in &self.intervals {
+            per_clip[it.clip].extend(clip_slides(
+                &self.analyses[it.clip],
+                self.clips[it.clip].fps,
+                it.start,
+                it.end,
+            ));
+        }
+        let mut transitions = Vec::new();
+        for it in &self.intervals {
+            for nb in &it.neighbors {
+                let to = &self.intervals[nb.id];
+                if let Some(s) = transition_slide(
+                    (&self.clips[it.clip], &self.analyses[it.clip], it.end),
+                    (&self.clips[to.clip], &self.analyses[to.clip], to.start),
+                    self.transition_time,
+                ) {
+                    transitions.push(s);
+                }
+            }
+        }
+        Ok(SkateReport {
+            clips: per_clip.iter().map(|v| SkateStats::from_values(v)).collect(),
+            transitions: SkateStats::from_values(&transitions),
+        })
+    }
+
+    /// The per-frame analysis of a clip (ground, heading, feet, contacts).
+    pub fn analysis(&self, clip: usize) -> Option<&ClipAnalysis> {
+        self.analyses.get(clip)
+    }
 }

@@ -44,6 +44,48 @@ impl Skeleton {
         depth
     }
 
+    /// Children of every joint, in joint order.
+    pub fn children(&self) -> Vec<Vec<usize>> {
+        let mut children = vec![Vec::new(); self.joints.len()];
+        for (i, joint) in self.joints.iter().enumerate() {
+            if let Some(p) = joint.parent {
+                children[p].push(i);
+            }
+        }
+        children
+    }
+
+    /// Length of the bone from each joint's parent to the joint (0 for the root), metres.
+    pub fn bone_lengths(&self) -> Vec<f32> {
+        self.joints
+            .iter()
+            .map(|j| {
+                if j.parent.is_some() {
+                    j.bind_translation.length()
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    /// World-space bind transform (rotation, position) of every joint.
+    pub fn bind_world(&self) -> Vec<(Quat, Vec3)> {
+        let mut world: Vec<(Quat, Vec3)> = Vec::with_capacity(self.joints.len());
+        for joint in &self.joints {
+            let local = (joint.bind_rotation, joint.bind_translation);
+            let w = match joint.parent {
+                Some(p) => {
+                    let (pr, pt) = world[p];
+                    ((pr * local.0).normalize(), pt + pr * local.1)
+                }
+                None => local,
+            };
+            world.push(w);
+        }
+        world
+    }
+
     /// Checks the invariants the rest of the core relies on.
     pub fn validate(&self) -> crate::Result<()> {
         if self.joints.is_empty() {
@@ -61,6 +103,9 @@ impl Skeleton {
                     )
                 }
                 _ => {}
+            }
+            if !(joint.bind_translation.is_finite() && joint.bind_rotation.is_finite()) {
+                crate::bail!("joint {i} ({}) has a non-finite bind transform", joint.name);
             }
         }
         Ok(())

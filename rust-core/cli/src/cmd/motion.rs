@@ -1,0 +1,250 @@
+//! `stride motion build|inspect|bench-knn`: the motion database from glTF/GLB or BVH files.
+
+use std::path::Path;
+use std::time::Instant;
+
+use stride_core::motion::database::{BuildOptions, MotionDb, DEFAULT_K};
+use stride_core::motion::knn::{neighbors, Search};
+use stride_core::motion::knn_bench::bench_features;
+use stride_core::motion::manifest::Manifest;
+use stride_core::motion::similarity::DEFAULT_SAMPLES;
+use stride_core::motion::source::{import, SourceKind, DEFAULT_FPS};
+
+use super::args::{read_text, Args, CliError, CliResult};
+
+const USAGE: &str = "\
+usage:
+    stride motion build INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] -o DB.json
+    stride motion inspect INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8]
+    stride motion inspect DB.json --source INPUT.glb
+    stride motion bench-knn INPUT.glb|.gltf|.bvh [--intervals 5000] [--samples 8] [--k 6] [--threads 2] [--repeat 3] [--check]";
+
+pub fn run(args: &[String]) -> CliResult {
+    let Some((sub, rest)) = args.split_first() else {
+        return Err(CliError::Usage(USAGE.into()));
+    };
+    match sub.as_str() {
+        "build" => build(rest),
+        "inspect" => inspect(rest),
+        "bench-knn" => bench(rest),
+        "--help" | "-h" | "help" => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        other => Err(CliError::Usage(format!(
+            "unknown motion subcommand '{other}'\n{USAGE}"
+        ))),
+    }
+}
+
+fn read_bytes(path: &str) -> CliResult<Vec<u8>> {
+    std::fs::read(path).map_err(|e| CliError::Failed(format!("cannot read {path}: {e}")))
+}
+
+fn options(args: &Args) -> CliResult<BuildOptions> {
+    let manifest = match args.value("--manifest") {
+        Some(path) => {
+            Manifest::from_json(&read_text(path)?).map_err(|e| CliError::Failed(format!("{path}: {e}")))?
+        }
+        None => Manifest::default(),
+    };
+    Ok(BuildOptions {
+        k: args.parsed("--k", DEFAULT_K)?,
+        samples: args.parsed("--samples", DEFAULT_SAMPLES)?,
+        manifest,
+        ..BuildOptions::default()
+    })
+}
+
+fn build_db(path: &str, args: &Args) -> CliResult<(MotionDb, stride_core::motion::database::BuildReport)> {
+    let bytes = read_bytes(path)?;
+    let base = Path::new(path).parent();
+    Ok(MotionDb::build_from_bytes(&bytes, path, base, &options(args)?)?)
+}
+
+fn build(args: &[String]) -> CliResult {
+    let args = Args::parse(args, &["--manifest", "--k", "--samples", "-o"], &[])?;
+    let ([input], Some(out)) = (args.positional.as_slice(), args.value("-o")) else {
+        return Err(CliError::Usage(USAGE.into()));
+    };
+    let (db, report) = build_db(input, &args)?;
+    std::fs::write(out, db.to_json() + "\n")
+        .map_err(|e| CliError::Failed(format!("cannot write {out}: {e}")))?;
+    let used = report.clips.iter().filter(|c| c.intervals > 0).count();
+    println!(
+        "{out}: {} intervals from {used} of {} clips, k = {}",
+        db.intervals.len(),
+        report.clips.len(),
+        db.k
+    );
+    Ok(())
+}
+
+fn inspect(args: &[String]) -> CliResult {
+    let args = Args::parse(args, &["--manifest", "--k", "--samples", "--source"], &[])?;
+    let [input] = args.positional.as_slice() else {
+        return Err(CliError::Usage(USAGE.into()));
+    };
+    let (db, report) = if input.to_ascii_lowercase().ends_with(".json") {
+        let Some(source) = args.value("--source") else {
+            return Err(CliError::Usage(
+                "inspecting a database needs --source FILE (its glTF/BVH file)".into(),
+            ));
+        };
+        let mut db =
+            MotionDb::from_json(&read_text(input)?).map_err(|e| CliError::Failed(format!("{input}: {e}")))?;
+        db.attach_source(&read_bytes(source)?, Path::new(source).parent())?;
+        (db, None)
+    } else {
+        let (db, report) = build_db(input, &args)?;
+        (db, Some(report))
+    };
+    print!("{}", summary(&db, report.as_ref())?);
+    Ok(())
+}
+
+fn summary(db: &MotionDb, report: Option<&stride_core::motion::database::BuildReport>) -> CliResult<String> {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let names: Vec<&str> = db.skeleton.joints.iter().map(|j| j.name.as_str()).collect();
+    let _ = writeln!(
+        s,
+        "source: {} ({:?}, resampled at {} fps)",
+        db.source.file, db.source.kind, db.source.fps
+    );
+    let _ = writeln!(s, "skeleton: {} joints: {}", names.len(), names.join(", "));
+    if let Some(r) = report {
+        for n in &r.notes {
+            let _ = writeln!(s, "note: {n}");
+        }
+        let _ = writeln!(s, "clips in file: {}", r.clips.len());
+        for c in &r.clips {
+            match &c.reason {
+                Some(reason) => {
+                    let _ = writeln!(s, "  {:<28} left out: {reason}", c.name);
+                }
+                None => {
+                    let _ = writeln!(s, "  {:<28} {} intervals", c.name, c.intervals);
+                }
+            }
+        }
+    }
+    let skate = db.skate_report()?;
+    let _ = writeln!(s, "clips used: {}", db.clip_info.len());
+    for (c, info) in db.clip_info.iter().enumerate() {
+        let st = skate.clips[c];
+        let _ = writeln!(
+            s,
+            "  [{c}] {:<24} {:.2} s{} root motion: {:?}; foot-skate {:.2} mm/frame mean, {:.2} max over {} planted frames",
+            info.name,
+            info.duration,
+            if info.looping { " loop" } else { "" },
+            info.root_motion,
+            st.mean_mm,
+            st.max_mm,
+            st.count
+        );
+    }
+    let _ = writeln!(
+        s,
+        "intervals: {} (k = {}, samples = {}, crossfade {} s)",
+        db.intervals.len(),
+        db.k,
+        db.samples,
+        db.transition_time
+    );
+    for it in &db.intervals {
+        let nb: Vec<String> = it
+            .neighbors
+            .iter()
+            .map(|n| format!("{}:{:.2}", n.id, n.cost))
+            .collect();
+        let _ = writeln!(
+            s,
+            "  #{:<4} {:<22} {:6.3}-{:6.3} s {:<15} {:5.2} m/s {:7.1} deg/s  -> {}",
+            it.id,
+            db.clip_info[it.clip].name,
+            it.start,
+            it.end,
+            format!("{:?}", it.contact),
+            it.speed,
+            it.turn_rate,
+            nb.join(" ")
+        );
+    }
+    let t = skate.transitions;
+    let _ = writeln!(
+        s,
+        "transition foot-skate: {:.2} mm/frame mean, {:.2} max over {} transitions with a shared planted foot",
+        t.mean_mm, t.max_mm, t.count
+    );
+    Ok(s)
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn bench(args: &[String]) -> CliResult {
+    let args = Args::parse(
+        args,
+        &["--intervals", "--samples", "--k", "--threads", "--repeat"],
+        &["--check"],
+    )?;
+    let [input] = args.positional.as_slice() else {
+        return Err(CliError::Usage(USAGE.into()));
+    };
+    let count: usize = args.parsed("--intervals", 5000)?;
+    let samples: usize = args.parsed("--samples", DEFAULT_SAMPLES)?;
+    let k: usize = args.parsed("--k", DEFAULT_K)?;
+    let threads: usize = args.parsed("--threads", 2)?;
+    let repeat: usize = args.parsed("--repeat", 3)?;
+    if !(2..=1_000_000).contains(&count)
+        || !(2..=64).contains(&samples)
+        || !(1..=64).contains(&k)
+        || repeat == 0
+    {
+        return Err(CliError::Usage(
+            "--intervals 2.., --samples 2..64, --k 1..64, --repeat 1..".into(),
+        ));
+    }
+    let kind = SourceKind::from_path(input)?;
+    let imported = import(&read_bytes(input)?, kind, Path::new(input).parent(), DEFAULT_FPS)?;
+    let t0 = Instant::now();
+    let (features, weights) = bench_features(&imported, count, samples)?;
+    println!(
+        "{input}: {count} intervals x {samples} samples x {} joints (features in {:.2} s)",
+        features.joints,
+        t0.elapsed().as_secs_f64()
+    );
+    let mut times = Vec::new();
+    let mut last = None;
+    for _ in 0..repeat {
+        let t = Instant::now();
+        let (rows, stats) = neighbors(&features, &weights, k, Search::Pruned { threads });
+        times.push(t.elapsed().as_secs_f64());
+        last = Some((rows, stats));
+    }
+    let (rows, stats) = last.ok_or_else(|| CliError::Failed("no run".into()))?;
+    println!(
+        "pruned, {threads} threads: median {:.3} s over {repeat} runs; {} of {} pairs evaluated ({:.2}%)",
+        median(&mut times),
+        stats.evaluations,
+        stats.pairs,
+        100.0 * stats.evaluations as f64 / stats.pairs.max(1) as f64
+    );
+    if args.has("--check") {
+        let t = Instant::now();
+        let (brute, _) = neighbors(&features, &weights, k, Search::BruteForce);
+        let bt = t.elapsed().as_secs_f64();
+        let same = brute == rows;
+        println!("brute force, 1 thread: {bt:.3} s; identical lists: {same}");
+        if !same {
+            return Err(CliError::Failed(
+                "pruned and brute-force neighbours differ".into(),
+            ));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,301 @@
+//! BVH (Biovision hierarchy, as used by the CMU motion-capture database) import with root
+//! motion. Rotations are Euler angles in degrees applied in the order the `CHANNELS` line
+//! lists them (intrinsic: `Zrotation Yrotation Xrotation` is `Rz * Ry * Rx`). `End Site`s are
+//! not joints. Lengths are converted to metres with a scale guessed from the skeleton's leg
+//! length (see [`unit_scale`]), and the clip is resampled to the requested rate.
+
+use glam::{Quat, Vec3};
+
+use crate::motion::clip::Clip;
+use crate::motion::manifest::ClipManifest;
+use crate::motion::skeleton::{Joint, Skeleton};
+use crate::motion::source::{ImportedClip, ImportedMotion};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Channel {
+    Pos(usize),
+    Rot(usize),
+}
+
+#[derive(Debug)]
+struct BvhJoint {
+    name: String,
+    parent: Option<usize>,
+    offset: Vec3,
+    channels: Vec<Channel>,
+    /// Lowest end point below this joint (for the leg length), relative to it.
+    end_offset: Option<Vec3>,
+}
+
+struct Tokens<'a> {
+    it: std::iter::Peekable<std::str::SplitWhitespace<'a>>,
+    /// Lines consumed so far, approximated by tokens for messages.
+    count: usize,
+}
+
+impl<'a> Tokens<'a> {
+    fn next(&mut self, what: &str) -> crate::Result<&'a str> {
+        self.count += 1;
+        self.it
+            .next()
+            .ok_or_else(|| crate::Error::new(format!("BVH: file ends early, expected {what}")))
+    }
+    fn expect(&mut self, word: &str) -> crate::Result<()> {
+        let t = self.next(word)?;
+        if t.eq_ignore_ascii_case(word) {
+            Ok(())
+        } else {
+            crate::bail!("BVH: expected '{word}', found '{t}' (token {})", self.count)
+        }
+    }
+    fn number(&mut self, what: &str) -> crate::Result<f32> {
+        let t = self.next(what)?;
+        let v: f32 = t.parse().map_err(|_| {
+            crate::Error::new(format!(
+                "BVH: {what}: '{t}' is not a number (token {})",
+                self.count
+            ))
+        })?;
+        if !v.is_finite() {
+            crate::bail!("BVH: {what}: '{t}' is not finite");
+        }
+        Ok(v)
+    }
+}
+
+const MAX_JOINTS: usize = 1024;
+
+pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
+    let mut tk = Tokens {
+        it: text.split_whitespace().peekable(),
+        count: 0,
+    };
+    tk.expect("HIERARCHY")?;
+    let mut joints: Vec<BvhJoint> = Vec::new();
+    let mut stack: Vec<usize> = Vec::new();
+    let mut channel_count = 0usize;
+    // Parse ROOT/JOINT/End Site blocks.
+    let first = tk.next("ROOT")?;
+    if !first.eq_ignore_ascii_case("ROOT") {
+        crate::bail!("BVH: expected 'ROOT', found '{first}'");
+    }
+    let mut pending_name = Some(tk.next("root name")?.to_string());
+    let mut in_end_site = false;
+    let mut end_site_offset = Vec3::ZERO;
+    loop {
+        if let Some(name) = pending_name.take() {
+            tk.expect("{")?;
+            tk.expect("OFFSET")?;
+            let offset = Vec3::new(
+                tk.number("OFFSET x")?,
+                tk.number("OFFSET y")?,
+                tk.number("OFFSET z")?,
+            );
+            tk.expect("CHANNELS")?;
+            let n = tk.number("channel count")?;
+            if !(0.0..=6.0).contains(&n) || n.fract() != 0.0 {
+                crate::bail!("BVH: joint '{name}' has {n} channels (0 to 6 expected)");
+            }
+            let mut channels = Vec::new();
+            for _ in 0..n as usize {
+                let c = tk.next("channel name")?;
+                let axis = match c.chars().next().map(|x| x.to_ascii_uppercase()) {
+                    Some('X') => 0,
+                    Some('Y') => 1,
+                    Some('Z') => 2,
+                    _ => crate::bail!("BVH: joint '{name}': unknown channel '{c}'"),
+                };
+                let lower = c.to_ascii_lowercase();
+                channels.push(if lower.ends_with("position") {
+                    Channel::Pos(axis)
+                } else if lower.ends_with("rotation") {
+                    Channel::Rot(axis)
+                } else {
+                    crate::bail!("BVH: joint '{name}': unknown channel '{c}'")
+                });
+            }
+            channel_count += channels.len();
+            if joints.len() >= MAX_JOINTS {
+                crate::bail!("BVH: more than {MAX_JOINTS} joints");
+            }
+            joints.push(BvhJoint {
+                name,
+                parent: stack.last().copied(),
+                offset,
+                channels,
+                end_offset: None,
+            });
+            stack.push(joints.len() - 1);
+            continue;
+        }
+        let t = tk.next("JOINT, End Site or '}'")?;
+        if t.eq_ignore_ascii_case("JOINT") {
+            if in_end_site {
+                crate::bail!("BVH: JOINT inside an End Site");
+            }
+            pending_name = Some(tk.next("joint name")?.to_string());
+        } else if t.eq_ignore_ascii_case("End") {
+            tk.expect("Site")?;
+            tk.expect("{")?;
+            tk.expect("OFFSET")?;
+            end_site_offset = Vec3::new(
+                tk.number("OFFSET x")?,
+                tk.number("OFFSET y")?,
+                tk.number("OFFSET z")?,
+            );
+            in_end_site = true;
+        } else if t == "}" {
+            if in_end_site {
+                in_end_site = false;
+                if let Some(&j) = stack.last() {
+                    joints[j].end_offset = Some(end_site_offset);
+                }
+                continue;
+            }
+            stack.pop();
+            if stack.is_empty() {
+                break;
+            }
+        } else {
+            crate::bail!("BVH: unexpected '{t}' in the hierarchy (token {})", tk.count);
+        }
+    }
+    tk.expect("MOTION")?;
+    tk.expect("Frames:")?;
+    let frames_in = tk.number("frame count")?;
+    if frames_in < 1.0 || frames_in.fract() != 0.0 || frames_in > 1.0e6 {
+        crate::bail!("BVH: frame count {frames_in} is not a positive whole number");
+    }
+    let frames_in = frames_in as usize;
+    tk.expect("Frame")?;
+    tk.expect("Time:")?;
+    let frame_time = tk.number("frame time")?;
+    if !(frame_time > 0.0 && frame_time < 10.0) {
+        crate::bail!("BVH: frame time {frame_time} s is not positive");
+    }
+    let mut data = Vec::with_capacity(frames_in * channel_count);
+    for f in 0..frames_in {
+        for _ in 0..channel_count {
+            let v = tk
+                .number("motion value")
+                .map_err(|e| e.context(format!("frame {f} of {frames_in}")))?;
+            data.push(v);
+        }
+    }
+
+    let scale = unit_scale(&joints);
+    let notes = vec![format!(
+        "{} joints, {frames_in} frames at {:.1} fps, lengths x {scale} to metres",
+        joints.len(),
+        1.0 / frame_time
+    )];
+    // Local transforms of each source frame.
+    let jc = joints.len();
+    let mut rot_in = Vec::with_capacity(frames_in * jc);
+    let mut pos_in = Vec::with_capacity(frames_in * jc);
+    for f in 0..frames_in {
+        let mut k = f * channel_count;
+        for joint in &joints {
+            let mut pos = joint.offset;
+            let mut rot = Quat::IDENTITY;
+            let mut has_pos = false;
+            for c in &joint.channels {
+                let v = data[k];
+                k += 1;
+                match *c {
+                    Channel::Pos(axis) => {
+                        if !has_pos {
+                            pos = Vec3::ZERO;
+                            has_pos = true;
+                        }
+                        pos[axis] = v;
+                    }
+                    Channel::Rot(axis) => {
+                        let a = v.to_radians();
+                        let q = match axis {
+                            0 => Quat::from_rotation_x(a),
+                            1 => Quat::from_rotation_y(a),
+                            _ => Quat::from_rotation_z(a),
+                        };
+                        rot *= q;
+                    }
+                }
+            }
+            rot_in.push(rot.normalize());
+            pos_in.push(pos * scale);
+        }
+    }
+    let skeleton = Skeleton {
+        joints: joints
+            .iter()
+            .map(|j| Joint {
+                name: j.name.clone(),
+                parent: j.parent,
+                bind_translation: j.offset * scale,
+                bind_rotation: Quat::IDENTITY,
+            })
+            .collect(),
+    };
+    // Resample.
+    let duration = (frames_in - 1) as f32 * frame_time;
+    let frames = (duration * fps).round() as usize + 1;
+    let mut rotations = Vec::with_capacity(frames * jc);
+    let mut translations = Vec::with_capacity(frames * jc);
+    for f in 0..frames {
+        let x = (f as f32 / fps / frame_time).clamp(0.0, (frames_in - 1) as f32);
+        let a = (x.floor() as usize).min(frames_in.saturating_sub(2));
+        let b = (a + 1).min(frames_in - 1);
+        let s = x - a as f32;
+        for j in 0..jc {
+            rotations.push(rot_in[a * jc + j].slerp(rot_in[b * jc + j], s).normalize());
+            translations.push(pos_in[a * jc + j].lerp(pos_in[b * jc + j], s));
+        }
+    }
+    let clip = Clip {
+        name: "take".into(),
+        fps,
+        frames,
+        joint_count: jc,
+        rotations,
+        translations,
+        looping: false,
+    };
+    clip.validate()?;
+    Ok(ImportedMotion {
+        skeleton,
+        clips: vec![ImportedClip {
+            clip,
+            stated: ClipManifest::default(),
+        }],
+        notes,
+    })
+}
+
+/// Metres per file unit, from the leg length (root to the lowest end point in the rest pose,
+/// vertical component): about 0.9 m for an adult. Files in metres (leg 0.5-1.5), centimetres
+/// (50-150), inches (20-60) and the CMU ASF-derived unit (leg 12-20 units of 1/0.45 inch =
+/// 5.644 cm, as in the cgspeed conversion of the CMU database) are recognised; anything else is
+/// taken as metres.
+pub fn unit_scale_for_leg(leg: f32) -> f32 {
+    match leg {
+        l if (0.5..=1.5).contains(&l) => 1.0,
+        l if (50.0..=150.0).contains(&l) => 0.01,
+        l if (12.0..20.0).contains(&l) => 0.0254 / 0.45,
+        l if (20.0..=60.0).contains(&l) => 0.0254,
+        _ => 1.0,
+    }
+}
+
+fn unit_scale(joints: &[BvhJoint]) -> f32 {
+    // Rest-pose positions (no rotation in BVH rest pose).
+    let mut pos = vec![Vec3::ZERO; joints.len()];
+    let mut lowest = 0.0f32;
+    for (i, j) in joints.iter().enumerate() {
+        pos[i] = j.parent.map_or(Vec3::ZERO, |p| pos[p] + j.offset);
+        lowest = lowest.min(pos[i].y);
+        if let Some(e) = j.end_offset {
+            lowest = lowest.min(pos[i].y + e.y);
+        }
+    }
+    unit_scale_for_leg(-lowest)
+}

@@ -1,0 +1,102 @@
+//! The optional import manifest: per-clip facts a file does not carry (speed of an in-place
+//! clip, turn rate, looping, hand-picked interval cut times) and database parameters.
+//! Schema: `docs/schemas/stride-motion-db.schema.json` (`$defs/manifest`).
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+/// What is known about one clip. Every field is optional; what is given wins over what the
+/// file says (glTF `extras`) and over what is inferred.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClipManifest {
+    /// Ground speed, m/s: replaces the root motion with straight motion at this speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+    /// Turn rate, deg/s, positive = left (used with `speed`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turn_rate: Option<f64>,
+    #[serde(default, rename = "loop", skip_serializing_if = "Option::is_none")]
+    pub looping: Option<bool>,
+    /// Interval cut times, seconds, increasing: replaces automatic detection.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cuts: Option<Vec<f64>>,
+    /// Leave the clip out of the database.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub skip: bool,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    #[serde(default)]
+    pub clips: BTreeMap<String, ClipManifest>,
+    /// Use only the clips listed in `clips`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub only_listed: bool,
+    /// Joint weight overrides for equation (1), by joint name.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub joint_weights: BTreeMap<String, f64>,
+    /// Weight of the root position term of equation (1), per metre.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub root_weight: Option<f64>,
+    /// Crossfade duration, seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transition_time: Option<f64>,
+    /// Resampling frame rate, frames per second.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fps: Option<f64>,
+}
+
+impl Manifest {
+    pub fn from_json(text: &str) -> crate::Result<Manifest> {
+        let m: Manifest =
+            serde_json::from_str(text).map_err(|e| crate::Error::new(format!("manifest: {e}")))?;
+        m.validate()?;
+        Ok(m)
+    }
+
+    pub fn validate(&self) -> crate::Result<()> {
+        let finite = |v: Option<f64>, what: &str| -> crate::Result<()> {
+            match v {
+                Some(x) if !x.is_finite() => crate::bail!("manifest: {what} is not a finite number"),
+                _ => Ok(()),
+            }
+        };
+        for (name, c) in &self.clips {
+            finite(c.speed, &format!("clips.{name}.speed"))?;
+            finite(c.turn_rate, &format!("clips.{name}.turn_rate"))?;
+            if let Some(s) = c.speed {
+                if s < 0.0 {
+                    crate::bail!("manifest: clips.{name}.speed {s} is negative");
+                }
+            }
+            if let Some(cuts) = &c.cuts {
+                if cuts.len() < 2 {
+                    crate::bail!("manifest: clips.{name}.cuts needs at least two times (one interval)");
+                }
+                if cuts.iter().any(|t| !t.is_finite() || *t < 0.0) || cuts.windows(2).any(|w| w[1] <= w[0]) {
+                    crate::bail!("manifest: clips.{name}.cuts must be non-negative and strictly increasing");
+                }
+            }
+        }
+        for (name, w) in &self.joint_weights {
+            if !(w.is_finite() && *w >= 0.0) {
+                crate::bail!("manifest: joint_weights.{name} = {w} must be a non-negative number");
+            }
+        }
+        finite(self.root_weight, "root_weight")?;
+        if let Some(t) = self.transition_time {
+            if !(t.is_finite() && (0.0..=5.0).contains(&t)) {
+                crate::bail!("manifest: transition_time {t} must be between 0 and 5 seconds");
+            }
+        }
+        if let Some(f) = self.fps {
+            if !(f.is_finite() && (1.0..=480.0).contains(&f)) {
+                crate::bail!("manifest: fps {f} must be between 1 and 480");
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,77 @@
+//! What an importer hands to the database builder: a skeleton and clips resampled at a fixed
+//! frame rate, plus the per-clip facts the file itself states (glTF animation `extras`).
+
+use super::clip::Clip;
+use super::manifest::ClipManifest;
+use super::skeleton::Skeleton;
+
+/// Default resampling rate, frames per second.
+pub const DEFAULT_FPS: f32 = 30.0;
+
+/// Supported source formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SourceKind {
+    Glb,
+    Gltf,
+    Bvh,
+}
+
+impl SourceKind {
+    /// From a file name's extension (`.glb`, `.gltf`, `.bvh`, any case).
+    pub fn from_path(path: &str) -> crate::Result<SourceKind> {
+        let lower = path.to_ascii_lowercase();
+        if lower.ends_with(".glb") {
+            Ok(SourceKind::Glb)
+        } else if lower.ends_with(".gltf") {
+            Ok(SourceKind::Gltf)
+        } else if lower.ends_with(".bvh") {
+            Ok(SourceKind::Bvh)
+        } else {
+            crate::bail!("{path}: unsupported file type (expected .glb, .gltf or .bvh)")
+        }
+    }
+}
+
+/// One imported clip and what the file says about it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedClip {
+    pub clip: Clip,
+    /// From glTF animation `extras` (`speed`, `turn_rate`, `loop`); empty for BVH.
+    pub stated: ClipManifest,
+}
+
+/// The result of importing one file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedMotion {
+    pub skeleton: Skeleton,
+    pub clips: Vec<ImportedClip>,
+    /// Things worth telling a person (joints dropped, channels ignored), in file order.
+    pub notes: Vec<String>,
+}
+
+/// Imports `bytes` of the given kind. `base_dir` resolves a `.gltf` file's external buffers
+/// (None in the browser, where only embedded data works).
+pub fn import(
+    bytes: &[u8],
+    kind: SourceKind,
+    base_dir: Option<&std::path::Path>,
+    fps: f32,
+) -> crate::Result<ImportedMotion> {
+    if !(fps.is_finite() && (1.0..=480.0).contains(&fps)) {
+        crate::bail!("frame rate {fps} must be between 1 and 480");
+    }
+    let imported = match kind {
+        SourceKind::Glb | SourceKind::Gltf => crate::io::gltf_import::import_gltf(bytes, base_dir, fps)?,
+        SourceKind::Bvh => {
+            let text = std::str::from_utf8(bytes)
+                .map_err(|e| crate::Error::new(format!("BVH: not UTF-8 text: {e}")))?;
+            crate::io::bvh::import_bvh(text, fps)?
+        }
+    };
+    imported.skeleton.validate()?;
+    for c in &imported.clips {
+        c.clip.validate()?;
+    }
+    Ok(imported)
+}
