@@ -2,8 +2,10 @@
 //! out. Errors cross as JavaScript `Error`s carrying the core's message; nothing here panics on
 //! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
 
+mod motion;
 mod world;
 
+pub use motion::RawMotionDb;
 pub use world::RawWorld;
 
 use wasm_bindgen::prelude::*;

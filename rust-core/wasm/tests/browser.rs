@@ -1,7 +1,7 @@
 //! The binding exercised as WebAssembly in headless Chromium (`wasm-pack test --headless --chrome`).
 #![cfg(target_family = "wasm")]
 
-use stride_wasm::RawWorld;
+use stride_wasm::{RawMotionDb, RawWorld};
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -19,4 +19,11 @@ fn world_walks_to_the_goal() {
 fn bad_scene_is_an_error_not_a_panic() {
     let err = RawWorld::new(r#"{"version":1,"agent":{"position":[0,"x"]},"goal":[3,0]}"#);
     assert!(err.is_err());
+}
+
+#[wasm_bindgen_test]
+fn bad_motion_files_are_errors_not_panics() {
+    assert!(RawMotionDb::build(b"glTF\x02\x00\x00\x00", "x.glb", None, 0, 0).is_err());
+    assert!(RawMotionDb::build(b"HIERARCHY\nROOT", "x.bvh", None, 6, 8).is_err());
+    assert!(RawMotionDb::from_json("{\"format\":\"other\"}", b"").is_err());
 }

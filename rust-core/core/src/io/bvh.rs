@@ -299,3 +299,98 @@ fn unit_scale(joints: &[BvhJoint]) -> f32 {
     }
     unit_scale_for_leg(-lowest)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    const TINY: &str = "HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation
+  JOINT LeftUpLeg
+  {
+    OFFSET 10 -5 0
+    CHANNELS 3 Zrotation Yrotation Xrotation
+    End Site
+    {
+      OFFSET 0 -85 0
+    }
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 0.5
+0 95 0 90 0 0 0 0 0
+100 95 0 0 0 0 0 30 0
+";
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn parses_channels_units_and_order() {
+        let m = import_bvh(TINY, 2.0).unwrap();
+        assert_eq!(m.skeleton.len(), 2);
+        let clip = &m.clips[0].clip;
+        // 0.5 s at 2 fps: frames at 0, 0.5 s.
+        assert_eq!(clip.frames, 2);
+        // Leg 90 units (5 + 85) -> centimetres.
+        crate::assert_approx!(clip.translation(1, 0).x, 1.0, 1e-6);
+        crate::assert_approx!(clip.translation(0, 0).y, 0.95, 1e-6);
+        crate::assert_approx!(m.skeleton.joints[1].bind_translation.x, 0.1, 1e-6);
+        // Z then Y then X, intrinsic: Rz(90).
+        assert!(
+            clip.rotation(0, 0)
+                .angle_between(Quat::from_rotation_z(90f32.to_radians()))
+                < 1e-5
+        );
+        assert!(
+            clip.rotation(1, 1)
+                .angle_between(Quat::from_rotation_y(30f32.to_radians()))
+                < 1e-5
+        );
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn truncated_or_broken_text_is_an_error() {
+        for cut in [0, 5, 40, 120, TINY.len() - 8] {
+            assert!(import_bvh(&TINY[..cut], 30.0).is_err(), "cut at {cut}");
+        }
+        let bad = TINY.replace(
+            "Zrotation Yrotation Xrotation\n  JOINT",
+            "Zrotation Yrotation Wrotation\n  JOINT",
+        );
+        assert!(import_bvh(&bad, 30.0)
+            .unwrap_err()
+            .message()
+            .contains("Wrotation"));
+        let nan = TINY.replace("100 95", "nan 95");
+        assert!(import_bvh(&nan, 30.0).is_err());
+    }
+
+    #[cfg(not(target_family = "wasm"))]
+    #[test]
+    fn cmu_131_imports_with_root_motion() {
+        let Some(shared) = crate::test_support::shared_dir() else {
+            return;
+        };
+        let path = shared.join("motion-data/cmu-mocap-131-start-walk-stop/131_01.bvh");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let m = import_bvh(&text, 30.0).unwrap();
+        assert_eq!(m.skeleton.len(), 31);
+        let clip = &m.clips[0].clip;
+        assert_eq!(clip.frames, (993.0f32 / 120.0 * 30.0).round() as usize + 1);
+        // Hips about 0.9 m high; 80 file units of travel = 4.5 m.
+        let y = clip.translation(0, 0).y;
+        assert!((0.7..1.1).contains(&y), "hips at {y} m");
+        let d = clip.translation(clip.frames - 1, 0) - clip.translation(0, 0);
+        let travel = (d.x * d.x + d.z * d.z).sqrt();
+        assert!((2.0..4.0).contains(&travel), "travel {travel} m");
+        for cut in [100, text.len() / 2, text.len() - 20] {
+            assert!(import_bvh(&text[..cut], 30.0).is_err(), "cut at {cut}");
+        }
+    }
+}

@@ -94,13 +94,7 @@ pub fn import_gltf(
         v
     };
     // Roots: skin joints with no skin joint above them. Keep the one with the most joints.
-    let root_of = |j: usize| {
-        ancestors(j)
-            .into_iter()
-            .filter(|&a| in_skin[a])
-            .last()
-            .unwrap_or(j)
-    };
+    let root_of = |j: usize| ancestors(j).into_iter().rev().find(|&a| in_skin[a]).unwrap_or(j);
     let mut tree_size: BTreeMap<usize, usize> = BTreeMap::new();
     for &j in &skin_joints {
         *tree_size.entry(root_of(j)).or_default() += 1;
@@ -510,4 +504,149 @@ fn resample(
     };
     clip.validate()?;
     Ok(clip)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn base64(bytes: &[u8]) -> String {
+        const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        let mut out = String::new();
+        for chunk in bytes.chunks(3) {
+            let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+            let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
+            for i in 0..4 {
+                if i <= chunk.len() {
+                    out.push(A[(n >> (18 - 6 * i) & 63) as usize] as char);
+                } else {
+                    out.push('=');
+                }
+            }
+        }
+        out
+    }
+
+    /// A five-joint biped whose hips rotate with STEP keys and whose left leg translates with
+    /// CUBICSPLINE keys (value 0 -> 0 with out-tangent 1: midpoint value 0.125), as `.gltf`
+    /// JSON with an embedded buffer. `with_skin = false` leaves the skin out.
+    fn tiny_gltf(with_skin: bool) -> String {
+        let mut floats: Vec<f32> = vec![0.0, 1.0]; // times
+        let q = Quat::from_rotation_y(0.5);
+        floats.extend_from_slice(&[0.0, 0.0, 0.0, 1.0, q.x, q.y, q.z, q.w]); // STEP rotations
+                                                                             // CUBICSPLINE: (in, value, out) per key.
+        floats.extend_from_slice(&[0.0, 0.0, 0.0, 0.1, -0.1, 0.0, 1.0, 0.0, 0.0]);
+        floats.extend_from_slice(&[0.0, 0.0, 0.0, 0.1, -0.1, 0.0, 0.0, 0.0, 0.0]);
+        let bytes: Vec<u8> = floats.iter().flat_map(|f| f.to_le_bytes()).collect();
+        let skin = if with_skin {
+            r#","skins":[{"joints":[0,1,2,3,4]}]"#
+        } else {
+            ""
+        };
+        format!(
+            r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],
+            "nodes":[{{"name":"hips","translation":[0,0.9,0],"children":[1,3]}},
+              {{"name":"upperleg.l","translation":[0.1,-0.1,0],"children":[2]}},
+              {{"name":"foot.l","translation":[0,-0.75,0]}},
+              {{"name":"upperleg.r","translation":[-0.1,-0.1,0],"children":[4]}},
+              {{"name":"foot.r","translation":[0,-0.75,0]}}]{skin},
+            "buffers":[{{"byteLength":{len},"uri":"data:application/octet-stream;base64,{data}"}}],
+            "bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":8}},{{"buffer":0,"byteOffset":8,"byteLength":32}},
+              {{"buffer":0,"byteOffset":40,"byteLength":72}}],
+            "accessors":[{{"bufferView":0,"componentType":5126,"count":2,"type":"SCALAR","min":[0],"max":[1]}},
+              {{"bufferView":1,"componentType":5126,"count":2,"type":"VEC4"}},
+              {{"bufferView":2,"componentType":5126,"count":6,"type":"VEC3"}}],
+            "animations":[{{"name":"test","samplers":[{{"input":0,"output":1,"interpolation":"STEP"}},
+                {{"input":0,"output":2,"interpolation":"CUBICSPLINE"}}],
+              "channels":[{{"sampler":0,"target":{{"node":0,"path":"rotation"}}}},
+                {{"sampler":1,"target":{{"node":1,"path":"translation"}}}}]}}]}}"#,
+            len = bytes.len(),
+            data = base64(&bytes)
+        )
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn step_and_cubicspline_are_resampled() {
+        let m = import_gltf(tiny_gltf(true).as_bytes(), None, 30.0).unwrap();
+        assert_eq!(m.skeleton.len(), 5);
+        assert_eq!(m.skeleton.joints[0].name, "hips");
+        let clip = &m.clips[0].clip;
+        assert_eq!((clip.name.as_str(), clip.frames), ("test", 31));
+        // STEP: the first key holds until t = 1.
+        assert!(clip.rotation(15, 0).angle_between(Quat::IDENTITY) < 1e-6);
+        assert!(clip.rotation(30, 0).angle_between(Quat::from_rotation_y(0.5)) < 1e-5);
+        // CUBICSPLINE at s = 0.5: 0.125 * out-tangent * dt.
+        crate::assert_approx!(clip.translation(15, 1).x, 0.1 + 0.125, 1e-6);
+        // Joints without channels keep the rest pose; the root is in world space.
+        crate::assert_approx!(clip.translation(15, 0).y, 0.9, 1e-6);
+        crate::assert_approx!(clip.translation(15, 2).y, -0.75, 1e-6);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn skinless_and_malformed_files_are_refused() {
+        let e = import_gltf(tiny_gltf(false).as_bytes(), None, 30.0).unwrap_err();
+        assert!(e.message().contains("no skin"), "{e}");
+        let text = tiny_gltf(true);
+        for cut in [0, 10, text.len() / 2, text.len() - 3] {
+            let e = import_gltf(&text.as_bytes()[..cut], None, 30.0).unwrap_err();
+            assert!(e.message().contains("glTF"), "{e}");
+        }
+    }
+
+    /// Truncated copies of every real GLB in `../shared`: an error each time, never a panic.
+    #[cfg(not(target_family = "wasm"))]
+    #[test]
+    fn truncated_real_files_give_errors() {
+        let Some(shared) = crate::test_support::shared_dir() else {
+            return;
+        };
+        let dir = shared.join("motion-data");
+        for file in [
+            "kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb",
+            "khronos-cesiumman/CesiumMan.glb",
+            "threejs-robotexpressive/RobotExpressive.glb",
+            "khronos-fox/Fox.glb",
+        ] {
+            let bytes = std::fs::read(dir.join(file)).unwrap();
+            for cut in [12, 20, 100, bytes.len() / 3, bytes.len() / 2, bytes.len() - 1] {
+                let r = import_gltf(&bytes[..cut], None, 30.0);
+                assert!(r.is_err(), "{file} cut at {cut} imported");
+            }
+        }
+    }
+
+    #[cfg(not(target_family = "wasm"))]
+    #[test]
+    fn real_files_import() {
+        let Some(shared) = crate::test_support::shared_dir() else {
+            return;
+        };
+        let dir = shared.join("motion-data");
+        let load = |f: &str| import_gltf(&std::fs::read(dir.join(f)).unwrap(), None, 30.0).unwrap();
+        let kaykit = load("kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb");
+        assert_eq!(kaykit.skeleton.len(), 23);
+        assert_eq!(kaykit.clips.len(), 11);
+        let walk = kaykit.clips.iter().find(|c| c.clip.name == "Walking_A").unwrap();
+        assert_eq!(walk.clip.frames, 33); // 1.0667 s at 30 fps
+                                          // CesiumMan: 19 one-joint animations merged into one clip.
+        let cesium = load("khronos-cesiumman/CesiumMan.glb");
+        assert_eq!(cesium.skeleton.len(), 19);
+        assert_eq!(cesium.clips.len(), 1);
+        assert_eq!(cesium.clips[0].clip.frames, 61);
+        // RobotExpressive: 100x armature scale folded in, so the hips are about 1-2 m high.
+        let robot = load("threejs-robotexpressive/RobotExpressive.glb");
+        assert_eq!(robot.clips.len(), 14);
+        let hips = robot.skeleton.index_of("Hips").unwrap();
+        let y = robot.skeleton.bind_world()[hips].1.y;
+        assert!((0.5..3.0).contains(&y), "hips at {y} m");
+        // The Fox imports as a skeleton; the humanoid check refuses it later.
+        let fox = load("khronos-fox/Fox.glb");
+        assert_eq!(fox.clips.len(), 3);
+        let e = crate::motion::humanoid::HumanoidMap::find(&fox.skeleton).unwrap_err();
+        assert!(e.message().contains("not a humanoid"), "{e}");
+    }
 }

@@ -195,12 +195,15 @@ pub struct IntervalPose {
     pub heading_delta_deg: f64,
 }
 
-/// One frame of a clip's root trajectory.
+/// One frame of a clip's root trajectory, in the project's ground-plane convention
+/// (`docs/conventions.md`): ground `[x, y]` is world `(x, -z)`, headings are measured from +x,
+/// counter-clockwise (left) positive, wrapped to (-180, 180]. A glTF character facing +Z has
+/// heading -90.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RootSample {
-    /// Ground position `[x, y]` = world (x, z), metres.
+    /// Ground position of joint 0, metres.
     pub position: [f64; 2],
-    /// Heading, degrees, 0 = facing +Z, positive = left (continuous, not wrapped).
+    /// Smoothed heading, degrees.
     pub heading_deg: f64,
 }
 
@@ -715,8 +718,9 @@ impl MotionDb {
             .iter()
             .zip(&a.heading)
             .map(|(g, h)| RootSample {
-                position: *g,
-                heading_deg: h.to_degrees(),
+                position: [g[0], -g[1]],
+                // Yaw about +Y from +Z, minus the quarter turn from ground +x to world +Z.
+                heading_deg: super::heading::wrap_pi(h - std::f64::consts::FRAC_PI_2).to_degrees(),
             })
             .collect())
     }
@@ -769,5 +773,237 @@ impl MotionDb {
     /// The per-frame analysis of a clip (ground, heading, feet, contacts).
     pub fn analysis(&self, clip: usize) -> Option<&ClipAnalysis> {
         self.analyses.get(clip)
+    }
+}
+
+#[cfg(all(test, not(target_family = "wasm")))]
+mod tests {
+    use super::*;
+
+    fn shared_file(rel: &str) -> Option<(Vec<u8>, String)> {
+        let dir = crate::test_support::shared_dir()?;
+        let path = dir.join("motion-data").join(rel);
+        Some((std::fs::read(&path).unwrap(), path.to_string_lossy().into_owned()))
+    }
+
+    fn kaykit() -> Option<(MotionDb, BuildReport, Vec<u8>)> {
+        let (bytes, path) = shared_file("kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb")?;
+        let (db, report) = MotionDb::build_from_bytes(&bytes, &path, None, &BuildOptions::default()).unwrap();
+        Some((db, report, bytes))
+    }
+
+    #[test]
+    fn kaykit_walks_and_runs_become_intervals() {
+        let Some((db, report, _)) = kaykit() else { return };
+        assert_eq!(db.source.file, "Rig_Medium_MovementBasic.glb");
+        let names: Vec<&str> = db.clip_info.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(
+            names,
+            ["Running_A", "Running_B", "Walking_A", "Walking_B", "Walking_C"]
+        );
+        assert!(db.intervals.len() >= 10, "{} intervals", db.intervals.len());
+        for it in &db.intervals {
+            assert_eq!(it.neighbors.len(), 6);
+            assert!(
+                it.speed > 0.3 && it.speed < 5.0,
+                "interval {} speed {}",
+                it.id,
+                it.speed
+            );
+            crate::assert_approx!(it.duration, it.end - it.start, 1e-12);
+        }
+        // In-place clips get root motion from the planted feet: no foot-skate in a clip.
+        assert!(db
+            .clip_info
+            .iter()
+            .all(|c| c.root_motion == RootMotionSource::Feet && c.looping));
+        let skate = db.skate_report().unwrap();
+        assert!(
+            skate.clips.iter().all(|s| s.count > 0 && s.mean_mm < 1.0),
+            "{skate:?}"
+        );
+        let jump = report.clips.iter().find(|c| c.name == "Jump_Idle").unwrap();
+        assert!(jump.reason.as_deref().unwrap().contains("no locomotion"));
+    }
+
+    #[test]
+    fn json_round_trip_and_attach() {
+        let Some((db, _, bytes)) = kaykit() else { return };
+        let json = db.to_json();
+        let mut back = MotionDb::from_json(&json).unwrap();
+        assert!(back.clips.is_empty());
+        assert!(back
+            .interval_pose(0, 0.0)
+            .unwrap_err()
+            .message()
+            .contains("attach"));
+        // serde_json reads floats to within an ulp or so, not bit for bit.
+        assert_eq!(back.intervals.len(), db.intervals.len());
+        for (a, b) in back.intervals.iter().zip(&db.intervals) {
+            assert_eq!((a.id, a.clip, a.contact), (b.id, b.clip, b.contact));
+            crate::assert_approx!(a.start, b.start, 1e-12);
+            let ids = |x: &Interval| x.neighbors.iter().map(|n| n.id).collect::<Vec<_>>();
+            assert_eq!(ids(a), ids(b));
+            for (na, nb) in a.neighbors.iter().zip(&b.neighbors) {
+                crate::assert_approx!(na.cost, nb.cost, 1e-12);
+                crate::assert_approx!(na.weight, nb.weight, 1e-12);
+            }
+        }
+        assert_eq!(back.skeleton, db.skeleton);
+        back.attach_source(&bytes, None).unwrap();
+        assert_eq!(back.clips, db.clips);
+        // Pose API: at t = 0 the root is over the start point, heading delta 0; the end of an
+        // interval has moved forward (+Z of the start heading frame) by about speed * duration.
+        let it = &back.intervals[0];
+        let p0 = back.interval_pose(0, 0.0).unwrap();
+        assert_eq!(p0.rotations.len(), back.skeleton.len());
+        assert!(
+            p0.root_position.x.abs() < 0.05 && p0.root_position.z.abs() < 0.05,
+            "{:?}",
+            p0.root_position
+        );
+        crate::assert_approx!(p0.heading_delta_deg, 0.0, 1e-9);
+        let p1 = back.interval_pose(0, it.duration).unwrap();
+        let forward = p1.root_position.z as f64 - p0.root_position.z as f64;
+        crate::assert_approx!(forward, it.speed * it.duration, 0.05);
+        let traj = back.root_trajectory(it.clip).unwrap();
+        assert_eq!(traj.len(), back.clips[it.clip].frames);
+        assert_eq!(back.foot_contacts(it.clip).unwrap().len(), traj.len());
+        assert!(back.interval_pose(999, 0.0).is_err());
+        assert!(back.interval_pose(0, f64::NAN).is_err());
+    }
+
+    /// The schema in docs/ names every field the builder writes, and requires what it must.
+    #[test]
+    fn schema_matches_the_written_document() {
+        let Some((db, _, _)) = kaykit() else { return };
+        let schema_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../docs/schemas/stride-motion-db.schema.json");
+        let schema: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(schema_path).unwrap()).unwrap();
+        let doc: serde_json::Value = serde_json::from_str(&db.to_json()).unwrap();
+        let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+        let props = &schema["properties"];
+        for k in keys(&doc) {
+            assert!(props.get(&k).is_some(), "top-level '{k}' missing from the schema");
+        }
+        for r in schema["required"].as_array().unwrap() {
+            assert!(
+                doc.get(r.as_str().unwrap()).is_some(),
+                "required '{r}' not written"
+            );
+        }
+        let interval_props = &props["intervals"]["items"]["properties"];
+        for k in keys(&doc["intervals"][0]) {
+            assert!(
+                interval_props.get(&k).is_some(),
+                "interval '{k}' missing from the schema"
+            );
+        }
+        let clip_props = &props["clips"]["items"]["properties"];
+        for k in keys(&doc["clips"][0]) {
+            assert!(clip_props.get(&k).is_some(), "clip '{k}' missing from the schema");
+        }
+    }
+
+    #[test]
+    fn loading_rejects_bad_documents() {
+        let Some((db, _, _)) = kaykit() else { return };
+        let good: serde_json::Value = serde_json::from_str(&db.to_json()).unwrap();
+        let check = |edit: &dyn Fn(&mut serde_json::Value), needle: &str| {
+            let mut v = good.clone();
+            edit(&mut v);
+            let e = MotionDb::from_json(&v.to_string()).unwrap_err();
+            assert!(e.message().contains(needle), "expected '{needle}' in: {e}");
+        };
+        check(&|v| v["format"] = "other".into(), "format");
+        check(&|v| v["version"] = 2.into(), "version 2");
+        check(
+            &|v| v["intervals"][0]["neighbors"][0]["id"] = 9999.into(),
+            "out of range",
+        );
+        check(
+            &|v| v["intervals"][1]["neighbors"][0]["id"] = 1.into(),
+            "own neighbour",
+        );
+        check(&|v| v["intervals"][0]["clip"] = 77.into(), "clip 77");
+        check(
+            &|v| v["intervals"][0]["neighbors"][0]["weight"] = "x".into(),
+            "expected f64",
+        );
+        let json = db.to_json();
+        for cut in [0, 1, json.len() / 2, json.len() - 2] {
+            assert!(MotionDb::from_json(&json[..cut]).is_err());
+        }
+    }
+
+    #[test]
+    fn other_shared_files() {
+        let build = |rel: &str| {
+            let (bytes, path) = shared_file(rel)?;
+            Some(MotionDb::build_from_bytes(
+                &bytes,
+                &path,
+                None,
+                &BuildOptions::default(),
+            ))
+        };
+        let Some(fox) = build("khronos-fox/Fox.glb") else {
+            return;
+        };
+        assert!(fox.unwrap_err().message().contains("not a humanoid"));
+        let knight = build("kaykit-character-animations-cc0/Knight.glb")
+            .unwrap()
+            .unwrap_err();
+        assert!(knight.message().contains("no locomotion"), "{knight}");
+        let (cesium, _) = build("khronos-cesiumman/CesiumMan.glb").unwrap().unwrap();
+        assert_eq!(cesium.intervals.len(), 2);
+        let (cmu, _) = build("cmu-mocap-131-start-walk-stop/131_01.bvh")
+            .unwrap()
+            .unwrap();
+        assert!(cmu.intervals.len() >= 8, "{} intervals", cmu.intervals.len());
+        assert!(cmu.intervals.iter().all(|i| i.speed < 2.5));
+        assert_eq!(cmu.clip_info[0].root_motion, RootMotionSource::Clip);
+        let (robot, _) = build("threejs-robotexpressive/RobotExpressive.glb")
+            .unwrap()
+            .unwrap();
+        assert!(robot.clip_info.iter().any(|c| c.name == "Walking"));
+    }
+
+    #[test]
+    fn manifest_speed_cuts_and_skip() {
+        let Some((bytes, path)) = shared_file("kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb")
+        else {
+            return;
+        };
+        let manifest = Manifest::from_json(
+            r#"{"only_listed": true, "transition_time": 0.3, "clips": {
+                "Walking_A": {"speed": 1.2, "turn_rate": 30},
+                "Running_A": {"cuts": [0.0, 0.4, 0.8]},
+                "Walking_B": {"skip": true}}}"#,
+        )
+        .unwrap();
+        let options = BuildOptions {
+            manifest,
+            ..BuildOptions::default()
+        };
+        let (db, report) = MotionDb::build_from_bytes(&bytes, &path, None, &options).unwrap();
+        assert_eq!(db.transition_time, 0.3);
+        let names: Vec<&str> = db.clip_info.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, ["Running_A", "Walking_A"]);
+        let run: Vec<_> = db.intervals.iter().filter(|i| i.clip == 0).collect();
+        assert_eq!(run.len(), 2);
+        assert_eq!((run[0].start, run[0].end), (0.0, 0.4));
+        for it in db.intervals.iter().filter(|i| i.clip == 1) {
+            crate::assert_approx!(it.speed, 1.2, 0.05);
+            crate::assert_approx!(it.turn_rate, 30.0, 3.0);
+        }
+        assert!(report
+            .clips
+            .iter()
+            .any(|c| c.reason.as_deref() == Some("skipped by the manifest")));
+        let bad = Manifest::from_json(r#"{"clips": {"x": {"cuts": [0.5, 0.2]}}}"#).unwrap_err();
+        assert!(bad.message().contains("increasing"));
+        assert!(Manifest::from_json(r#"{"clipz": {}}"#).is_err());
     }
 }

@@ -183,7 +183,7 @@ impl HumanoidMap {
         let name = |j: usize| skeleton.joints[j].name.as_str();
         let foot_y = world[self.left_foot].1.y.min(world[self.right_foot].1.y);
         let leg = world[self.hips].1.y - foot_y;
-        if !(leg > 1e-4) {
+        if leg.is_nan() || leg <= 1e-4 {
             crate::bail!(
                 "not a humanoid skeleton: hips '{}' are not above the feet '{}'/'{}' in the bind pose",
                 name(self.hips),

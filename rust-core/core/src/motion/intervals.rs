@@ -113,7 +113,10 @@ pub fn detect_cuts(analysis: &ClipAnalysis, fps: f32) -> Vec<f64> {
 /// segments starting before `p` are kept, so each step of the cycle appears once.
 pub fn segments(analysis: &ClipAnalysis, fps: f32, cuts: &[f64], period: Option<f64>) -> Vec<Segment> {
     cuts.windows(2)
-        .filter(|w| period.map_or(true, |p| w[0] < p - 1e-9))
+        .filter(|w| match period {
+            Some(p) => w[0] < p - 1e-9,
+            None => true,
+        })
         .map(|w| describe(analysis, fps, w[0], w[1]))
         .collect()
 }

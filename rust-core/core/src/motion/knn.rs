@@ -175,47 +175,71 @@ fn pruned(
             rows_pd[i * pc + p] = column[i];
         }
     }
+    // Rounding in D(i,p) and D(j,p) could make a bound a hair too large: one slack for all.
+    let slack = BOUND_SLACK * rows_pd.iter().copied().fold(0.0, f64::max);
+    let seed_pivots = pc.min(4);
     let results = parallel_map(n, threads, |i| {
         let pi = &rows_pd[i * pc..(i + 1) * pc];
-        let mut bounds: Vec<(f64, usize)> = (0..n)
-            .filter(|&j| j != i)
-            .map(|j| {
-                let pj = &rows_pd[j * pc..(j + 1) * pc];
-                let mut lb = 0.0f64;
-                for (a, b) in pi.iter().zip(pj) {
-                    lb = lb.max((a - b).abs());
-                }
-                // Rounding in D(i,p) and D(j,p) could make the bound a hair too large.
-                let slack = BOUND_SLACK * (pi.iter().zip(pj).map(|(a, b)| a.max(*b)).fold(0.0, f64::max));
-                (lb - slack, j)
-            })
-            .collect();
+        let bound = |j: usize, upto: usize| {
+            let pj = &rows_pd[j * pc..j * pc + upto];
+            let mut lb = 0.0f64;
+            for (a, b) in pi.iter().zip(pj) {
+                let d = (a - b).abs();
+                lb = if d > lb { d } else { lb };
+            }
+            lb - slack
+        };
         let mut best = Best::new(k);
         let mut evals = 0u64;
-        // Visit candidates by increasing bound: sorting a prefix is enough, since the search
-        // stops at the first bound above the K-th cost.
-        let mut start = 0;
-        let mut chunk = (4 * k).max(32);
-        while start < bounds.len() {
-            let end = (start + chunk).min(bounds.len());
-            if end < bounds.len() {
-                bounds[start..]
-                    .select_nth_unstable_by(end - start - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let offer = |j: usize, best: &mut Best, evals: &mut u64| {
+            let worst = best.worst();
+            *evals += 1;
+            let c = interval_cost(features, i, j, w, worst);
+            if c <= worst {
+                best.offer(c, j);
             }
-            bounds[start..end].sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            for &(lb, j) in &bounds[start..end] {
-                let worst = best.worst();
-                if lb > worst {
-                    return (to_neighbors(best), evals);
-                }
-                evals += 1;
-                let c = interval_cost(features, i, j, w, worst);
-                if c <= worst {
-                    best.offer(c, j);
+        };
+        // 1. Seed the K best with the candidates of smallest bound over a few pivots.
+        let mut seeds: Vec<(f64, usize)> = (0..n)
+            .filter(|&j| j != i)
+            .map(|j| (bound(j, seed_pivots), j))
+            .collect();
+        let m = (2 * k).max(8).min(seeds.len());
+        if m > 0 && m < seeds.len() {
+            seeds.select_nth_unstable_by(m - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        }
+        seeds.truncate(m);
+        for &(_, j) in &seeds {
+            offer(j, &mut best, &mut evals);
+        }
+        // 2. Every other candidate whose bound over all pivots does not exceed the K-th cost;
+        //    the bound grows pivot by pivot, so most are rejected after one or two.
+        let worst = best.worst();
+        let mut survivors: Vec<(f64, usize)> = Vec::new();
+        'candidates: for j in 0..n {
+            if j == i || seeds.iter().any(|s| s.1 == j) {
+                continue;
+            }
+            let pj = &rows_pd[j * pc..(j + 1) * pc];
+            let mut lb = 0.0f64;
+            for (a, b) in pi.iter().zip(pj) {
+                let d = (a - b).abs();
+                if d > lb {
+                    lb = d;
+                    if lb - slack > worst {
+                        continue 'candidates;
+                    }
                 }
             }
-            start = end;
-            chunk *= 4;
+            survivors.push((lb - slack, j));
+        }
+        // 3. Exact costs by increasing bound, stopping at the first bound above the K-th cost.
+        survivors.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for &(lb, j) in &survivors {
+            if lb > best.worst() {
+                break;
+            }
+            offer(j, &mut best, &mut evals);
         }
         (to_neighbors(best), evals)
     });
@@ -252,4 +276,107 @@ fn parallel_map<T: Send, F: Fn(usize) -> T + Sync>(n: usize, threads: usize, f: 
         }
     }
     out.into_iter().flatten().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// Deterministic pseudo-random features: `n` intervals that form clusters (as steps of
+    /// similar clips do), so pruning has something to prune and ties are possible.
+    fn features(n: usize, samples: usize, joints: usize) -> IntervalFeatures {
+        let mut f = IntervalFeatures::new(samples, joints);
+        let mut x = 0.5f64;
+        let mut next = || {
+            x = (x * 3.987_654 + 0.123_456).fract();
+            x as f32
+        };
+        for i in 0..n {
+            let cluster = (i % 7) as f32;
+            for _ in 0..samples {
+                f.data.extend_from_slice(&[
+                    (0.1 * cluster + 0.05 * next()) as f64,
+                    0.9,
+                    (0.3 * next()) as f64,
+                ]);
+                for _ in 0..joints {
+                    let q = glam::Quat::from_euler(
+                        glam::EulerRot::XYZ,
+                        0.3 * cluster + 0.2 * next(),
+                        0.2 * next(),
+                        0.1 * next(),
+                    );
+                    let q =
+                        glam::DQuat::from_xyzw(q.x as f64, q.y as f64, q.z as f64, q.w as f64).normalize();
+                    f.data.extend_from_slice(&[q.x, q.y, q.z, q.w]);
+                }
+            }
+        }
+        // Two exact duplicates: equal costs must be ordered by id in both searches.
+        if n > 10 {
+            let copy = f.interval(3).to_vec();
+            let s = f.stride();
+            f.data[10 * s..11 * s].copy_from_slice(&copy);
+        }
+        f
+    }
+
+    fn weights(joints: usize) -> CostWeights {
+        CostWeights {
+            root: 1.0,
+            joints: (0..joints).map(|j| 1.0 / (1.0 + j as f64)).collect(),
+        }
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn pruned_search_equals_brute_force() {
+        let f = features(300, 6, 9);
+        let w = weights(9);
+        let (brute, bs) = neighbors(&f, &w, 6, Search::BruteForce);
+        let (fast, fs) = neighbors(&f, &w, 6, Search::Pruned { threads: 2 });
+        assert_eq!(brute, fast);
+        assert!(
+            fs.evaluations < bs.evaluations,
+            "pruning evaluated {} of {}",
+            fs.evaluations,
+            bs.evaluations
+        );
+        for (i, row) in fast.iter().enumerate() {
+            assert_eq!(row.len(), 6);
+            assert!(row.iter().all(|n| n.id != i), "interval {i} is its own neighbour");
+            assert!(
+                row.windows(2).all(|p| p[0].cost <= p[1].cost),
+                "row {i} not nearest first"
+            );
+            let sum: f64 = row.iter().map(|n| n.weight).sum();
+            crate::assert_approx!(sum, 5.0, 1e-9);
+        }
+        // The duplicate of 3 is 10, at cost 0, and vice versa.
+        assert_eq!(fast[3][0].id, 10);
+        assert_eq!(fast[10][0].id, 3);
+        assert!(fast[3][0].cost < 1e-6, "duplicate costs {}", fast[3][0].cost);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn equation_3_weights() {
+        let w = super::weights(&[1.0, 2.0, 3.0, 4.0]);
+        crate::assert_approx!(w[0], 0.9, 1e-12);
+        crate::assert_approx!(w[3], 0.6, 1e-12);
+        crate::assert_approx!(w.iter().sum::<f64>(), 3.0, 1e-12);
+        // All-zero costs (identical intervals): equal weights, still summing to K - 1.
+        let z = super::weights(&[0.0, 0.0, 0.0]);
+        assert!(z.iter().all(|x| (*x - 2.0 / 3.0).abs() < 1e-12));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn k_is_limited_by_the_interval_count() {
+        let f = features(4, 3, 2);
+        let (rows, _) = neighbors(&f, &weights(2), 6, Search::Pruned { threads: 2 });
+        assert!(rows.iter().all(|r| r.len() == 3));
+    }
 }

@@ -61,8 +61,10 @@ pub fn joint_weights(skeleton: &Skeleton) -> Vec<f64> {
 pub struct IntervalFeatures {
     pub samples: usize,
     pub joints: usize,
-    /// `intervals x samples x (3 + 4 * joints)`.
-    pub data: Vec<f32>,
+    /// `intervals x samples x (3 + 4 * joints)`, f64 so that identical poses cost (almost)
+    /// exactly zero: acos is ill-conditioned next to 1, and f32 unit quaternions are only
+    /// unit to 1e-7, which acos would turn into 5e-4 rad.
+    pub data: Vec<f64>,
 }
 
 impl IntervalFeatures {
@@ -78,7 +80,7 @@ impl IntervalFeatures {
         self.len() == 0
     }
 
-    pub fn interval(&self, i: usize) -> &[f32] {
+    pub fn interval(&self, i: usize) -> &[f64] {
         let s = self.stride();
         &self.data[i * s..(i + 1) * s]
     }
@@ -101,7 +103,7 @@ impl IntervalFeatures {
                 0.0
             };
             let t = start + u * (end - start);
-            let p = frame.root_position(clip.sample_translation(t, 0));
+            let p = frame.root_position(clip.sample_translation(t, 0)).as_dvec3();
             self.data.extend_from_slice(&[p.x, p.y, p.z]);
             for j in 0..self.joints {
                 let mut q = clip.sample_rotation(t, j);
@@ -112,6 +114,7 @@ impl IntervalFeatures {
                 if q.w < 0.0 {
                     q = -q;
                 }
+                let q = glam::DQuat::from_xyzw(q.x as f64, q.y as f64, q.z as f64, q.w as f64).normalize();
                 self.data.extend_from_slice(&[q.x, q.y, q.z, q.w]);
             }
         }
@@ -161,20 +164,17 @@ pub struct CostWeights {
 
 /// Equation (1) for one pose pair, in flattened form.
 #[inline]
-fn pose_cost(a: &[f32], b: &[f32], w: &CostWeights) -> f64 {
-    let dx = a[0] as f64 - b[0] as f64;
-    let dy = a[1] as f64 - b[1] as f64;
-    let dz = a[2] as f64 - b[2] as f64;
+fn pose_cost(a: &[f64], b: &[f64], w: &CostWeights) -> f64 {
+    let dx = a[0] - b[0];
+    let dy = a[1] - b[1];
+    let dz = a[2] - b[2];
     let mut cost = w.root * (dx * dx + dy * dy + dz * dz).sqrt();
     for (j, wj) in w.joints.iter().enumerate() {
         if *wj == 0.0 {
             continue;
         }
         let k = 3 + 4 * j;
-        let dot = a[k] as f64 * b[k] as f64
-            + a[k + 1] as f64 * b[k + 1] as f64
-            + a[k + 2] as f64 * b[k + 2] as f64
-            + a[k + 3] as f64 * b[k + 3] as f64;
+        let dot = a[k] * b[k] + a[k + 1] * b[k + 1] + a[k + 2] * b[k + 2] + a[k + 3] * b[k + 3];
         // |dot| handles q ~ -q; clamping keeps acos defined when rounding pushes |dot| past 1.
         cost += wj * 2.0 * dot.abs().min(1.0).acos();
     }
@@ -197,4 +197,73 @@ pub fn interval_cost(features: &IntervalFeatures, a: usize, b: usize, w: &CostWe
         }
     }
     sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::skeleton::Joint;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn pose(root: [f64; 3], qs: &[Quat]) -> Vec<f64> {
+        let mut v = root.to_vec();
+        for q in qs {
+            v.extend_from_slice(&[q.x as f64, q.y as f64, q.z as f64, q.w as f64]);
+        }
+        v
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn equation_1_terms() {
+        let w = CostWeights {
+            root: 2.0,
+            joints: vec![1.0, 0.5],
+        };
+        let q = Quat::from_rotation_x(0.4);
+        let a = pose([0.0, 1.0, 0.0], &[Quat::IDENTITY, q]);
+        // q and -q are the same rotation: no cost.
+        let b = pose([0.0, 1.0, 0.0], &[Quat::IDENTITY, -q]);
+        crate::assert_approx!(pose_cost(&a, &b, &w), 0.0, 1e-6);
+        // 0.3 m root offset and a 90 degree turn of joint 0.
+        let c = pose(
+            [0.3, 1.0, 0.0],
+            &[Quat::from_rotation_y(std::f32::consts::FRAC_PI_2), q],
+        );
+        crate::assert_approx!(
+            pose_cost(&a, &c, &w),
+            2.0 * 0.3 + std::f64::consts::FRAC_PI_2,
+            1e-5
+        );
+        // Symmetric to the last bit (the neighbour search relies on it).
+        assert_eq!(pose_cost(&a, &c, &w), pose_cost(&c, &a, &w));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn joint_weights_follow_depth_and_length() {
+        let joint = |name: &str, parent: Option<usize>, y: f32| Joint {
+            name: name.into(),
+            parent,
+            bind_translation: Vec3::new(0.0, y, 0.0),
+            bind_rotation: Quat::IDENTITY,
+        };
+        // hips -> thigh (0.4) -> shin (0.4) -> foot (0.1)
+        let sk = Skeleton {
+            joints: vec![
+                joint("hips", None, 1.0),
+                joint("thigh", Some(0), -0.1),
+                joint("shin", Some(1), -0.4),
+                joint("foot", Some(2), -0.4),
+            ],
+        };
+        let w = joint_weights(&sk);
+        crate::assert_approx!(w.iter().sum::<f64>(), 1.0, 1e-12);
+        assert!(w[0] > w[1] && w[1] > w[2] && w[2] > w[3], "{w:?}");
+        // raw = (below + own/2) / (1 + depth): hips 0.9, thigh (0.8 + 0.05)/2, shin 0.6/3, foot 0.2/4
+        let raw = [0.9, 0.425, 0.2, 0.05];
+        let total: f64 = raw.iter().sum();
+        crate::assert_approx!(w[2], 0.2 / total, 1e-6);
+    }
 }
