@@ -13,9 +13,21 @@ USAGE:
 
 COMMANDS:
     sim SCENE.json [--json]     run one scene with the point agent and print the outcome
+    fuzzy eval ENGINE.fll INPUTS.csv            evaluate an FLL engine on every input row (CSV out)
+    fuzzy bench ENGINE.fll INPUTS [--runs N] [--json]   mean nanoseconds per evaluation
+    fuzzy inputs ENGINE.fll [--count N] [--fld] deterministic input rows for eval/bench
+    scene-gen DENSITY [--seed S] [-o FILE]
+                                a seeded random scene: sparse, semi-cluttered or cluttered
+    train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q]
+                                train the animation controller (writes POLICY.curve.csv too)
+    eval-policy DB.json POLICY.json [--json]
+                                score a policy against the random and greedy baselines
+    plot-curve CURVE.csv -o CURVE.svg
+                                draw a learning curve from `stride train` as an SVG
     motion build INPUT -o DB.json    build a motion database from a .glb/.gltf/.bvh file
     motion inspect INPUT        summarize joints, clips, intervals and foot-skate
     motion bench-knn INPUT      time the K-nearest-neighbour search (--intervals 5000)
+    assets [-o DIR]             write the default character DIR/character.glb (public/models)
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -28,6 +40,12 @@ fn main() -> ExitCode {
     };
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
+        "fuzzy" => cmd::fuzzy::run(rest),
+        "scene-gen" => cmd::scene_gen::run(rest),
+        "train" => cmd::train::run(rest),
+        "eval-policy" => cmd::eval_policy::run(rest),
+        "plot-curve" => cmd::plot_curve::run(rest),
+        "assets" => cmd::assets::run(rest),
         "motion" => cmd::motion::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");

@@ -2,10 +2,14 @@
 //! out. Errors cross as JavaScript `Error`s carrying the core's message; nothing here panics on
 //! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
 
+mod fuzzy;
 mod motion;
+mod policy;
 mod world;
 
+pub use fuzzy::RawEngine;
 pub use motion::RawMotionDb;
+pub use policy::{RawPolicy, RawTrainer};
 pub use world::RawWorld;
 
 use wasm_bindgen::prelude::*;

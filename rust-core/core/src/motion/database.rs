@@ -57,9 +57,6 @@ pub struct Interval {
     /// Start and end in seconds within the clip.
     pub start: f64,
     pub end: f64,
-    /// `end - start`, seconds.
-    #[serde(default)]
-    pub duration: f64,
     pub contact: ContactPhase,
     /// Mean ground speed over the interval, m/s.
     pub speed: f64,
@@ -113,6 +110,7 @@ pub struct ClipInfo {
 pub struct MotionDb {
     pub format: String,
     pub version: u32,
+    #[serde(default)]
     pub source: SourceInfo,
     /// The manifest the database was built with (needed to rebuild the same clips).
     #[serde(default)]
@@ -121,7 +119,7 @@ pub struct MotionDb {
     /// Clip samples, index = [`Interval::clip`]. Not serialized: see [`MotionDb::attach_source`].
     #[serde(skip)]
     pub clips: Vec<Clip>,
-    #[serde(rename = "clips")]
+    #[serde(rename = "clips", default)]
     pub clip_info: Vec<ClipInfo>,
     pub k: usize,
     /// Normalized-time samples per interval used by equation (2).
@@ -129,12 +127,51 @@ pub struct MotionDb {
     /// Crossfade duration between two intervals, seconds.
     pub transition_time: f64,
     /// Equation (1) weight of the root position term, per metre.
+    #[serde(default = "default_root_weight")]
     pub root_weight: f64,
-    /// Equation (1) joint weights, one per skeleton joint.
+    /// Equation (1) joint weights, one per skeleton joint (empty: not recorded).
+    #[serde(default)]
     pub joint_weights: Vec<f64>,
     pub intervals: Vec<Interval>,
+    /// Per-frame analysis of each clip, filled with the clips.
     #[serde(skip)]
-    analyses: Vec<ClipAnalysis>,
+    pub analyses: Vec<ClipAnalysis>,
+}
+
+fn default_root_weight() -> f64 {
+    DEFAULT_ROOT_WEIGHT
+}
+
+impl Default for SourceInfo {
+    fn default() -> Self {
+        SourceInfo {
+            file: String::new(),
+            kind: SourceKind::Glb,
+            fps: DEFAULT_FPS,
+        }
+    }
+}
+
+impl Default for MotionDb {
+    /// An empty database of the current format (for code that assembles one by hand).
+    fn default() -> Self {
+        MotionDb {
+            format: MOTION_DB_FORMAT.into(),
+            version: MOTION_DB_VERSION,
+            source: SourceInfo::default(),
+            manifest: Manifest::default(),
+            skeleton: Skeleton { joints: Vec::new() },
+            clips: Vec::new(),
+            clip_info: Vec::new(),
+            k: DEFAULT_K,
+            samples: DEFAULT_SAMPLES,
+            transition_time: DEFAULT_TRANSITION_TIME,
+            root_weight: DEFAULT_ROOT_WEIGHT,
+            joint_weights: Vec::new(),
+            intervals: Vec::new(),
+            analyses: Vec::new(),
+        }
+    }
 }
 
 /// Options of [`MotionDb::build`].
@@ -271,16 +308,20 @@ pub(crate) fn prepare(
         let mut clip = ic.clip.clone();
         clip.looping = looping;
         let duration = clip.duration() as f64;
-        let root_motion = if let Some(speed) = facts.speed {
+        // A clip's own root motion wins; a given speed only drives clips that stay in place.
+        let root_motion = if !is_in_place(&clip) {
+            RootMotionSource::Clip
+        } else if let Some(speed) = facts
+            .speed
+            .filter(|s| *s > 0.0 || facts.turn_rate.is_some_and(|t| t != 0.0))
+        {
             let raw = ClipAnalysis::new(skeleton, map, &clip);
             let h0 = raw.heading.first().copied().unwrap_or(0.0) as f32;
             clip = apply_speed(&clip, h0, speed, facts.turn_rate.unwrap_or(0.0));
             RootMotionSource::Given
-        } else if is_in_place(&clip) {
+        } else {
             clip = infer_from_feet(skeleton, map, &clip);
             RootMotionSource::Feet
-        } else {
-            RootMotionSource::Clip
         };
         if looping {
             clip = clip.unrolled_twice();
@@ -365,7 +406,7 @@ impl MotionDb {
                     segments(&p.analysis, fps, cuts, None)
                 }
                 None => {
-                    let cuts = detect_cuts(&p.analysis, fps);
+                    let cuts = detect_cuts(&p.analysis, fps, p.info.looping);
                     let period = p.info.looping.then_some(p.info.duration);
                     segments(&p.analysis, fps, &cuts, period)
                         .into_iter()
@@ -394,7 +435,6 @@ impl MotionDb {
                     clip: clip_index,
                     start: s.start,
                     end: s.end,
-                    duration: s.end - s.start,
                     contact: s.contact,
                     speed: s.speed,
                     turn_rate: s.turn_rate,
@@ -514,7 +554,7 @@ impl MotionDb {
             .validate()
             .map_err(|e| e.context("motion database: skeleton"))?;
         let n = self.intervals.len();
-        if self.joint_weights.len() != self.skeleton.len() {
+        if !self.joint_weights.is_empty() && self.joint_weights.len() != self.skeleton.len() {
             crate::bail!(
                 "motion database: {} joint weights for {} joints",
                 self.joint_weights.len(),
@@ -563,14 +603,7 @@ impl MotionDb {
                 );
             };
             let clip_len = (info.frames.saturating_sub(1)) as f64 / info.fps as f64;
-            let nums = [
-                it.start,
-                it.end,
-                it.speed,
-                it.turn_rate,
-                it.heading_change,
-                it.duration,
-            ];
+            let nums = [it.start, it.end, it.speed, it.turn_rate, it.heading_change];
             if nums.iter().any(|x| !x.is_finite()) {
                 crate::bail!("{place}: a number is not finite");
             }
@@ -792,6 +825,33 @@ mod tests {
         Some((db, report, bytes))
     }
 
+    /// `public/motion/default-db.json` is what `stride motion build public/models/character.glb`
+    /// writes today, and the default character yields at least the paper's 46 intervals.
+    #[test]
+    fn default_db_is_current() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let (Ok(glb), Ok(json)) = (
+            std::fs::read(root.join("public/models/character.glb")),
+            std::fs::read_to_string(root.join("public/motion/default-db.json")),
+        ) else {
+            eprintln!("skipping: the default character or database is absent");
+            return;
+        };
+        let (db, _) =
+            MotionDb::build_from_bytes(&glb, "character.glb", None, &BuildOptions::default()).unwrap();
+        assert!(db.intervals.len() >= 46, "{} intervals", db.intervals.len());
+        assert!(
+            db.to_json() + "\n" == json,
+            "public/motion/default-db.json is stale: regenerate it with \
+             `stride motion build public/models/character.glb -o public/motion/default-db.json` (docs/motion.md)"
+        );
+        let loaded = MotionDb::load(&json, &glb).unwrap();
+        assert!(
+            loaded.intervals.iter().any(|i| i.turn_rate > 20.0)
+                && loaded.intervals.iter().any(|i| i.speed > 5.0)
+        );
+    }
+
     #[test]
     fn kaykit_walks_and_runs_become_intervals() {
         let Some((db, report, _)) = kaykit() else { return };
@@ -810,7 +870,6 @@ mod tests {
                 it.id,
                 it.speed
             );
-            crate::assert_approx!(it.duration, it.end - it.start, 1e-12);
         }
         // In-place clips get root motion from the planted feet: no foot-skate in a clip.
         assert!(db
@@ -863,9 +922,9 @@ mod tests {
             p0.root_position
         );
         crate::assert_approx!(p0.heading_delta_deg, 0.0, 1e-9);
-        let p1 = back.interval_pose(0, it.duration).unwrap();
+        let p1 = back.interval_pose(0, it.duration()).unwrap();
         let forward = p1.root_position.z as f64 - p0.root_position.z as f64;
-        crate::assert_approx!(forward, it.speed * it.duration, 0.05);
+        crate::assert_approx!(forward, it.speed * it.duration(), 0.05);
         let traj = back.root_trajectory(it.clip).unwrap();
         assert_eq!(traj.len(), back.clips[it.clip].frames);
         assert_eq!(back.foot_contacts(it.clip).unwrap().len(), traj.len());

@@ -73,14 +73,15 @@ pub fn describe(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64) -> Segm
 
 /// Cut times (seconds) at foot plants. `period` is the original clip length for a clip that
 /// was unrolled to two cycles: only intervals starting in the first cycle are kept.
-pub fn detect_cuts(analysis: &ClipAnalysis, fps: f32) -> Vec<f64> {
+/// For a looping clip only touch-downs cut: its first and last frames are not a start or a stop.
+pub fn detect_cuts(analysis: &ClipAnalysis, fps: f32, looping: bool) -> Vec<f64> {
     let n = analysis.frames();
     if n < 2 {
         return Vec::new();
     }
     let c = &analysis.contacts;
     let mut frames: Vec<usize> = Vec::new();
-    if c[0][LEFT] && c[0][RIGHT] {
+    if !looping && c[0][LEFT] && c[0][RIGHT] {
         frames.push(0);
     }
     for f in 1..n {
@@ -88,7 +89,7 @@ pub fn detect_cuts(analysis: &ClipAnalysis, fps: f32) -> Vec<f64> {
             frames.push(f);
         }
     }
-    if c[n - 1][LEFT] && c[n - 1][RIGHT] && frames.last() != Some(&(n - 1)) {
+    if !looping && c[n - 1][LEFT] && c[n - 1][RIGHT] && frames.last() != Some(&(n - 1)) {
         frames.push(n - 1);
     }
     // Merge cuts that are too close: keep the earlier one.

@@ -15,3 +15,4 @@ pub mod root_motion;
 pub mod similarity;
 pub mod skeleton;
 pub mod source;
+pub mod synth;
