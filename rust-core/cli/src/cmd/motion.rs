@@ -175,8 +175,14 @@ fn summary(db: &MotionDb, report: Option<&stride_core::motion::database::BuildRe
     let t = skate.transitions;
     let _ = writeln!(
         s,
-        "transition foot-skate: {:.2} mm/frame mean, {:.2} max over {} transitions with a shared planted foot",
+        "transition foot-skate (end of A -> start of neighbour B): {:.2} mm/frame mean, {:.2} max over {} transitions with a shared planted foot",
         t.mean_mm, t.max_mm, t.count
+    );
+    let p = skate.phase_matched;
+    let _ = writeln!(
+        s,
+        "transition foot-skate (end of A -> B's successor in its clip): {:.2} mm/frame mean, {:.2} max over {}",
+        p.mean_mm, p.max_mm, p.count
     );
     Ok(s)
 }

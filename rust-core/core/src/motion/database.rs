@@ -249,7 +249,12 @@ pub struct RootSample {
 pub struct SkateReport {
     /// One per clip (over the clip's intervals).
     pub clips: Vec<SkateStats>,
+    /// From the end of A to the start of each neighbour B. Eq. (2) neighbours start in the
+    /// phase A starts in, so this is a one-step phase jump.
     pub transitions: SkateStats,
+    /// From the end of A to the start of B's successor in B's clip (switching into the
+    /// neighbour's motion at the phase where A ends), where B has one.
+    pub phase_matched: SkateStats,
 }
 
 /// Whether the first and last frames match (a loop): every joint's local rotation within
@@ -772,6 +777,22 @@ impl MotionDb {
             })
     }
 
+    /// The interval that follows `id` in its own clip (starting where `id` ends, wrapping a
+    /// loop's second cycle back to the first), if any.
+    pub fn successor(&self, id: usize) -> Option<usize> {
+        let it = self.intervals.get(id)?;
+        let info = self.clip_info.get(it.clip)?;
+        let tolerance = 0.5 / info.fps as f64;
+        let mut targets = vec![it.end];
+        if info.looping {
+            targets.push(it.end - info.duration);
+        }
+        self.intervals
+            .iter()
+            .find(|j| j.clip == it.clip && targets.iter().any(|t| (j.start - t).abs() < tolerance))
+            .map(|j| j.id)
+    }
+
     /// Foot-skate of every clip (over its intervals) and of every stored transition.
     pub fn skate_report(&self) -> crate::Result<SkateReport> {
         self.require_clips()?;
@@ -784,22 +805,27 @@ impl MotionDb {
                 it.end,
             ));
         }
+        let slide = |from: &Interval, to: &Interval| {
+            transition_slide(
+                (&self.clips[from.clip], &self.analyses[from.clip], from.end),
+                (&self.clips[to.clip], &self.analyses[to.clip], to.start),
+                self.transition_time,
+            )
+        };
         let mut transitions = Vec::new();
+        let mut phase_matched = Vec::new();
         for it in &self.intervals {
             for nb in &it.neighbors {
-                let to = &self.intervals[nb.id];
-                if let Some(s) = transition_slide(
-                    (&self.clips[it.clip], &self.analyses[it.clip], it.end),
-                    (&self.clips[to.clip], &self.analyses[to.clip], to.start),
-                    self.transition_time,
-                ) {
-                    transitions.push(s);
+                transitions.extend(slide(it, &self.intervals[nb.id]));
+                if let Some(next) = self.successor(nb.id) {
+                    phase_matched.extend(slide(it, &self.intervals[next]));
                 }
             }
         }
         Ok(SkateReport {
             clips: per_clip.iter().map(|v| SkateStats::from_values(v)).collect(),
             transitions: SkateStats::from_values(&transitions),
+            phase_matched: SkateStats::from_values(&phase_matched),
         })
     }
 
@@ -881,6 +907,15 @@ mod tests {
             skate.clips.iter().all(|s| s.count > 0 && s.mean_mm < 1.0),
             "{skate:?}"
         );
+        // Walking_A's two steps follow each other around the loop.
+        let walk: Vec<usize> = db
+            .intervals
+            .iter()
+            .filter(|i| i.clip == 2)
+            .map(|i| i.id)
+            .collect();
+        assert_eq!(db.successor(walk[0]), Some(walk[1]));
+        assert_eq!(db.successor(walk[1]), Some(walk[0]));
         let jump = report.clips.iter().find(|c| c.name == "Jump_Idle").unwrap();
         assert!(jump.reason.as_deref().unwrap().contains("no locomotion"));
     }
