@@ -12,7 +12,8 @@ USAGE:
     stride <COMMAND> [ARGS]
 
 COMMANDS:
-    sim SCENE.json [--json]     run one scene with the point agent and print the outcome
+    sim SCENE.json [--json]     walk the default character through a scene (fuzzy planner + RL policy)
+    experiment [--runs N] [--seed S] -o DIR   the paper's experiments: results.json and report.md
     fuzzy eval ENGINE.fll INPUTS.csv            evaluate an FLL engine on every input row (CSV out)
     fuzzy bench ENGINE.fll INPUTS [--runs N] [--json]   mean nanoseconds per evaluation
     fuzzy inputs ENGINE.fll [--count N] [--fld] deterministic input rows for eval/bench
@@ -44,6 +45,7 @@ fn main() -> ExitCode {
     };
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
+        "experiment" => cmd::experiment::run(rest),
         "fuzzy" => cmd::fuzzy::run(rest),
         "scene-gen" => cmd::scene_gen::run(rest),
         "train" => cmd::train::run(rest),

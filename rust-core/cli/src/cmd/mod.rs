@@ -1,8 +1,10 @@
 //! One module per subcommand.
 
 pub mod args;
+pub mod defaults;
 pub mod assets;
 pub mod eval_policy;
+pub mod experiment;
 pub mod fuzzy;
 pub mod motion;
 pub mod perception_bench;

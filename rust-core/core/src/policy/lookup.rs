@@ -235,6 +235,11 @@ impl PolicyLookup {
         Some(self.neighbor_ids[interval][action])
     }
 
+    /// Sampled states over all tables (each holds one Q-value per neighbour).
+    pub fn table_entries(&self) -> usize {
+        self.states.len()
+    }
+
     /// The Q-value of action `action` (index into the interval's neighbour list) at the
     /// sampled state with flat index `state` (as [`Self::nearest_state`] returns it).
     pub fn q_value(&self, state: usize, action: usize) -> Option<f64> {

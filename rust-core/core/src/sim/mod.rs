@@ -1,5 +1,12 @@
 //! Scenes and the simulation of agents walking through them.
 
+pub mod agent_grid;
+pub mod animation_player;
+pub mod character;
+pub mod clip_track;
+pub mod experiment;
+pub mod outcome;
+pub mod point_agent_world;
 pub mod rng;
 pub mod scene;
 pub mod scene_gen;

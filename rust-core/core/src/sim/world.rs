@@ -1,136 +1,556 @@
-//! The simulated world. For now a point agent that turns towards the goal and walks there,
-//! the thin slice that proves the pipeline Rust -> WebAssembly -> three.js; the planner and the
-//! animation controller replace its steering.
+//! The simulated world: agents walking through a scene, each steered by the layered fuzzy
+//! planner and animated by the learned interval policy (paper §3, Fig. 1).
+//!
+//! One fixed time step for everything. Each agent plays its interval; at the interval's end the
+//! planner reads the scene and gives a command (turn, speed), the policy picks the next of the
+//! interval's K neighbours, and the two cross-fade. Root motion comes from the blend, so the
+//! trajectory and the feet measured are the ones drawn. Same scene, same walk: no clock, no
+//! unordered iteration, no randomness outside the scene's seed.
 
-use glam::DVec2;
+use std::sync::Arc;
 
+use glam::{DVec2, Quat, Vec3};
+
+use super::agent_grid::AgentGrid;
+use super::animation_player::AnimationPlayer;
+use super::character::Character;
+use super::outcome::{AgentMetrics, Outcome};
 use super::scene::Scene;
+use crate::geometry::perception::{perceive_into, Perception, PerceptionSettings, Sighting, Viewer};
+use crate::geometry::shape::Shape;
+use crate::geometry::spatial_grid::SpatialGrid;
+use crate::planner::fuzzy_planner::{Command, FuzzyPlanner};
+use crate::policy::mdp::TaskState;
 
-/// Walking speed of the point agent, m/s.
-const WALK_SPEED: f64 = 1.3;
-/// Largest turn rate of the point agent, deg/s.
-const MAX_TURN_RATE_DEG: f64 = 180.0;
-/// The goal counts as reached within this distance, m.
-const GOAL_RADIUS: f64 = 0.3;
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimSettings {
+    /// The fixed time step, s.
+    pub dt: f64,
+    pub goal_radius_m: f64,
+    pub agent_radius_m: f64,
+    pub time_limit_s: f64,
+    /// An agent whose best distance to its goal has not shrunk by `stuck_progress_m` within
+    /// this long is stuck.
+    pub stuck_after_s: f64,
+    pub stuck_progress_m: f64,
+    /// Measure foot-skate (forward kinematics of both legs every step).
+    pub measure_feet: bool,
+    /// Record `[t, x, y, heading_deg]` of every agent every `trajectory_every` steps (0: never).
+    pub trajectory_every: u32,
+    /// Added to the agent's radius in what the planner perceives, m: a character turns far
+    /// more slowly than the point agent the planner's sets were tuned on (its clips turn at
+    /// 60 deg/s at most), so it must start avoiding earlier. Collisions use the true radius.
+    pub planning_margin_m: f64,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        SimSettings {
+            dt: 1.0 / 60.0,
+            goal_radius_m: 0.5,
+            agent_radius_m: 0.3,
+            time_limit_s: 120.0,
+            stuck_after_s: 15.0,
+            stuck_progress_m: 0.5,
+            measure_feet: true,
+            trajectory_every: 6,
+            planning_margin_m: 0.5,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct Agent {
+    pub position: DVec2,
+    /// Radians from +x, positive = left.
+    pub heading: f64,
+    pub goal: DVec2,
+    player: AnimationPlayer,
+    planner: FuzzyPlanner,
+    perception: Perception,
+    command: Command,
+    outcome: Option<Outcome>,
+    pub metrics: AgentMetrics,
+    best_goal_distance: f64,
+    last_progress_time: f64,
+    feet: Option<[DVec2; 2]>,
+    pub trajectory: Vec<[f64; 4]>,
+    /// Every decision `[t, x, y, heading_deg, command turn_deg, command speed_mps, chosen
+    /// interval, its speed m/s, its turn rate deg/s]`, kept while trajectories are recorded.
+    pub decisions: Vec<[f64; 9]>,
+    last_decision: Option<Decision>,
+}
+
+/// The animation controller's last choice: from which interval, in which task state, what.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    pub from: usize,
+    pub state: TaskState,
+    /// Index of the policy's nearest sampled state (for its Q-values), if the table has one.
+    pub policy_state: Option<usize>,
+    pub chosen: usize,
+}
+
+impl Agent {
+    pub fn outcome(&self) -> Option<Outcome> {
+        self.outcome
+    }
+
+    pub fn command(&self) -> Command {
+        self.command
+    }
+
+    pub fn player(&self) -> &AnimationPlayer {
+        &self.player
+    }
+
+    pub fn planner(&self) -> &FuzzyPlanner {
+        &self.planner
+    }
+
+    pub fn perception(&self) -> &Perception {
+        &self.perception
+    }
+
+    pub fn heading_deg(&self) -> f64 {
+        self.heading.to_degrees()
+    }
+
+    pub fn last_decision(&self) -> Option<Decision> {
+        self.last_decision
+    }
+}
 
 #[derive(Debug, Clone)]
 pub struct World {
     scene: Scene,
-    position: DVec2,
-    heading_rad: f64,
+    character: Arc<Character>,
+    settings: SimSettings,
+    perception_settings: PerceptionSettings,
+    obstacles: Vec<Shape>,
+    grid: SpatialGrid,
+    agents: Vec<Agent>,
+    agent_grid: AgentGrid,
+    positions: Vec<DVec2>,
     time: f64,
-    reached: bool,
+    steps: u64,
+    pose_buffer: Vec<Quat>,
+    near_buffer: Vec<usize>,
 }
 
+/// How far around an agent the every-step contact check looks, m (the minimum clearance
+/// metric is only exact below this).
+const CLEARANCE_RANGE_M: f64 = 2.0;
+
 impl World {
-    pub fn new(scene: Scene) -> World {
-        let position = DVec2::from(scene.agent.position);
-        let heading_rad = scene.agent.heading_deg.to_radians();
-        World {
-            scene,
-            position,
-            heading_rad,
-            time: 0.0,
-            reached: false,
+    /// Builds the world; `planner` is cloned for every agent (each keeps its own hysteresis).
+    pub fn new(scene: Scene, character: Arc<Character>, planner: &FuzzyPlanner, settings: SimSettings) -> crate::Result<World> {
+        scene.validate()?;
+        let obstacles = scene
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Shape::from_obstacle(o).map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
+            .collect::<crate::Result<Vec<_>>>()?;
+        let grid = SpatialGrid::new(&obstacles, 2.0);
+        let mut perception_settings = PerceptionSettings { agent_radius: settings.agent_radius_m, ..PerceptionSettings::default() };
+        if let Some(p) = &scene.planner {
+            if let Some(r) = p.sector_half_angle_deg {
+                perception_settings.sector_half_angle_deg = r;
+            }
+            if let Some(r) = p.sensing_range {
+                perception_settings.sensing_range = r;
+            }
+            if let Some(r) = p.agent_radius {
+                perception_settings.agent_radius = r;
+            }
         }
+        let mut settings = settings;
+        settings.agent_radius_m = perception_settings.agent_radius;
+        let mut starts = vec![(DVec2::from(scene.agent.position), scene.agent.heading_deg, DVec2::from(scene.goal))];
+        starts.extend(scene.agents.iter().map(|a| (DVec2::from(a.position), a.heading_deg, DVec2::from(a.goal))));
+        let agents = starts
+            .into_iter()
+            .map(|(position, heading_deg, goal)| {
+                let mut planner = planner.clone();
+                planner.reset();
+                Agent {
+                    position,
+                    heading: heading_deg.to_radians(),
+                    goal,
+                    player: AnimationPlayer::new(character.start_interval(), character.db.transition_time),
+                    planner,
+                    perception: Perception::default(),
+                    command: Command::default(),
+                    outcome: None,
+                    metrics: AgentMetrics::new(),
+                    best_goal_distance: (goal - position).length(),
+                    last_progress_time: 0.0,
+                    feet: None,
+                    trajectory: Vec::new(),
+                    decisions: Vec::new(),
+                    last_decision: None,
+                }
+            })
+            .collect();
+        let pose_buffer = vec![Quat::IDENTITY; character.joint_count()];
+        let mut world = World {
+            scene,
+            character,
+            settings,
+            perception_settings,
+            obstacles,
+            grid,
+            agents,
+            agent_grid: AgentGrid::default(),
+            positions: Vec::new(),
+            time: 0.0,
+            steps: 0,
+            pose_buffer,
+            near_buffer: Vec::new(),
+        };
+        world.record_trajectories();
+        Ok(world)
     }
 
     pub fn scene(&self) -> &Scene {
         &self.scene
     }
 
-    pub fn set_goal(&mut self, goal: [f64; 2]) {
-        self.scene.goal = goal;
-        self.reached = false;
+    pub fn character(&self) -> &Character {
+        &self.character
     }
 
-    /// Advances by `dt` seconds (non-finite or negative steps are ignored).
-    pub fn step(&mut self, dt: f64) {
-        if !(dt.is_finite() && dt > 0.0) || self.reached {
-            return;
-        }
-        let to_goal = DVec2::from(self.scene.goal) - self.position;
-        if to_goal.length() <= GOAL_RADIUS {
-            self.reached = true;
-            return;
-        }
-        let desired = to_goal.y.atan2(to_goal.x);
-        let error = wrap_angle(desired - self.heading_rad);
-        let max_turn = MAX_TURN_RATE_DEG.to_radians() * dt;
-        self.heading_rad = wrap_angle(self.heading_rad + error.clamp(-max_turn, max_turn));
-        let forward = DVec2::new(self.heading_rad.cos(), self.heading_rad.sin());
-        self.position += forward * (WALK_SPEED * dt).min(to_goal.length());
-        self.time += dt;
+    pub fn settings(&self) -> &SimSettings {
+        &self.settings
     }
 
-    pub fn position(&self) -> [f64; 2] {
-        self.position.into()
+    pub fn agents(&self) -> &[Agent] {
+        &self.agents
     }
 
-    pub fn heading_deg(&self) -> f64 {
-        self.heading_rad.to_degrees()
+    pub fn obstacles(&self) -> &[Shape] {
+        &self.obstacles
     }
 
     pub fn time(&self) -> f64 {
         self.time
     }
 
-    pub fn reached(&self) -> bool {
-        self.reached
+    /// Whether every agent has an outcome.
+    pub fn finished(&self) -> bool {
+        self.agents.iter().all(|a| a.outcome.is_some())
+    }
+
+    /// Moves agent `i`'s goal; a finished agent sets off again.
+    pub fn set_goal(&mut self, i: usize, goal: [f64; 2]) {
+        if let Some(a) = self.agents.get_mut(i) {
+            if !(goal[0].is_finite() && goal[1].is_finite()) {
+                return;
+            }
+            a.goal = DVec2::from(goal);
+            if a.outcome == Some(Outcome::Reached) || a.outcome == Some(Outcome::Stuck) || a.outcome == Some(Outcome::Timeout) {
+                a.outcome = None;
+            }
+            a.best_goal_distance = (a.goal - a.position).length();
+            a.last_progress_time = self.time;
+            if i == 0 {
+                self.scene.goal = goal;
+            }
+        }
+    }
+
+    /// Replaces the static obstacles while the agents keep walking (the page's editor).
+    pub fn set_obstacles(&mut self, obstacles: Vec<super::scene::Obstacle>) -> crate::Result<()> {
+        let mut scene = self.scene.clone();
+        scene.obstacles = obstacles;
+        scene.validate()?;
+        let shapes = scene
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Shape::from_obstacle(o).map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
+            .collect::<crate::Result<Vec<_>>>()?;
+        self.grid = SpatialGrid::new(&shapes, 2.0);
+        self.obstacles = shapes;
+        self.scene = scene;
+        Ok(())
+    }
+
+    /// Agent `i`'s measurements and what its planner and animation controller last did.
+    pub fn report(&self, i: usize) -> Option<serde_json::Value> {
+        let a = self.agents.get(i)?;
+        let db = &self.character.db;
+        let m = &a.metrics;
+        let playing = a.player.current();
+        let decision = a.last_decision.map(|d| {
+            let neighbors: Vec<serde_json::Value> = db.intervals[d.from]
+                .neighbors
+                .iter()
+                .enumerate()
+                .map(|(k, n)| {
+                    let q = d.policy_state.and_then(|s| self.character.policy.q_value(s, k));
+                    serde_json::json!({ "id": n.id, "cost": n.cost, "weight": n.weight, "q": q })
+                })
+                .collect();
+            serde_json::json!({
+                "from": d.from,
+                "chosen": d.chosen,
+                "speed_error_mps": d.state.speed_error_mps,
+                "heading_error_deg": d.state.heading_error_deg,
+                "neighbors": neighbors,
+            })
+        });
+        let trace = a.planner.trace();
+        let engine = a.planner.engine();
+        let inputs: Vec<f64> = (0..engine.input_count()).map(|k| engine.input_value(k)).collect();
+        Some(serde_json::json!({
+            "outcome": a.outcome.map(Outcome::as_str),
+            "time_s": self.time,
+            "path_length_m": m.path_length_m,
+            "collisions": m.collisions,
+            "min_clearance_m": m.min_clearance_m.is_finite().then_some(m.min_clearance_m),
+            "transitions": m.transitions,
+            "transition_cost": m.mean_transition_cost(),
+            "foot_skate_mm_per_frame": m.foot_skate_mm_per_frame(),
+            "command": { "turn_deg": a.command.turn_deg, "speed_mps": a.command.speed_mps },
+            "planner": {
+                "inputs": inputs,
+                "goal_angle_deg": trace.goal_angle_deg,
+                "obstacle_distance_m": trace.obstacle_distance,
+                "obstacle_bearing_deg": trace.obstacle_bearing_deg,
+                "goal_turn_deg": trace.goal_turn_deg,
+                "avoid_turn_deg": trace.avoid_turn_deg,
+                "mask": trace.mask.is_finite().then_some(trace.mask),
+                "wall_following": trace.wall_following,
+            },
+            "playing": { "interval": playing.interval, "time_s": playing.time, "fading": a.player.fading().map(|f| f.interval), "weight": a.player.current_weight() },
+            "decision": decision,
+        }))
+    }
+
+    /// One fixed step of every agent.
+    pub fn step(&mut self) {
+        let dt = self.settings.dt;
+        self.positions.clear();
+        self.positions.extend(self.agents.iter().map(|a| a.position));
+        self.agent_grid.rebuild(&self.positions, 2.0 * self.perception_settings.sensing_range.min(3.0).max(0.5));
+        for i in 0..self.agents.len() {
+            self.step_agent(i, dt);
+        }
+        self.time += dt;
+        self.steps += 1;
+        if self.settings.trajectory_every > 0 && self.steps % u64::from(self.settings.trajectory_every) == 0 {
+            self.record_trajectories();
+        }
+    }
+
+    fn record_trajectories(&mut self) {
+        if self.settings.trajectory_every == 0 {
+            return;
+        }
+        let t = self.time;
+        for a in self.agents.iter_mut().filter(|a| a.outcome.is_none() || a.trajectory.is_empty()) {
+            a.trajectory.push([t, a.position.x, a.position.y, a.heading.to_degrees()]);
+        }
+    }
+
+    fn step_agent(&mut self, i: usize, dt: f64) {
+        let character = Arc::clone(&self.character);
+        let db = &character.db;
+        let settings = self.settings;
+        if self.agents[i].outcome.is_some() {
+            return;
+        }
+
+        // 1. Play: root motion from the blended intervals.
+        let agent = &mut self.agents[i];
+        let played = agent.player.step(db, &character.tracks, dt);
+        let (sin, cos) = agent.heading.sin_cos();
+        let forward = DVec2::new(cos, sin);
+        let left = DVec2::new(-sin, cos);
+        let moved = forward * played.root.forward + left * played.root.left;
+        agent.position += moved;
+        agent.heading = wrap_pi(agent.heading + played.root.yaw);
+        agent.metrics.path_length_m += moved.length();
+
+        // 2. Contact: the gap to the nearest obstacle or agent nearby (cheap: a small grid
+        //    query every step; the full perception runs only when the planner decides).
+        let clearance = self.clearance(i);
+        let agent = &mut self.agents[i];
+        agent.metrics.min_clearance_m = agent.metrics.min_clearance_m.min(clearance);
+        if clearance < 0.0 {
+            agent.metrics.collisions += 1;
+            agent.outcome = Some(Outcome::Collision);
+        }
+
+        // 3. At the end of the interval: perceive and plan, then let the policy choose what
+        //    plays next among the interval's K neighbours.
+        if played.interval_ended && agent.outcome.is_none() {
+            self.perceive(i);
+            let agent = &mut self.agents[i];
+            agent.command = agent.planner.plan(&agent.perception);
+            let current = agent.player.current().interval;
+            let interval = &db.intervals[current];
+            let state = TaskState::from_command(agent.command.turn_deg, agent.command.speed_mps, interval);
+            let policy_state = character.policy.nearest_state(current, state);
+            let next = character
+                .policy
+                .choose_next(current, state)
+                .or_else(|| interval.neighbors.first().map(|n| n.id))
+                .unwrap_or(current);
+            agent.last_decision = Some(Decision { from: current, state, policy_state, chosen: next });
+            if settings.trajectory_every > 0 {
+                let n = &db.intervals[next];
+                agent.decisions.push([
+                    self.time,
+                    agent.position.x,
+                    agent.position.y,
+                    agent.heading.to_degrees(),
+                    agent.command.turn_deg,
+                    agent.command.speed_mps,
+                    next as f64,
+                    n.speed,
+                    n.turn_rate,
+                ]);
+            }
+            if let Some(n) = interval.neighbors.iter().find(|n| n.id == next) {
+                agent.metrics.transition_cost_sum += n.cost;
+            }
+            agent.metrics.transitions += 1;
+            agent.player.start(character.continuation(next));
+        }
+        let agent = &mut self.agents[i];
+
+        // 4. Feet: how far a planted foot slid this step.
+        if settings.measure_feet {
+            let offset = agent.player.pose(db, &character.tracks, &mut self.pose_buffer);
+            let feet_local = character.feet_in_root_frame(offset, &self.pose_buffer);
+            let (sin, cos) = agent.heading.sin_cos();
+            let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
+            let feet = feet_local.map(|f| agent.position + forward * f64::from(f.z) + left * f64::from(f.x));
+            let contacts = agent.player.contacts(db, &character.tracks);
+            if let Some(previous) = agent.feet {
+                for side in 0..2 {
+                    if contacts[side] {
+                        agent.metrics.skate_sum_m += (feet[side] - previous[side]).length();
+                        agent.metrics.skate_samples += 1;
+                    }
+                }
+            }
+            agent.feet = Some(feet);
+        }
+
+        // 5. Outcome.
+        let d = (agent.goal - agent.position).length();
+        if agent.outcome.is_none() && d <= settings.goal_radius_m {
+            agent.outcome = Some(Outcome::Reached);
+        }
+        if d < agent.best_goal_distance - settings.stuck_progress_m {
+            agent.best_goal_distance = d;
+            agent.last_progress_time = self.time;
+        }
+        if agent.outcome.is_none() && self.time - agent.last_progress_time > settings.stuck_after_s {
+            agent.outcome = Some(Outcome::Stuck);
+        }
+        if agent.outcome.is_none() && self.time + dt >= settings.time_limit_s {
+            agent.outcome = Some(Outcome::Timeout);
+        }
+        if agent.outcome.is_some() && settings.trajectory_every > 0 {
+            agent.trajectory.push([self.time + dt, agent.position.x, agent.position.y, agent.heading.to_degrees()]);
+        }
+    }
+
+    /// The gap between agent `i`'s disk and the nearest obstacle or other walking agent within
+    /// [`CLEARANCE_RANGE_M`] (infinite when none is that close); negative when they overlap.
+    fn clearance(&mut self, i: usize) -> f64 {
+        let p = self.agents[i].position;
+        let radius = self.perception_settings.agent_radius;
+        let mut best = f64::INFINITY;
+        let mut near = std::mem::take(&mut self.near_buffer);
+        self.grid.query_circle(p, CLEARANCE_RANGE_M + radius, &mut near);
+        for &k in &near {
+            best = best.min(self.obstacles[k].signed_distance(p) - radius);
+        }
+        self.near_buffer = near;
+        if self.agents.len() > 1 {
+            let agents = &self.agents;
+            self.agent_grid.for_each_near(p, CLEARANCE_RANGE_M + 2.0 * radius, |j| {
+                if j != i && agents[j].outcome != Some(Outcome::Reached) {
+                    best = best.min((agents[j].position - p).length() - 2.0 * radius);
+                }
+            });
+        }
+        best
+    }
+
+    /// Fills agent `i`'s perception: the static obstacles through their grid, then the other
+    /// agents (disks of the agent radius) as moving obstacles.
+    fn perceive(&mut self, i: usize) {
+        let viewer = {
+            let a = &self.agents[i];
+            Viewer { position: a.position, heading_deg: a.heading.to_degrees(), goal: a.goal, skip: None }
+        };
+        let mut settings = self.perception_settings;
+        settings.agent_radius += self.settings.planning_margin_m;
+        let mut perception = std::mem::take(&mut self.agents[i].perception);
+        perceive_into(&viewer, &self.obstacles, Some(&self.grid), &settings, &mut perception);
+        if self.agents.len() > 1 {
+            let radius = settings.agent_radius;
+            let reach = settings.sensing_range.min(3.0);
+            let agents = &self.agents;
+            let base = self.obstacles.len();
+            self.agent_grid.for_each_near(viewer.position, reach, |j| {
+                if j == i || agents[j].outcome == Some(Outcome::Reached) {
+                    return;
+                }
+                let other = agents[j].position;
+                let to = other - viewer.position;
+                let centre_distance = to.length();
+                if centre_distance > reach + radius || centre_distance <= 1e-9 {
+                    return;
+                }
+                let point = viewer.position + to * ((centre_distance - radius) / centre_distance);
+                let distance = centre_distance - radius;
+                let sighting = Sighting {
+                    index: base + j,
+                    point,
+                    distance,
+                    clearance: distance - radius,
+                    bearing_deg: crate::geometry::angles::bearing_deg(viewer.position, viewer.heading_deg, point),
+                };
+                if perception.nearest.is_none_or(|n| sighting.clearance < n.clearance) {
+                    perception.nearest = Some(sighting);
+                }
+                if sighting.bearing_deg.abs() <= settings.sector_half_angle_deg
+                    && perception.nearest_in_sector.is_none_or(|n| sighting.clearance < n.clearance)
+                {
+                    perception.nearest_in_sector = Some(sighting);
+                }
+            });
+        }
+        self.agents[i].perception = perception;
+    }
+
+    /// The pose of agent `i` for drawing: writes the hips offset (root frame: x left, y up,
+    /// z forward) into `hips` and every joint's local rotation into `rotations` (slot 0: the
+    /// hips relative to the root frame).
+    pub fn pose(&self, i: usize, hips: &mut Vec3, rotations: &mut [Quat]) -> bool {
+        let Some(a) = self.agents.get(i) else { return false };
+        if rotations.len() < self.character.joint_count() {
+            return false;
+        }
+        *hips = a.player.pose(&self.character.db, &self.character.tracks, rotations);
+        true
     }
 }
 
-/// Wraps an angle in radians to (-pi, pi].
-pub fn wrap_angle(a: f64) -> f64 {
+/// Wraps radians to (-pi, pi].
+pub fn wrap_pi(a: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
     let mut r = a.rem_euclid(two_pi);
     if r > std::f64::consts::PI {
         r -= two_pi;
     }
     r
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
-
-    fn scene() -> Scene {
-        Scene::from_json(r#"{"version":1,"agent":{"position":[0,0],"heading_deg":90},"goal":[6,2]}"#).unwrap()
-    }
-
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
-    fn point_agent_reaches_the_goal() {
-        let mut world = World::new(scene());
-        for _ in 0..60 * 20 {
-            world.step(1.0 / 60.0);
-        }
-        assert!(
-            world.reached(),
-            "agent at {:?} after {} s",
-            world.position(),
-            world.time()
-        );
-        let [x, y] = world.position();
-        assert!(((x - 6.0).powi(2) + (y - 2.0).powi(2)).sqrt() <= GOAL_RADIUS + 1e-9);
-    }
-
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
-    fn wrap_angle_stays_in_range() {
-        for k in -20..20 {
-            let a = wrap_angle(k as f64 * 1.3);
-            assert!(
-                a > -std::f64::consts::PI - 1e-12 && a <= std::f64::consts::PI + 1e-12,
-                "{a}"
-            );
-        }
-        crate::assert_approx!(
-            wrap_angle(3.0 * std::f64::consts::PI),
-            std::f64::consts::PI,
-            1e-12
-        );
-    }
 }

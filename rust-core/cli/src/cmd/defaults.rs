@@ -1,0 +1,43 @@
+//! The default character, motion database and policy, built into the binary so that `stride sim`
+//! works from any directory; `--db`, `--source` and `--policy` replace them.
+
+use std::sync::Arc;
+
+use stride_core::motion::database::MotionDb;
+use stride_core::policy::lookup::PolicyLookup;
+use stride_core::sim::character::Character;
+
+use super::args::{Args, CliError, CliResult};
+
+const CHARACTER_GLB: &[u8] = include_bytes!("../../../../public/models/character.glb");
+const DEFAULT_DB_JSON: &str = include_str!("../../../../public/motion/default-db.json");
+const DEFAULT_POLICY_JSON: &str = include_str!("../../../../public/policies/default-policy.json");
+
+/// The flags every command that simulates understands.
+pub const CHARACTER_FLAGS: [&str; 3] = ["--db", "--source", "--policy"];
+
+/// Loads the character from `--db DB.json --source FILE --policy POLICY.json`, each defaulting
+/// to the built-in one.
+pub fn load_character(args: &Args) -> CliResult<Arc<Character>> {
+    let db_json = match args.value("--db") {
+        Some(path) => super::args::read_text(path)?,
+        None => DEFAULT_DB_JSON.to_string(),
+    };
+    let source = match args.value("--source") {
+        Some(path) => std::fs::read(path).map_err(|e| CliError::Failed(format!("cannot read {path}: {e}")))?,
+        None if args.value("--db").is_some() => {
+            return Err(CliError::Usage("--db needs --source (the glTF/BVH file the database was built from)".into()))
+        }
+        None => CHARACTER_GLB.to_vec(),
+    };
+    let db = MotionDb::load(&db_json, &source).map_err(|e| CliError::Failed(format!("motion database: {e}")))?;
+    let policy_json = match args.value("--policy") {
+        Some(path) => super::args::read_text(path)?,
+        None if args.value("--db").is_some() => {
+            return Err(CliError::Usage("--db needs --policy (a policy trained on that database)".into()))
+        }
+        None => DEFAULT_POLICY_JSON.to_string(),
+    };
+    let policy = PolicyLookup::from_json(&policy_json, &db).map_err(|e| CliError::Failed(format!("policy: {e}")))?;
+    Ok(Arc::new(Character::new(db, policy)?))
+}

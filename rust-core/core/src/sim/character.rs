@@ -1,0 +1,95 @@
+//! Everything about one kind of character that the agents share: the motion database with
+//! its clips attached, the prepared clip tracks, the animation policy, and the leg chains for
+//! measuring foot-skate.
+
+use glam::{Quat, Vec3};
+
+use super::clip_track::ClipTrack;
+use crate::motion::database::MotionDb;
+use crate::motion::humanoid::HumanoidMap;
+use crate::policy::lookup::PolicyLookup;
+
+/// The speed of the interval an agent starts in, m/s (a normal walk).
+const START_SPEED_MPS: f64 = 1.3;
+
+#[derive(Debug, Clone)]
+pub struct Character {
+    pub db: MotionDb,
+    pub tracks: Vec<ClipTrack>,
+    pub policy: PolicyLookup,
+    /// Joint chains from the hips (exclusive) down to each foot (inclusive): `[left, right]`.
+    foot_chains: [Vec<usize>; 2],
+    /// The interval that follows each one in its own clip.
+    successors: Vec<Option<usize>>,
+    start_interval: usize,
+}
+
+impl Character {
+    /// `db` must have its clips attached (`MotionDb::load`).
+    pub fn new(db: MotionDb, policy: PolicyLookup) -> crate::Result<Character> {
+        if db.intervals.is_empty() {
+            crate::bail!("the motion database has no intervals");
+        }
+        let tracks = (0..db.clips.len()).map(|c| ClipTrack::new(&db, c)).collect::<crate::Result<Vec<_>>>()?;
+        let map = HumanoidMap::find(&db.skeleton)?;
+        let chain = |foot: usize| {
+            let mut chain = Vec::new();
+            let mut j = Some(foot);
+            while let Some(i) = j {
+                if i == map.hips {
+                    break;
+                }
+                chain.push(i);
+                j = db.skeleton.joints[i].parent;
+            }
+            chain.reverse();
+            chain
+        };
+        let foot_chains = [chain(map.left_foot), chain(map.right_foot)];
+        let start_interval = db
+            .intervals
+            .iter()
+            .filter(|it| !it.neighbors.is_empty())
+            .min_by(|a, b| start_score(a.speed, a.turn_rate).total_cmp(&start_score(b.speed, b.turn_rate)))
+            .map_or(0, |it| it.id);
+        let successors = (0..db.intervals.len()).map(|id| db.successor(id)).collect();
+        Ok(Character { db, tracks, policy, foot_chains, successors, start_interval })
+    }
+
+    /// What plays when the controller picks neighbour `chosen`. Equation (2) neighbours are
+    /// alike as whole intervals: `chosen` could have played *instead of* the interval that just
+    /// ended, so what comes after it in its own clip is what follows that interval's end in
+    /// phase (starting `chosen` itself would replay the step just taken; the database's
+    /// `stride motion inspect` measures the foot-skate of both).
+    pub fn continuation(&self, chosen: usize) -> usize {
+        self.successors.get(chosen).copied().flatten().unwrap_or(chosen)
+    }
+
+    pub fn start_interval(&self) -> usize {
+        self.start_interval
+    }
+
+    pub fn joint_count(&self) -> usize {
+        self.db.skeleton.len()
+    }
+
+    /// Positions of the two feet in the character's root frame (x left, y up, z forward) for a
+    /// pose given as hips offset plus local rotations (slot 0 = hips relative to the root).
+    pub fn feet_in_root_frame(&self, hips_offset: Vec3, rotations: &[Quat]) -> [Vec3; 2] {
+        let joints = &self.db.skeleton.joints;
+        self.foot_chains.each_ref().map(|chain| {
+            let mut position = hips_offset;
+            let mut rotation = rotations[0];
+            for &j in chain {
+                position += rotation * joints[j].bind_translation;
+                rotation *= rotations[j];
+            }
+            position
+        })
+    }
+}
+
+/// Lower is a better interval to start in: a straight walk at the usual speed.
+fn start_score(speed: f64, turn_rate: f64) -> f64 {
+    (speed - START_SPEED_MPS).abs() + turn_rate.abs() / 90.0
+}

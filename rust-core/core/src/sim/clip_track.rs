@@ -1,0 +1,154 @@
+//! A clip's root trajectory and pose, prepared once so that the simulation can sample them at
+//! any time without allocating: the ground track and heading of the root, the hips offset and
+//! rotation relative to that heading frame, and which feet are planted.
+
+use glam::{Quat, Vec3};
+
+use crate::motion::database::MotionDb;
+
+/// Root motion over one simulation step, in the heading frame at the step's start.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RootDelta {
+    /// Metres along the facing direction.
+    pub forward: f64,
+    /// Metres to the left.
+    pub left: f64,
+    /// Heading change, radians, positive = left.
+    pub yaw: f64,
+}
+
+impl RootDelta {
+    /// `self * (1 - w) + other * w`.
+    pub fn blend(self, other: RootDelta, w: f64) -> RootDelta {
+        RootDelta {
+            forward: self.forward + (other.forward - self.forward) * w,
+            left: self.left + (other.left - self.left) * w,
+            yaw: self.yaw + (other.yaw - self.yaw) * w,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct ClipTrack {
+    fps: f64,
+    frames: usize,
+    /// Root ground position per frame, clip coordinates `(x, z)`.
+    ground: Vec<[f64; 2]>,
+    /// Root heading per frame, radians, 0 = facing +Z, positive = left, unwrapped.
+    heading: Vec<f64>,
+    /// Hips position relative to the root, in the root's heading frame (x left, y up, z forward).
+    hips_offset: Vec<Vec3>,
+    /// Hips rotation relative to the root's heading frame.
+    hips_rotation: Vec<Quat>,
+    /// `[left, right]` foot planted per frame.
+    contacts: Vec<[bool; 2]>,
+}
+
+impl ClipTrack {
+    /// Prepares clip `clip` of a database whose clips are attached.
+    pub fn new(db: &MotionDb, clip: usize) -> crate::Result<ClipTrack> {
+        let c = db
+            .clips
+            .get(clip)
+            .ok_or_else(|| crate::Error::new(format!("clip {clip} has no samples attached")))?;
+        let analysis = db
+            .analysis(clip)
+            .ok_or_else(|| crate::Error::new(format!("clip '{}' has no analysis attached", c.name)))?;
+        if analysis.ground.len() != c.frames || analysis.heading.len() != c.frames || analysis.contacts.len() != c.frames || c.frames == 0 {
+            crate::bail!("clip '{}': trajectory, contacts and frames disagree", c.name);
+        }
+        let mut hips_offset = Vec::with_capacity(c.frames);
+        let mut hips_rotation = Vec::with_capacity(c.frames);
+        for f in 0..c.frames {
+            let (g, h) = (analysis.ground[f], analysis.heading[f]);
+            let to_local = Quat::from_rotation_y(-h as f32);
+            let hips = c.translation(f, 0);
+            let rel = Vec3::new(hips.x - g[0] as f32, hips.y, hips.z - g[1] as f32);
+            hips_offset.push(to_local * rel);
+            hips_rotation.push((to_local * c.rotation(f, 0)).normalize());
+        }
+        Ok(ClipTrack {
+            fps: f64::from(c.fps),
+            frames: c.frames,
+            ground: analysis.ground.clone(),
+            heading: analysis.heading.clone(),
+            hips_offset,
+            hips_rotation,
+            contacts: analysis.contacts.clone(),
+        })
+    }
+
+    pub fn duration(&self) -> f64 {
+        (self.frames.saturating_sub(1)) as f64 / self.fps
+    }
+
+    /// Frame pair and blend factor at clip time `t`, clamped to the clip.
+    fn frame_at(&self, t: f64) -> (usize, usize, f64) {
+        if self.frames < 2 || !t.is_finite() {
+            return (0, 0, 0.0);
+        }
+        let x = (t * self.fps).clamp(0.0, (self.frames - 1) as f64);
+        let f0 = (x.floor() as usize).min(self.frames - 2);
+        (f0, f0 + 1, x - f0 as f64)
+    }
+
+    /// Root position and heading at clip time `t`. Past the end of the clip the last frame's
+    /// velocity continues, so that an interval fading out at the very end of a clip keeps
+    /// moving instead of freezing.
+    fn root_at(&self, t: f64) -> ([f64; 2], f64) {
+        let end = self.duration();
+        if t > end && self.frames >= 2 {
+            let (a, b) = (self.frames - 2, self.frames - 1);
+            let over = (t - end) * self.fps;
+            let g = [
+                self.ground[b][0] + (self.ground[b][0] - self.ground[a][0]) * over,
+                self.ground[b][1] + (self.ground[b][1] - self.ground[a][1]) * over,
+            ];
+            return (g, self.heading[b] + (self.heading[b] - self.heading[a]) * over);
+        }
+        let (a, b, s) = self.frame_at(t);
+        let g = [
+            self.ground[a][0] + (self.ground[b][0] - self.ground[a][0]) * s,
+            self.ground[a][1] + (self.ground[b][1] - self.ground[a][1]) * s,
+        ];
+        (g, self.heading[a] + (self.heading[b] - self.heading[a]) * s)
+    }
+
+    /// Root motion from clip time `t0` to `t1`, in the heading frame at `t0`.
+    pub fn delta(&self, t0: f64, t1: f64) -> RootDelta {
+        let (g0, h0) = self.root_at(t0);
+        let (g1, h1) = self.root_at(t1);
+        let (dx, dz) = (g1[0] - g0[0], g1[1] - g0[1]);
+        // Facing at heading h is (sin h, cos h) in (x, z); the left of it is (cos h, -sin h).
+        let (sin, cos) = h0.sin_cos();
+        RootDelta { forward: dx * sin + dz * cos, left: dx * cos - dz * sin, yaw: h1 - h0 }
+    }
+
+    /// Hips offset and rotation relative to the root frame at clip time `t`.
+    pub fn hips_at(&self, t: f64) -> (Vec3, Quat) {
+        let (a, b, s) = self.frame_at(t);
+        let s32 = s as f32;
+        let offset = self.hips_offset[a].lerp(self.hips_offset[b], s32);
+        (offset, nlerp(self.hips_rotation[a], self.hips_rotation[b], s32))
+    }
+
+    /// Planted feet at clip time `t` (nearest frame).
+    pub fn contacts_at(&self, t: f64) -> [bool; 2] {
+        let (a, b, s) = self.frame_at(t);
+        self.contacts[if s < 0.5 { a } else { b }]
+    }
+}
+
+/// Normalized linear interpolation along the shorter arc: `q` and `-q` are the same rotation,
+/// so the second is flipped when the two lie in opposite hemispheres (otherwise the blend
+/// would swing the long way round through a near-zero quaternion).
+pub fn nlerp(a: Quat, b: Quat, t: f32) -> Quat {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    let q = a * (1.0 - t) + b * t;
+    let len = q.length();
+    if len > 1e-6 {
+        q / len
+    } else {
+        a
+    }
+}
