@@ -24,20 +24,28 @@ pub fn load_character(args: &Args) -> CliResult<Arc<Character>> {
         None => DEFAULT_DB_JSON.to_string(),
     };
     let source = match args.value("--source") {
-        Some(path) => std::fs::read(path).map_err(|e| CliError::Failed(format!("cannot read {path}: {e}")))?,
+        Some(path) => {
+            std::fs::read(path).map_err(|e| CliError::Failed(format!("cannot read {path}: {e}")))?
+        }
         None if args.value("--db").is_some() => {
-            return Err(CliError::Usage("--db needs --source (the glTF/BVH file the database was built from)".into()))
+            return Err(CliError::Usage(
+                "--db needs --source (the glTF/BVH file the database was built from)".into(),
+            ))
         }
         None => CHARACTER_GLB.to_vec(),
     };
-    let db = MotionDb::load(&db_json, &source).map_err(|e| CliError::Failed(format!("motion database: {e}")))?;
+    let db =
+        MotionDb::load(&db_json, &source).map_err(|e| CliError::Failed(format!("motion database: {e}")))?;
     let policy_json = match args.value("--policy") {
         Some(path) => super::args::read_text(path)?,
         None if args.value("--db").is_some() => {
-            return Err(CliError::Usage("--db needs --policy (a policy trained on that database)".into()))
+            return Err(CliError::Usage(
+                "--db needs --policy (a policy trained on that database)".into(),
+            ))
         }
         None => DEFAULT_POLICY_JSON.to_string(),
     };
-    let policy = PolicyLookup::from_json(&policy_json, &db).map_err(|e| CliError::Failed(format!("policy: {e}")))?;
+    let policy =
+        PolicyLookup::from_json(&policy_json, &db).map_err(|e| CliError::Failed(format!("policy: {e}")))?;
     Ok(Arc::new(Character::new(db, policy)?))
 }

@@ -41,7 +41,10 @@ pub fn run(args: &[String]) -> CliResult {
     let character = load_character(&args)?;
     let planner = FuzzyPlanner::default();
     let settings = SimSettings {
-        planning_margin_m: std::env::var("STRIDE_MARGIN").ok().and_then(|v| v.parse().ok()).unwrap_or(SimSettings::default().planning_margin_m),
+        planning_margin_m: std::env::var("STRIDE_MARGIN")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(SimSettings::default().planning_margin_m),
         ..SimSettings::default()
     };
 
@@ -62,7 +65,10 @@ pub fn run(args: &[String]) -> CliResult {
             started.elapsed().as_secs_f64()
         );
         let entry = fuzzy_rl_entry(&summary, character.policy.table_entries());
-        scenarios.insert(density.name().to_string(), serde_json::json!({ "fuzzy-rl": entry }));
+        scenarios.insert(
+            density.name().to_string(),
+            serde_json::json!({ "fuzzy-rl": entry }),
+        );
         rows.push((density, summary));
     }
     let results = serde_json::json!({ "runs": runs, "seed": seed, "scenarios": scenarios });
@@ -96,7 +102,11 @@ fn fuzzy_rl_entry(s: &Summary, table_entries: usize) -> serde_json::Value {
 fn report(rows: &[(Density, Summary)], runs: usize, seed: u64) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "# Experiments: fuzzy + RL\n");
-    let _ = writeln!(out, "{runs} seeded random layouts per density (seeds {seed}..{}), `stride experiment`.\n", seed + runs as u64 - 1);
+    let _ = writeln!(
+        out,
+        "{runs} seeded random layouts per density (seeds {seed}..{}), `stride experiment`.\n",
+        seed + runs as u64 - 1
+    );
     let _ = writeln!(out, "| environment | paper: state parameters (fuzzy+RL) | state parameters | success | collisions | stuck | timeouts | mean time (s) | path-length ratio | foot-skate (mm/frame) | transition cost |");
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|");
     for (density, s) in rows {

@@ -1,8 +1,8 @@
 //! One module per subcommand.
 
 pub mod args;
-pub mod defaults;
 pub mod assets;
+pub mod defaults;
 pub mod eval_policy;
 pub mod experiment;
 pub mod fuzzy;

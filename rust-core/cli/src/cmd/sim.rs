@@ -27,13 +27,20 @@ pub fn run(args: &[String]) -> CliResult {
         other => return Err(CliError::Usage(format!("--planner {other}: expected fuzzy-rl"))),
     }
     let scene = Scene::from_json(&read_text(path)?).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
-    let settings = SimSettings { time_limit_s: args.parsed("--time-limit", SimSettings::default().time_limit_s)?, ..SimSettings::default() };
+    let settings = SimSettings {
+        time_limit_s: args.parsed("--time-limit", SimSettings::default().time_limit_s)?,
+        ..SimSettings::default()
+    };
     if !(settings.time_limit_s.is_finite() && settings.time_limit_s > 0.0) {
-        return Err(CliError::Usage("--time-limit must be a positive number of seconds".into()));
+        return Err(CliError::Usage(
+            "--time-limit must be a positive number of seconds".into(),
+        ));
     }
     let character = load_character(&args)?;
     let planner = match scene.planner.as_ref().and_then(|p| p.engine_fll.as_deref()) {
-        Some(fll) => FuzzyPlanner::new(fll).map_err(|e| CliError::Failed(format!("scene.planner.engine_fll: {e}")))?,
+        Some(fll) => {
+            FuzzyPlanner::new(fll).map_err(|e| CliError::Failed(format!("scene.planner.engine_fll: {e}")))?
+        }
         None => FuzzyPlanner::default(),
     };
     let mut world = World::new(scene.clone(), character, &planner, settings)?;
@@ -42,9 +49,16 @@ pub fn run(args: &[String]) -> CliResult {
     }
     let agent = &world.agents()[0];
     let outcome = agent.outcome().map_or("timeout", |o| o.as_str());
-    let shortest = shortest_path_length(DVec2::from(scene.agent.position), DVec2::from(scene.goal), world.obstacles(), settings.agent_radius_m);
+    let shortest = shortest_path_length(
+        DVec2::from(scene.agent.position),
+        DVec2::from(scene.goal),
+        world.obstacles(),
+        settings.agent_radius_m,
+    );
     let ratio = match (agent.outcome(), shortest) {
-        (Some(stride_core::sim::outcome::Outcome::Reached), Some(s)) if s > 1e-9 => Some(agent.metrics.path_length_m / s),
+        (Some(stride_core::sim::outcome::Outcome::Reached), Some(s)) if s > 1e-9 => {
+            Some(agent.metrics.path_length_m / s)
+        }
         _ => None,
     };
     let m = &agent.metrics;

@@ -66,8 +66,15 @@ impl AnimationPlayer {
     /// Starts `next`, fading out whatever plays now (a fade in progress is cut short: only
     /// two intervals blend at a time).
     pub fn start(&mut self, next: usize) {
-        self.fading = if self.fade_duration > 0.0 { Some(self.current) } else { None };
-        self.current = Playback { interval: next, time: 0.0 };
+        self.fading = if self.fade_duration > 0.0 {
+            Some(self.current)
+        } else {
+            None
+        };
+        self.current = Playback {
+            interval: next,
+            time: 0.0,
+        };
         self.fade_elapsed = 0.0;
     }
 
@@ -82,7 +89,10 @@ impl AnimationPlayer {
             self.fading = (self.fade_elapsed < self.fade_duration).then_some(out);
         }
         let duration = db.intervals[self.current.interval].duration();
-        PlaybackStep { root, interval_ended: self.current.time >= duration }
+        PlaybackStep {
+            root,
+            interval_ended: self.current.time >= duration,
+        }
     }
 
     /// The blended pose: hips offset and rotation in the character's root frame (x left,
@@ -141,4 +151,41 @@ fn sample_pose(db: &MotionDb, tracks: &[ClipTrack], p: Playback, rotations: &mut
         *r = clip.sample_rotation(t, j);
     }
     tracks[it.clip].hips_at(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_cross_fade_rises_smoothly_from_zero_to_one() {
+        let mut player = AnimationPlayer::new(0, 0.2);
+        assert_eq!(player.current_weight(), 1.0);
+        player.start(1);
+        let mut last = player.current_weight();
+        assert!(
+            last.abs() < 1e-12,
+            "the new interval starts at weight 0, got {last}"
+        );
+        for _ in 0..12 {
+            player.fade_elapsed += 1.0 / 60.0;
+            let w = player.current_weight();
+            assert!(w >= last && w <= 1.0, "{w} after {last}");
+            last = w;
+        }
+        assert!((last - 1.0).abs() < 1e-9, "{last}");
+        let mut instant = AnimationPlayer::new(0, 0.0);
+        instant.start(3);
+        assert_eq!(
+            (
+                instant.current().interval,
+                instant.fading(),
+                instant.current_weight()
+            ),
+            (3, None, 1.0)
+        );
+    }
 }

@@ -11,6 +11,8 @@ use crate::policy::lookup::PolicyLookup;
 
 /// The speed of the interval an agent starts in, m/s (a normal walk).
 const START_SPEED_MPS: f64 = 1.3;
+/// Intervals slower than this are turns on the spot, not turns while walking, m/s.
+const MOVING_SPEED_MPS: f64 = 0.5;
 
 #[derive(Debug, Clone)]
 pub struct Character {
@@ -22,6 +24,8 @@ pub struct Character {
     /// The interval that follows each one in its own clip.
     successors: Vec<Option<usize>>,
     start_interval: usize,
+    /// The fastest turn of any moving interval, rad/s.
+    max_turn_rate: f64,
 }
 
 impl Character {
@@ -30,7 +34,9 @@ impl Character {
         if db.intervals.is_empty() {
             crate::bail!("the motion database has no intervals");
         }
-        let tracks = (0..db.clips.len()).map(|c| ClipTrack::new(&db, c)).collect::<crate::Result<Vec<_>>>()?;
+        let tracks = (0..db.clips.len())
+            .map(|c| ClipTrack::new(&db, c))
+            .collect::<crate::Result<Vec<_>>>()?;
         let map = HumanoidMap::find(&db.skeleton)?;
         let chain = |foot: usize| {
             let mut chain = Vec::new();
@@ -53,7 +59,21 @@ impl Character {
             .min_by(|a, b| start_score(a.speed, a.turn_rate).total_cmp(&start_score(b.speed, b.turn_rate)))
             .map_or(0, |it| it.id);
         let successors = (0..db.intervals.len()).map(|id| db.successor(id)).collect();
-        Ok(Character { db, tracks, policy, foot_chains, successors, start_interval })
+        let max_turn_rate = db
+            .intervals
+            .iter()
+            .filter(|it| it.speed >= MOVING_SPEED_MPS)
+            .map(|it| it.turn_rate.abs().to_radians())
+            .fold(0.0, f64::max);
+        Ok(Character {
+            db,
+            tracks,
+            policy,
+            foot_chains,
+            successors,
+            start_interval,
+            max_turn_rate,
+        })
     }
 
     /// What plays when the controller picks neighbour `chosen`. Equation (2) neighbours are
@@ -63,6 +83,11 @@ impl Character {
     /// `stride motion inspect` measures the foot-skate of both).
     pub fn continuation(&self, chosen: usize) -> usize {
         self.successors.get(chosen).copied().flatten().unwrap_or(chosen)
+    }
+
+    /// The fastest turn the clips can make while moving, rad/s.
+    pub fn max_turn_rate(&self) -> f64 {
+        self.max_turn_rate
     }
 
     pub fn start_interval(&self) -> usize {

@@ -54,7 +54,11 @@ impl ClipTrack {
         let analysis = db
             .analysis(clip)
             .ok_or_else(|| crate::Error::new(format!("clip '{}' has no analysis attached", c.name)))?;
-        if analysis.ground.len() != c.frames || analysis.heading.len() != c.frames || analysis.contacts.len() != c.frames || c.frames == 0 {
+        if analysis.ground.len() != c.frames
+            || analysis.heading.len() != c.frames
+            || analysis.contacts.len() != c.frames
+            || c.frames == 0
+        {
             crate::bail!("clip '{}': trajectory, contacts and frames disagree", c.name);
         }
         let mut hips_offset = Vec::with_capacity(c.frames);
@@ -121,7 +125,11 @@ impl ClipTrack {
         let (dx, dz) = (g1[0] - g0[0], g1[1] - g0[1]);
         // Facing at heading h is (sin h, cos h) in (x, z); the left of it is (cos h, -sin h).
         let (sin, cos) = h0.sin_cos();
-        RootDelta { forward: dx * sin + dz * cos, left: dx * cos - dz * sin, yaw: h1 - h0 }
+        RootDelta {
+            forward: dx * sin + dz * cos,
+            left: dx * cos - dz * sin,
+            yaw: h1 - h0,
+        }
     }
 
     /// Hips offset and rotation relative to the root frame at clip time `t`.

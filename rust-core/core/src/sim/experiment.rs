@@ -48,7 +48,12 @@ pub struct Summary {
 }
 
 /// Walks the fuzzy + RL character through one scene.
-pub fn run_fuzzy_rl(scene: &Scene, character: &Arc<Character>, planner: &FuzzyPlanner, settings: SimSettings) -> crate::Result<RunResult> {
+pub fn run_fuzzy_rl(
+    scene: &Scene,
+    character: &Arc<Character>,
+    planner: &FuzzyPlanner,
+    settings: SimSettings,
+) -> crate::Result<RunResult> {
     let mut world = World::new(scene.clone(), Arc::clone(character), planner, settings)?;
     while !world.finished() {
         world.step();
@@ -56,7 +61,12 @@ pub fn run_fuzzy_rl(scene: &Scene, character: &Arc<Character>, planner: &FuzzyPl
     let agent = &world.agents()[0];
     let outcome = agent.outcome().unwrap_or(Outcome::Timeout);
     let m = &agent.metrics;
-    let shortest = shortest_path_length(DVec2::from(scene.agent.position), DVec2::from(scene.goal), world.obstacles(), settings.agent_radius_m);
+    let shortest = shortest_path_length(
+        DVec2::from(scene.agent.position),
+        DVec2::from(scene.goal),
+        world.obstacles(),
+        settings.agent_radius_m,
+    );
     let path_length_ratio = match (outcome, shortest) {
         (Outcome::Reached, Some(s)) if s > 1e-9 => Some(m.path_length_m / s),
         _ => None,
@@ -76,15 +86,26 @@ pub fn run_fuzzy_rl(scene: &Scene, character: &Arc<Character>, planner: &FuzzyPl
 
 /// The layouts of one density: seeds `seed, seed + 1, …`.
 pub fn layouts(density: Density, runs: usize, seed: u64) -> Vec<Scene> {
-    (0..runs as u64).map(|k| generate(density, seed.wrapping_add(k))).collect()
+    (0..runs as u64)
+        .map(|k| generate(density, seed.wrapping_add(k)))
+        .collect()
 }
 
 pub fn summarize(results: &[RunResult]) -> Summary {
     let n = results.len();
     let count = |o: Outcome| results.iter().filter(|r| r.outcome == o).count();
-    let ok: Vec<&RunResult> = results.iter().filter(|r| r.outcome == Outcome::Reached && r.collisions == 0).collect();
+    let ok: Vec<&RunResult> = results
+        .iter()
+        .filter(|r| r.outcome == Outcome::Reached && r.collisions == 0)
+        .collect();
     let mean = |v: Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
-    let all_mean = |f: fn(&RunResult) -> f64| if n == 0 { 0.0 } else { results.iter().map(f).sum::<f64>() / n as f64 };
+    let all_mean = |f: fn(&RunResult) -> f64| {
+        if n == 0 {
+            0.0
+        } else {
+            results.iter().map(f).sum::<f64>() / n as f64
+        }
+    };
     Summary {
         runs: n,
         success_rate: if n == 0 { 0.0 } else { ok.len() as f64 / n as f64 },

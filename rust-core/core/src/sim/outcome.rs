@@ -41,7 +41,10 @@ pub struct AgentMetrics {
 
 impl AgentMetrics {
     pub fn new() -> AgentMetrics {
-        AgentMetrics { min_clearance_m: f64::INFINITY, ..AgentMetrics::default() }
+        AgentMetrics {
+            min_clearance_m: f64::INFINITY,
+            ..AgentMetrics::default()
+        }
     }
 
     /// Mean horizontal slide of a planted foot per simulation frame, millimetres.

@@ -144,7 +144,12 @@ const CLEARANCE_RANGE_M: f64 = 2.0;
 
 impl World {
     /// Builds the world; `planner` is cloned for every agent (each keeps its own hysteresis).
-    pub fn new(scene: Scene, character: Arc<Character>, planner: &FuzzyPlanner, settings: SimSettings) -> crate::Result<World> {
+    pub fn new(
+        scene: Scene,
+        character: Arc<Character>,
+        planner: &FuzzyPlanner,
+        settings: SimSettings,
+    ) -> crate::Result<World> {
         scene.validate()?;
         let obstacles = scene
             .obstacles
@@ -153,7 +158,10 @@ impl World {
             .map(|(i, o)| Shape::from_obstacle(o).map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
             .collect::<crate::Result<Vec<_>>>()?;
         let grid = SpatialGrid::new(&obstacles, 2.0);
-        let mut perception_settings = PerceptionSettings { agent_radius: settings.agent_radius_m, ..PerceptionSettings::default() };
+        let mut perception_settings = PerceptionSettings {
+            agent_radius: settings.agent_radius_m,
+            ..PerceptionSettings::default()
+        };
         if let Some(p) = &scene.planner {
             if let Some(r) = p.sector_half_angle_deg {
                 perception_settings.sector_half_angle_deg = r;
@@ -167,8 +175,17 @@ impl World {
         }
         let mut settings = settings;
         settings.agent_radius_m = perception_settings.agent_radius;
-        let mut starts = vec![(DVec2::from(scene.agent.position), scene.agent.heading_deg, DVec2::from(scene.goal))];
-        starts.extend(scene.agents.iter().map(|a| (DVec2::from(a.position), a.heading_deg, DVec2::from(a.goal))));
+        let mut starts = vec![(
+            DVec2::from(scene.agent.position),
+            scene.agent.heading_deg,
+            DVec2::from(scene.goal),
+        )];
+        starts.extend(
+            scene
+                .agents
+                .iter()
+                .map(|a| (DVec2::from(a.position), a.heading_deg, DVec2::from(a.goal))),
+        );
         let agents = starts
             .into_iter()
             .map(|(position, heading_deg, goal)| {
@@ -249,7 +266,10 @@ impl World {
                 return;
             }
             a.goal = DVec2::from(goal);
-            if a.outcome == Some(Outcome::Reached) || a.outcome == Some(Outcome::Stuck) || a.outcome == Some(Outcome::Timeout) {
+            if a.outcome == Some(Outcome::Reached)
+                || a.outcome == Some(Outcome::Stuck)
+                || a.outcome == Some(Outcome::Timeout)
+            {
                 a.outcome = None;
             }
             a.best_goal_distance = (a.goal - a.position).length();
@@ -334,13 +354,20 @@ impl World {
         let dt = self.settings.dt;
         self.positions.clear();
         self.positions.extend(self.agents.iter().map(|a| a.position));
-        self.agent_grid.rebuild(&self.positions, 2.0 * self.perception_settings.sensing_range.min(3.0).max(0.5));
+        self.agent_grid.rebuild(
+            &self.positions,
+            2.0 * agent_reach(self.perception_settings.sensing_range),
+        );
         for i in 0..self.agents.len() {
             self.step_agent(i, dt);
         }
         self.time += dt;
         self.steps += 1;
-        if self.settings.trajectory_every > 0 && self.steps % u64::from(self.settings.trajectory_every) == 0 {
+        if self.settings.trajectory_every > 0
+            && self
+                .steps
+                .is_multiple_of(u64::from(self.settings.trajectory_every))
+        {
             self.record_trajectories();
         }
     }
@@ -350,8 +377,13 @@ impl World {
             return;
         }
         let t = self.time;
-        for a in self.agents.iter_mut().filter(|a| a.outcome.is_none() || a.trajectory.is_empty()) {
-            a.trajectory.push([t, a.position.x, a.position.y, a.heading.to_degrees()]);
+        for a in self
+            .agents
+            .iter_mut()
+            .filter(|a| a.outcome.is_none() || a.trajectory.is_empty())
+        {
+            a.trajectory
+                .push([t, a.position.x, a.position.y, a.heading.to_degrees()]);
         }
     }
 
@@ -390,6 +422,11 @@ impl World {
             self.perceive(i);
             let agent = &mut self.agents[i];
             agent.command = agent.planner.plan(&agent.perception);
+            agent.command.speed_mps = reachable_speed(
+                agent.command.speed_mps,
+                &agent.perception,
+                character.max_turn_rate(),
+            );
             let current = agent.player.current().interval;
             let interval = &db.intervals[current];
             let state = TaskState::from_command(agent.command.turn_deg, agent.command.speed_mps, interval);
@@ -399,7 +436,12 @@ impl World {
                 .choose_next(current, state)
                 .or_else(|| interval.neighbors.first().map(|n| n.id))
                 .unwrap_or(current);
-            agent.last_decision = Some(Decision { from: current, state, policy_state, chosen: next });
+            agent.last_decision = Some(Decision {
+                from: current,
+                state,
+                policy_state,
+                chosen: next,
+            });
             if settings.trajectory_every > 0 {
                 let n = &db.intervals[next];
                 agent.decisions.push([
@@ -457,7 +499,12 @@ impl World {
             agent.outcome = Some(Outcome::Timeout);
         }
         if agent.outcome.is_some() && settings.trajectory_every > 0 {
-            agent.trajectory.push([self.time + dt, agent.position.x, agent.position.y, agent.heading.to_degrees()]);
+            agent.trajectory.push([
+                self.time + dt,
+                agent.position.x,
+                agent.position.y,
+                agent.heading.to_degrees(),
+            ]);
         }
     }
 
@@ -475,11 +522,12 @@ impl World {
         self.near_buffer = near;
         if self.agents.len() > 1 {
             let agents = &self.agents;
-            self.agent_grid.for_each_near(p, CLEARANCE_RANGE_M + 2.0 * radius, |j| {
-                if j != i && agents[j].outcome != Some(Outcome::Reached) {
-                    best = best.min((agents[j].position - p).length() - 2.0 * radius);
-                }
-            });
+            self.agent_grid
+                .for_each_near(p, CLEARANCE_RANGE_M + 2.0 * radius, |j| {
+                    if j != i && agents[j].outcome != Some(Outcome::Reached) {
+                        best = best.min((agents[j].position - p).length() - 2.0 * radius);
+                    }
+                });
         }
         best
     }
@@ -489,15 +537,26 @@ impl World {
     fn perceive(&mut self, i: usize) {
         let viewer = {
             let a = &self.agents[i];
-            Viewer { position: a.position, heading_deg: a.heading.to_degrees(), goal: a.goal, skip: None }
+            Viewer {
+                position: a.position,
+                heading_deg: a.heading.to_degrees(),
+                goal: a.goal,
+                skip: None,
+            }
         };
         let mut settings = self.perception_settings;
         settings.agent_radius += self.settings.planning_margin_m;
         let mut perception = std::mem::take(&mut self.agents[i].perception);
-        perceive_into(&viewer, &self.obstacles, Some(&self.grid), &settings, &mut perception);
+        perceive_into(
+            &viewer,
+            &self.obstacles,
+            Some(&self.grid),
+            &settings,
+            &mut perception,
+        );
         if self.agents.len() > 1 {
             let radius = settings.agent_radius;
-            let reach = settings.sensing_range.min(3.0);
+            let reach = agent_reach(settings.sensing_range);
             let agents = &self.agents;
             let base = self.obstacles.len();
             self.agent_grid.for_each_near(viewer.position, reach, |j| {
@@ -517,13 +576,22 @@ impl World {
                     point,
                     distance,
                     clearance: distance - radius,
-                    bearing_deg: crate::geometry::angles::bearing_deg(viewer.position, viewer.heading_deg, point),
+                    bearing_deg: crate::geometry::angles::bearing_deg(
+                        viewer.position,
+                        viewer.heading_deg,
+                        point,
+                    ),
                 };
-                if perception.nearest.is_none_or(|n| sighting.clearance < n.clearance) {
+                if perception
+                    .nearest
+                    .is_none_or(|n| sighting.clearance < n.clearance)
+                {
                     perception.nearest = Some(sighting);
                 }
                 if sighting.bearing_deg.abs() <= settings.sector_half_angle_deg
-                    && perception.nearest_in_sector.is_none_or(|n| sighting.clearance < n.clearance)
+                    && perception
+                        .nearest_in_sector
+                        .is_none_or(|n| sighting.clearance < n.clearance)
                 {
                     perception.nearest_in_sector = Some(sighting);
                 }
@@ -540,9 +608,38 @@ impl World {
         if rotations.len() < self.character.joint_count() {
             return false;
         }
-        *hips = a.player.pose(&self.character.db, &self.character.tracks, rotations);
+        *hips = a
+            .player
+            .pose(&self.character.db, &self.character.tracks, rotations);
         true
     }
+}
+
+/// How far an agent looks for other agents, m: its sensing range, but at most 3 m (others
+/// farther off will have moved by the time they matter) and at least 0.5 m.
+fn agent_reach(sensing_range: f64) -> f64 {
+    if sensing_range.is_finite() {
+        sensing_range.clamp(0.5, 3.0)
+    } else {
+        3.0
+    }
+}
+
+/// The slowest speed the planner may ask for, m/s (a slow walk).
+const MIN_COMMAND_SPEED_MPS: f64 = 0.8;
+
+/// Caps the planner's speed so that the goal can be reached at all with the character's
+/// turning. The planner's sets were tuned on a point agent that turns at 180 deg/s; the clips
+/// turn at about 60 deg/s, and at run speed with the goal well to one side the character would
+/// circle the goal for ever. The circle through the agent, tangent to its heading, through the
+/// goal has radius `d / (2 sin|angle|)`; walking it needs `speed <= max turn rate * radius`.
+fn reachable_speed(speed: f64, perception: &Perception, max_turn_rate: f64) -> f64 {
+    let sin = perception.goal_angle_deg.to_radians().sin().abs();
+    if !(speed.is_finite() && max_turn_rate > 0.0) || sin < 1e-6 {
+        return speed;
+    }
+    let radius = perception.goal_distance / (2.0 * sin);
+    speed.min((max_turn_rate * radius).max(MIN_COMMAND_SPEED_MPS))
 }
 
 /// Wraps radians to (-pi, pi].
@@ -553,4 +650,112 @@ pub fn wrap_pi(a: f64) -> f64 {
         r -= two_pi;
     }
     r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::database::MotionDb;
+    use crate::policy::lookup::PolicyLookup;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// The shipped character, database and policy, built into the test so it runs in wasm too.
+    fn default_character() -> Arc<Character> {
+        let glb = include_bytes!("../../../../public/models/character.glb");
+        let db_json = include_str!("../../../../public/motion/default-db.json");
+        let policy_json = include_str!("../../../../public/policies/default-policy.json");
+        let db = MotionDb::load(db_json, glb).expect("default database loads");
+        let policy = PolicyLookup::from_json(policy_json, &db).expect("default policy loads");
+        Arc::new(Character::new(db, policy).expect("character"))
+    }
+
+    fn walk(scene: &str, character: &Arc<Character>) -> World {
+        let scene = Scene::from_json(scene).unwrap();
+        let mut world = World::new(
+            scene,
+            Arc::clone(character),
+            &FuzzyPlanner::default(),
+            SimSettings::default(),
+        )
+        .unwrap();
+        while !world.finished() {
+            world.step();
+        }
+        world
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn walks_to_a_goal_in_the_open_and_the_same_scene_gives_the_same_walk() {
+        let character = default_character();
+        let scene = r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[10,2]}"#;
+        let a = walk(scene, &character);
+        let agent = &a.agents()[0];
+        assert_eq!(
+            agent.outcome(),
+            Some(Outcome::Reached),
+            "ended at {:?}",
+            agent.position
+        );
+        assert!(agent.metrics.transitions > 5);
+        assert!(agent.metrics.foot_skate_mm_per_frame().is_finite());
+        let b = walk(scene, &character);
+        assert_eq!(
+            agent.trajectory,
+            b.agents()[0].trajectory,
+            "same scene, same walk, bit for bit"
+        );
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn a_wall_across_the_way_is_a_collision_or_a_detour_never_a_pass_through() {
+        let character = default_character();
+        let scene = r#"{"version":1,"agent":{"position":[0,0]},"goal":[8,0],
+            "obstacles":[{"shape":"box","center":[4,0],"size":[0.4,12]}]}"#;
+        let world = walk(scene, &character);
+        let agent = &world.agents()[0];
+        // The wall is 12 m long: either the walk ends against it or goes round it.
+        let crossed_inside = agent
+            .trajectory
+            .iter()
+            .any(|p| (p[1] - 4.0).abs() < 0.2 && p[2].abs() < 6.0);
+        assert!(
+            !crossed_inside || agent.outcome() == Some(Outcome::Collision),
+            "{:?}",
+            agent.outcome()
+        );
+        assert!(agent.metrics.min_clearance_m < 2.0);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn crowd_agents_see_each_other_and_bad_edits_are_refused() {
+        let character = default_character();
+        let scene = Scene::from_json(
+            r#"{"version":1,"agent":{"position":[0,0]},"goal":[10,0],
+                "agents":[{"position":[10,0.1],"heading_deg":180,"goal":[0,0]}]}"#,
+        )
+        .unwrap();
+        let mut world =
+            World::new(scene, character, &FuzzyPlanner::default(), SimSettings::default()).unwrap();
+        for _ in 0..60 {
+            world.step();
+        }
+        assert_eq!(world.agents().len(), 2);
+        assert!(world.agents().iter().all(|a| a.metrics.min_clearance_m < 10.0));
+        let err = world
+            .set_obstacles(vec![crate::sim::scene::Obstacle::Cylinder {
+                center: [1.0, 1.0],
+                radius: -1.0,
+            }])
+            .unwrap_err();
+        assert!(err.message().contains("obstacles[0].radius"), "{err}");
+        let mut hips = Vec3::ZERO;
+        let mut rotations = vec![Quat::IDENTITY; world.character().joint_count()];
+        assert!(world.pose(0, &mut hips, &mut rotations));
+        assert!(hips.y > 0.5 && hips.y < 1.3, "hips height {}", hips.y);
+        assert!(rotations.iter().all(|q| (q.length() - 1.0).abs() < 1e-3));
+    }
 }
