@@ -5,11 +5,13 @@
 mod fuzzy;
 mod motion;
 mod policy;
+mod simulation;
 mod world;
 
 pub use fuzzy::RawEngine;
 pub use motion::RawMotionDb;
 pub use policy::{RawPolicy, RawTrainer};
+pub use simulation::{generate_scene, RawCharacter, RawSimulation};
 pub use world::RawWorld;
 
 use wasm_bindgen::prelude::*;

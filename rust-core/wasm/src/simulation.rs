@@ -1,0 +1,281 @@
+use std::sync::Arc;
+
+use glam::{Quat, Vec3};
+use js_sys::{Float32Array, Float64Array};
+use stride_core::motion::database::MotionDb;
+use stride_core::planner::fuzzy_planner::FuzzyPlanner;
+use stride_core::policy::lookup::PolicyLookup;
+use stride_core::sim::character::Character;
+use stride_core::sim::scene::Scene;
+use stride_core::sim::world::{SimSettings, World};
+use wasm_bindgen::prelude::*;
+
+use crate::js_error;
+
+/// A character ready to walk: its motion database with clips attached, and its policy.
+/// Built once and shared by every simulation of that character.
+#[wasm_bindgen]
+#[derive(Debug, Clone)]
+pub struct RawCharacter(Arc<Character>);
+
+#[wasm_bindgen]
+impl RawCharacter {
+    /// `db_json`: a `stride-motion-db` document; `source`: the bytes of the glTF/GLB/BVH file it
+    /// was built from; `policy_json`: a `stride-policy` document trained on that database.
+    #[wasm_bindgen(constructor)]
+    pub fn new(db_json: &str, source: &[u8], policy_json: &str) -> Result<RawCharacter, JsError> {
+        let db = MotionDb::load(db_json, source).map_err(|e| js_error(e.context("motion database")))?;
+        let policy = PolicyLookup::from_json(policy_json, &db).map_err(|e| js_error(e.context("policy")))?;
+        Ok(RawCharacter(Arc::new(
+            Character::new(db, policy).map_err(js_error)?,
+        )))
+    }
+
+    /// The same character with another policy (refused, leaving this one as it is, when the
+    /// policy is malformed or was trained on another database).
+    #[wasm_bindgen(js_name = withPolicy)]
+    pub fn with_policy(&self, policy_json: &str) -> Result<RawCharacter, JsError> {
+        let db = self.0.db.clone();
+        let policy = PolicyLookup::from_json(policy_json, &db).map_err(|e| js_error(e.context("policy")))?;
+        Ok(RawCharacter(Arc::new(
+            Character::new(db, policy).map_err(js_error)?,
+        )))
+    }
+
+    #[wasm_bindgen(js_name = jointNames)]
+    pub fn joint_names(&self) -> Vec<String> {
+        self.0.db.skeleton.joints.iter().map(|j| j.name.clone()).collect()
+    }
+
+    #[wasm_bindgen(js_name = intervalCount)]
+    pub fn interval_count(&self) -> usize {
+        self.0.db.intervals.len()
+    }
+
+    /// `[clip index, start s, end s, speed m/s, turn rate deg/s]` of interval `id`.
+    #[wasm_bindgen(js_name = intervalInfo)]
+    pub fn interval_info(&self, id: usize) -> Float64Array {
+        let v = self.0.db.intervals.get(id).map_or_else(Vec::new, |it| {
+            vec![it.clip as f64, it.start, it.end, it.speed, it.turn_rate]
+        });
+        Float64Array::from(v.as_slice())
+    }
+
+    #[wasm_bindgen(js_name = clipName)]
+    pub fn clip_name(&self, clip: usize) -> Option<String> {
+        self.0.db.clips.get(clip).map(|c| c.name.clone())
+    }
+}
+
+/// A world of agents walking through a scene.
+#[wasm_bindgen]
+#[derive(Debug)]
+pub struct RawSimulation {
+    world: World,
+    rotations: Vec<Quat>,
+    pending: f64,
+}
+
+#[wasm_bindgen]
+impl RawSimulation {
+    /// `engine_fll`: the planner's FLL engine, or undefined for the default one.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        scene_json: &str,
+        character: &RawCharacter,
+        engine_fll: Option<String>,
+    ) -> Result<RawSimulation, JsError> {
+        let scene = Scene::from_json(scene_json).map_err(js_error)?;
+        let planner = match engine_fll {
+            Some(text) => FuzzyPlanner::new(&text).map_err(|e| js_error(e.context("planner engine")))?,
+            None => FuzzyPlanner::default(),
+        };
+        let settings = SimSettings {
+            time_limit_s: f64::INFINITY,
+            ..SimSettings::default()
+        };
+        let world = World::new(scene, Arc::clone(&character.0), &planner, settings).map_err(js_error)?;
+        let rotations = vec![Quat::IDENTITY; character.0.joint_count()];
+        Ok(RawSimulation {
+            world,
+            rotations,
+            pending: 0.0,
+        })
+    }
+
+    /// Advances by `dt` seconds of simulated time, in the core's fixed steps (the remainder
+    /// carries over to the next call, so the walk does not depend on the frame rate).
+    pub fn step(&mut self, dt: f64) {
+        if !(dt.is_finite() && dt > 0.0) {
+            return;
+        }
+        // At most one simulated second per call, so a stalled tab cannot freeze the page.
+        self.pending = (self.pending + dt).min(1.0);
+        let fixed = self.world.settings().dt;
+        while self.pending >= fixed {
+            self.world.step();
+            self.pending -= fixed;
+        }
+    }
+
+    /// Runs exactly `steps` fixed steps.
+    #[wasm_bindgen(js_name = stepFixed)]
+    pub fn step_fixed(&mut self, steps: u32) {
+        for _ in 0..steps.min(1_000_000) {
+            self.world.step();
+        }
+    }
+
+    pub fn dt(&self) -> f64 {
+        self.world.settings().dt
+    }
+
+    pub fn time(&self) -> f64 {
+        self.world.time()
+    }
+
+    #[wasm_bindgen(js_name = agentCount)]
+    pub fn agent_count(&self) -> usize {
+        self.world.agents().len()
+    }
+
+    /// Per agent `[x, y, heading_deg]`.
+    #[wasm_bindgen(js_name = agentStates)]
+    pub fn agent_states(&self) -> Float64Array {
+        let mut v = Vec::with_capacity(self.world.agents().len() * 3);
+        for a in self.world.agents() {
+            v.extend([a.position.x, a.position.y, a.heading_deg()]);
+        }
+        Float64Array::from(v.as_slice())
+    }
+
+    /// `running`, `reached`, `collision`, `stuck` or `timeout`.
+    pub fn outcome(&self, agent: usize) -> String {
+        match self.world.agents().get(agent).and_then(|a| a.outcome()) {
+            None => "running".into(),
+            Some(o) => o.as_str().into(),
+        }
+    }
+
+    #[wasm_bindgen(js_name = jointNames)]
+    pub fn joint_names(&self) -> Vec<String> {
+        self.world
+            .character()
+            .db
+            .skeleton
+            .joints
+            .iter()
+            .map(|j| j.name.clone())
+            .collect()
+    }
+
+    /// `[desired_turn_deg, desired_speed_mps]` of the planner's last command.
+    pub fn command(&self, agent: usize) -> Float64Array {
+        let v = self
+            .world
+            .agents()
+            .get(agent)
+            .map_or_else(Vec::new, |a| vec![a.command().turn_deg, a.command().speed_mps]);
+        Float64Array::from(v.as_slice())
+    }
+
+    /// The planner engine's inputs as last fed, in FLL order (for the membership plots).
+    #[wasm_bindgen(js_name = plannerInputs)]
+    pub fn planner_inputs(&self, agent: usize) -> Float64Array {
+        let v = self.world.agents().get(agent).map_or_else(Vec::new, |a| {
+            let engine = a.planner().engine();
+            (0..engine.input_count()).map(|k| engine.input_value(k)).collect()
+        });
+        Float64Array::from(v.as_slice())
+    }
+
+    /// Nearest surface point of each obstacle the agent perceived at its last decision,
+    /// `[x, y]` pairs.
+    #[wasm_bindgen(js_name = perceivedPoints)]
+    pub fn perceived_points(&self, agent: usize) -> Float64Array {
+        let v = self.world.agents().get(agent).map_or_else(Vec::new, |a| {
+            a.perception()
+                .sightings
+                .iter()
+                .flat_map(|s| [s.point.x, s.point.y])
+                .collect()
+        });
+        Float64Array::from(v.as_slice())
+    }
+
+    /// The animation controller's last decision: `[playing, chosen, k, neighbour ids…,
+    /// weights…, Q-values…]` (NaN for a Q-value the policy has no state for).
+    #[wasm_bindgen(js_name = controllerState)]
+    pub fn controller_state(&self, agent: usize) -> Float64Array {
+        let Some(a) = self.world.agents().get(agent) else {
+            return Float64Array::new_with_length(0);
+        };
+        let playing = a.player().current().interval as f64;
+        let Some(d) = a.last_decision() else {
+            return Float64Array::from([playing, f64::NAN, 0.0].as_slice());
+        };
+        let character = self.world.character();
+        let neighbors = &character.db.intervals[d.from].neighbors;
+        let mut v = vec![playing, d.chosen as f64, neighbors.len() as f64];
+        v.extend(neighbors.iter().map(|n| n.id as f64));
+        v.extend(neighbors.iter().map(|n| n.weight));
+        v.extend((0..neighbors.len()).map(|k| {
+            d.policy_state
+                .and_then(|s| character.policy.q_value(s, k))
+                .unwrap_or(f64::NAN)
+        }));
+        Float64Array::from(v.as_slice())
+    }
+
+    /// `{time_s, distance_m, transitions, foot_skate_mm_per_frame, …}` of agent `i` as JSON.
+    pub fn metrics(&self, agent: usize) -> String {
+        self.world
+            .report(agent)
+            .map_or_else(|| "null".to_string(), |r| r.to_string())
+    }
+
+    /// The pose of agent `i`: each joint's local rotation `[x, y, z, w]` (joint 0: the hips
+    /// relative to the character's root frame), then the hips position `[x, y, z]` in that
+    /// frame (x left, y up, z forward). The root frame itself is the agent's ground position
+    /// and heading from `agentStates`.
+    pub fn pose(&mut self, i: usize) -> Float32Array {
+        let mut hips = Vec3::ZERO;
+        if !self.world.pose(i, &mut hips, &mut self.rotations) {
+            return Float32Array::new_with_length(0);
+        }
+        let mut v = Vec::with_capacity(4 * self.rotations.len() + 3);
+        for q in &self.rotations {
+            v.extend(q.to_array());
+        }
+        v.extend(hips.to_array());
+        Float32Array::from(v.as_slice())
+    }
+
+    #[wasm_bindgen(js_name = setGoal)]
+    pub fn set_goal(&mut self, i: usize, x: f64, y: f64) {
+        self.world.set_goal(i, [x, y]);
+    }
+
+    /// Replaces the obstacles and goals with those of `scene_json` while the agents keep
+    /// walking from where they are (the page's editor). A bad scene throws and changes nothing.
+    #[wasm_bindgen(js_name = setScene)]
+    pub fn set_scene(&mut self, scene_json: &str) -> Result<(), JsError> {
+        let scene = Scene::from_json(scene_json).map_err(js_error)?;
+        self.world
+            .set_obstacles(scene.obstacles.clone())
+            .map_err(js_error)?;
+        self.world.set_goal(0, scene.goal);
+        for (k, a) in scene.agents.iter().enumerate() {
+            self.world.set_goal(k + 1, a.goal);
+        }
+        Ok(())
+    }
+}
+
+/// A seeded random layout of the paper's environments: `sparse`, `semi-cluttered` or
+/// `cluttered`, as scene JSON.
+#[wasm_bindgen(js_name = generateScene)]
+pub fn generate_scene(density: &str, seed: u64) -> Result<String, JsError> {
+    let density = stride_core::sim::scene_gen::Density::from_name(density).map_err(js_error)?;
+    Ok(stride_core::sim::scene_gen::generate(density, seed).to_json())
+}
