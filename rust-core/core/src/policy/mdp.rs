@@ -124,22 +124,17 @@ pub fn mean_neighbor_cost(db: &MotionDb) -> f64 {
 mod tests {
     use super::*;
     use crate::assert_approx;
-    use crate::motion::database::ContactPhase;
     #[cfg(target_family = "wasm")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
     fn interval(id: usize, speed: f64, heading_change: f64) -> Interval {
-        Interval {
-            id,
-            clip: 0,
-            start: 0.0,
-            end: 0.5,
-            contact: ContactPhase::LeftStance,
-            speed,
-            turn_rate: heading_change / 0.5,
-            heading_change,
-            neighbors: vec![],
-        }
+        // Through JSON, so the test only depends on the documented fields.
+        serde_json::from_value(serde_json::json!({
+            "id": id, "clip": 0, "start": 0.0, "end": 0.5, "duration": 0.5,
+            "contact": "left_stance", "speed": speed, "turn_rate": heading_change / 0.5,
+            "heading_change": heading_change, "neighbors": []
+        }))
+        .unwrap()
     }
 
     const SCALES: TaskScales = TaskScales {

@@ -4,9 +4,22 @@
 //! difference in speed, turn rate and foot contact, plus noise, and equation (3) weights.
 
 use super::rng::PolicyRng;
-use crate::motion::database::{
-    ContactPhase, Interval, MotionDb, Neighbor, MOTION_DB_FORMAT, MOTION_DB_VERSION,
-};
+use crate::motion::database::{ContactPhase, MotionDb, Neighbor, MOTION_DB_FORMAT, MOTION_DB_VERSION};
+
+/// An interval as this module builds it; turned into the database's JSON form at the end.
+#[derive(Debug, Clone, serde::Serialize)]
+struct Interval {
+    id: usize,
+    clip: usize,
+    start: f64,
+    end: f64,
+    duration: f64,
+    contact: ContactPhase,
+    speed: f64,
+    turn_rate: f64,
+    heading_change: f64,
+    neighbors: Vec<Neighbor>,
+}
 
 /// `speeds x turns` grid points, two intervals each (left and right stance), `k` neighbours.
 pub fn synthetic_db(speeds: usize, turns: usize, k: usize, seed: u64) -> MotionDb {
@@ -29,6 +42,7 @@ pub fn synthetic_db(speeds: usize, turns: usize, k: usize, seed: u64) -> MotionD
                     clip: si * turns + ti,
                     start,
                     end: start + duration,
+                    duration,
                     contact,
                     speed: speed + rng.uniform(-0.05, 0.05),
                     turn_rate,
@@ -94,6 +108,7 @@ pub fn clip_db(clips: usize, per_clip: usize, k: usize, seed: u64) -> MotionDb {
                 clip,
                 start: f as f64 * duration,
                 end: (f + 1) as f64 * duration,
+                duration,
                 contact: if f % 2 == 0 {
                     ContactPhase::LeftStance
                 } else {
