@@ -24,7 +24,14 @@ COMMANDS:
                                 score a policy against the random and greedy baselines
     plot-curve CURVE.csv -o CURVE.svg
                                 draw a learning curve from `stride train` as an SVG
+    motion build INPUT -o DB.json    build a motion database from a .glb/.gltf/.bvh file
+    motion inspect INPUT        summarize joints, clips, intervals and foot-skate
+    motion bench-knn INPUT      time the K-nearest-neighbour search (--intervals 5000)
     assets [-o DIR]             write the default character DIR/character.glb (public/models)
+    planner-eval [--runs N] [--seed S] [--json]
+                                the fuzzy planner alone over N random scenes of each density
+    perception-bench [--agents N] [--obstacles M] [--steps S] [--json]
+                                ns per agent-step of perception and of a fuzzy decision
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -43,6 +50,9 @@ fn main() -> ExitCode {
         "eval-policy" => cmd::eval_policy::run(rest),
         "plot-curve" => cmd::plot_curve::run(rest),
         "assets" => cmd::assets::run(rest),
+        "perception-bench" => cmd::perception_bench::run(rest),
+        "planner-eval" => cmd::planner_eval::run(rest),
+        "motion" => cmd::motion::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

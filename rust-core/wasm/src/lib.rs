@@ -3,10 +3,12 @@
 //! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
 
 mod fuzzy;
+mod motion;
 mod policy;
 mod world;
 
 pub use fuzzy::RawEngine;
+pub use motion::RawMotionDb;
 pub use policy::{RawPolicy, RawTrainer};
 pub use world::RawWorld;
 

@@ -129,6 +129,8 @@ fn push_term(terms: &mut Vec<Term>, term: Term, variable: &str, line: usize) -> 
 }
 
 pub fn parse(text: &str) -> Result<Engine> {
+    // Editors on Windows may start the file with a byte-order mark.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut name = String::new();
     let mut description = String::new();
     let mut inputs: Vec<InputVariable> = Vec::new();
@@ -285,15 +287,7 @@ pub fn parse(text: &str) -> Result<Engine> {
                     "implication" => {
                         block.implication = TNorm::parse_optional(value).map_err(|e| at(line, e))?
                     }
-                    "activation" => match value {
-                        "" | "none" | "General" => block.activation = Activation::General,
-                        other => {
-                            return Err(at(
-                                line,
-                                format!("activation '{other}' is not supported (only General)"),
-                            ))
-                        }
-                    },
+                    "activation" => block.activation = Activation::parse(value).map_err(|e| at(line, e))?,
                     "rule" => lines.rules.push((b, line, value.to_string())),
                     _ => {
                         return Err(at(
