@@ -16,17 +16,9 @@ use crate::js_error;
 /// error (deg), speed error (m/s), transition cost, epsilon, sampled states.
 const CURVE_COLUMNS: usize = 7;
 
-/// Parses a `stride-motion-db` document (until the database binding can hand one over).
+/// Parses and validates a `stride-motion-db` document.
 fn parse_db(db_json: &str) -> Result<MotionDb, stride_core::Error> {
-    let db: MotionDb = serde_json::from_str(db_json)
-        .map_err(|e| stride_core::Error::new(format!("motion database: invalid JSON: {e}")))?;
-    if db.format != stride_core::motion::database::MOTION_DB_FORMAT {
-        return Err(stride_core::Error::new(format!(
-            "motion database: format is '{}', expected '{}'",
-            db.format,
-            stride_core::motion::database::MOTION_DB_FORMAT
-        )));
-    }
+    let db = MotionDb::from_json(db_json)?;
     check_db(&db)?;
     Ok(db)
 }

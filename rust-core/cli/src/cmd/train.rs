@@ -83,15 +83,7 @@ pub fn run(args: &[String]) -> CliResult {
 /// Reads and checks a `stride-motion-db` document.
 pub fn load_db(path: &str) -> CliResult<MotionDb> {
     let text = read_text(path)?;
-    let db: MotionDb = serde_json::from_str(&text)
-        .map_err(|e| CliError::Failed(format!("{path}: not a motion database: {e}")))?;
-    if db.format != stride_core::motion::database::MOTION_DB_FORMAT {
-        return Err(CliError::Failed(format!(
-            "{path}: format is '{}', expected '{}'",
-            db.format,
-            stride_core::motion::database::MOTION_DB_FORMAT
-        )));
-    }
+    let db = MotionDb::from_json(&text).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
     stride_core::policy::mdp::check_db(&db).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
     Ok(db)
 }
@@ -192,7 +184,7 @@ mod tests {
         let db = dir.join("db.json");
         std::fs::write(&db, "{\"format\":\"stride-motion-db\"").unwrap();
         let truncated = run(&strings(&[db.to_str().unwrap(), "-o", "p.json"]));
-        assert!(matches!(truncated, Err(CliError::Failed(m)) if m.contains("not a motion database")));
+        assert!(matches!(truncated, Err(CliError::Failed(m)) if m.contains("motion database")));
         std::fs::write(&db, serde_json::to_string(&synthetic_db(2, 2, 2, 1)).unwrap()).unwrap();
         let policy = dir.join("p.json");
         std::fs::write(

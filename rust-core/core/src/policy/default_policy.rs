@@ -22,7 +22,7 @@ mod tests {
             eprintln!("skipping: public/motion/default-db.json does not exist yet");
             return;
         };
-        let db: MotionDb = serde_json::from_str(&db_text).expect("the default database parses");
+        let db = MotionDb::from_json(&db_text).expect("the default database parses");
         let policy_text = std::fs::read_to_string(root.join("public/policies/default-policy.json"))
             .unwrap_or_else(|e| panic!("public/policies/default-policy.json: {e}; {REGENERATE}"));
         let policy = PolicyFile::from_json(&policy_text, &db).unwrap_or_else(|e| panic!("{e}; {REGENERATE}"));
@@ -38,6 +38,33 @@ mod tests {
             "the default policy is stale; {REGENERATE}"
         );
         let lookup = PolicyLookup::new(&policy, &db).unwrap();
+        let report = EvalReport::run(&db, &lookup, EvalConfig::default()).unwrap();
+        for (name, m) in &report.rows()[1..] {
+            assert!(
+                report.policy.score < m.score,
+                "policy {:?} does not beat {name} {m:?}",
+                report.policy
+            );
+        }
+    }
+
+    #[test]
+    fn a_policy_trained_on_kaykit_beats_the_baselines() {
+        let Some(shared) = crate::test_support::shared_dir() else {
+            return;
+        };
+        let path = shared.join("motion-data/kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb");
+        let bytes = std::fs::read(&path).unwrap();
+        let (db, _) = MotionDb::build_from_bytes(
+            &bytes,
+            &path.to_string_lossy(),
+            None,
+            &crate::motion::database::BuildOptions::default(),
+        )
+        .unwrap();
+        let mut trainer = Trainer::new(db.clone(), Hyperparameters::defaults_for_k(db.k)).unwrap();
+        trainer.train_all();
+        let lookup = PolicyLookup::new(&trainer.to_policy(), &db).unwrap();
         let report = EvalReport::run(&db, &lookup, EvalConfig::default()).unwrap();
         for (name, m) in &report.rows()[1..] {
             assert!(

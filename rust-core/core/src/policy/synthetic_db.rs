@@ -155,6 +155,22 @@ pub fn clip_db(clips: usize, per_clip: usize, k: usize, seed: u64) -> MotionDb {
 /// Builds the database through its JSON form, so this module depends only on the documented
 /// fields of `stride-motion-db` and not on how the struct is laid out in memory.
 fn assemble(k: usize, intervals: Vec<Interval>) -> MotionDb {
+    // One clip description per clip index, long enough to hold its intervals.
+    let clip_count = intervals.iter().map(|i| i.clip + 1).max().unwrap_or(0);
+    let clips: Vec<serde_json::Value> = (0..clip_count)
+        .map(|c| {
+            let end = intervals
+                .iter()
+                .filter(|i| i.clip == c)
+                .map(|i| i.end)
+                .fold(0.0, f64::max);
+            serde_json::json!({
+                "name": format!("synthetic_{c}"), "source_index": c, "fps": 30.0,
+                "frames": (end * 30.0).ceil() as usize + 2, "duration": end, "looping": true,
+                "root_motion": "given"
+            })
+        })
+        .collect();
     let doc = serde_json::json!({
         "format": MOTION_DB_FORMAT,
         "version": MOTION_DB_VERSION,
@@ -163,7 +179,7 @@ fn assemble(k: usize, intervals: Vec<Interval>) -> MotionDb {
             "name": "hips", "parent": null,
             "bind_translation": [0.0, 0.9, 0.0], "bind_rotation": [0.0, 0.0, 0.0, 1.0]
         }] },
-        "clips": [],
+        "clips": clips,
         "k": k,
         "samples": 8,
         "transition_time": 0.2,
