@@ -63,7 +63,11 @@ pub fn run(args: &[String]) -> CliResult {
     let curve_path = curve_path(Path::new(out));
     write_text(&curve_path, &trainer.curve_csv())?;
     let last = trainer.curve().last().copied();
-    println!(
+    // Written with `writeln!` and errors ignored: a closed pipe (`| head`) after the files are
+    // written is not a failure, and `println!` would panic on it.
+    let mut out_stream = std::io::stdout().lock();
+    let _ = writeln!(
+        out_stream,
         "trained {} episodes ({} decisions, {}) in {seconds:.2} s: {} sampled states",
         hp.episodes,
         policy.training.steps,
@@ -71,12 +75,17 @@ pub fn run(args: &[String]) -> CliResult {
         policy.training.sampled_states
     );
     if let Some(p) = last {
-        println!(
+        let _ = writeln!(
+            out_stream,
             "last curve point: mean reward {:.4}, heading error {:.2} deg, speed error {:.3} m/s",
             p.mean_reward, p.heading_error_deg, p.speed_error_mps
         );
     }
-    println!("policy -> {out}\nlearning curve -> {}", curve_path.display());
+    let _ = writeln!(
+        out_stream,
+        "policy -> {out}\nlearning curve -> {}",
+        curve_path.display()
+    );
     Ok(())
 }
 
