@@ -63,7 +63,11 @@ pub fn run(args: &[String]) -> CliResult {
     let curve_path = curve_path(Path::new(out));
     write_text(&curve_path, &trainer.curve_csv())?;
     let last = trainer.curve().last().copied();
-    println!(
+    // Written with `writeln!` and errors ignored: a closed pipe (`| head`) after the files are
+    // written is not a failure, and `println!` would panic on it.
+    let mut out_stream = std::io::stdout().lock();
+    let _ = writeln!(
+        out_stream,
         "trained {} episodes ({} decisions, {}) in {seconds:.2} s: {} sampled states",
         hp.episodes,
         policy.training.steps,
@@ -71,27 +75,24 @@ pub fn run(args: &[String]) -> CliResult {
         policy.training.sampled_states
     );
     if let Some(p) = last {
-        println!(
+        let _ = writeln!(
+            out_stream,
             "last curve point: mean reward {:.4}, heading error {:.2} deg, speed error {:.3} m/s",
             p.mean_reward, p.heading_error_deg, p.speed_error_mps
         );
     }
-    println!("policy -> {out}\nlearning curve -> {}", curve_path.display());
+    let _ = writeln!(
+        out_stream,
+        "policy -> {out}\nlearning curve -> {}",
+        curve_path.display()
+    );
     Ok(())
 }
 
 /// Reads and checks a `stride-motion-db` document.
 pub fn load_db(path: &str) -> CliResult<MotionDb> {
     let text = read_text(path)?;
-    let db: MotionDb = serde_json::from_str(&text)
-        .map_err(|e| CliError::Failed(format!("{path}: not a motion database: {e}")))?;
-    if db.format != stride_core::motion::database::MOTION_DB_FORMAT {
-        return Err(CliError::Failed(format!(
-            "{path}: format is '{}', expected '{}'",
-            db.format,
-            stride_core::motion::database::MOTION_DB_FORMAT
-        )));
-    }
+    let db = MotionDb::from_json(&text).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
     stride_core::policy::mdp::check_db(&db).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
     Ok(db)
 }
@@ -192,7 +193,7 @@ mod tests {
         let db = dir.join("db.json");
         std::fs::write(&db, "{\"format\":\"stride-motion-db\"").unwrap();
         let truncated = run(&strings(&[db.to_str().unwrap(), "-o", "p.json"]));
-        assert!(matches!(truncated, Err(CliError::Failed(m)) if m.contains("not a motion database")));
+        assert!(matches!(truncated, Err(CliError::Failed(m)) if m.contains("motion database")));
         std::fs::write(&db, serde_json::to_string(&synthetic_db(2, 2, 2, 1)).unwrap()).unwrap();
         let policy = dir.join("p.json");
         std::fs::write(
