@@ -1,9 +1,29 @@
-/** The scene JSON document v1 (`docs/schemas/stride-scene.schema.json`), as TypeScript types. */
+/**
+ * The scene JSON document v1 (`docs/schemas/stride-scene.schema.json`), as TypeScript types.
+ * The core (`new World(json)`) is the one authority on what a valid scene is; these types and
+ * `readSceneShape` only make sure the page can read what it draws.
+ */
 export type Point = [number, number];
 
 export type ObstacleDoc =
   | { shape: 'box'; center: Point; size: Point; rotation_deg?: number }
-  | { shape: 'cylinder'; center: Point; radius: number };
+  | { shape: 'cylinder'; center: Point; radius: number }
+  | { shape: 'polygon'; points: Point[] };
+
+/** One more agent besides `agent`, with its own goal (crowd scenes). */
+export interface AgentSpecDoc {
+  position: Point;
+  heading_deg?: number;
+  goal: Point;
+}
+
+/** Optional planner settings; absent fields take the planner's defaults. */
+export interface PlannerSettingsDoc {
+  agent_radius?: number;
+  sector_half_angle_deg?: number;
+  sensing_range?: number;
+  engine_fll?: string;
+}
 
 export interface SceneDoc {
   version: 1;
@@ -11,6 +31,8 @@ export interface SceneDoc {
   agent: { position: Point; heading_deg?: number };
   goal: Point;
   obstacles?: ObstacleDoc[];
+  agents?: AgentSpecDoc[];
+  planner?: PlannerSettingsDoc;
 }
 
 /** The scene the page opens with when no link or preset says otherwise. */
@@ -24,3 +46,99 @@ export const DEFAULT_SCENE: SceneDoc = {
     { shape: 'box', center: [8.5, 2], size: [1, 2.5], rotation_deg: 35 },
   ],
 };
+
+/** A deep copy (scene documents are plain JSON). */
+export function cloneScene(doc: SceneDoc): SceneDoc {
+  return JSON.parse(JSON.stringify(doc)) as SceneDoc;
+}
+
+/** Where an obstacle stands on the ground (a polygon's vertex mean). */
+export function obstacleCenter(o: ObstacleDoc): Point {
+  if (o.shape !== 'polygon') return o.center;
+  let x = 0;
+  let y = 0;
+  for (const p of o.points) {
+    x += p[0];
+    y += p[1];
+  }
+  const n = Math.max(1, o.points.length);
+  return [x / n, y / n];
+}
+
+/** Thrown by `readSceneShape`: the message names the field, as the core's do. */
+export class SceneShapeError extends Error {
+  override name = 'SceneShapeError';
+}
+
+function fail(place: string, what: string): never {
+  throw new SceneShapeError(`${place}: ${what}`);
+}
+
+function isObject(v: unknown): v is Record<string, unknown> {
+  return typeof v === 'object' && v !== null && !Array.isArray(v);
+}
+
+function readNumber(v: unknown, place: string): number {
+  if (typeof v !== 'number' || !Number.isFinite(v)) fail(place, `expected a finite number, found ${describe(v)}`);
+  return v;
+}
+
+function readPoint(v: unknown, place: string): Point {
+  if (!Array.isArray(v) || v.length !== 2) fail(place, `expected [x, y], found ${describe(v)}`);
+  return [readNumber(v[0], `${place}[0]`), readNumber(v[1], `${place}[1]`)];
+}
+
+function describe(v: unknown): string {
+  if (v === null) return 'null';
+  if (Array.isArray(v)) return `an array of ${v.length}`;
+  if (typeof v === 'string') return 'a string';
+  return typeof v === 'object' ? 'an object' : String(v);
+}
+
+function readObstacle(v: unknown, place: string): ObstacleDoc {
+  if (!isObject(v)) fail(place, `expected an object, found ${describe(v)}`);
+  switch (v.shape) {
+    case 'box': {
+      const box: ObstacleDoc = { shape: 'box', center: readPoint(v.center, `${place}.center`), size: readPoint(v.size, `${place}.size`) };
+      if (v.rotation_deg !== undefined) box.rotation_deg = readNumber(v.rotation_deg, `${place}.rotation_deg`);
+      return box;
+    }
+    case 'cylinder':
+      return { shape: 'cylinder', center: readPoint(v.center, `${place}.center`), radius: readNumber(v.radius, `${place}.radius`) };
+    case 'polygon': {
+      if (!Array.isArray(v.points)) fail(`${place}.points`, `expected an array, found ${describe(v.points)}`);
+      return { shape: 'polygon', points: v.points.map((p, k) => readPoint(p, `${place}.points[${k}]`)) };
+    }
+    default:
+      return fail(`${place}.shape`, `unknown shape ${JSON.stringify(String(v.shape)).slice(0, 40)} (box, cylinder, polygon)`);
+  }
+}
+
+/**
+ * Checks that `value` has the types of a scene document and returns it typed. Ranges (positive
+ * sizes, limits) are the core's to check; unknown fields are kept so the core can refuse them.
+ */
+export function readSceneShape(value: unknown): SceneDoc {
+  if (!isObject(value)) fail('scene', `expected a JSON object, found ${describe(value)}`);
+  if (value.version !== 1) fail('scene.version', `${describe(value.version)} is not supported (expected 1)`);
+  if (!isObject(value.agent)) fail('scene.agent', `expected an object, found ${describe(value.agent)}`);
+  readPoint(value.agent.position, 'scene.agent.position');
+  if (value.agent.heading_deg !== undefined) readNumber(value.agent.heading_deg, 'scene.agent.heading_deg');
+  readPoint(value.goal, 'scene.goal');
+  if (value.seed !== undefined) readNumber(value.seed, 'scene.seed');
+  if (value.obstacles !== undefined) {
+    if (!Array.isArray(value.obstacles)) fail('scene.obstacles', `expected an array, found ${describe(value.obstacles)}`);
+    value.obstacles.forEach((o, i) => readObstacle(o, `scene.obstacles[${i}]`));
+  }
+  if (value.agents !== undefined) {
+    if (!Array.isArray(value.agents)) fail('scene.agents', `expected an array, found ${describe(value.agents)}`);
+    value.agents.forEach((a, i) => {
+      if (!isObject(a)) fail(`scene.agents[${i}]`, `expected an object, found ${describe(a)}`);
+      readPoint(a.position, `scene.agents[${i}].position`);
+      readPoint(a.goal, `scene.agents[${i}].goal`);
+      if (a.heading_deg !== undefined) readNumber(a.heading_deg, `scene.agents[${i}].heading_deg`);
+    });
+  }
+  if (value.planner !== undefined && !isObject(value.planner)) fail('scene.planner', `expected an object, found ${describe(value.planner)}`);
+  return value as unknown as SceneDoc;
+}

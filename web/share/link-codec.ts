@@ -1,0 +1,147 @@
+/**
+ * Share links: `#scene=` + unpadded base64url of the raw-DEFLATE-compressed scene JSON.
+ *
+ * Decoding is defensive: the link is data from anyone. Its length is capped before anything is
+ * decoded, and inflation stops as soon as the output passes a cap, so a small "deflate bomb"
+ * cannot make the page allocate without bound. Every failure is a `LinkError` whose `kind` says
+ * which stage refused the link and whose message says it in words.
+ */
+import { readSceneShape, type SceneDoc } from './scene-doc';
+
+export const FRAGMENT_KEY = 'scene';
+/** Longest `#scene=` value accepted, characters (about 48 KB of compressed data). */
+export const MAX_LINK_CHARS = 64 * 1024;
+/** Largest scene JSON a link may inflate to, bytes (a scene at the core's limits fits). */
+export const MAX_SCENE_JSON_BYTES = 512 * 1024;
+
+export type LinkErrorKind =
+  | 'link-too-long'
+  | 'not-base64url'
+  | 'not-deflate'
+  | 'json-too-large'
+  | 'not-utf8'
+  | 'not-json'
+  | 'invalid-scene';
+
+export class LinkError extends Error {
+  override name = 'LinkError';
+  constructor(
+    readonly kind: LinkErrorKind,
+    message: string,
+  ) {
+    super(message);
+  }
+}
+
+/** Checks a parsed scene for real (the core: `new World(json)`), throwing an Error naming the field. */
+export type SceneValidator = (json: string) => void;
+
+// ---- base64url ------------------------------------------------------------------------------
+
+const BASE64URL = /^[A-Za-z0-9_-]*$/;
+
+export function bytesToBase64url(bytes: Uint8Array): string {
+  let binary = '';
+  // Chunked: String.fromCharCode with a huge spread overflows the call stack.
+  for (let i = 0; i < bytes.length; i += 0x8000) {
+    binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  }
+  return btoa(binary).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+}
+
+export function base64urlToBytes(text: string): Uint8Array {
+  // A length of 4n+1 cannot come from any byte string.
+  if (!BASE64URL.test(text) || text.length % 4 === 1) {
+    const bad = [...text].find((c) => !/[A-Za-z0-9_-]/.test(c));
+    const why = bad === undefined ? `its length ${text.length} is impossible` : `it contains ${JSON.stringify(bad)}`;
+    throw new LinkError('not-base64url', `the share link is not base64url: ${why}`);
+  }
+  const padded = text.replace(/-/g, '+').replace(/_/g, '/') + '='.repeat((4 - (text.length % 4)) % 4);
+  const binary = atob(padded);
+  const bytes = new Uint8Array(binary.length);
+  for (let i = 0; i < binary.length; i++) bytes[i] = binary.charCodeAt(i);
+  return bytes;
+}
+
+// ---- raw DEFLATE ----------------------------------------------------------------------------
+
+export async function deflateRaw(bytes: Uint8Array): Promise<Uint8Array> {
+  const stream = new Blob([bytes as BlobPart]).stream().pipeThrough(new CompressionStream('deflate-raw'));
+  return new Uint8Array(await new Response(stream).arrayBuffer());
+}
+
+/** Inflates, refusing (and cancelling the stream) as soon as the output passes `limit` bytes. */
+export async function inflateRawLimited(bytes: Uint8Array, limit: number): Promise<Uint8Array> {
+  const reader = new Blob([bytes as BlobPart]).stream().pipeThrough(new DecompressionStream('deflate-raw')).getReader();
+  const chunks: Uint8Array[] = [];
+  let total = 0;
+  try {
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      total += value.byteLength;
+      if (total > limit) {
+        await reader.cancel().catch(() => undefined);
+        throw new LinkError('json-too-large', `the share link inflates to more than ${limit} bytes, the most a scene may have`);
+      }
+      chunks.push(value);
+    }
+  } catch (e) {
+    if (e instanceof LinkError) throw e;
+    throw new LinkError('not-deflate', 'the share link is truncated or not DEFLATE-compressed data');
+  }
+  const out = new Uint8Array(total);
+  let at = 0;
+  for (const c of chunks) {
+    out.set(c, at);
+    at += c.byteLength;
+  }
+  return out;
+}
+
+// ---- scene <-> fragment value ---------------------------------------------------------------
+
+/** The `#scene=` value of a scene (without the `#scene=`). */
+export async function encodeScene(doc: SceneDoc): Promise<string> {
+  return bytesToBase64url(await deflateRaw(new TextEncoder().encode(JSON.stringify(doc))));
+}
+
+/** The scene of a `#scene=` value; throws `LinkError` only. */
+export async function decodeScene(value: string, validate?: SceneValidator): Promise<SceneDoc> {
+  if (value.length > MAX_LINK_CHARS) {
+    throw new LinkError('link-too-long', `the share link is ${value.length} characters long, more than the ${MAX_LINK_CHARS} accepted`);
+  }
+  if (value.length === 0) throw new LinkError('not-deflate', 'the share link is empty');
+  const inflated = await inflateRawLimited(base64urlToBytes(value), MAX_SCENE_JSON_BYTES);
+  let json: string;
+  try {
+    json = new TextDecoder('utf-8', { fatal: true }).decode(inflated);
+  } catch {
+    throw new LinkError('not-utf8', 'the share link does not hold UTF-8 text');
+  }
+  let parsed: unknown;
+  try {
+    parsed = JSON.parse(json);
+  } catch (e) {
+    throw new LinkError('not-json', `the share link does not hold JSON (${e instanceof Error ? e.message : String(e)})`);
+  }
+  try {
+    // The core first: it is the authority, and its messages name the field.
+    validate?.(json);
+    return readSceneShape(parsed);
+  } catch (e) {
+    throw new LinkError('invalid-scene', `the shared scene is not valid: ${e instanceof Error ? e.message : String(e)}`);
+  }
+}
+
+/** The `#scene=` value in a location hash (`#scene=...&other=...`), or undefined. */
+export function sceneValueOfHash(hash: string): string | undefined {
+  const params = new URLSearchParams(hash.startsWith('#') ? hash.slice(1) : hash);
+  return params.get(FRAGMENT_KEY) ?? undefined;
+}
+
+/** `url` with its fragment replaced by `#scene=<value>`. */
+export function withSceneFragment(url: string, value: string): string {
+  const base = url.split('#', 1)[0] ?? url;
+  return `${base}#${FRAGMENT_KEY}=${value}`;
+}
