@@ -1,38 +1,73 @@
 /**
- * Stride's page: loads the WebAssembly core, builds the world from the scene, and runs one loop
- * that steps the core and renders.
+ * Stride's page: loads the WebAssembly core, opens the scene of the link (or the default one),
+ * and builds the application. Each step is one small named function.
  */
 import { loadCore, World } from './bridge/core';
-import { DEFAULT_SCENE } from './share/scene-doc';
-import { Stage } from './scene/stage';
-import { setStatus, showError } from './ui/status';
+import { App, byId } from './app';
+import { decodeScene, sceneValueOfHash, type SceneValidator } from './share/link-codec';
+import { DEFAULT_SCENE, type SceneDoc } from './share/scene-doc';
+import { messageOf, setStatus, showError } from './ui/status';
+import { wirePresets } from './ui/presets';
+import { wireFuzzyPanel } from './ui/fuzzy-panel';
+import { wirePolicyPanel } from './ui/policy-panel';
+import { wireCharacter } from './ui/character-panel';
+
+/** The core is the one judge of a scene: building a World from it throws an Error naming the field. */
+const validateWithCore: SceneValidator = (json) => new World(json).dispose();
+
+/** The scene of the address bar's `#scene=`, or the default one (with the banner saying why). */
+async function sceneFromAddress(): Promise<SceneDoc> {
+  const value = sceneValueOfHash(location.hash);
+  if (value === undefined) return DEFAULT_SCENE;
+  try {
+    return await decodeScene(value, validateWithCore);
+  } catch (e) {
+    showError(`${messageOf(e)}. Showing the default scene instead.`);
+    return DEFAULT_SCENE;
+  }
+}
+
+/** The "Copy link" button: writes the link now and copies it. */
+function wireShareButton(app: App): void {
+  const note = byId('share-note');
+  byId('share-link').addEventListener('click', async () => {
+    const url = await app.address.flush();
+    try {
+      await navigator.clipboard.writeText(url);
+      note.textContent = 'link copied';
+    } catch {
+      note.textContent = 'copy it from the address bar';
+    }
+    setTimeout(() => (note.textContent = ''), 2500);
+  });
+}
+
+/** A link pasted into the address bar of the open page loads like a fresh one. */
+function wireHashChange(app: App): void {
+  window.addEventListener('hashchange', async () => {
+    const value = sceneValueOfHash(location.hash);
+    if (value === undefined || value === app.address.lastValue) return;
+    try {
+      app.setScene(await decodeScene(value, validateWithCore), { restart: true, frame: true });
+    } catch (e) {
+      showError(`${messageOf(e)}. The current scene stays.`);
+    }
+  });
+}
 
 async function start(): Promise<void> {
-  const viewport = document.getElementById('viewport');
-  if (!viewport) throw new Error('the page has no #viewport element');
   await loadCore();
-  const stage = new Stage(viewport);
-  const scene = DEFAULT_SCENE;
-  const world = new World(JSON.stringify(scene));
-  stage.showScene(scene);
-  new ResizeObserver(() => stage.resize(viewport.clientWidth, viewport.clientHeight)).observe(viewport);
-
-  let last = performance.now();
-  const frame = (now: number): void => {
-    const dt = Math.min((now - last) / 1000, 0.1);
-    last = now;
-    world.step(dt);
-    const a = world.agent();
-    stage.placeAgent(a.x, a.y, a.headingDeg);
-    setStatus(world.reached ? `reached the goal in ${world.time.toFixed(1)} s` : `running: ${world.time.toFixed(1)} s`);
-    stage.render();
-    requestAnimationFrame(frame);
-  };
-  requestAnimationFrame(frame);
+  const app = new App(await sceneFromAddress());
+  wireShareButton(app);
+  wireHashChange(app);
+  wirePresets(app);
+  wireFuzzyPanel(app);
+  wirePolicyPanel(app);
+  wireCharacter(app);
+  app.start();
 }
 
 start().catch((e: unknown) => {
-  const message = e instanceof Error ? e.message : String(e);
-  showError(`Stride could not start: ${message}`);
+  showError(`Stride could not start: ${messageOf(e)}`);
   setStatus('stopped');
 });

@@ -1,79 +1,239 @@
 /**
- * The three.js stage: renderer, camera, lights, ground, obstacles, goal and agent.
+ * The three.js stage: renderer, camera, lights, ground with its grid, obstacles, goal and start
+ * markers, the agent's figure, the trail and the overlays. It shows a scene document; it never
+ * decides anything about the walk (the core does).
  */
 import {
-  AmbientLight,
+  Box3,
+  Box3Helper,
   BoxGeometry,
+  type BufferGeometry,
+  Color,
+  ConeGeometry,
   CylinderGeometry,
   DirectionalLight,
+  ExtrudeGeometry,
   GridHelper,
   Group,
+  HemisphereLight,
+  type Material,
   Mesh,
   MeshLambertMaterial,
+  MeshStandardMaterial,
+  type Object3D,
+  PCFSoftShadowMap,
   PerspectiveCamera,
   PlaneGeometry,
   Scene,
-  ConeGeometry,
+  Shape,
+  TorusGeometry,
+  Vector2,
+  Vector3,
   WebGLRenderer,
-  Color,
 } from 'three';
-import type { SceneDoc, ObstacleDoc } from '../share/scene-doc';
+import type { ObstacleDoc, SceneDoc } from '../share/scene-doc';
+import type { Handle } from './scene-edits';
 import { groundToThree, headingToYaw } from './ground-plane';
+import { Trail } from './trail';
+import type { QualityLevel } from './quality';
 
-const OBSTACLE_HEIGHT = 1.2;
+export const OBSTACLE_HEIGHT = 1.2;
+type Surface = 'ground' | 'obstacle' | 'selected' | 'goal' | 'start' | 'agent';
+const GROUND_SIZE = 80;
+
+/** A pair of materials per surface, so the quality level can swap PBR for Lambert in place. */
+class SurfaceMaterial {
+  readonly standard: MeshStandardMaterial;
+  readonly lambert: MeshLambertMaterial;
+  constructor(color: number, roughness = 0.8, emissive = 0x000000) {
+    this.standard = new MeshStandardMaterial({ color, roughness, metalness: 0.05, emissive });
+    this.lambert = new MeshLambertMaterial({ color, emissive });
+  }
+  pick(kind: QualityLevel['material']): Material {
+    return kind === 'standard' ? this.standard : this.lambert;
+  }
+}
 
 export class Stage {
   readonly renderer: WebGLRenderer;
   readonly camera: PerspectiveCamera;
   readonly scene = new Scene();
-  readonly agent: Group;
-  readonly goal: Mesh;
+  readonly ground: Mesh;
+  /** Where the figure stands; the placeholder or the character hangs below it. */
+  readonly agentRoot = new Group();
+  readonly trail = new Trail();
+  readonly goal = new Group();
+  readonly start = new Group();
+  #placeholder: Group;
   #obstacles = new Group();
+  #boundingBoxes = new Group();
+  #selection: Box3Helper;
+  #sun: DirectionalLight;
+  #materials: Record<Surface, SurfaceMaterial> = {
+    ground: new SurfaceMaterial(0x3a4150, 0.95),
+    obstacle: new SurfaceMaterial(0xc98b4f, 0.7),
+    selected: new SurfaceMaterial(0xf2b36b, 0.6, 0x331a00),
+    goal: new SurfaceMaterial(0x3ddc84, 0.5, 0x0b3d20),
+    start: new SurfaceMaterial(0x8fa3c0, 0.6),
+    agent: new SurfaceMaterial(0x4fb3ff, 0.6),
+  };
+  #quality: QualityLevel['material'] = 'lambert';
+  #selected: number | undefined;
+  showBoundingBoxes = false;
 
   constructor(container: HTMLElement) {
-    this.renderer = new WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 1.5));
+    this.renderer = new WebGLRenderer({ antialias: false, preserveDrawingBuffer: true, powerPreference: 'high-performance' });
+    this.renderer.shadowMap.type = PCFSoftShadowMap;
     container.appendChild(this.renderer.domElement);
     this.camera = new PerspectiveCamera(50, 1, 0.1, 500);
-    this.camera.position.set(6, 14, 14);
-    this.camera.lookAt(6, 0, -2);
+    this.camera.position.set(2, 16, 16);
 
     this.scene.background = new Color(0x1b1f27);
-    this.scene.add(new AmbientLight(0xffffff, 0.6));
-    const sun = new DirectionalLight(0xffffff, 1.6);
-    sun.position.set(5, 12, 4);
-    this.scene.add(sun);
+    this.scene.add(new HemisphereLight(0xdde8ff, 0x30281e, 1.6));
+    this.#sun = new DirectionalLight(0xffffff, 2.2);
+    this.#sun.position.set(6, 14, 5);
+    this.#sun.shadow.mapSize.set(1024, 1024);
+    const cam = this.#sun.shadow.camera;
+    cam.left = cam.bottom = -16;
+    cam.right = cam.top = 16;
+    cam.near = 1;
+    cam.far = 50;
+    this.scene.add(this.#sun, this.#sun.target);
 
-    const ground = new Mesh(new PlaneGeometry(60, 60), new MeshLambertMaterial({ color: 0x3a4150 }));
-    ground.rotation.x = -Math.PI / 2;
-    this.scene.add(ground);
-    const grid = new GridHelper(60, 60, 0x5a6478, 0x485060);
-    grid.position.y = 0.002;
-    this.scene.add(grid);
-    this.scene.add(this.#obstacles);
+    this.ground = new Mesh(new PlaneGeometry(GROUND_SIZE, GROUND_SIZE), this.#materials.ground.lambert);
+    this.ground.rotation.x = -Math.PI / 2;
+    this.ground.receiveShadow = true;
+    this.ground.userData.surface = 'ground';
+    this.scene.add(this.ground);
+    // The scale: fine lines every metre, strong ones every 5 m (the legend says so).
+    const fine = new GridHelper(GROUND_SIZE, GROUND_SIZE, 0x4a5366, 0x444c5c);
+    fine.position.y = 0.002;
+    const coarse = new GridHelper(GROUND_SIZE, GROUND_SIZE / 5, 0x8090a8, 0x66718a);
+    coarse.position.y = 0.004;
+    this.scene.add(fine, coarse, this.#obstacles, this.#boundingBoxes, this.trail.line);
 
-    this.goal = new Mesh(new CylinderGeometry(0.3, 0.3, 0.05, 32), new MeshLambertMaterial({ color: 0x3ddc84 }));
-    this.scene.add(this.goal);
+    const ring = this.#mesh(new TorusGeometry(0.35, 0.06, 8, 32), 'goal');
+    ring.rotation.x = Math.PI / 2;
+    ring.position.y = 0.06;
+    const pole = this.#mesh(new CylinderGeometry(0.04, 0.04, 1.4, 8), 'goal');
+    pole.position.y = 0.7;
+    const flag = this.#mesh(new BoxGeometry(0.4, 0.25, 0.02), 'goal');
+    flag.position.set(0.2, 1.25, 0);
+    this.goal.add(ring, pole, flag);
+    this.goal.userData.handle = { kind: 'goal' } satisfies Handle;
 
-    this.agent = new Group();
-    const body = new Mesh(new ConeGeometry(0.3, 1.7, 16), new MeshLambertMaterial({ color: 0x4fb3ff }));
+    const pad = this.#mesh(new CylinderGeometry(0.4, 0.4, 0.03, 24), 'start');
+    pad.position.y = 0.015;
+    const arrow = this.#mesh(new ConeGeometry(0.15, 0.35, 12), 'start');
+    arrow.rotation.x = Math.PI / 2;
+    arrow.position.set(0, 0.06, 0.45);
+    this.start.add(pad, arrow);
+    this.start.userData.handle = { kind: 'start' } satisfies Handle;
+
+    this.#placeholder = new Group();
+    const body = this.#mesh(new ConeGeometry(0.3, 1.7, 16), 'agent');
     body.position.y = 0.85;
-    const nose = new Mesh(new BoxGeometry(0.1, 0.1, 0.4), new MeshLambertMaterial({ color: 0xffffff }));
+    const nose = this.#mesh(new BoxGeometry(0.1, 0.1, 0.4), 'agent');
     nose.position.set(0, 1.3, 0.3);
-    this.agent.add(body, nose);
-    this.scene.add(this.agent);
+    this.#placeholder.add(body, nose);
+    this.agentRoot.add(this.#placeholder);
+    this.scene.add(this.goal, this.start, this.agentRoot);
+
+    this.#selection = new Box3Helper(new Box3(), 0xffe08a);
+    this.#selection.visible = false;
+    this.scene.add(this.#selection);
     this.resize(container.clientWidth, container.clientHeight);
   }
 
+  #mesh(geometry: BufferGeometry, surface: Surface): Mesh {
+    const mesh = new Mesh(geometry, this.#materials[surface].pick(this.#quality));
+    mesh.castShadow = true;
+    mesh.receiveShadow = true;
+    mesh.userData.surface = surface;
+    return mesh;
+  }
+
+  /** Replaces the placeholder figure with a character (or puts the placeholder back). */
+  setFigure(figure: Object3D | undefined): void {
+    this.agentRoot.clear();
+    this.agentRoot.add(figure ?? this.#placeholder);
+  }
+
   showScene(doc: SceneDoc): void {
+    for (const child of this.#obstacles.children) (child as Mesh).geometry.dispose();
     this.#obstacles.clear();
-    for (const o of doc.obstacles ?? []) this.#obstacles.add(obstacleMesh(o));
-    groundToThree(doc.goal[0], doc.goal[1], 0.025, this.goal.position);
+    (doc.obstacles ?? []).forEach((o, index) => {
+      const mesh = this.#obstacleMesh(o);
+      mesh.userData.handle = { kind: 'obstacle', index } satisfies Handle;
+      this.#obstacles.add(mesh);
+    });
+    groundToThree(doc.goal[0], doc.goal[1], 0, this.goal.position);
+    groundToThree(doc.agent.position[0], doc.agent.position[1], 0, this.start.position);
+    this.start.rotation.y = headingToYaw(doc.agent.heading_deg ?? 0);
+    this.select(this.#selected !== undefined && this.#selected < this.#obstacles.children.length ? this.#selected : undefined);
+    this.#updateBoundingBoxes();
+  }
+
+  /** Marks one obstacle as selected (or none). */
+  select(index: number | undefined): void {
+    this.#selected = index;
+    this.#obstacles.children.forEach((child, i) => {
+      (child as Mesh).material = this.#materials[i === index ? 'selected' : 'obstacle'].pick(this.#quality);
+    });
+    const mesh = index === undefined ? undefined : this.#obstacles.children[index];
+    this.#selection.visible = mesh !== undefined;
+    if (mesh) this.#selection.box.setFromObject(mesh).expandByScalar(0.05);
+  }
+
+  get selected(): number | undefined {
+    return this.#selected;
+  }
+
+  #updateBoundingBoxes(): void {
+    this.#boundingBoxes.clear();
+    this.#boundingBoxes.visible = this.showBoundingBoxes;
+    if (!this.showBoundingBoxes) return;
+    for (const child of this.#obstacles.children) {
+      this.#boundingBoxes.add(new Box3Helper(new Box3().setFromObject(child), 0x9ad0ff));
+    }
+  }
+
+  setBoundingBoxesVisible(visible: boolean): void {
+    this.showBoundingBoxes = visible;
+    this.#updateBoundingBoxes();
+  }
+
+  /** The objects a pointer may pick, each carrying `userData.handle` on itself or an ancestor. */
+  pickables(): Object3D[] {
+    return [this.goal, this.start, ...this.#obstacles.children];
   }
 
   placeAgent(x: number, y: number, headingDeg: number): void {
-    groundToThree(x, y, 0, this.agent.position);
-    this.agent.rotation.y = headingToYaw(headingDeg);
+    groundToThree(x, y, 0, this.agentRoot.position);
+    this.agentRoot.rotation.y = headingToYaw(headingDeg);
+    // The shadow camera follows the character so its small map stays sharp where it matters.
+    this.#sun.target.position.copy(this.agentRoot.position);
+    this.#sun.position.copy(this.agentRoot.position).add(SUN_OFFSET);
+  }
+
+  applyQuality(level: QualityLevel): void {
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, level.pixelRatio));
+    this.renderer.shadowMap.enabled = level.shadows;
+    this.#sun.castShadow = level.shadows;
+    if (level.material !== this.#quality) {
+      this.#quality = level.material;
+      this.scene.traverse((o) => {
+        const surface = o.userData.surface as Surface | undefined;
+        if (surface && o instanceof Mesh) o.material = this.#materials[surface].pick(level.material);
+      });
+      this.select(this.#selected);
+    }
+    // Materials compiled without shadows must be rebuilt for them, and the other way round.
+    this.scene.traverse((o) => {
+      if (o instanceof Mesh) (o.material as Material).needsUpdate = true;
+    });
+    const canvas = this.renderer.domElement;
+    this.resize(canvas.clientWidth, canvas.clientHeight);
   }
 
   resize(width: number, height: number): void {
@@ -87,17 +247,28 @@ export class Stage {
   render(): void {
     this.renderer.render(this.scene, this.camera);
   }
-}
 
-function obstacleMesh(o: ObstacleDoc): Mesh {
-  const material = new MeshLambertMaterial({ color: 0xc98b4f });
-  if (o.shape === 'cylinder') {
-    const mesh = new Mesh(new CylinderGeometry(o.radius, o.radius, OBSTACLE_HEIGHT, 32), material);
+  #obstacleMesh(o: ObstacleDoc): Mesh {
+    if (o.shape === 'cylinder') {
+      const mesh = this.#mesh(new CylinderGeometry(o.radius, o.radius, OBSTACLE_HEIGHT, 32), 'obstacle');
+      groundToThree(o.center[0], o.center[1], OBSTACLE_HEIGHT / 2, mesh.position);
+      return mesh;
+    }
+    if (o.shape === 'polygon') {
+      // Extruded along +z in shape space (x, y = ground x, y), then stood up: rotating -90 deg
+      // about x maps shape (x, y, z) to three (x, z, -y), which is groundToThree with height z.
+      const shape = new Shape(o.points.map(([x, y]) => new Vector2(x, y)));
+      const mesh = this.#mesh(new ExtrudeGeometry(shape, { depth: OBSTACLE_HEIGHT, bevelEnabled: false }), 'obstacle');
+      mesh.rotation.x = -Math.PI / 2;
+      return mesh;
+    }
+    const mesh = this.#mesh(new BoxGeometry(o.size[0], OBSTACLE_HEIGHT, o.size[1]), 'obstacle');
     groundToThree(o.center[0], o.center[1], OBSTACLE_HEIGHT / 2, mesh.position);
+    // Ground rotation is counter-clockwise seen from above, which is +y in three.js (y up), and
+    // the box's own x/y extents are along three x/-z, so the same angle applies directly.
+    mesh.rotation.y = ((o.rotation_deg ?? 0) * Math.PI) / 180;
     return mesh;
   }
-  const mesh = new Mesh(new BoxGeometry(o.size[0], OBSTACLE_HEIGHT, o.size[1]), material);
-  groundToThree(o.center[0], o.center[1], OBSTACLE_HEIGHT / 2, mesh.position);
-  mesh.rotation.y = ((o.rotation_deg ?? 0) * Math.PI) / 180;
-  return mesh;
 }
+
+const SUN_OFFSET = new Vector3(6, 14, 5);

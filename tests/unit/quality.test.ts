@@ -1,0 +1,31 @@
+import { describe, expect, it } from 'vitest';
+import { QUALITY_LEVELS, QualityGovernor } from '../../web/scene/quality';
+
+function feed(g: QualityGovernor, seconds: number, frames: number): number {
+  let changes = 0;
+  for (let i = 0; i < frames; i++) if (g.observe(seconds)) changes++;
+  return changes;
+}
+
+describe('QualityGovernor', () => {
+  it('steps down when frames are slow, one level per settle period', () => {
+    const g = new QualityGovernor(30, 0, 45);
+    expect(feed(g, 1 / 10, 44)).toBe(0);
+    expect(feed(g, 1 / 10, 200)).toBe(QUALITY_LEVELS.length - 1);
+    expect(g.current.name).toBe('lowest');
+    expect(g.current.shadows).toBe(false);
+  });
+
+  it('steps up only when far under budget, and holds in between', () => {
+    const g = new QualityGovernor(30, 3, 45);
+    expect(feed(g, 1 / 40, 500)).toBe(0);
+    expect(feed(g, 1 / 120, 200)).toBeGreaterThan(0);
+    expect(g.level).toBe(0);
+  });
+
+  it('ignores tab switches and nonsense', () => {
+    const g = new QualityGovernor(30, 1, 1);
+    for (const s of [0, -1, NaN, 5]) expect(g.observe(s)).toBe(false);
+    expect(g.level).toBe(1);
+  });
+});

@@ -1,0 +1,53 @@
+/**
+ * Reading a policy file: size cap, JSON, the `stride-policy` v1 header, then the core, which
+ * checks the tables and that the policy was trained on the database in use (its fingerprint).
+ */
+import { rawExport, unavailable } from '../bridge/optional';
+
+/** Largest policy accepted, bytes. */
+export const MAX_POLICY_BYTES = 32 * 1024 * 1024;
+
+export class PolicyFileError extends Error {
+  override name = 'PolicyFileError';
+}
+
+/** What the page expects of the `RawPolicy` binding. */
+export interface RawPolicyApi {
+  free(): void;
+}
+type RawPolicyCtor = new (json: string) => RawPolicyApi;
+
+/** A policy the core accepted. */
+export interface LoadedPolicy {
+  label: string;
+  json: string;
+  raw: RawPolicyApi;
+}
+
+/** The header checks, before the core (so a stray file gets a plain message). */
+export function checkPolicyHeader(text: string, label: string): void {
+  if (text.length > MAX_POLICY_BYTES) throw new PolicyFileError(`${label} is larger than ${MAX_POLICY_BYTES} bytes`);
+  let value: unknown;
+  try {
+    value = JSON.parse(text);
+  } catch (e) {
+    const truncated = text.trim().length > 0 && !/[}\]]\s*$/.test(text);
+    throw new PolicyFileError(`${label} is not JSON${truncated ? ' (it looks truncated)' : ''}: ${e instanceof Error ? e.message : String(e)}`);
+  }
+  if (typeof value !== 'object' || value === null || Array.isArray(value)) throw new PolicyFileError(`${label} is not a JSON object`);
+  const { format, version } = value as { format?: unknown; version?: unknown };
+  if (format !== 'stride-policy') throw new PolicyFileError(`${label}: format is ${JSON.stringify(format) ?? 'missing'}, expected "stride-policy"`);
+  if (version !== 1) throw new PolicyFileError(`${label}: version ${JSON.stringify(version) ?? 'missing'} is not supported (expected 1)`);
+}
+
+/** Reads a policy; throws an Error saying what is wrong (the previous policy stays with the caller). */
+export function readPolicy(text: string, label: string): LoadedPolicy {
+  checkPolicyHeader(text, label);
+  const Ctor = rawExport<RawPolicyCtor>('RawPolicy');
+  if (!Ctor) throw new PolicyFileError(`${label} cannot be checked: ${unavailable('RawPolicy')}`);
+  try {
+    return { label, json: text, raw: new Ctor(text) };
+  } catch (e) {
+    throw new PolicyFileError(`${label} was refused by the core: ${e instanceof Error ? e.message : String(e)}`);
+  }
+}

@@ -1,0 +1,70 @@
+/**
+ * A skinned glTF character: loaded with three's GLTFLoader, its bones found by name, and posed
+ * from the core's pose (local joint rotations as quaternions, in the core's joint order).
+ */
+import { type Bone, type Object3D, type SkinnedMesh, Group } from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+
+export const DEFAULT_CHARACTER_URL = './models/character.glb';
+/** Largest character file accepted, bytes. */
+export const MAX_CHARACTER_BYTES = 32 * 1024 * 1024;
+
+export class Character {
+  readonly root = new Group();
+  readonly skinnedMeshes: SkinnedMesh[] = [];
+  readonly bones = new Map<string, Bone>();
+  readonly clipNames: string[];
+  /** For each core joint (in the order last given to `bindJoints`), its bone or undefined. */
+  #jointBones: (Bone | undefined)[] = [];
+
+  constructor(scene: Object3D, clipNames: string[]) {
+    this.clipNames = clipNames;
+    this.root.add(scene);
+    scene.traverse((o) => {
+      if ((o as SkinnedMesh).isSkinnedMesh) {
+        const mesh = o as SkinnedMesh;
+        mesh.castShadow = true;
+        mesh.frustumCulled = false; // its bounds are the bind pose's, not the animated one's
+        this.skinnedMeshes.push(mesh);
+        for (const bone of mesh.skeleton.bones) this.bones.set(bone.name, bone);
+      }
+    });
+  }
+
+  get jointCount(): number {
+    return this.bones.size;
+  }
+
+  /** Maps the core's joint names to bones; returns the names with no bone of that name. */
+  bindJoints(jointNames: readonly string[]): string[] {
+    this.#jointBones = jointNames.map((n) => this.bones.get(n));
+    return jointNames.filter((_, i) => this.#jointBones[i] === undefined);
+  }
+
+  /** Sets the bones' local rotations from `[x, y, z, w]` per joint (the core's order). */
+  applyRotations(rotations: ArrayLike<number>): void {
+    const n = Math.min(this.#jointBones.length, Math.floor(rotations.length / 4));
+    for (let j = 0; j < n; j++) {
+      const bone = this.#jointBones[j];
+      if (!bone) continue;
+      bone.quaternion.set(rotations[4 * j]!, rotations[4 * j + 1]!, rotations[4 * j + 2]!, rotations[4 * j + 3]!);
+    }
+  }
+}
+
+/** Loads a character from a GLB/glTF file's bytes; throws an Error saying what is wrong. */
+export async function parseCharacter(data: ArrayBuffer, label: string): Promise<Character> {
+  if (data.byteLength > MAX_CHARACTER_BYTES) throw new Error(`${label} is larger than ${MAX_CHARACTER_BYTES} bytes`);
+  const gltf = await new GLTFLoader().parseAsync(data, '').catch((e: unknown) => {
+    throw new Error(`${label} is not a glTF/GLB file three.js can read (${e instanceof Error ? e.message : String(e)})`);
+  });
+  const character = new Character(gltf.scene, gltf.animations.map((a) => a.name));
+  if (character.skinnedMeshes.length === 0) throw new Error(`${label} has no skinned mesh (no skin to animate)`);
+  return character;
+}
+
+export async function fetchCharacter(url = DEFAULT_CHARACTER_URL): Promise<Character> {
+  const response = await fetch(new URL(url, document.baseURI));
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  return parseCharacter(await response.arrayBuffer(), url);
+}

@@ -1,0 +1,65 @@
+/**
+ * The fuzzy planner panel: the core's engine (`public/engines/layered_nav.fll`) drawn as
+ * membership plots. Until the simulation binding reports the planner's live inputs, the inputs
+ * are set with sliders here and the core evaluates the engine on them.
+ */
+import type { App } from '../app';
+import { byId } from '../app';
+import { FuzzyEngine } from '../bridge/fuzzy-engine';
+import { unavailable } from '../bridge/optional';
+import { MembershipPlots } from '../plots/membership-plots';
+import { messageOf } from './status';
+
+export const ENGINE_URL = './engines/layered_nav.fll';
+
+export async function loadEngineText(): Promise<string> {
+  const response = await fetch(new URL(ENGINE_URL, document.baseURI));
+  if (!response.ok) throw new Error(`${ENGINE_URL}: HTTP ${response.status}`);
+  return response.text();
+}
+
+function inputSliders(engine: FuzzyEngine, values: number[], onChange: () => void): HTMLElement[] {
+  return engine.inputs.map((v, i) => {
+    const label = document.createElement('label');
+    label.className = 'slider';
+    const name = document.createElement('span');
+    name.textContent = v.name;
+    const slider = document.createElement('input');
+    slider.type = 'range';
+    slider.min = String(v.min);
+    slider.max = String(v.max);
+    slider.step = String((v.max - v.min) / 200);
+    slider.value = String(values[i]);
+    slider.addEventListener('input', () => {
+      values[i] = Number(slider.value);
+      onChange();
+    });
+    label.append(name, slider);
+    return label;
+  });
+}
+
+export function wireFuzzyPanel(_app: App): void {
+  const note = byId('plots-note');
+  if (!FuzzyEngine.available()) {
+    note.textContent = `Membership plots: ${unavailable('RawEngine')}.`;
+    return;
+  }
+  loadEngineText()
+    .then((fll) => {
+      const engine = new FuzzyEngine(fll);
+      const plots = new MembershipPlots(byId('membership-plots'), engine.shape);
+      // Start the explorer in the middle of each input's range.
+      const values = engine.inputs.map((v) => (v.min + v.max) / 2);
+      const redraw = (): void => {
+        engine.evaluate(values);
+        plots.update(engine.frame());
+      };
+      byId('engine-inputs').replaceChildren(...inputSliders(engine, values, redraw));
+      note.textContent = `Engine ${engine.shape.name}, evaluated by the core. Inputs set by the sliders until the simulation binding reports the planner's own.`;
+      redraw();
+    })
+    .catch((e: unknown) => {
+      note.textContent = `Membership plots unavailable: ${messageOf(e)}`;
+    });
+}

@@ -1,0 +1,65 @@
+/**
+ * Presets: the paper's sparse, semi-cluttered and cluttered environments from `public/scenes/`,
+ * and random layouts of each density from the core's seeded generator (when the build has it).
+ */
+import type { App } from '../app';
+import { byId } from '../app';
+import { rawExport, unavailable } from '../bridge/optional';
+import { readSceneShape } from '../share/scene-doc';
+import { messageOf, showError } from './status';
+
+export const DENSITIES = ['sparse', 'semi-cluttered', 'cluttered'] as const;
+
+/** Largest preset file read, bytes. */
+const MAX_PRESET_BYTES = 512 * 1024;
+
+async function fetchPreset(name: string): Promise<unknown> {
+  const response = await fetch(new URL(`./scenes/${name}.json`, document.baseURI));
+  if (!response.ok) throw new Error(`scenes/${name}.json: HTTP ${response.status}`);
+  const text = await response.text();
+  if (text.length > MAX_PRESET_BYTES) throw new Error(`scenes/${name}.json is larger than ${MAX_PRESET_BYTES} bytes`);
+  return JSON.parse(text) as unknown;
+}
+
+export function wirePresets(app: App): void {
+  const select = byId<HTMLSelectElement>('preset');
+  for (const name of DENSITIES) {
+    const option = document.createElement('option');
+    option.value = name;
+    option.textContent = name;
+    select.appendChild(option);
+    // A preset missing from this checkout is listed but cannot be chosen.
+    fetchPreset(name).catch(() => {
+      option.disabled = true;
+      option.textContent = `${name} (not in public/scenes/)`;
+    });
+  }
+  select.addEventListener('change', async () => {
+    const name = select.value;
+    if (!name) return;
+    try {
+      app.setScene(readSceneShape(await fetchPreset(name)), { restart: true, frame: true });
+    } catch (e) {
+      showError(`The preset ${name} could not be loaded: ${messageOf(e)}`);
+    }
+    select.value = '';
+  });
+
+  // The generator binding: `generateScene(density, seed)` returning the scene JSON.
+  const generate = rawExport<(density: string, seed: bigint | number) => string>('generateScene');
+  const button = byId<HTMLButtonElement>('random-go');
+  if (!generate) {
+    button.disabled = true;
+    button.title = unavailable('generateScene');
+    return;
+  }
+  button.addEventListener('click', () => {
+    const density = byId<HTMLSelectElement>('random-density').value;
+    const seed = Math.max(0, Math.floor(Number(byId<HTMLInputElement>('random-seed').value) || 0));
+    try {
+      app.setScene(readSceneShape(JSON.parse(generate(density, BigInt(seed)))), { restart: true, frame: true });
+    } catch (e) {
+      showError(`The random ${density} layout could not be made: ${messageOf(e)}`);
+    }
+  });
+}
