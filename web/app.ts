@@ -92,6 +92,14 @@ export class App {
     return this.session.doc;
   }
 
+  /** Where a marker is on screen, in client pixels (for the console and the end-to-end tests). */
+  screenOf(what: 'goal' | 'start' | 'agent'): [number, number] {
+    const object = what === 'goal' ? this.stage.goal : what === 'start' ? this.stage.start : this.stage.agentRoot;
+    const p = object.getWorldPosition(new Vector3()).project(this.stage.camera);
+    const r = this.stage.renderer.domElement.getBoundingClientRect();
+    return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height];
+  }
+
   /**
    * Makes `next` the scene: the core checks it (an invalid one is refused with the banner and the
    * previous scene stays), the stage shows it and the address bar carries it.

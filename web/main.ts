@@ -64,6 +64,8 @@ async function start(): Promise<void> {
   wireFuzzyPanel(app);
   wirePolicyPanel(app);
   wireCharacter(app);
+  // Reachable from the console (and the end-to-end tests) as `stride`.
+  (globalThis as { stride?: App }).stride = app;
   app.start();
 }
 

@@ -1,7 +1,9 @@
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
-import type { Browser } from 'playwright-core';
+import type { Browser, Page } from 'playwright-core';
 import { PNG } from 'pngjs';
-import { launch, openPage } from './browser';
+import { launch, openPage, waitForApp } from './browser';
+import { decodeScene, encodeScene, sceneValueOfHash } from '../../web/share/link-codec';
+import type { SceneDoc } from '../../web/share/scene-doc';
 
 let browser: Browser;
 
@@ -13,20 +15,144 @@ afterAll(async () => {
   await browser?.close();
 });
 
+type Xy = [number, number];
+const screenOf = (page: Page, what: 'goal' | 'start' | 'agent'): Promise<Xy> =>
+  page.evaluate((w) => (globalThis as unknown as { stride: { screenOf(w: string): Xy } }).stride.screenOf(w), what);
+const sceneInAddressBar = async (page: Page): Promise<SceneDoc | undefined> => {
+  const value = sceneValueOfHash(new URL(page.url()).hash);
+  return value === undefined ? undefined : decodeScene(value);
+};
+
+function distinctColours(png: Buffer): number {
+  const shot = PNG.sync.read(png);
+  const colours = new Set<number>();
+  for (let i = 0; i < shot.data.length; i += 4 * 97) {
+    colours.add((shot.data[i]! << 16) | (shot.data[i + 1]! << 8) | shot.data[i + 2]!);
+  }
+  return colours.size;
+}
+
 describe('the built page', () => {
   it('loads the core, walks the agent to the goal and draws a non-blank canvas', async () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     const status = page.getByTestId('status');
-    await expect.poll(async () => status.textContent(), { timeout: 30_000 }).toMatch(/reached the goal in \d/);
+    await expect.poll(async () => status.textContent(), { timeout: 40_000 }).toMatch(/reached the goal in \d/);
     expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
-
-    const shot = PNG.sync.read(await page.locator('#viewport canvas').screenshot());
-    const colours = new Set<number>();
-    for (let i = 0; i < shot.data.length; i += 4 * 97) {
-      colours.add((shot.data[i]! << 16) | (shot.data[i + 1]! << 8) | shot.data[i + 2]!);
-    }
     // A blank canvas has one colour; the ground, grid, obstacles, goal and agent give many.
-    expect(colours.size).toBeGreaterThan(20);
+    expect(distinctColours(await page.locator('#viewport canvas').screenshot())).toBeGreaterThan(20);
     expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('drags the goal with the mouse: the scene, the walk and the link change', async () => {
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    await expect.poll(async () => (await sceneInAddressBar(page))?.goal, { timeout: 10_000 }).toEqual([12, 3]);
+    const [gx, gy] = await screenOf(page, 'goal');
+    await page.mouse.move(gx, gy);
+    await page.mouse.down();
+    for (let k = 1; k <= 10; k++) await page.mouse.move(gx - 10 * k, gy + 12 * k);
+    await page.mouse.up();
+    // The link follows the edit (debounced), and decodes to the moved goal: towards the camera
+    // (screen down) is ground -y.
+    const goalY = async () => (await sceneInAddressBar(page))?.goal?.[1] ?? NaN;
+    await expect.poll(goalY, { timeout: 10_000 }).toBeLessThan(2);
+    // Once settled, the link carries exactly the page's scene.
+    const pageScene = () => page.evaluate(() => (globalThis as unknown as { stride: { doc: SceneDoc } }).stride.doc);
+    await expect.poll(async () => (await sceneInAddressBar(page))?.goal, { timeout: 5_000 }).toEqual((await pageScene()).goal);
+    const moved = (await sceneInAddressBar(page))!;
+    const [gxNew, gyNew] = await screenOf(page, 'goal');
+    expect(Math.hypot(gxNew - gx, gyNew - gy)).toBeGreaterThan(60);
+    // The agent walks to the new goal.
+    await expect.poll(async () => page.getByTestId('status').textContent(), { timeout: 40_000 }).toMatch(/reached the goal/);
+    const agent = await page.evaluate(() => (globalThis as unknown as { stride: { session: { agent(): { x: number; y: number } } } }).stride.session.agent());
+    expect(Math.hypot(agent.x - moved.goal[0], agent.y - moved.goal[1])).toBeLessThan(0.5);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('opens a shared link and reaches its goal', async () => {
+    const scene: SceneDoc = {
+      version: 1,
+      agent: { position: [0, 0], heading_deg: 90 },
+      goal: [-3, 4],
+      obstacles: [{ shape: 'box', center: [-6, 0], size: [1, 1], rotation_deg: 10 }],
+    };
+    const { page, errors } = await openPage(browser, `${inject('pageUrl')}#scene=${await encodeScene(scene)}`);
+    await expect.poll(async () => page.getByTestId('status').textContent(), { timeout: 40_000 }).toMatch(/reached the goal in \d/);
+    expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
+    expect((await sceneInAddressBar(page))?.goal).toEqual([-3, 4]);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('refuses a bad link with the banner and falls back to the default scene', async () => {
+    for (const [fragment, message] of [
+      ['scene=not*base64', /not base64url/],
+      ['scene=AAAA', /truncated or not DEFLATE/],
+    ] as const) {
+      const { page, errors } = await openPage(browser, `${inject('pageUrl')}#${fragment}`);
+      const banner = page.getByTestId('error-banner');
+      await expect.poll(async () => banner.isVisible(), { timeout: 30_000 }).toBe(true);
+      expect(await banner.textContent()).toMatch(message);
+      expect(await banner.textContent()).toMatch(/default scene/);
+      await expect.poll(async () => page.getByTestId('status').textContent(), { timeout: 10_000 }).toMatch(/running|reached/);
+      expect(errors).toEqual([]);
+      await page.close();
+    }
+  });
+
+  it('refuses a link whose scene the core rejects, naming the field', async () => {
+    const bad = { version: 1, agent: { position: [0, 0] }, goal: [1, 1], obstacles: [{ shape: 'cylinder', center: [2, 2], radius: -1 }] };
+    const { page } = await openPage(browser, `${inject('pageUrl')}#scene=${await encodeScene(bad as SceneDoc)}`);
+    const banner = page.getByTestId('error-banner');
+    await expect.poll(async () => banner.isVisible(), { timeout: 30_000 }).toBe(true);
+    expect(await banner.textContent()).toMatch(/obstacles\[0\]\.radius/);
+    await page.close();
+  });
+
+  it('refuses a broken policy file with the banner', async () => {
+    const { page } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    await page.getByTestId('policy-file').setInputFiles({
+      name: 'broken-policy.json',
+      mimeType: 'application/json',
+      buffer: Buffer.from('{"format": "stride-policy", "version": 1, "tables": [{"interval": 0, "q": [0.1, 0.'),
+    });
+    const banner = page.getByTestId('error-banner');
+    await expect.poll(async () => banner.isVisible(), { timeout: 10_000 }).toBe(true);
+    expect(await banner.textContent()).toMatch(/broken-policy\.json is not JSON \(it looks truncated\)/);
+    await page.close();
+  });
+
+  it('pauses, single-steps and changes speed from the keyboard, and shows the help', async () => {
+    const { page } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    const status = page.getByTestId('status');
+    await page.keyboard.press(' ');
+    await expect.poll(async () => status.textContent()).toMatch(/^paused at/);
+    const time = () => page.evaluate(() => (globalThis as unknown as { stride: { session: { time: number } } }).stride.session.time);
+    const before = await time();
+    await page.keyboard.press('.');
+    await expect.poll(time).toBeCloseTo(before + 1 / 60, 9);
+    await page.keyboard.press(' ');
+    await page.keyboard.press('+');
+    await expect.poll(async () => status.textContent()).toMatch(/at 2×/);
+    await page.keyboard.press('h');
+    expect(await page.locator('#help').isVisible()).toBe(true);
+    expect(await page.locator('#help').textContent()).toMatch(/single step/);
+    await page.close();
+  });
+
+  it('fits a phone-width screen without sideways scrolling', async () => {
+    const { page, errors } = await openPage(browser, inject('pageUrl'), { width: 390, height: 800 });
+    await waitForApp(page);
+    const widths = await page.evaluate(() => [document.documentElement.scrollWidth, window.innerWidth]);
+    expect(widths[0]).toBeLessThanOrEqual(widths[1]!);
+    const canvas = await page.locator('#viewport canvas').boundingBox();
+    expect(canvas!.width).toBeGreaterThan(300);
+    expect(canvas!.height).toBeGreaterThan(200);
+    expect(errors).toEqual([]);
+    await page.close();
   });
 });

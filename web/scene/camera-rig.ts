@@ -6,6 +6,9 @@
 import { type PerspectiveCamera, Vector3 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
+/** From the target towards the camera: about 45 degrees up, from the side of ground -y. */
+const VIEW_DIRECTION = new Vector3(0, 1.1, 1.15).normalize();
+
 export class CameraRig {
   readonly controls: OrbitControls;
   following = false;
@@ -24,9 +27,13 @@ export class CameraRig {
 
   /** Frames a ground rectangle (three.js coordinates: centre and radius). */
   frame(center: Vector3, radius: number): void {
-    const r = Math.max(radius, 4);
+    const r = Math.max(radius, 3) + 1; // a metre of margin around the markers
+    // The distance at which a sphere of radius r fills the narrower of the two fields of view.
+    const vertical = (this.camera.fov * Math.PI) / 180;
+    const horizontal = 2 * Math.atan(Math.tan(vertical / 2) * this.camera.aspect);
+    const distance = r / Math.sin(Math.min(vertical, horizontal) / 2);
     this.controls.target.copy(center);
-    this.camera.position.set(center.x, center.y + r * 1.1, center.z + r * 1.15);
+    this.camera.position.copy(center).addScaledVector(VIEW_DIRECTION, distance);
     this.controls.update();
   }
 

@@ -18,6 +18,7 @@ import {
   HemisphereLight,
   type Material,
   Mesh,
+  MeshBasicMaterial,
   MeshLambertMaterial,
   MeshStandardMaterial,
   type Object3D,
@@ -119,7 +120,7 @@ export class Stage {
     pole.position.y = 0.7;
     const flag = this.#mesh(new BoxGeometry(0.4, 0.25, 0.02), 'goal');
     flag.position.set(0.2, 1.25, 0);
-    this.goal.add(ring, pole, flag);
+    this.goal.add(ring, pole, flag, pickDisk(0.6));
     this.goal.userData.handle = { kind: 'goal' } satisfies Handle;
 
     const pad = this.#mesh(new CylinderGeometry(0.4, 0.4, 0.03, 24), 'start');
@@ -127,7 +128,7 @@ export class Stage {
     const arrow = this.#mesh(new ConeGeometry(0.15, 0.35, 12), 'start');
     arrow.rotation.x = Math.PI / 2;
     arrow.position.set(0, 0.06, 0.45);
-    this.start.add(pad, arrow);
+    this.start.add(pad, arrow, pickDisk(0.6));
     this.start.userData.handle = { kind: 'start' } satisfies Handle;
 
     this.#placeholder = new Group();
@@ -272,3 +273,10 @@ export class Stage {
 }
 
 const SUN_OFFSET = new Vector3(6, 14, 5);
+
+/** An invisible disk that makes a thin marker easy to grab (it is drawn, fully transparent, so rays hit it). */
+function pickDisk(radius: number): Mesh {
+  const disk = new Mesh(new CylinderGeometry(radius, radius, 0.1, 16), new MeshBasicMaterial({ transparent: true, opacity: 0, depthWrite: false }));
+  disk.position.y = 0.05;
+  return disk;
+}

@@ -9,6 +9,8 @@ export class AddressBar {
   #timer: ReturnType<typeof setTimeout> | undefined;
   #latest: SceneDoc | undefined;
   #written: Promise<string> = Promise.resolve(location.href);
+  /** Encodings finish out of order; only the newest one may write the address bar. */
+  #sequence = 0;
   /** The `#scene=` value last written (to tell our own hash changes from the user's). */
   lastValue = '';
 
@@ -27,9 +29,11 @@ export class AddressBar {
     const doc = this.#latest;
     this.#latest = undefined;
     if (doc) {
+      const sequence = ++this.#sequence;
       this.#written = encodeScene(doc).then((value) => {
-        this.lastValue = value;
         const url = withSceneFragment(location.href, value);
+        if (sequence !== this.#sequence) return url; // a newer scene is being written
+        this.lastValue = value;
         history.replaceState(history.state, '', url);
         return url;
       });
