@@ -24,13 +24,15 @@ export class QualityGovernor {
   level: number;
   #smoothed: number;
   #framesSinceChange = 0;
+  #secondsSinceChange = 0;
 
   constructor(
     readonly targetFps = 30,
     startLevel = 1,
-    /** Frames to wait after a change before judging again (the change needs time to show). */
-    readonly settleFrames = 45,
-    readonly maxLevelPixelRatio = Infinity,
+    /** Frames to wait after a change before judging again (the change needs time to show)... */
+    readonly settleFrames = 20,
+    /** ...and seconds, so that at 2 fps it does not take half a minute per level. */
+    readonly settleSeconds = 1.5,
   ) {
     this.level = startLevel;
     this.#smoothed = 1 / targetFps;
@@ -49,7 +51,8 @@ export class QualityGovernor {
     if (!(frameSeconds > 0 && frameSeconds < 1)) return false; // tab switches, first frames
     this.#smoothed += 0.08 * (frameSeconds - this.#smoothed);
     this.#framesSinceChange++;
-    if (this.#framesSinceChange < this.settleFrames) return false;
+    this.#secondsSinceChange += frameSeconds;
+    if (this.#framesSinceChange < this.settleFrames || this.#secondsSinceChange < this.settleSeconds) return false;
     const budget = 1 / this.targetFps;
     // Down when clearly over budget; up only when far under it, so it does not oscillate.
     if (this.#smoothed > budget * 1.15 && this.level < QUALITY_LEVELS.length - 1) return this.#change(+1);
@@ -60,6 +63,7 @@ export class QualityGovernor {
   #change(delta: number): boolean {
     this.level += delta;
     this.#framesSinceChange = 0;
+    this.#secondsSinceChange = 0;
     this.#smoothed = 1 / this.targetFps;
     return true;
   }

@@ -46,9 +46,11 @@ const GROUND_SIZE = 80;
 class SurfaceMaterial {
   readonly standard: MeshStandardMaterial;
   readonly lambert: MeshLambertMaterial;
-  constructor(color: number, roughness = 0.8, emissive = 0x000000) {
-    this.standard = new MeshStandardMaterial({ color, roughness, metalness: 0.05, emissive });
-    this.lambert = new MeshLambertMaterial({ color, emissive });
+  constructor(color: number, roughness = 0.8, emissive = 0x000000, pushBack = false) {
+    // The ground is pushed back in depth so the grid lines on it never fight with it.
+    const offset = pushBack ? { polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 4 } : {};
+    this.standard = new MeshStandardMaterial({ color, roughness, metalness: 0.05, emissive, ...offset });
+    this.lambert = new MeshLambertMaterial({ color, emissive, ...offset });
   }
   pick(kind: QualityLevel['material']): Material {
     return kind === 'standard' ? this.standard : this.lambert;
@@ -71,7 +73,7 @@ export class Stage {
   #selection: Box3Helper;
   #sun: DirectionalLight;
   #materials: Record<Surface, SurfaceMaterial> = {
-    ground: new SurfaceMaterial(0x3a4150, 0.95),
+    ground: new SurfaceMaterial(0x3a4150, 0.95, 0x000000, true),
     obstacle: new SurfaceMaterial(0xc98b4f, 0.7),
     selected: new SurfaceMaterial(0xf2b36b, 0.6, 0x331a00),
     goal: new SurfaceMaterial(0x3ddc84, 0.5, 0x0b3d20),
@@ -108,9 +110,9 @@ export class Stage {
     this.scene.add(this.ground);
     // The scale: fine lines every metre, strong ones every 5 m (the legend says so).
     const fine = new GridHelper(GROUND_SIZE, GROUND_SIZE, 0x4a5366, 0x444c5c);
-    fine.position.y = 0.002;
+    fine.position.y = 0.005;
     const coarse = new GridHelper(GROUND_SIZE, GROUND_SIZE / 5, 0x8090a8, 0x66718a);
-    coarse.position.y = 0.004;
+    coarse.position.y = 0.01;
     this.scene.add(fine, coarse, this.#obstacles, this.#boundingBoxes, this.trail.line);
 
     const ring = this.#mesh(new TorusGeometry(0.35, 0.06, 8, 32), 'goal');
