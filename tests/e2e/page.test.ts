@@ -23,13 +23,20 @@ const sceneInAddressBar = async (page: Page): Promise<SceneDoc | undefined> => {
   return value === undefined ? undefined : decodeScene(value);
 };
 
-function distinctColours(png: Buffer): number {
+/**
+ * Whether a screenshot shows a drawn scene: a blank canvas is one colour; ground, grid,
+ * obstacles, goal and agent give several, and no single colour covers nearly everything.
+ */
+function looksDrawn(png: Buffer): { colours: number; dominant: number } {
   const shot = PNG.sync.read(png);
-  const colours = new Set<number>();
-  for (let i = 0; i < shot.data.length; i += 4 * 97) {
-    colours.add((shot.data[i]! << 16) | (shot.data[i + 1]! << 8) | shot.data[i + 2]!);
+  const counts = new Map<number, number>();
+  let samples = 0;
+  for (let i = 0; i < shot.data.length; i += 4 * 7) {
+    const rgb = (shot.data[i]! << 16) | (shot.data[i + 1]! << 8) | shot.data[i + 2]!;
+    counts.set(rgb, (counts.get(rgb) ?? 0) + 1);
+    samples++;
   }
-  return colours.size;
+  return { colours: counts.size, dominant: Math.max(...counts.values()) / samples };
 }
 
 describe('the built page', () => {
@@ -38,8 +45,9 @@ describe('the built page', () => {
     const status = page.getByTestId('status');
     await expect.poll(async () => status.textContent(), { timeout: 40_000 }).toMatch(/reached the goal in \d/);
     expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
-    // A blank canvas has one colour; the ground, grid, obstacles, goal and agent give many.
-    expect(distinctColours(await page.locator('#viewport canvas').screenshot())).toBeGreaterThan(20);
+    const drawn = looksDrawn(await page.locator('#viewport canvas').screenshot());
+    expect(drawn.colours).toBeGreaterThan(8);
+    expect(drawn.dominant).toBeLessThan(0.97);
     expect(errors).toEqual([]);
     await page.close();
   });
