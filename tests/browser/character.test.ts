@@ -2,13 +2,10 @@
 import { describe, expect, it } from 'vitest';
 import { Quaternion } from 'three';
 import { parseCharacter } from '../../web/scene/character';
+import { publicFile } from './public-file';
 
 async function characterBytes(): Promise<ArrayBuffer | undefined> {
-  for (const url of ['/models/character.glb', '/public/models/character.glb']) {
-    const response = await fetch(url);
-    if (response.ok && (response.headers.get('content-type') ?? '').indexOf('html') < 0) return response.arrayBuffer();
-  }
-  return undefined;
+  return (await publicFile('models/character.glb'))?.arrayBuffer();
 }
 
 describe('the character', () => {

@@ -4,6 +4,7 @@ import { MembershipPlots } from '../../web/plots/membership-plots';
 import type { EngineShape } from '../../web/plots/fuzzy-view';
 import { loadCore } from '../../web/bridge/core';
 import { FuzzyEngine } from '../../web/bridge/fuzzy-engine';
+import { publicFile } from './public-file';
 
 const triangle = (a: number, b: number, c: number) => {
   const xs: number[] = [];
@@ -79,8 +80,8 @@ describe('membership plots', () => {
       ctx.skip();
       return;
     }
-    const response = await fetch('/engines/layered_nav.fll');
-    if (!response.ok) {
+    const response = await publicFile('engines/layered_nav.fll');
+    if (!response) {
       console.log('skipped: public/engines/layered_nav.fll is absent');
       ctx.skip();
       return;

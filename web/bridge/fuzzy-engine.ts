@@ -6,7 +6,7 @@
 import type { EngineFrame, EngineShape, TermShape, VariableShape } from '../plots/fuzzy-view';
 import { rawExport, unavailable } from './optional';
 
-/** What the page expects of the `RawEngine` binding (`rust-core/wasm`). */
+/** The `RawEngine` binding (`rust-core/wasm/src/fuzzy.rs`), the part the page uses. */
 export interface RawEngineApi {
   free(): void;
   name(): string;
@@ -19,19 +19,18 @@ export interface RawEngineApi {
   outputRange(i: number): ArrayLike<number>;
   inputTermNames(i: number): string[];
   outputTermNames(i: number): string[];
-  inputMembership(i: number, term: number, x: number): number;
-  outputMembership(o: number, term: number, x: number): number;
-  setInput(i: number, value: number): void;
+  /** `points` memberships evenly spaced over the range, ends included. */
+  inputTermCurve(i: number, term: number, points: number): ArrayLike<number>;
+  outputTermCurve(o: number, term: number, points: number): ArrayLike<number>;
+  setInputs(values: Float64Array): void;
   process(): void;
-  inputValue(i: number): number;
   output(o: number): number;
   inputTermDegrees(i: number): ArrayLike<number>;
-  /** Per output term, its activation (the largest over the rules that conclude it). */
-  outputTermActivations?(o: number): ArrayLike<number>;
+  ruleTexts(): string[];
+  ruleActivations(): ArrayLike<number>;
+  /** Empty for Takagi-Sugeno outputs. */
   outputAggregateSamples(o: number): ArrayLike<number>;
   outputSamplePoints(o: number): ArrayLike<number>;
-  /** Takagi-Sugeno constant term value, or NaN for a term with a curve. */
-  outputTermConstant?(o: number, term: number): number;
 }
 
 type RawEngineCtor = new (fll: string) => RawEngineApi;
@@ -39,20 +38,31 @@ type RawEngineCtor = new (fll: string) => RawEngineApi;
 /** Samples per term curve drawn. */
 const CURVE_SAMPLES = 121;
 
-function sampleTerm(min: number, max: number, f: (x: number) => number): { xs: Float64Array; ys: Float64Array } {
-  const xs = new Float64Array(CURVE_SAMPLES);
-  const ys = new Float64Array(CURVE_SAMPLES);
-  for (let k = 0; k < CURVE_SAMPLES; k++) {
-    const x = min + ((max - min) * k) / (CURVE_SAMPLES - 1);
-    xs[k] = x;
-    const y = f(x);
-    ys[k] = Number.isFinite(y) ? y : 0;
-  }
-  return { xs, ys };
+/** The x of each of `curve`'s samples, as the core spaces them (ends included). */
+function samplePoints(min: number, max: number, n: number): Float64Array {
+  const xs = new Float64Array(n);
+  for (let k = 0; k < n; k++) xs[k] = n === 1 ? min : min + ((max - min) * k) / (n - 1);
+  return xs;
+}
+
+/** A sampled curve that is the same everywhere (fuzzylite's Constant term returns its value). */
+function flatValue(ys: ArrayLike<number>): number | undefined {
+  if (ys.length === 0) return undefined;
+  const y0 = ys[0]!;
+  for (let k = 1; k < ys.length; k++) if (ys[k] !== y0) return undefined;
+  return y0;
+}
+
+/** A rule and how strongly it fired in the last evaluation. */
+export interface RuleActivation {
+  text: string;
+  activation: number;
 }
 
 export class FuzzyEngine {
   readonly shape: EngineShape;
+  readonly ruleTexts: string[];
+  #inputs: Float64Array = new Float64Array(0);
   #raw: RawEngineApi | undefined;
 
   static available(): boolean {
@@ -68,23 +78,29 @@ export class FuzzyEngine {
     const variables: VariableShape[] = [];
     for (let i = 0; i < raw.inputCount(); i++) {
       const [min = 0, max = 1] = Array.from(raw.inputRange(i));
+      const xs = samplePoints(min, max, CURVE_SAMPLES);
       const terms: TermShape[] = raw.inputTermNames(i).map((name, t) => ({
         name,
-        curve: sampleTerm(min, max, (x) => raw.inputMembership(i, t, x)),
+        curve: { xs, ys: raw.inputTermCurve(i, t, CURVE_SAMPLES) },
       }));
       variables.push({ name: raw.inputName(i), kind: 'input', min, max, terms });
     }
+    // Evaluated once so that an output's kind shows: Takagi-Sugeno outputs have no aggregate.
+    raw.setInputs(new Float64Array(raw.inputCount()).fill(NaN));
+    raw.process();
     for (let o = 0; o < raw.outputCount(); o++) {
       const [min = 0, max = 1] = Array.from(raw.outputRange(o));
+      const xs = samplePoints(min, max, CURVE_SAMPLES);
+      const takagiSugeno = raw.outputSamplePoints(o).length === 0;
       const terms: TermShape[] = raw.outputTermNames(o).map((name, t) => {
-        const constant = raw.outputTermConstant?.(o, t);
-        return constant !== undefined && Number.isFinite(constant)
-          ? { name, constant, curve: { xs: [], ys: [] } }
-          : { name, curve: sampleTerm(min, max, (x) => raw.outputMembership(o, t, x)) };
+        const ys = raw.outputTermCurve(o, t, CURVE_SAMPLES);
+        const constant = takagiSugeno ? flatValue(ys) : undefined;
+        return constant !== undefined ? { name, constant, curve: { xs: [], ys: [] } } : { name, curve: { xs, ys } };
       });
       variables.push({ name: raw.outputName(o), kind: 'output', min, max, terms });
     }
     this.shape = { name: raw.name(), variables };
+    this.ruleTexts = raw.ruleTexts();
   }
 
   #live(): RawEngineApi {
@@ -99,22 +115,35 @@ export class FuzzyEngine {
   /** Sets the inputs (in FLL order) and runs the core's inference. */
   evaluate(inputs: ArrayLike<number>): void {
     const raw = this.#live();
-    for (let i = 0; i < raw.inputCount(); i++) raw.setInput(i, inputs[i] ?? NaN);
+    this.#inputs = Float64Array.from({ length: raw.inputCount() }, (_, i) => inputs[i] ?? NaN);
+    raw.setInputs(this.#inputs);
     raw.process();
+  }
+
+  /** The rules of the last evaluation, strongest first, those that fired at all. */
+  firedRules(): RuleActivation[] {
+    const activations = this.#live().ruleActivations();
+    return this.ruleTexts
+      .map((text, i) => ({ text, activation: activations[i] ?? 0 }))
+      .filter((r) => r.activation > 0)
+      .sort((a, b) => b.activation - a.activation);
   }
 
   /** What the last evaluation gave, for the plots. */
   frame(): EngineFrame {
     const raw = this.#live();
     const variables: EngineFrame['variables'] = [];
-    for (let i = 0; i < raw.inputCount(); i++) variables.push({ value: raw.inputValue(i), degrees: raw.inputTermDegrees(i) });
+    // The input values are the ones set (the binding has no getter; the plot clamps to the range
+    // as the engine's lock-range does).
+    for (let i = 0; i < raw.inputCount(); i++) variables.push({ value: this.#inputs[i] ?? NaN, degrees: raw.inputTermDegrees(i) });
     for (let o = 0; o < raw.outputCount(); o++) {
       const ys = raw.outputAggregateSamples(o);
       const xs = raw.outputSamplePoints(o);
-      const n = raw.outputTermNames(o).length;
       variables.push({
         value: raw.output(o),
-        degrees: raw.outputTermActivations?.(o) ?? new Float64Array(n),
+        // Per-term output activations are not exposed: the aggregate (Mamdani) and the fired
+        // rules show them instead.
+        degrees: [],
         ...(ys.length > 0 && xs.length === ys.length ? { aggregate: { xs, ys } } : {}),
       });
     }

@@ -11,6 +11,7 @@ const SVG = 'http://www.w3.org/2000/svg';
 const W = 300;
 const H = 92;
 const PAD_X = 6;
+const PAD = PAD_X;
 const TOP = 16;
 const BOTTOM = 16;
 const TERM_COLOURS = ['#4fb3ff', '#ff9f43', '#3ddc84', '#ff6b9a', '#c39bff', '#ffd166', '#6ee7e7', '#f27b5b'];
@@ -54,20 +55,19 @@ class VariablePlot {
     variable.terms.forEach((term, i) => {
       const colour = TERM_COLOURS[i % TERM_COLOURS.length]!;
       if (term.constant !== undefined) {
-        const x = this.#xScale(term.constant);
-        el('line', { x1: x, x2: x, y1: this.#yScale(0), y2: this.#yScale(1), class: 'term', stroke: colour, 'stroke-dasharray': '2 2' }, svg);
-        this.#spikes.push(el('line', { x1: x, x2: x, y1: this.#yScale(0), y2: this.#yScale(0), class: 'spike', stroke: colour }, svg));
+        const xc = this.#xScale(term.constant);
+        el('line', { x1: xc, x2: xc, y1: this.#yScale(0), y2: this.#yScale(1), class: 'term', stroke: colour, 'stroke-dasharray': '2 2' }, svg);
+        this.#spikes.push(el('line', { x1: xc, x2: xc, y1: this.#yScale(0), y2: this.#yScale(0), class: 'spike', stroke: colour }, svg));
       } else {
         this.#shades.push(el('path', { class: 'shade', fill: colour, d: '' }, svg));
         el('path', { class: 'term', stroke: colour, d: this.#line(term.curve) }, svg);
       }
-      el('text', { x: this.#labelX(term.constant ?? peakOf(term.curve)), y: TOP + 9, class: 'term-name', fill: colour, 'text-anchor': 'middle' }, svg).textContent = term.name;
+      // Labels alternate between two rows so neighbouring terms do not overprint each other.
+      const x = this.#xScale(term.constant ?? peakOf(term.curve));
+      const anchor = x < PAD + 30 ? 'start' : x > W - PAD - 30 ? 'end' : 'middle';
+      el('text', { x: Math.max(PAD, Math.min(W - PAD, x)), y: TOP + 9 + (i % 2) * 10, class: 'term-name', fill: colour, 'text-anchor': anchor }, svg).textContent = term.name;
     });
     this.#valueLine = el('line', { x1: 0, x2: 0, y1: TOP - 4, y2: this.#yScale(0), class: 'value-line', visibility: 'hidden' }, svg);
-  }
-
-  #labelX(x: number): number {
-    return Math.max(PAD_X + 12, Math.min(W - PAD_X - 12, this.#xScale(x)));
   }
 
   #line(curve: Curve): string {

@@ -2,7 +2,7 @@
  * Reading a policy file: size cap, JSON, the `stride-policy` v1 header, then the core, which
  * checks the tables and that the policy was trained on the database in use (its fingerprint).
  */
-import { rawExport, unavailable } from '../bridge/optional';
+import { corePolicy, type RawPolicyApi } from '../bridge/policy';
 
 /** Largest policy accepted, bytes. */
 export const MAX_POLICY_BYTES = 32 * 1024 * 1024;
@@ -10,12 +10,6 @@ export const MAX_POLICY_BYTES = 32 * 1024 * 1024;
 export class PolicyFileError extends Error {
   override name = 'PolicyFileError';
 }
-
-/** What the page expects of the `RawPolicy` binding. */
-export interface RawPolicyApi {
-  free(): void;
-}
-type RawPolicyCtor = new (json: string) => RawPolicyApi;
 
 /** A policy the core accepted. */
 export interface LoadedPolicy {
@@ -40,13 +34,15 @@ export function checkPolicyHeader(text: string, label: string): void {
   if (version !== 1) throw new PolicyFileError(`${label}: version ${JSON.stringify(version) ?? 'missing'} is not supported (expected 1)`);
 }
 
-/** Reads a policy; throws an Error saying what is wrong (the previous policy stays with the caller). */
-export function readPolicy(text: string, label: string): LoadedPolicy {
+/**
+ * Reads a policy for the database `dbJson`; throws an Error saying what is wrong (the previous
+ * policy stays with the caller).
+ */
+export function readPolicy(text: string, label: string, dbJson: string | undefined): LoadedPolicy {
   checkPolicyHeader(text, label);
-  const Ctor = rawExport<RawPolicyCtor>('RawPolicy');
-  if (!Ctor) throw new PolicyFileError(`${label} cannot be checked: ${unavailable('RawPolicy')}`);
+  if (dbJson === undefined) throw new PolicyFileError(`${label} cannot be checked: no motion database is loaded (public/motion/default-db.json)`);
   try {
-    return { label, json: text, raw: new Ctor(text) };
+    return { label, json: text, raw: corePolicy(dbJson, text) };
   } catch (e) {
     throw new PolicyFileError(`${label} was refused by the core: ${e instanceof Error ? e.message : String(e)}`);
   }

@@ -39,6 +39,23 @@ function inputSliders(engine: FuzzyEngine, values: number[], onChange: () => voi
   });
 }
 
+/** The rules that fired, strongest first (the core's texts and activations). */
+function showFiredRules(list: HTMLElement, engine: FuzzyEngine): void {
+  const fired = engine.firedRules().slice(0, 8);
+  list.replaceChildren(
+    ...fired.map((r) => {
+      const item = document.createElement('li');
+      const degree = document.createElement('span');
+      degree.className = 'activation';
+      degree.textContent = r.activation.toFixed(2);
+      const text = document.createElement('span');
+      text.textContent = r.text.replace(/^if /, '');
+      item.append(degree, text);
+      return item;
+    }),
+  );
+}
+
 export function wireFuzzyPanel(_app: App): void {
   const note = byId('plots-note');
   if (!FuzzyEngine.available()) {
@@ -51,9 +68,11 @@ export function wireFuzzyPanel(_app: App): void {
       const plots = new MembershipPlots(byId('membership-plots'), engine.shape);
       // Start the explorer in the middle of each input's range.
       const values = engine.inputs.map((v) => (v.min + v.max) / 2);
+      const rules = byId('fired-rules');
       const redraw = (): void => {
         engine.evaluate(values);
         plots.update(engine.frame());
+        showFiredRules(rules, engine);
       };
       byId('engine-inputs').replaceChildren(...inputSliders(engine, values, redraw));
       note.textContent = `Engine ${engine.shape.name}, evaluated by the core. Inputs set by the sliders until the simulation binding reports the planner's own.`;

@@ -1,31 +1,38 @@
 /**
  * Policies: the default one on start, another from the file input, a drop on the page, or
  * `?policy=URL`. A bad one is refused with the banner and the previous stays active.
- * Training in the page runs the core's trainer in a Web Worker (when the build has it).
+ * Training in the page runs the core's trainer in a Web Worker, with a progress bar and the
+ * live learning curve; the result becomes the active policy and can be downloaded.
  */
 import type { App } from '../app';
 import { byId } from '../app';
 import { hasBinding, unavailable } from '../bridge/optional';
+import { LearningCurvePlot } from '../plots/learning-curve';
 import { readPolicy, type LoadedPolicy } from '../policy/policy-file';
+import type { TrainMessage, TrainRequest } from '../policy/train-protocol';
 import { messageOf, showError } from './status';
 
 export const DEFAULT_POLICY_URL = './policies/default-policy.json';
+export const DEFAULT_DB_URL = './motion/default-db.json';
+/** Largest database read, bytes. */
+const MAX_DB_BYTES = 64 * 1024 * 1024;
 
 let active: LoadedPolicy | undefined;
+let dbJson: string | undefined;
 
 export function activePolicy(): LoadedPolicy | undefined {
   return active;
 }
 
 function describeActive(): string {
-  return active ? `active policy: ${active.label}` : 'no policy active';
+  return active ? `active policy: ${active.label} (${active.raw.intervals()} intervals)` : 'no policy active';
 }
 
 /** Tries a policy text; on success it becomes the active one. */
 export function offerPolicy(text: string, label: string): boolean {
   const note = byId('policy-note');
   try {
-    const next = readPolicy(text, label);
+    const next = readPolicy(text, label, dbJson);
     active?.raw.free();
     active = next;
     note.textContent = describeActive();
@@ -37,31 +44,102 @@ export function offerPolicy(text: string, label: string): boolean {
   }
 }
 
+async function fetchText(url: string, limit: number): Promise<string> {
+  const response = await fetch(new URL(url, document.baseURI));
+  if (!response.ok) throw new Error(`HTTP ${response.status}`);
+  const text = await response.text();
+  if (text.length > limit) throw new Error(`larger than ${limit} bytes`);
+  return text;
+}
+
 async function fetchPolicy(url: string, quietIfMissing: boolean): Promise<void> {
+  let text: string;
   try {
-    const response = await fetch(new URL(url, document.baseURI));
-    if (!response.ok) throw new Error(`HTTP ${response.status}`);
-    offerPolicy(await response.text(), url);
+    text = await fetchText(url, MAX_DB_BYTES);
   } catch (e) {
     if (!quietIfMissing) showError(`The policy at ${url} could not be fetched: ${messageOf(e)}`);
+    return;
   }
+  offerPolicy(text, url);
+}
+
+function download(name: string, text: string): void {
+  const url = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+function wireTraining(): void {
+  const train = byId<HTMLButtonElement>('train');
+  const progress = byId<HTMLProgressElement>('train-progress');
+  const save = byId<HTMLButtonElement>('train-download');
+  const curve = new LearningCurvePlot(byId('learning-curve') as unknown as SVGSVGElement);
+  curve.update([]);
+  if (!hasBinding('RawTrainer')) {
+    train.disabled = true;
+    train.title = unavailable('RawTrainer');
+    return;
+  }
+  let trained: string | undefined;
+  save.addEventListener('click', () => trained && download('stride-policy.json', trained));
+  train.addEventListener('click', () => {
+    if (dbJson === undefined) {
+      showError('Training needs a motion database: public/motion/default-db.json is not loaded.');
+      return;
+    }
+    train.disabled = true;
+    save.disabled = true;
+    progress.value = 0;
+    const worker = new Worker(new URL('../policy/train-worker.ts', import.meta.url), { type: 'module' });
+    worker.addEventListener('message', (e: MessageEvent<TrainMessage>) => {
+      const m = e.data;
+      if (m.type === 'progress') {
+        progress.value = m.fraction;
+        curve.update(m.curve);
+        byId('policy-note').textContent = `training: episode ${m.episodesDone} of ${m.episodesTotal}`;
+        return;
+      }
+      worker.terminate();
+      train.disabled = false;
+      if (m.type === 'error') {
+        showError(`Training failed: ${m.message}`);
+        return;
+      }
+      progress.value = 1;
+      curve.update(m.curve);
+      trained = m.policyJson;
+      save.disabled = false;
+      if (offerPolicy(m.policyJson, `trained in the page (${m.seconds.toFixed(1)} s)`)) byId('policy-note').textContent = describeActive();
+    });
+    const request: TrainRequest = { type: 'train', dbJson, seed: 1, episodes: 0, algorithm: 'q' };
+    worker.postMessage(request);
+  });
 }
 
 export function wirePolicyPanel(_app: App): void {
   const note = byId('policy-note');
-  note.textContent = hasBinding('RawPolicy') ? describeActive() : `Policies: ${unavailable('RawPolicy')}.`;
+  wireTraining();
   byId<HTMLInputElement>('policy-file').addEventListener('change', async (e) => {
     const input = e.target as HTMLInputElement;
     const file = input.files?.[0];
     if (file) offerPolicy(await file.text(), file.name);
     input.value = '';
   });
-  const train = byId<HTMLButtonElement>('train');
-  if (!hasBinding('RawTrainer')) {
-    train.disabled = true;
-    train.title = unavailable('RawTrainer');
+  if (!hasBinding('RawPolicy')) {
+    note.textContent = `Policies: ${unavailable('RawPolicy')}.`;
   }
   const fromQuery = new URLSearchParams(location.search).get('policy');
-  if (fromQuery) void fetchPolicy(fromQuery, false);
-  else if (hasBinding('RawPolicy')) void fetchPolicy(DEFAULT_POLICY_URL, true);
+  // The database first: a policy is checked against the database it was trained on.
+  void fetchText(DEFAULT_DB_URL, MAX_DB_BYTES)
+    .then((text) => (dbJson = text))
+    .catch(() => undefined)
+    .then(() => {
+      if (fromQuery) return fetchPolicy(fromQuery, false);
+      if (hasBinding('RawPolicy') && dbJson !== undefined) return fetchPolicy(DEFAULT_POLICY_URL, true);
+      if (dbJson === undefined) note.textContent += ' No motion database (public/motion/default-db.json) in this checkout.';
+      return undefined;
+    });
 }

@@ -1,0 +1,16 @@
+/** Messages between the page and the training worker. */
+import type { CurvePoint } from '../bridge/policy';
+
+export interface TrainRequest {
+  type: 'train';
+  dbJson: string;
+  seed: number;
+  /** 0: the core's default. */
+  episodes: number;
+  algorithm: 'q' | 'sarsa';
+}
+
+export type TrainMessage =
+  | { type: 'progress'; fraction: number; episodesDone: number; episodesTotal: number; curve: CurvePoint[] }
+  | { type: 'done'; policyJson: string; curveCsv: string; curve: CurvePoint[]; seconds: number }
+  | { type: 'error'; message: string };
