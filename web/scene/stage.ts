@@ -7,13 +7,15 @@ import {
   Box3,
   Box3Helper,
   BoxGeometry,
-  type BufferGeometry,
+  BufferGeometry,
   Color,
   ConeGeometry,
   CylinderGeometry,
   DirectionalLight,
   ExtrudeGeometry,
-  GridHelper,
+  BufferAttribute,
+  LineBasicMaterial,
+  LineSegments,
   Group,
   HemisphereLight,
   type Material,
@@ -109,9 +111,9 @@ export class Stage {
     this.ground.userData.surface = 'ground';
     this.scene.add(this.ground);
     // The scale: fine lines every metre, strong ones every 5 m (the legend says so).
-    const fine = new GridHelper(GROUND_SIZE, GROUND_SIZE, 0x4a5366, 0x444c5c);
+    const fine = groundGrid(GROUND_SIZE, 1, 0x4a5366);
     fine.position.y = 0.005;
-    const coarse = new GridHelper(GROUND_SIZE, GROUND_SIZE / 5, 0x8090a8, 0x66718a);
+    const coarse = groundGrid(GROUND_SIZE, 5, 0x7d8ba3);
     coarse.position.y = 0.01;
     this.scene.add(fine, coarse, this.#obstacles, this.#boundingBoxes, this.trail.line);
 
@@ -275,6 +277,26 @@ export class Stage {
 }
 
 const SUN_OFFSET = new Vector3(6, 14, 5);
+
+/**
+ * A square grid of lines every `step` metres, each line cut into short pieces: software WebGL
+ * (SwiftShader) was seen to drop whole lines that pass behind the camera, which made every line
+ * running away from the viewer vanish with three's GridHelper.
+ */
+function groundGrid(size: number, step: number, color: number): LineSegments {
+  const half = size / 2;
+  const piece = 2;
+  const positions: number[] = [];
+  for (let k = -half; k <= half + 1e-9; k += step) {
+    for (let t = -half; t < half - 1e-9; t += piece) {
+      positions.push(t, 0, k, t + piece, 0, k); // along x
+      positions.push(k, 0, t, k, 0, t + piece); // along z
+    }
+  }
+  const geometry = new BufferGeometry();
+  geometry.setAttribute('position', new BufferAttribute(new Float32Array(positions), 3));
+  return new LineSegments(geometry, new LineBasicMaterial({ color }));
+}
 
 /** An invisible disk that makes a thin marker easy to grab (it is drawn, fully transparent, so rays hit it). */
 function pickDisk(radius: number): Mesh {
