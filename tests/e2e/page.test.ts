@@ -79,6 +79,27 @@ describe('the built page', () => {
     await page.close();
   });
 
+  it('adds, resizes, rotates and deletes an obstacle, and the link follows', async () => {
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    const obstacles = async () => (await sceneInAddressBar(page))?.obstacles ?? [];
+    await expect.poll(async () => (await obstacles()).length, { timeout: 10_000 }).toBe(2);
+    await page.locator('#add-shape').selectOption('box');
+    await page.locator('#add-size').selectOption('large');
+    await page.locator('#add').click();
+    await expect.poll(async () => (await obstacles()).length, { timeout: 10_000 }).toBe(3);
+    expect((await obstacles())[2]).toMatchObject({ shape: 'box', size: [2, 1.2], rotation_deg: 0 });
+    expect(await page.locator('#selection-text').textContent()).toMatch(/large box #2/);
+    await page.keyboard.press('q');
+    await page.locator('#resize').selectOption('small');
+    await expect.poll(async () => (await obstacles())[2], { timeout: 10_000 }).toMatchObject({ size: [0.6, 0.6], rotation_deg: 15 });
+    await page.keyboard.press('Delete');
+    await expect.poll(async () => (await obstacles()).length, { timeout: 10_000 }).toBe(2);
+    expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('opens a shared link and reaches its goal', async () => {
     const scene: SceneDoc = {
       version: 1,
