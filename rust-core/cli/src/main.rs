@@ -16,6 +16,8 @@ COMMANDS:
     fuzzy eval ENGINE.fll INPUTS.csv            evaluate an FLL engine on every input row (CSV out)
     fuzzy bench ENGINE.fll INPUTS [--runs N] [--json]   mean nanoseconds per evaluation
     fuzzy inputs ENGINE.fll [--count N] [--fld] deterministic input rows for eval/bench
+    scene-gen DENSITY [--seed S] [-o FILE]
+                                a seeded random scene: sparse, semi-cluttered or cluttered
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -29,6 +31,7 @@ fn main() -> ExitCode {
     let result = match command.as_str() {
         "sim" => cmd::sim::run(rest),
         "fuzzy" => cmd::fuzzy::run(rest),
+        "scene-gen" => cmd::scene_gen::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
