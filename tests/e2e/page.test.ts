@@ -100,6 +100,23 @@ describe('the built page', () => {
     await page.close();
   });
 
+  it('loads the paper environments from public/scenes', async (ctx) => {
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    const option = page.locator('#preset option[value="sparse"]');
+    await expect.poll(async () => (await option.textContent()) ?? '', { timeout: 10_000 }).toMatch(/sparse/);
+    if (await option.isDisabled()) {
+      console.log('skipped: public/scenes/sparse.json is absent');
+      ctx.skip();
+      return;
+    }
+    await page.locator('#preset').selectOption('sparse');
+    await expect.poll(async () => (await sceneInAddressBar(page))?.obstacles?.length, { timeout: 10_000 }).toBe(8);
+    expect(await page.getByTestId('status').textContent()).toMatch(/running|reached/);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('opens a shared link and reaches its goal', async () => {
     const scene: SceneDoc = {
       version: 1,
