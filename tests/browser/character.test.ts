@@ -3,6 +3,9 @@ import { describe, expect, it } from 'vitest';
 import { Quaternion } from 'three';
 import { parseCharacter } from '../../web/scene/character';
 import { publicFile } from './public-file';
+import { loadCore } from '../../web/bridge/core';
+import { hasBinding } from '../../web/bridge/optional';
+import { MotionDb } from '../../web/bridge/motion-db';
 
 async function characterBytes(): Promise<ArrayBuffer | undefined> {
   return (await publicFile('models/character.glb'))?.arrayBuffer();
@@ -35,6 +38,32 @@ describe('the character', () => {
     mesh.skeleton.update();
     expect(mesh.skeleton.boneMatrices!.some((v) => !Number.isFinite(v))).toBe(false);
   });
+
+  it('moves its bones with poses the core samples from its own database', async (ctx) => {
+    await loadCore();
+    const bytes = await characterBytes();
+    if (!bytes || !hasBinding('RawMotionDb')) {
+      console.log(`skipped: ${!bytes ? 'public/models/character.glb is absent' : 'this build of the core has no RawMotionDb binding yet'}`);
+      ctx.skip();
+      return;
+    }
+    const character = await parseCharacter(bytes, 'character.glb');
+    const db = MotionDb.build(new Uint8Array(bytes), 'character.glb');
+    expect(character.bindJoints(db.jointNames)).toEqual([]);
+    const walk = db.intervals().find((i) => i.speed > 0.5)!;
+    expect(walk).toBeDefined();
+    const sample = (t: number) => {
+      character.applyRotations(db.pose(walk.id, t).rotations);
+      return [...character.bones.values()].map((b) => b.quaternion.clone());
+    };
+    // Times are seconds into the interval.
+    const a = sample(0);
+    const b = sample((walk.end - walk.start) / 2);
+    const moved = a.filter((q, j) => q.angleTo(b[j]!) > 0.02).length;
+    expect(moved).toBeGreaterThan(3); // legs and arms at least
+    expect(db.neighbours(walk.id)).toHaveLength(db.k);
+    db.dispose();
+  }, 120_000);
 
   it('refuses a file that is not glTF', async () => {
     await expect(parseCharacter(new TextEncoder().encode('not a glb').buffer as ArrayBuffer, 'bad.glb')).rejects.toThrow(/bad\.glb is not a glTF\/GLB file/);
