@@ -67,6 +67,8 @@ async function start(): Promise<void> {
   // Reachable from the console (and the end-to-end tests) as `stride`.
   (globalThis as { stride?: App }).stride = app;
   app.start();
+  // How long the page took to become interactive, ms since navigation (the README quotes it).
+  document.body.dataset.readyMs = performance.now().toFixed(0);
 }
 
 start().catch((e: unknown) => {
