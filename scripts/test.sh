@@ -5,6 +5,8 @@ shopt -s inherit_errexit 2>/dev/null || true
 cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
 export CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
+# Property tests use random seeds while developing; in CI one fixed seed keeps a run repeatable.
+if [ "${CI:-}" = true ]; then export PROPTEST_RNG_SEED=${PROPTEST_RNG_SEED:-20261214}; fi
 
 step() { printf '\n=== %s\n' "$*" >&2; }
 

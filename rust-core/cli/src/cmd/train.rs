@@ -1,0 +1,214 @@
+//! `stride train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q]`
+//!
+//! Trains the animation controller on a motion database and writes the policy plus its
+//! learning curve (`POLICY.curve.csv`) beside it. Same database and options, same bytes.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use stride_core::motion::database::MotionDb;
+use stride_core::policy::hyperparameters::{Algorithm, Hyperparameters};
+use stride_core::policy::trainer::Trainer;
+
+use super::args::{read_text, Args, CliError, CliResult};
+
+const USAGE: &str =
+    "usage: stride train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q] [--quiet]";
+/// Progress-bar updates over a run.
+const PROGRESS_STEPS: u32 = 100;
+
+pub fn run(args: &[String]) -> CliResult {
+    let args = Args::parse(
+        args,
+        &["-o", "--seed", "--episodes", "--algorithm"],
+        &["--quiet", "--help"],
+    )?;
+    if args.has("--help") {
+        println!("{USAGE}");
+        return Ok(());
+    }
+    let ([db_path], Some(out)) = (args.positional.as_slice(), args.value("-o")) else {
+        return Err(CliError::Usage(USAGE.into()));
+    };
+    // The command line is checked before any file is read.
+    let defaults = Hyperparameters::defaults_for_k(1);
+    let seed = args.parsed("--seed", defaults.seed)?;
+    let episodes = args.parsed("--episodes", defaults.episodes)?;
+    let algorithm = match args.value("--algorithm") {
+        Some(name) => Algorithm::parse(name).map_err(|e| CliError::Usage(e.to_string()))?,
+        None => defaults.algorithm,
+    };
+    let db = load_db(db_path)?;
+    let mut hp = Hyperparameters::defaults_for_k(db.k);
+    hp.seed = seed;
+    hp.episodes = episodes;
+    hp.algorithm = algorithm;
+    let started = Instant::now();
+    let mut trainer = Trainer::new(db, hp).map_err(|e| CliError::Failed(format!("{db_path}: {e}")))?;
+    let show_progress = !args.has("--quiet") && std::io::stderr().is_terminal();
+    let slice = (hp.episodes / PROGRESS_STEPS).max(1);
+    while !trainer.is_done() {
+        let progress = trainer.train_episodes(slice);
+        if show_progress {
+            draw_progress(progress, trainer.episodes_done(), hp.episodes);
+        }
+    }
+    if show_progress {
+        eprintln!();
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    let policy = trainer.to_policy();
+    write_text(Path::new(out), &policy.to_json())?;
+    let curve_path = curve_path(Path::new(out));
+    write_text(&curve_path, &trainer.curve_csv())?;
+    let last = trainer.curve().last().copied();
+    println!(
+        "trained {} episodes ({} decisions, {}) in {seconds:.2} s: {} sampled states",
+        hp.episodes,
+        policy.training.steps,
+        hp.algorithm.name(),
+        policy.training.sampled_states
+    );
+    if let Some(p) = last {
+        println!(
+            "last curve point: mean reward {:.4}, heading error {:.2} deg, speed error {:.3} m/s",
+            p.mean_reward, p.heading_error_deg, p.speed_error_mps
+        );
+    }
+    println!("policy -> {out}\nlearning curve -> {}", curve_path.display());
+    Ok(())
+}
+
+/// Reads and checks a `stride-motion-db` document.
+pub fn load_db(path: &str) -> CliResult<MotionDb> {
+    let text = read_text(path)?;
+    let db: MotionDb = serde_json::from_str(&text)
+        .map_err(|e| CliError::Failed(format!("{path}: not a motion database: {e}")))?;
+    if db.format != stride_core::motion::database::MOTION_DB_FORMAT {
+        return Err(CliError::Failed(format!(
+            "{path}: format is '{}', expected '{}'",
+            db.format,
+            stride_core::motion::database::MOTION_DB_FORMAT
+        )));
+    }
+    stride_core::policy::mdp::check_db(&db).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
+    Ok(db)
+}
+
+/// `POLICY.json` -> `POLICY.curve.csv`.
+pub fn curve_path(policy: &Path) -> PathBuf {
+    let stem = policy
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    policy.with_file_name(format!("{stem}.curve.csv"))
+}
+
+pub fn write_text(path: &Path, text: &str) -> CliResult {
+    std::fs::write(path, text).map_err(|e| CliError::Failed(format!("cannot write {}: {e}", path.display())))
+}
+
+fn draw_progress(progress: f64, done: u32, total: u32) {
+    const WIDTH: usize = 40;
+    let filled = ((progress * WIDTH as f64).round() as usize).min(WIDTH);
+    let mut err = std::io::stderr();
+    // A failed progress write must not fail training.
+    let _ = write!(
+        err,
+        "\r[{}{}] {:3.0}% episode {done}/{total}",
+        "#".repeat(filled),
+        "-".repeat(WIDTH - filled),
+        progress * 100.0
+    );
+    let _ = err.flush();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use stride_core::policy::synthetic_db::synthetic_db;
+
+    fn scratch_dir(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("stride-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn strings(args: &[&str]) -> Vec<String> {
+        args.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn train_is_byte_identical_per_seed_and_eval_reads_it() {
+        let dir = scratch_dir("train");
+        let db = dir.join("db.json");
+        std::fs::write(&db, serde_json::to_string(&synthetic_db(3, 3, 3, 1)).unwrap()).unwrap();
+        let db = db.to_str().unwrap();
+        let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+        for out in [&a, &b] {
+            run(&strings(&[
+                db,
+                "-o",
+                out.to_str().unwrap(),
+                "--seed",
+                "9",
+                "--episodes",
+                "200",
+            ]))
+            .unwrap();
+        }
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+        let curve = std::fs::read_to_string(dir.join("a.curve.csv")).unwrap();
+        assert!(curve.starts_with("episode,mean_reward,"));
+        run(&strings(&[
+            db,
+            "-o",
+            b.to_str().unwrap(),
+            "--seed",
+            "10",
+            "--episodes",
+            "200",
+        ]))
+        .unwrap();
+        assert_ne!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+        super::super::eval_policy::run(&strings(&[db, a.to_str().unwrap(), "--json", "--sequences", "3"]))
+            .unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn bad_command_lines_and_files_are_errors() {
+        assert!(matches!(run(&strings(&["db.json"])), Err(CliError::Usage(_))));
+        let bad_algorithm = run(&strings(&["db.json", "-o", "p.json", "--algorithm", "td"]));
+        assert!(matches!(bad_algorithm, Err(CliError::Usage(m)) if m.contains("unknown algorithm")));
+        assert!(matches!(
+            run(&strings(&["db.json", "-o", "p.json", "--episodes", "x"])),
+            Err(CliError::Usage(_))
+        ));
+        let missing = run(&strings(&["/nonexistent/db.json", "-o", "p.json"]));
+        assert!(matches!(missing, Err(CliError::Failed(m)) if m.contains("cannot read")));
+        let dir = scratch_dir("bad");
+        let db = dir.join("db.json");
+        std::fs::write(&db, "{\"format\":\"stride-motion-db\"").unwrap();
+        let truncated = run(&strings(&[db.to_str().unwrap(), "-o", "p.json"]));
+        assert!(matches!(truncated, Err(CliError::Failed(m)) if m.contains("not a motion database")));
+        std::fs::write(&db, serde_json::to_string(&synthetic_db(2, 2, 2, 1)).unwrap()).unwrap();
+        let policy = dir.join("p.json");
+        std::fs::write(
+            &policy,
+            "{\"format\":\"stride-policy\",\"version\":1,\"tables\":[",
+        )
+        .unwrap();
+        let eval =
+            super::super::eval_policy::run(&strings(&[db.to_str().unwrap(), policy.to_str().unwrap()]));
+        assert!(matches!(eval, Err(CliError::Failed(m)) if m.contains("truncated")));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn the_curve_sits_beside_the_policy() {
+        assert_eq!(curve_path(Path::new("out/p.json")), Path::new("out/p.curve.csv"));
+        assert_eq!(curve_path(Path::new("p")), Path::new("p.curve.csv"));
+    }
+}
