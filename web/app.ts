@@ -255,7 +255,13 @@ export class App {
   }
 
   #wireButtons(): void {
-    const click = (id: string, f: () => void): void => byId(id).addEventListener('click', f);
+    // Buttons give the focus back after a click, so that Space is the pause key, not "press
+    // the last button again".
+    const click = (id: string, f: () => void): void =>
+      byId(id).addEventListener('click', (e) => {
+        f();
+        (e.currentTarget as HTMLElement).blur();
+      });
     click('play', () => this.perform('pause'));
     click('step', () => this.perform('step'));
     click('reset', () => this.perform('reset'));
