@@ -25,7 +25,7 @@ export function checkPolicyHeader(text: string, label: string): void {
   try {
     value = JSON.parse(text);
   } catch (e) {
-    const truncated = text.trim().length > 0 && !/[}\]]\s*$/.test(text);
+    const truncated = /^\s*[{[]/.test(text) && !/[}\]]\s*$/.test(text);
     throw new PolicyFileError(`${label} is not JSON${truncated ? ' (it looks truncated)' : ''}: ${e instanceof Error ? e.message : String(e)}`);
   }
   if (typeof value !== 'object' || value === null || Array.isArray(value)) throw new PolicyFileError(`${label} is not a JSON object`);

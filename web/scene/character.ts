@@ -4,6 +4,7 @@
  */
 import { type Bone, type Object3D, type SkinnedMesh, Group } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { fetchAsset } from '../bridge/assets';
 
 export const DEFAULT_CHARACTER_URL = './models/character.glb';
 /** Largest character file accepted, bytes. */
@@ -64,7 +65,6 @@ export async function parseCharacter(data: ArrayBuffer, label: string): Promise<
 }
 
 export async function fetchCharacter(url = DEFAULT_CHARACTER_URL): Promise<Character> {
-  const response = await fetch(new URL(url, document.baseURI));
-  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  const response = await fetchAsset(url, MAX_CHARACTER_BYTES);
   return parseCharacter(await response.arrayBuffer(), url);
 }

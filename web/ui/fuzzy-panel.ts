@@ -8,14 +8,13 @@ import { byId } from '../app';
 import { FuzzyEngine } from '../bridge/fuzzy-engine';
 import { unavailable } from '../bridge/optional';
 import { MembershipPlots } from '../plots/membership-plots';
+import { fetchText } from '../bridge/assets';
 import { messageOf } from './status';
 
 export const ENGINE_URL = './engines/layered_nav.fll';
 
 export async function loadEngineText(): Promise<string> {
-  const response = await fetch(new URL(ENGINE_URL, document.baseURI));
-  if (!response.ok) throw new Error(`${ENGINE_URL}: HTTP ${response.status}`);
-  return response.text();
+  return fetchText(ENGINE_URL, 1024 * 1024);
 }
 
 function inputSliders(engine: FuzzyEngine, values: number[], onChange: () => void): HTMLElement[] {

@@ -8,6 +8,7 @@ import type { App } from '../app';
 import { byId } from '../app';
 import { hasBinding, unavailable } from '../bridge/optional';
 import { LearningCurvePlot } from '../plots/learning-curve';
+import { fetchText } from '../bridge/assets';
 import { readPolicy, type LoadedPolicy } from '../policy/policy-file';
 import type { TrainMessage, TrainRequest } from '../policy/train-protocol';
 import { messageOf, showError } from './status';
@@ -42,14 +43,6 @@ export function offerPolicy(text: string, label: string): boolean {
     note.textContent = describeActive();
     return false;
   }
-}
-
-async function fetchText(url: string, limit: number): Promise<string> {
-  const response = await fetch(new URL(url, document.baseURI));
-  if (!response.ok) throw new Error(`HTTP ${response.status}`);
-  const text = await response.text();
-  if (text.length > limit) throw new Error(`larger than ${limit} bytes`);
-  return text;
 }
 
 async function fetchPolicy(url: string, quietIfMissing: boolean): Promise<void> {

@@ -6,6 +6,7 @@ import type { App } from '../app';
 import { byId } from '../app';
 import { rawExport, unavailable } from '../bridge/optional';
 import { readSceneShape } from '../share/scene-doc';
+import { fetchText } from '../bridge/assets';
 import { messageOf, showError } from './status';
 
 export const DENSITIES = ['sparse', 'semi-cluttered', 'cluttered'] as const;
@@ -14,11 +15,7 @@ export const DENSITIES = ['sparse', 'semi-cluttered', 'cluttered'] as const;
 const MAX_PRESET_BYTES = 512 * 1024;
 
 async function fetchPreset(name: string): Promise<unknown> {
-  const response = await fetch(new URL(`./scenes/${name}.json`, document.baseURI));
-  if (!response.ok) throw new Error(`scenes/${name}.json: HTTP ${response.status}`);
-  const text = await response.text();
-  if (text.length > MAX_PRESET_BYTES) throw new Error(`scenes/${name}.json is larger than ${MAX_PRESET_BYTES} bytes`);
-  return JSON.parse(text) as unknown;
+  return JSON.parse(await fetchText(`./scenes/${name}.json`, MAX_PRESET_BYTES)) as unknown;
 }
 
 export function wirePresets(app: App): void {
