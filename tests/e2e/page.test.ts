@@ -198,6 +198,9 @@ describe('the built page', () => {
     const canvas = await page.locator('#viewport canvas').boundingBox();
     expect(canvas!.width).toBeGreaterThan(300);
     expect(canvas!.height).toBeGreaterThan(200);
+    // The canvas fills its part of the screen (no empty band under it).
+    const viewport = await page.locator('#viewport').boundingBox();
+    expect(Math.abs(canvas!.height - viewport!.height)).toBeLessThan(2);
     expect(errors).toEqual([]);
     await page.close();
   });
