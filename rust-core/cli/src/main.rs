@@ -24,6 +24,7 @@ COMMANDS:
                                 score a policy against the random and greedy baselines
     plot-curve CURVE.csv -o CURVE.svg
                                 draw a learning curve from `stride train` as an SVG
+    assets [-o DIR]             write the default character DIR/character.glb (public/models)
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -41,6 +42,7 @@ fn main() -> ExitCode {
         "train" => cmd::train::run(rest),
         "eval-policy" => cmd::eval_policy::run(rest),
         "plot-curve" => cmd::plot_curve::run(rest),
+        "assets" => cmd::assets::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
