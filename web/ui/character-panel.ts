@@ -6,8 +6,10 @@
 import type { App } from '../app';
 import { byId } from '../app';
 import { hasBinding, unavailable } from '../bridge/optional';
-import { fetchCharacter, parseCharacter, type Character } from '../scene/character';
-import { offerPolicy } from './policy-panel';
+import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
+import { MotionDb } from '../bridge/motion-db';
+import { fetchAsset, fetchText } from '../bridge/assets';
+import { DEFAULT_DB_URL, offerPolicy, setMotionDatabase } from './policy-panel';
 import { readSceneShape } from '../share/scene-doc';
 import { messageOf, showError } from './status';
 
@@ -18,27 +20,62 @@ export function loadedCharacter(): Character | undefined {
 }
 
 function describe(c: Character, label: string): string {
-  const posed = hasBinding('RawMotionDb') ? '' : ` Not shown yet: ${unavailable('RawMotionDb')}.`;
-  return `Character ${label}: ${c.jointCount} joints, clips ${c.clipNames.join(', ') || 'none'}.${posed}`;
+  const db = database ? ` Motion database: ${database.intervalCount} intervals, K = ${database.k}.` : '';
+  const posed = hasBinding('RawMotionDb')
+    ? ' It walks once the simulation binding poses it; the thin-slice figure walks until then.'
+    : ` Not shown yet: ${unavailable('RawMotionDb')}.`;
+  return `Character ${label}: ${c.jointCount} joints, ${c.clipNames.length} clips.${db}${posed}`;
 }
 
-async function useCharacter(app: App, load: Promise<Character>, label: string, quiet = false): Promise<void> {
+/**
+ * The core's database for a character: the shipped one for the default character, else built by
+ * the core from the file's clips (which can take a few seconds for a large file).
+ */
+async function databaseFor(bytes: Uint8Array, label: string, isDefault: boolean): Promise<MotionDb> {
+  if (isDefault) {
+    try {
+      return MotionDb.fromJson(await fetchText(DEFAULT_DB_URL, 64 * 1024 * 1024), bytes);
+    } catch {
+      // No shipped database (or one for another build of the character): build it.
+    }
+  }
+  return MotionDb.build(bytes, label);
+}
+
+let database: MotionDb | undefined;
+
+async function useCharacter(app: App, load: Promise<[Character, Uint8Array]>, label: string, isDefault = false): Promise<void> {
   const note = byId('controller');
   try {
-    const next = await load;
+    const [next, bytes] = await load;
+    if (hasBinding('RawMotionDb')) {
+      note.textContent = `Character ${label}: building its motion database in the core…`;
+      await new Promise((r) => setTimeout(r, 0)); // let the note show before the core works
+      const db = await databaseFor(bytes, label, isDefault);
+      const missing = next.bindJoints(db.jointNames);
+      if (missing.length > 0) throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${label}`);
+      database?.dispose();
+      database = db;
+      // The policy panel reads the default database itself; an imported character brings its own.
+      if (!isDefault) setMotionDatabase(db.toJson(), `${label} (${db.intervalCount} intervals, K = ${db.k})`);
+    }
     character = next;
     note.textContent = describe(next, label);
-    if (hasBinding('RawMotionDb')) app.stage.setFigure(next.root);
   } catch (e) {
+    const quiet = isDefault;
     if (quiet) note.textContent = `No character: ${messageOf(e)}`;
     else showError(`The character ${label} could not be used: ${messageOf(e)}`);
   }
 }
 
 /** A file dropped on the page: a GLB is a character, a JSON a policy or a scene. */
+function loadFile(file: File): Promise<[Character, Uint8Array]> {
+  return file.arrayBuffer().then(async (b) => [await parseCharacter(b.slice(0), file.name), new Uint8Array(b)]);
+}
+
 async function onDrop(app: App, file: File): Promise<void> {
   if (/\.(glb|gltf)$/i.test(file.name)) {
-    await useCharacter(app, file.arrayBuffer().then((b) => parseCharacter(b, file.name)), file.name);
+    await useCharacter(app, loadFile(file), file.name);
     return;
   }
   const text = await file.text();
@@ -60,11 +97,14 @@ async function onDrop(app: App, file: File): Promise<void> {
 }
 
 export function wireCharacter(app: App): void {
-  void useCharacter(app, fetchCharacter(), 'character.glb', true);
+  const defaultCharacter = fetchAsset(DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES)
+    .then((r) => r.arrayBuffer())
+    .then(async (b): Promise<[Character, Uint8Array]> => [await parseCharacter(b.slice(0), DEFAULT_CHARACTER_URL), new Uint8Array(b)]);
+  void useCharacter(app, defaultCharacter, 'character.glb', true);
   byId<HTMLInputElement>('character-file').addEventListener('change', async (e) => {
     const input = e.target as HTMLInputElement;
     const file = input.files?.[0];
-    if (file) await useCharacter(app, file.arrayBuffer().then((b) => parseCharacter(b, file.name)), file.name);
+    if (file) await useCharacter(app, loadFile(file), file.name);
     input.value = '';
   });
   window.addEventListener('dragover', (e) => e.preventDefault());

@@ -21,6 +21,18 @@ const MAX_DB_BYTES = 64 * 1024 * 1024;
 let active: LoadedPolicy | undefined;
 let dbJson: string | undefined;
 
+/**
+ * Makes `json` the motion database policies are checked against and trained on (the default
+ * one, or one the core built from the user's character). The active policy was for the old
+ * database, so it is dropped.
+ */
+export function setMotionDatabase(json: string, label: string): void {
+  dbJson = json;
+  active?.raw.free();
+  active = undefined;
+  byId('policy-note').textContent = `motion database: ${label}; ${describeActive()} (train one, or load one made for it)`;
+}
+
 export function activePolicy(): LoadedPolicy | undefined {
   return active;
 }
