@@ -1,0 +1,65 @@
+/**
+ * Policies in the built page: the default one, a mismatched one refused while the previous stays,
+ * and training in a Web Worker. Skipped with a message until the default motion database and
+ * policy are in public/ (made by the motion and policy commands).
+ */
+import { existsSync } from 'node:fs';
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import type { Browser } from 'playwright-core';
+import { launch, openPage, waitForApp } from './browser';
+
+const HAVE_DB = existsSync('public/motion/default-db.json');
+const HAVE_POLICY = existsSync('public/policies/default-policy.json');
+
+let browser: Browser;
+beforeAll(async () => {
+  browser = await launch();
+});
+afterAll(async () => {
+  await browser?.close();
+});
+
+describe('policies in the page', () => {
+  it('loads the default policy, refuses a mismatched one and keeps the default', async (ctx) => {
+    if (!HAVE_DB || !HAVE_POLICY) {
+      console.log('skipped: public/motion/default-db.json or public/policies/default-policy.json is absent');
+      ctx.skip();
+      return;
+    }
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    const note = page.locator('#policy-note');
+    await expect.poll(async () => note.textContent(), { timeout: 20_000 }).toMatch(/active policy: .*default-policy\.json/);
+    // A well-formed policy with a fingerprint of no database we have.
+    const policy = JSON.parse(await (await fetch(new URL('policies/default-policy.json', inject('pageUrl')))).text()) as Record<string, unknown>;
+    const mismatched = JSON.stringify({ ...policy, db_fingerprint: 'not-this-database', database: { fingerprint: 'not-this-database' } });
+    await page.getByTestId('policy-file').setInputFiles({ name: 'other.json', mimeType: 'application/json', buffer: Buffer.from(mismatched) });
+    const banner = page.getByTestId('error-banner');
+    await expect.poll(async () => banner.isVisible(), { timeout: 10_000 }).toBe(true);
+    expect(await banner.textContent()).toMatch(/other\.json was refused by the core: .*The previous policy .* stays active/);
+    expect(await note.textContent()).toMatch(/default-policy\.json/);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('trains a policy in a Web Worker with progress and a learning curve, without freezing the page', async (ctx) => {
+    if (!HAVE_DB) {
+      console.log('skipped: public/motion/default-db.json is absent');
+      ctx.skip();
+      return;
+    }
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    await page.locator('#train').click();
+    // The page keeps animating while the worker trains: simulated time advances.
+    const time = () => page.evaluate(() => (globalThis as unknown as { stride: { session: { time: number } } }).stride.session.time);
+    const t0 = await time();
+    await expect.poll(async () => page.locator('#train-progress').evaluate((p) => (p as HTMLProgressElement).value), { timeout: 120_000 }).toBe(1);
+    expect(await time()).toBeGreaterThan(t0);
+    expect(await page.locator('#learning-curve polyline').getAttribute('points')).toMatch(/\d+(\.\d+)?,\d+/);
+    expect(await page.locator('#train-download').isDisabled()).toBe(false);
+    expect(await page.locator('#policy-note').textContent()).toMatch(/active policy: trained in the page/);
+    expect(errors).toEqual([]);
+    await page.close();
+  }, 150_000);
+});
