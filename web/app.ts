@@ -42,7 +42,8 @@ export class App {
   readonly stage: Stage;
   readonly rig: CameraRig;
   readonly address = new AddressBar();
-  readonly quality = new QualityGovernor(30);
+  /** Starts without shadows: with software WebGL they cost most; it steps up when frames are fast. */
+  readonly quality = new QualityGovernor(30, 2);
   readonly metrics: MetricsPanel;
   readonly help: HelpOverlay;
   session: SimSession;
