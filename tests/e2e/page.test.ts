@@ -184,6 +184,17 @@ describe('the built page', () => {
     await page.keyboard.press(' ');
     await page.keyboard.press('+');
     await expect.poll(async () => status.textContent()).toMatch(/at 2×/);
+    // Follow: the orbit target travels with the character.
+    await page.keyboard.press('f');
+    expect(await page.locator('#follow').getAttribute('aria-pressed')).toBe('true');
+    const gap = () =>
+      page.evaluate(() => {
+        const app = (globalThis as unknown as { stride: { rig: { controls: { target: { x: number; z: number } } }; stage: { agentRoot: { position: { x: number; z: number } } } } }).stride;
+        const t = app.rig.controls.target;
+        const a = app.stage.agentRoot.position;
+        return Math.hypot(t.x - a.x, t.z - a.z);
+      });
+    await expect.poll(gap, { timeout: 10_000 }).toBeLessThan(0.2);
     await page.keyboard.press('h');
     expect(await page.locator('#help').isVisible()).toBe(true);
     expect(await page.locator('#help').textContent()).toMatch(/single step/);
