@@ -1,0 +1,66 @@
+/** The page's simulation session over the real core: which edits keep the walk going. */
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadCore } from '../../web/bridge/core';
+import { SimSession } from '../../web/sim/session';
+import { DEFAULT_SCENE } from '../../web/share/scene-doc';
+import { addObstacle, makeObstacle, moveHandle } from '../../web/scene/scene-edits';
+
+beforeAll(async () => {
+  await loadCore();
+});
+
+function walked(session: SimSession, seconds: number): void {
+  for (let i = 0; i < seconds * 60; i++) session.step(1 / 60);
+}
+
+describe('SimSession', () => {
+  it('gives a moved goal to the running world', () => {
+    const s = new SimSession(DEFAULT_SCENE);
+    walked(s, 2);
+    const before = s.agent();
+    s.applyScene(moveHandle(s.doc, { kind: 'goal' }, [0, 10]));
+    expect(s.agent()).toEqual(before);
+    expect(s.time).toBeCloseTo(2, 6);
+    walked(s, 15);
+    expect(s.outcome).toBe('reached');
+    const a = s.agent();
+    expect(Math.hypot(a.x, a.y - 10)).toBeLessThan(0.5);
+    s.dispose();
+  });
+
+  it('keeps the agent where it is and the clock when obstacles change', () => {
+    const s = new SimSession(DEFAULT_SCENE);
+    walked(s, 2);
+    const before = s.agent();
+    s.applyScene(addObstacle(s.doc, makeObstacle('box', 'small', [-5, -5])));
+    const after = s.agent();
+    expect(after.x).toBeCloseTo(before.x, 9);
+    expect(after.y).toBeCloseTo(before.y, 9);
+    expect(after.headingDeg).toBeCloseTo(before.headingDeg, 9);
+    expect(s.time).toBeCloseTo(2, 6);
+    expect(s.doc.obstacles).toHaveLength(3);
+    s.dispose();
+  });
+
+  it('restarts the walk from a moved start, and from the start on reset', () => {
+    const s = new SimSession(DEFAULT_SCENE);
+    walked(s, 2);
+    s.applyScene(moveHandle(s.doc, { kind: 'start' }, [1, -1]));
+    expect(s.agent()).toMatchObject({ x: 1, y: -1 });
+    expect(s.time).toBe(0);
+    walked(s, 1);
+    s.reset();
+    expect(s.agent()).toMatchObject({ x: 1, y: -1 });
+    s.dispose();
+  });
+
+  it('refuses an invalid edit with the core message and keeps the previous scene', () => {
+    const s = new SimSession(DEFAULT_SCENE);
+    const bad = addObstacle(s.doc, { shape: 'cylinder', center: [1, 1], radius: -2 });
+    expect(() => s.applyScene(bad)).toThrow(/obstacles\[2\]\.radius/);
+    expect(s.doc.obstacles).toHaveLength(2);
+    walked(s, 0.5);
+    expect(s.time).toBeGreaterThan(0);
+    s.dispose();
+  });
+});
