@@ -79,6 +79,21 @@ describe('the built page', () => {
     await page.close();
   });
 
+  it('drags the start with a finger (touch events through the pointer events)', async () => {
+    const page = await browser.newPage({ viewport: { width: 390, height: 800 }, hasTouch: true, isMobile: true });
+    await page.goto(inject('pageUrl'));
+    await waitForApp(page);
+    const [sx, sy] = await screenOf(page, 'start');
+    const cdp = await page.context().newCDPSession(page);
+    const touch = (type: string, x: number, y: number) =>
+      cdp.send('Input.dispatchTouchEvent', { type, touchPoints: type === 'touchEnd' ? [] : [{ x, y }] });
+    await touch('touchStart', sx, sy);
+    for (let k = 1; k <= 8; k++) await touch('touchMove', sx + 5 * k, sy + 5 * k);
+    await touch('touchEnd', sx + 40, sy + 40);
+    await expect.poll(async () => (await sceneInAddressBar(page))?.agent.position[1] ?? 0, { timeout: 10_000 }).toBeLessThan(-0.3);
+    await page.close();
+  });
+
   it('adds, resizes, rotates and deletes an obstacle, and the link follows', async () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     await waitForApp(page);
