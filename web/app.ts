@@ -17,6 +17,7 @@ import {
   moveHandle,
   resizeObstacle,
   rotateObstacle,
+  setObstacleShape,
   sizeClassOf,
   type Handle,
 } from './scene/scene-edits';
@@ -235,7 +236,7 @@ export class App {
     const index = this.stage.selected;
     const o = index === undefined ? undefined : this.doc.obstacles?.[index];
     const text = byId('selection-text');
-    for (const id of ['rotate-left', 'rotate-right', 'resize', 'delete']) {
+    for (const id of ['rotate-left', 'rotate-right', 'resize', 'reshape', 'delete']) {
       (byId(id) as HTMLButtonElement).disabled = o === undefined;
     }
     if (!o) {
@@ -284,6 +285,12 @@ export class App {
       if (this.setScene(addObstacle(this.doc, makeObstacle(shape, size, at)))) {
         this.#select((this.doc.obstacles?.length ?? 1) - 1);
       }
+    });
+    click('reshape', () => {
+      const index = this.stage.selected;
+      const o = index === undefined ? undefined : this.doc.obstacles?.[index];
+      if (index === undefined || !o || o.shape === 'polygon') return;
+      this.setScene(setObstacleShape(this.doc, index, o.shape === 'box' ? 'cylinder' : 'box'));
     });
     byId<HTMLSelectElement>('resize').addEventListener('change', (e) => {
       if (this.stage.selected === undefined) return;

@@ -85,7 +85,7 @@ describe('the built page', () => {
     await waitForApp(page);
     const [sx, sy] = await screenOf(page, 'start');
     const cdp = await page.context().newCDPSession(page);
-    const touch = (type: string, x: number, y: number) =>
+    const touch = (type: 'touchStart' | 'touchMove' | 'touchEnd', x: number, y: number) =>
       cdp.send('Input.dispatchTouchEvent', { type, touchPoints: type === 'touchEnd' ? [] : [{ x, y }] });
     await touch('touchStart', sx, sy);
     for (let k = 1; k <= 8; k++) await touch('touchMove', sx + 5 * k, sy + 5 * k);
@@ -108,6 +108,8 @@ describe('the built page', () => {
     await page.keyboard.press('q');
     await page.locator('#resize').selectOption('small');
     await expect.poll(async () => (await obstacles())[2], { timeout: 10_000 }).toMatchObject({ size: [0.6, 0.6], rotation_deg: 15 });
+    await page.locator('#reshape').click();
+    await expect.poll(async () => (await obstacles())[2], { timeout: 10_000 }).toMatchObject({ shape: 'cylinder', radius: 0.3 });
     await page.keyboard.press('Delete');
     await expect.poll(async () => (await obstacles()).length, { timeout: 10_000 }).toBe(2);
     expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
