@@ -94,6 +94,22 @@ describe('the built page', () => {
     await page.close();
   });
 
+  it('shows the core engine as membership plots that follow the inputs', async () => {
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    const plots = page.getByTestId('membership-plots');
+    await expect.poll(async () => plots.locator('svg').count(), { timeout: 10_000 }).toBeGreaterThanOrEqual(4);
+    const goalTurn = plots.locator('figure[data-variable="goal_turn"] text.value');
+    const before = await goalTurn.textContent();
+    // Goal far to the left: the goal-seeking layer turns left (positive).
+    await page.locator('#engine-inputs input').first().fill('120');
+    await expect.poll(async () => Number((await goalTurn.textContent())?.replace('= ', '')), { timeout: 5_000 }).toBeGreaterThan(20);
+    expect(await goalTurn.textContent()).not.toBe(before);
+    expect(await page.locator('#fired-rules li').count()).toBeGreaterThan(0);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('adds, resizes, rotates and deletes an obstacle, and the link follows', async () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     await waitForApp(page);
