@@ -30,11 +30,40 @@ export function setMotionDatabase(json: string, label: string): void {
   dbJson = json;
   active?.raw.free();
   active = undefined;
+  syncEvaluateButton();
   byId('policy-note').textContent = `motion database: ${label}; ${describeActive()} (train one, or load one made for it)`;
 }
 
 export function activePolicy(): LoadedPolicy | undefined {
   return active;
+}
+
+/** Held-out command sequences for the in-page evaluation (small: it runs on the page's thread). */
+const EVAL_SEQUENCES = 20;
+
+function syncEvaluateButton(): void {
+  const button = byId<HTMLButtonElement>('evaluate');
+  button.disabled = active === undefined;
+  button.title = active ? `the core runs ${EVAL_SEQUENCES} held-out command sequences` : 'needs an active policy';
+}
+
+/** The core's evaluation of the active policy against the three baselines, as a table (text only). */
+function showEvaluation(json: string): void {
+  const report = JSON.parse(json) as Record<string, Record<string, number>>;
+  const columns = ['score', 'heading_error_deg', 'speed_error_mps', 'transition_cost'];
+  const row = (cells: string[], header = false): HTMLTableRowElement => {
+    const tr = document.createElement('tr');
+    for (const c of cells) {
+      const td = document.createElement(header ? 'th' : 'td');
+      td.textContent = c;
+      tr.appendChild(td);
+    }
+    return tr;
+  };
+  byId('evaluation').replaceChildren(
+    row(['', 'score', 'heading °', 'speed m/s', 'cost'], true),
+    ...Object.entries(report).map(([name, m]) => row([name, ...columns.map((c) => (typeof m[c] === 'number' ? m[c].toFixed(3) : '—'))])),
+  );
 }
 
 function describeActive(): string {
@@ -49,6 +78,8 @@ export function offerPolicy(text: string, label: string): boolean {
     active?.raw.free();
     active = next;
     note.textContent = describeActive();
+    byId('evaluation').replaceChildren();
+    syncEvaluateButton();
     return true;
   } catch (e) {
     showError(`${messageOf(e)}. ${active ? `The previous policy (${active.label}) stays active.` : 'No policy is active.'}`);
@@ -126,6 +157,14 @@ function wireTraining(): void {
 
 export function wirePolicyPanel(_app: App): void {
   const note = byId('policy-note');
+  byId('evaluate').addEventListener('click', () => {
+    if (!active) return;
+    try {
+      showEvaluation(active.raw.evaluate(EVAL_SEQUENCES));
+    } catch (e) {
+      showError(`The evaluation failed: ${messageOf(e)}`);
+    }
+  });
   wireTraining();
   byId<HTMLInputElement>('policy-file').addEventListener('change', async (e) => {
     const input = e.target as HTMLInputElement;
