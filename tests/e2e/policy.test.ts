@@ -30,6 +30,10 @@ describe('policies in the page', () => {
     await waitForApp(page);
     const note = page.locator('#policy-note');
     await expect.poll(async () => note.textContent(), { timeout: 20_000 }).toMatch(/active policy: .*default-policy\.json/);
+    // The core's evaluation against the three baselines.
+    await page.locator('#evaluate').click();
+    await expect.poll(async () => page.locator('#evaluation tr').count(), { timeout: 30_000 }).toBe(5);
+    expect(await page.locator('#evaluation').textContent()).toMatch(/policy.*random.*greedy_similarity.*greedy_task/s);
     // A well-formed policy with a fingerprint of no database we have.
     const policy = JSON.parse(await (await fetch(new URL('policies/default-policy.json', inject('pageUrl')))).text()) as Record<string, unknown>;
     const mismatched = JSON.stringify({ ...policy, db_fingerprint: 'not-this-database', database: { fingerprint: 'not-this-database' } });
