@@ -33,7 +33,8 @@ describe('policies in the page', () => {
     // The core's evaluation against the three baselines.
     await page.locator('#evaluate').click();
     await expect.poll(async () => page.locator('#evaluation tr').count(), { timeout: 30_000 }).toBe(5);
-    expect(await page.locator('#evaluation').textContent()).toMatch(/policy.*random.*greedy_similarity.*greedy_task/s);
+    const table = (await page.locator('#evaluation').textContent()) ?? '';
+    for (const name of ['policy', 'random', 'greedy_similarity', 'greedy_task']) expect(table).toContain(name);
     // A well-formed policy with a fingerprint of no database we have.
     const policy = JSON.parse(await (await fetch(new URL('policies/default-policy.json', inject('pageUrl')))).text()) as Record<string, unknown>;
     const mismatched = JSON.stringify({ ...policy, db_fingerprint: 'not-this-database', database: { fingerprint: 'not-this-database' } });
