@@ -55,6 +55,7 @@ describe('policies in the page', () => {
     }
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     await waitForApp(page);
+    await page.locator('#train-episodes').fill('3000');
     await page.locator('#train').click();
     // The page keeps animating while the worker trains: simulated time advances.
     const time = () => page.evaluate(() => (globalThis as unknown as { stride: { session: { time: number } } }).stride.session.time);

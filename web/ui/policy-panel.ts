@@ -150,7 +150,9 @@ function wireTraining(): void {
       save.disabled = false;
       if (offerPolicy(m.policyJson, `trained in the page (${m.seconds.toFixed(1)} s)`)) byId('policy-note').textContent = describeActive();
     });
-    const request: TrainRequest = { type: 'train', dbJson, seed: 1, episodes: 0, algorithm: 'q' };
+    const whole = (id: string): number => Math.max(0, Math.floor(Number(byId<HTMLInputElement>(id).value) || 0));
+    // Episodes 0: the core's default (what `stride train` uses).
+    const request: TrainRequest = { type: 'train', dbJson, seed: whole('train-seed'), episodes: whole('train-episodes'), algorithm: 'q' };
     worker.postMessage(request);
   });
 }
