@@ -28,6 +28,7 @@ describe('policies in the page', () => {
     }
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     await waitForApp(page);
+    await page.locator('summary', { hasText: 'Policy and training' }).click();
     const note = page.locator('#policy-note');
     await expect.poll(async () => note.textContent(), { timeout: 20_000 }).toMatch(/active policy: .*default-policy\.json/);
     // The core's evaluation against the three baselines.
@@ -55,6 +56,7 @@ describe('policies in the page', () => {
     }
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     await waitForApp(page);
+    await page.locator('summary', { hasText: 'Policy and training' }).click();
     await page.locator('#train-episodes').fill('3000');
     await page.locator('#train').click();
     // The page keeps animating while the worker trains: simulated time advances.
