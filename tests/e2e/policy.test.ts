@@ -3,7 +3,7 @@
  * and training in a Web Worker. Skipped with a message until the default motion database and
  * policy are in public/ (made by the motion and policy commands).
  */
-import { existsSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser } from 'playwright-core';
 import { launch, openPage, waitForApp } from './browser';
@@ -47,6 +47,31 @@ describe('policies in the page', () => {
     expect(errors).toEqual([]);
     await page.close();
   });
+
+  it('imports a character: the core builds its motion database, which training then uses', async (ctx) => {
+    if (!existsSync('public/models/character.glb')) {
+      console.log('skipped: public/models/character.glb is absent');
+      ctx.skip();
+      return;
+    }
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    await page.locator('summary', { hasText: 'Policy and training' }).click();
+    await page.locator('#character-file').setInputFiles({
+      name: 'my-character.glb',
+      mimeType: 'model/gltf-binary',
+      buffer: readFileSync('public/models/character.glb'),
+    });
+    await expect.poll(async () => page.locator('#policy-note').textContent(), { timeout: 60_000 }).toMatch(/motion database: my-character\.glb \(\d+ intervals, K = \d+\)/);
+    await page.locator('#train-episodes').fill('1000');
+    await page.locator('#train').click();
+    await expect.poll(async () => page.locator('#policy-note').textContent(), { timeout: 60_000 }).toMatch(/active policy: trained in the page/);
+    // A broken GLB is refused with the banner.
+    await page.locator('#character-file').setInputFiles({ name: 'broken.glb', mimeType: 'model/gltf-binary', buffer: Buffer.from('glTF but not really') });
+    await expect.poll(async () => page.getByTestId('error-banner').textContent(), { timeout: 10_000 }).toMatch(/broken\.glb/);
+    expect(errors).toEqual([]);
+    await page.close();
+  }, 150_000);
 
   it('trains a policy in a Web Worker with progress and a learning curve, without freezing the page', async (ctx) => {
     if (!HAVE_DB) {
