@@ -1,0 +1,116 @@
+/**
+ * The character: the default `public/models/character.glb`, or one of the user's (file picker or
+ * drop). It is shown once the core can pose it (the motion database binding); until then the
+ * thin-slice figure walks, and the panel says why.
+ */
+import type { App } from '../app';
+import { byId } from '../app';
+import { hasBinding, unavailable } from '../bridge/optional';
+import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
+import { MotionDb } from '../bridge/motion-db';
+import { fetchAsset, fetchText } from '../bridge/assets';
+import { DEFAULT_DB_URL, offerPolicy, setMotionDatabase } from './policy-panel';
+import { readSceneShape } from '../share/scene-doc';
+import { messageOf, showError } from './status';
+
+let character: Character | undefined;
+
+export function loadedCharacter(): Character | undefined {
+  return character;
+}
+
+function describe(c: Character, label: string): string {
+  const db = database ? ` Motion database: ${database.intervalCount} intervals, K = ${database.k}.` : '';
+  const posed = hasBinding('RawMotionDb')
+    ? ' It walks once the simulation binding poses it; the thin-slice figure walks until then.'
+    : ` Not shown yet: ${unavailable('RawMotionDb')}.`;
+  return `Character ${label}: ${c.jointCount} joints, ${c.clipNames.length} clips.${db}${posed}`;
+}
+
+/**
+ * The core's database for a character: the shipped one for the default character, else built by
+ * the core from the file's clips (which can take a few seconds for a large file).
+ */
+async function databaseFor(bytes: Uint8Array, label: string, isDefault: boolean): Promise<MotionDb> {
+  if (isDefault) {
+    try {
+      return MotionDb.fromJson(await fetchText(DEFAULT_DB_URL, 64 * 1024 * 1024), bytes);
+    } catch {
+      // No shipped database (or one for another build of the character): build it.
+    }
+  }
+  return MotionDb.build(bytes, label);
+}
+
+let database: MotionDb | undefined;
+
+async function useCharacter(app: App, load: Promise<[Character, Uint8Array]>, label: string, isDefault = false): Promise<void> {
+  const note = byId('controller');
+  try {
+    const [next, bytes] = await load;
+    if (hasBinding('RawMotionDb')) {
+      note.textContent = `Character ${label}: building its motion database in the core…`;
+      await new Promise((r) => setTimeout(r, 0)); // let the note show before the core works
+      const db = await databaseFor(bytes, label, isDefault);
+      const missing = next.bindJoints(db.jointNames);
+      if (missing.length > 0) throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${label}`);
+      database?.dispose();
+      database = db;
+      // The policy panel reads the default database itself; an imported character brings its own.
+      if (!isDefault) setMotionDatabase(db.toJson(), `${label} (${db.intervalCount} intervals, K = ${db.k})`);
+    }
+    character = next;
+    note.textContent = describe(next, label);
+  } catch (e) {
+    const quiet = isDefault;
+    if (quiet) note.textContent = `No character: ${messageOf(e)}`;
+    else showError(`The character ${label} could not be used: ${messageOf(e)}`);
+  }
+}
+
+/** A file dropped on the page: a GLB is a character, a JSON a policy or a scene. */
+function loadFile(file: File): Promise<[Character, Uint8Array]> {
+  return file.arrayBuffer().then(async (b) => [await parseCharacter(b.slice(0), file.name), new Uint8Array(b)]);
+}
+
+async function onDrop(app: App, file: File): Promise<void> {
+  if (/\.(glb|gltf)$/i.test(file.name)) {
+    await useCharacter(app, loadFile(file), file.name);
+    return;
+  }
+  const text = await file.text();
+  let format: unknown;
+  try {
+    format = (JSON.parse(text) as { format?: unknown }).format;
+  } catch {
+    format = undefined;
+  }
+  if (format === undefined && /"agent"/.test(text)) {
+    try {
+      app.setScene(readSceneShape(JSON.parse(text)), { restart: true, frame: true });
+    } catch (e) {
+      showError(`${file.name} is not a scene: ${messageOf(e)}`);
+    }
+    return;
+  }
+  offerPolicy(text, file.name);
+}
+
+export function wireCharacter(app: App): void {
+  const defaultCharacter = fetchAsset(DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES)
+    .then((r) => r.arrayBuffer())
+    .then(async (b): Promise<[Character, Uint8Array]> => [await parseCharacter(b.slice(0), DEFAULT_CHARACTER_URL), new Uint8Array(b)]);
+  void useCharacter(app, defaultCharacter, 'character.glb', true);
+  byId<HTMLInputElement>('character-file').addEventListener('change', async (e) => {
+    const input = e.target as HTMLInputElement;
+    const file = input.files?.[0];
+    if (file) await useCharacter(app, loadFile(file), file.name);
+    input.value = '';
+  });
+  window.addEventListener('dragover', (e) => e.preventDefault());
+  window.addEventListener('drop', (e) => {
+    e.preventDefault();
+    const file = e.dataTransfer?.files[0];
+    if (file) void onDrop(app, file);
+  });
+}
