@@ -4,6 +4,8 @@
  */
 import { Box3, Vector3 } from 'three';
 import { SimSession } from './sim/session';
+import type { WalkingCharacter } from './bridge/simulation';
+import type { Character } from './scene/character';
 import { SimClock } from './ui/sim-clock';
 import { Stage } from './scene/stage';
 import { CameraRig } from './scene/camera-rig';
@@ -57,6 +59,7 @@ export class App {
   #fpsFrames = 0;
   #fpsSince = performance.now();
   #showTrail = true;
+  #figure: Character | undefined;
 
   constructor(initial: SceneDoc) {
     const viewport = byId('viewport');
@@ -109,7 +112,7 @@ export class App {
   setScene(next: SceneDoc, options: { restart?: boolean; frame?: boolean } = {}): boolean {
     try {
       if (options.restart) {
-        const session = new SimSession(next);
+        const session = new SimSession(next, this.session.character);
         this.session.dispose();
         this.session = session;
       } else {
@@ -177,6 +180,7 @@ export class App {
     this.session.step(this.clock.advance(real));
     const a = this.session.agent();
     this.stage.placeAgent(a.x, a.y, a.headingDeg);
+    this.#poseFigure();
     if (this.#showTrail) this.stage.trail.push(a.x, a.y);
     for (const f of this.afterStep) f(this);
     this.rig.update(this.stage.agentRoot.position);
@@ -186,6 +190,29 @@ export class App {
     this.metrics.update({ time_s: this.session.time });
     if (this.quality.observe(real)) this.stage.applyQuality(this.quality.current);
     this.#updateFps(now);
+  }
+
+  /**
+   * Walks `figure` with the full simulation from now on (the same scene, restarted): the core
+   * poses it each frame. `undefined` goes back to the thin-slice point agent.
+   */
+  useWalkingCharacter(walking: WalkingCharacter | undefined, figure: Character | undefined): void {
+    const session = new SimSession(this.doc, walking);
+    this.session.dispose();
+    this.session = session;
+    this.#figure = walking ? figure : undefined;
+    this.stage.setFigure(this.#figure?.root);
+    this.stage.trail.clear();
+  }
+
+  /** Sets the character's bones from the core's pose of the walking agent. */
+  #poseFigure(): void {
+    const sim = this.session.simulation;
+    if (!sim || !this.#figure) return;
+    const pose = sim.pose(0);
+    this.#figure.applyRotations(pose);
+    const n = pose.length - 3;
+    this.#figure.applyRootPosition(pose[n]!, pose[n + 1]!, pose[n + 2]!);
   }
 
   start(): void {
@@ -204,7 +231,11 @@ export class App {
 
   #updateStatus(): void {
     const t = this.session.time.toFixed(1);
-    if (this.session.outcome === 'reached') setStatus(`reached the goal in ${t} s`);
+    const outcome = this.session.outcome;
+    if (outcome === 'reached') setStatus(`reached the goal in ${t} s`);
+    else if (outcome === 'collision') setStatus(`collision at ${t} s`);
+    else if (outcome === 'stuck') setStatus(`stuck at ${t} s (no progress towards the goal)`);
+    else if (outcome === 'timeout') setStatus(`timed out at ${t} s`);
     else if (this.clock.paused) setStatus(`paused at ${t} s`);
     else setStatus(`running: ${t} s at ${this.clock.timeScale}×`);
   }

@@ -1,11 +1,13 @@
 /**
- * What the page expects of the full simulation binding (agents walking with the fuzzy planner and
- * the animation controller), which lands last. The page uses `RawWorld` (the thin-slice point
- * agent) until a build has this; `simulationAvailable()` tells which.
+ * The full simulation binding (agents walking with the fuzzy planner and the animation
+ * controller): `Simulation` over `RawSimulation`, `WalkingCharacter` over `RawCharacter`. The page
+ * falls back to `World` (the thin-slice point agent) until a character is ready to walk.
  *
  * Proposed shape, all numbers from the core (metres, seconds, degrees, ground plane [x, y]):
  */
 import { rawExport } from './optional';
+import { RawCharacter, RawSimulation } from '../wasm-pkg/stride_wasm.js';
+import type { AgentState } from './core';
 
 export type SimOutcome = 'running' | 'reached' | 'collision' | 'stuck' | 'timeout';
 
@@ -39,4 +41,85 @@ export interface RawSimulationApi {
 
 export function simulationAvailable(): boolean {
   return rawExport('RawSimulation') !== undefined;
+}
+
+
+/** A character the core can walk: its motion database (clips attached) and its policy. */
+export class WalkingCharacter {
+  #raw: RawCharacter | undefined;
+
+  /** Throws the core's Error (naming what is wrong) for a bad database, source or policy. */
+  constructor(dbJson: string, source: Uint8Array, policyJson: string) {
+    this.#raw = new RawCharacter(dbJson, source, policyJson);
+  }
+
+  get raw(): RawCharacter {
+    if (!this.#raw) throw new Error('WalkingCharacter used after dispose()');
+    return this.#raw;
+  }
+
+  get jointNames(): string[] {
+    return this.raw.jointNames();
+  }
+
+  dispose(): void {
+    this.#raw?.free();
+    this.#raw = undefined;
+  }
+}
+
+/** The full simulation: agents walking with the fuzzy planner and the learned interval policy. */
+export class Simulation {
+  #raw: RawSimulation | undefined;
+
+  /** Throws the core's Error naming the field for a bad scene. */
+  constructor(sceneJson: string, character: WalkingCharacter) {
+    this.#raw = new RawSimulation(sceneJson, character.raw, undefined);
+  }
+
+  #live(): RawSimulation {
+    if (!this.#raw) throw new Error('Simulation used after dispose()');
+    return this.#raw;
+  }
+
+  step(dt: number): void {
+    this.#live().step(dt);
+  }
+
+  get time(): number {
+    return this.#live().time();
+  }
+
+  agent(i = 0): AgentState {
+    const s = this.#live().agentStates();
+    return { x: s[3 * i] ?? 0, y: s[3 * i + 1] ?? 0, headingDeg: s[3 * i + 2] ?? 0 };
+  }
+
+  outcome(i = 0): SimOutcome {
+    return this.#live().outcome(i) as SimOutcome;
+  }
+
+  setGoal(x: number, y: number): void {
+    this.#live().setGoal(0, x, y);
+  }
+
+  /** Obstacles and goals of an edited scene; the agents keep walking from where they are. */
+  setScene(sceneJson: string): void {
+    this.#live().setScene(sceneJson);
+  }
+
+  /** `4 * joints` local rotations (x, y, z, w), then the hips position in the root frame. */
+  pose(i = 0): Float32Array {
+    return this.#live().pose(i);
+  }
+
+  /** What the planner and the animation controller last did, and the walk's measurements. */
+  report(i = 0): Record<string, unknown> | null {
+    return JSON.parse(this.#live().metrics(i)) as Record<string, unknown> | null;
+  }
+
+  dispose(): void {
+    this.#raw?.free();
+    this.#raw = undefined;
+  }
 }

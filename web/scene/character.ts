@@ -42,6 +42,14 @@ export class Character {
     return jointNames.filter((_, i) => this.#jointBones[i] === undefined);
   }
 
+  /**
+   * Puts the first joint (the hips) at `(x, y, z)` in the character's root frame (x left, y up,
+   * z forward: glTF's own), as the core's pose gives it.
+   */
+  applyRootPosition(x: number, y: number, z: number): void {
+    this.#jointBones[0]?.position.set(x, y, z);
+  }
+
   /** Sets the bones' local rotations from `[x, y, z, w]` per joint (the core's order). */
   applyRotations(rotations: ArrayLike<number>): void {
     const n = Math.min(this.#jointBones.length, Math.floor(rotations.length / 4));

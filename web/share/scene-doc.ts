@@ -42,8 +42,8 @@ export const DEFAULT_SCENE: SceneDoc = {
   agent: { position: [0, 0], heading_deg: 0 },
   goal: [12, 3],
   obstacles: [
-    { shape: 'cylinder', center: [5, 0.5], radius: 0.6 },
-    { shape: 'box', center: [8.5, 2], size: [1, 2.5], rotation_deg: 35 },
+    { shape: 'cylinder', center: [5, 2.5], radius: 0.6 },
+    { shape: 'box', center: [9, 4.5], size: [1, 2.5], rotation_deg: 35 },
   ],
 };
 

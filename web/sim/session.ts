@@ -1,23 +1,37 @@
 /**
- * The simulation of the page: the current scene document and the core's World made from it.
- * Edits arrive as new documents; the goal goes to the running world directly, other edits
- * rebuild the world (see `applyScene`).
+ * The simulation of the page: the current scene document and the core's simulation made from
+ * it — the full one (`Simulation`: the character walking with the fuzzy planner and the learned
+ * policy) once a character is ready, else the thin-slice point agent (`World`). Edits arrive as
+ * new documents; goals and obstacles go to the running simulation, a moved start restarts it.
  */
 import { World, type AgentState } from '../bridge/core';
+import { Simulation, type SimOutcome, type WalkingCharacter } from '../bridge/simulation';
 import { cloneScene, type SceneDoc } from '../share/scene-doc';
 
-export type Outcome = 'running' | 'reached';
+export type Outcome = SimOutcome;
 
 export class SimSession {
   #doc: SceneDoc;
-  #world: World;
+  #world: World | Simulation;
+  readonly character: WalkingCharacter | undefined;
   /** Simulated time before the current World was built (edits that rebuild it keep the clock). */
   #timeOffset = 0;
 
   /** Throws the core's Error (naming the field) if the scene is invalid. */
-  constructor(doc: SceneDoc) {
-    this.#world = new World(JSON.stringify(doc));
+  constructor(doc: SceneDoc, character?: WalkingCharacter) {
+    this.character = character;
+    this.#world = this.#build(doc);
     this.#doc = cloneScene(doc);
+  }
+
+  #build(doc: SceneDoc): World | Simulation {
+    const json = JSON.stringify(doc);
+    return this.character ? new Simulation(json, this.character) : new World(json);
+  }
+
+  /** The full simulation, when this session walks a character. */
+  get simulation(): Simulation | undefined {
+    return this.#world instanceof Simulation ? this.#world : undefined;
   }
 
   get doc(): SceneDoc {
@@ -29,6 +43,7 @@ export class SimSession {
   }
 
   get outcome(): Outcome {
+    if (this.#world instanceof Simulation) return this.#world.outcome();
     return this.#world.reached ? 'reached' : 'running';
   }
 
@@ -57,6 +72,8 @@ export class SimSession {
     const sameExceptGoal = JSON.stringify({ ...prev, goal: null }) === JSON.stringify({ ...next, goal: null });
     if (sameExceptGoal) {
       this.#world.setGoal(next.goal[0], next.goal[1]);
+    } else if (this.#world instanceof Simulation && JSON.stringify(prev.agent) === JSON.stringify(next.agent)) {
+      this.#world.setScene(JSON.stringify(next)); // throws before anything changes
     } else if (JSON.stringify(prev.agent) !== JSON.stringify(next.agent)) {
       this.#replaceWorld(next);
       this.#timeOffset = 0;
@@ -72,7 +89,7 @@ export class SimSession {
   }
 
   #replaceWorld(doc: SceneDoc): void {
-    const world = new World(JSON.stringify(doc)); // throws before anything changes
+    const world = this.#build(doc); // throws before anything changes
     this.#world.dispose();
     this.#world = world;
   }

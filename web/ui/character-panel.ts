@@ -9,7 +9,8 @@ import { hasBinding, unavailable } from '../bridge/optional';
 import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
 import { MotionDb } from '../bridge/motion-db';
 import { fetchAsset, fetchText } from '../bridge/assets';
-import { DEFAULT_DB_URL, offerPolicy, setMotionDatabase } from './policy-panel';
+import { DEFAULT_DB_URL, DEFAULT_POLICY_URL, offerPolicy, setMotionDatabase } from './policy-panel';
+import { WalkingCharacter } from '../bridge/simulation';
 import { readSceneShape } from '../share/scene-doc';
 import { messageOf, showError } from './status';
 
@@ -61,11 +62,32 @@ async function useCharacter(app: App, load: Promise<[Character, Uint8Array]>, la
     }
     character = next;
     note.textContent = describe(next, label);
+    if (isDefault) await walkDefaultCharacter(app, next, bytes, label);
   } catch (e) {
     const quiet = isDefault;
     if (quiet) note.textContent = `No character: ${messageOf(e)}`;
     else showError(`The character ${label} could not be used: ${messageOf(e)}`);
   }
+}
+
+/**
+ * The default character walks with the full simulation: its shipped database and policy are
+ * checked by the core (a mismatch is refused with the banner and the thin slice stays).
+ */
+async function walkDefaultCharacter(app: App, figure: Character, bytes: Uint8Array, label: string): Promise<void> {
+  const [dbJson, policyJson] = await Promise.all([
+    fetchText(DEFAULT_DB_URL, MAX_CHARACTER_BYTES),
+    fetchText(DEFAULT_POLICY_URL, MAX_CHARACTER_BYTES),
+  ]);
+  const walking = new WalkingCharacter(dbJson, bytes, policyJson);
+  const missing = figure.bindJoints(walking.jointNames);
+  if (missing.length > 0) {
+    walking.dispose();
+    throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${label}`);
+  }
+  app.useWalkingCharacter(walking, figure);
+  byId('controller').textContent =
+    `Character ${label}: ${figure.jointCount} joints, ${figure.clipNames.length} clips, walking with the fuzzy planner and the default policy.`;
 }
 
 /** A file dropped on the page: a GLB is a character, a JSON a policy or a scene. */
