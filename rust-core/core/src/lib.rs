@@ -12,6 +12,7 @@ pub mod fuzzy;
 pub mod geometry;
 pub mod io;
 pub mod motion;
+pub mod planner;
 pub mod policy;
 pub mod sim;
 

@@ -1,0 +1,3 @@
+//! Locomotion planners that turn what an agent perceives into what it plays next.
+
+pub mod pure_rl;
