@@ -29,6 +29,8 @@ COMMANDS:
                                 the fuzzy planner alone over N random scenes of each density
     perception-bench [--agents N] [--obstacles M] [--steps S] [--json]
                                 ns per agent-step of perception and of a fuzzy decision
+    train-pure-rl DB.json --density D -o PLANNER.json [--episodes N] [--seed S]
+                                train the pure-RL baseline on one density and evaluate it on all
     help                        print this message
 
 Run `stride <COMMAND> --help` for a command's options.";
@@ -49,6 +51,7 @@ fn main() -> ExitCode {
         "assets" => cmd::assets::run(rest),
         "perception-bench" => cmd::perception_bench::run(rest),
         "planner-eval" => cmd::planner_eval::run(rest),
+        "train-pure-rl" => cmd::train_pure_rl::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())

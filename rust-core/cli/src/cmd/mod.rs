@@ -10,5 +10,6 @@ pub mod plot_curve;
 pub mod scene_gen;
 pub mod sim;
 pub mod train;
+pub mod train_pure_rl;
 
 pub use args::CliError;
