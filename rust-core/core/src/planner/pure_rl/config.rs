@@ -43,8 +43,8 @@ pub struct PureRlConfig {
 impl Default for PureRlConfig {
     fn default() -> Self {
         PureRlConfig {
-            episodes: 30_000,
-            layouts: 300,
+            episodes: 100_000,
+            layouts: 1000,
             max_steps: 150,
             alpha: 0.2,
             gamma: 0.95,

@@ -201,7 +201,8 @@ pub fn orientation_bin(shape: &Shape, heading_deg: f64) -> u64 {
     } else {
         b.axis.perp()
     };
-    let relative = wrap_deg(long.y.atan2(long.x).to_degrees() - heading_deg);
+    // libm: the same bits natively and in WebAssembly.
+    let relative = wrap_deg(libm::atan2(long.y, long.x).to_degrees() - heading_deg);
     if !relative.is_finite() {
         return 0;
     }

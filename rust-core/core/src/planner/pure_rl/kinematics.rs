@@ -8,7 +8,6 @@
 
 use glam::DVec2;
 
-use crate::geometry::angles::heading_vector;
 use crate::geometry::Shape;
 use crate::motion::database::{Interval, MotionDb};
 
@@ -68,7 +67,7 @@ pub fn play_interval(
     for s in 0..n {
         // Each straight piece follows the heading at its middle: the chord of the arc.
         let mid = pose.heading_deg + turn * (s as f64 + 0.5) / n as f64;
-        points[s + 1] = points[s] + heading_vector(mid) * piece;
+        points[s + 1] = points[s] + unit(mid) * piece;
         headings[s + 1] = pose.heading_deg + turn * (s + 1) as f64 / n as f64;
     }
     // The first piece end at which any shape touches the disk (0 = already touching).
@@ -125,6 +124,13 @@ pub fn play_interval(
         outcome: MoveOutcome::Moving,
         walked: travel,
     }
+}
+
+/// Unit vector of a heading in degrees, with `libm` so that native and WebAssembly builds move
+/// the agent identically (platform `sin`/`cos` may differ in the last bit).
+fn unit(heading_deg: f64) -> DVec2 {
+    let r = heading_deg.to_radians();
+    DVec2::new(libm::cos(r), libm::sin(r))
 }
 
 /// Distance from `p` to the segment `a`-`b`.

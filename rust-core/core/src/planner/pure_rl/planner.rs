@@ -338,6 +338,13 @@ impl PureRlPlanner {
                 db.intervals.len()
             );
         }
+        if file.encoding.sensing_range != file.config.sensing_range {
+            crate::bail!(
+                "encoding.sensing_range is {} but config.sensing_range is {}",
+                file.encoding.sensing_range,
+                file.config.sensing_range
+            );
+        }
         if file.table.len() > MAX_TABLE_ENTRIES as usize {
             crate::bail!(
                 "table has {} rows, more than the {MAX_TABLE_ENTRIES} allowed",
@@ -383,7 +390,7 @@ pub fn prior_value(nb: &Neighbor, db: &MotionDb, goal_angle_deg: f64, config: &P
     let travel = next.speed.max(0.0) * next.duration().max(0.0);
     let off = wrap_deg(goal_angle_deg - next.heading_change / 2.0);
     let progress = if travel.is_finite() && off.is_finite() {
-        travel * off.to_radians().cos()
+        travel * libm::cos(off.to_radians())
     } else {
         0.0
     };
@@ -509,6 +516,11 @@ mod tests {
         assert!(m.contains("density") && m.contains("dense"), "{m}");
         let m = refused(&edited(&text, |v| v["config"]["gamma"] = 2.0.into()), &db);
         assert!(m.contains("gamma"), "{m}");
+        let m = refused(
+            &edited(&text, |v| v["encoding"]["sensing_range"] = 9.0.into()),
+            &db,
+        );
+        assert!(m.contains("encoding.sensing_range is 9"), "{m}");
         let m = refused(&edited(&text, |v| v["encoding"]["slots"] = 9.into()), &db);
         assert!(m.contains("slots"), "{m}");
         let m = refused(

@@ -306,3 +306,28 @@ impl Run<'_> {
         (MoveOutcome::Moving, total)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::synthetic_db::synthetic_db;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// The same bytes natively and as WebAssembly: this hash is checked on both targets.
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn training_output_is_pinned_across_targets() {
+        let db = synthetic_db(2, 5, 4, 11);
+        let config = PureRlConfig {
+            episodes: 60,
+            layouts: 3,
+            max_steps: 50,
+            ..PureRlConfig::default()
+        };
+        let (planner, training) = train(&db, Density::SemiCluttered, &config, 2026).unwrap();
+        let text = planner.to_json() + &training.curve_csv();
+        let hash = crate::policy::fingerprint::fnv1a64(text.as_bytes());
+        assert_eq!(hash, 0x4153_b7c8_d7f8_f0e4, "{hash:#018x}");
+    }
+}
