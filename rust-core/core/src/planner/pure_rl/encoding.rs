@@ -340,7 +340,7 @@ mod tests {
         assert!(StateEncoder::new(MAX_SLOTS + 1, 3.0, 4).is_err());
         assert!(StateEncoder::new(1, f64::NAN, 4).is_err());
         assert!(StateEncoder::new(1, 3.0, 0).is_err());
-        let m = StateEncoder::new(4, 3.0, 1 << 40).unwrap_err();
+        let m = StateEncoder::new(4, 3.0, 100_000).unwrap_err();
         assert!(m.message().contains("64-bit key"), "{m}");
     }
 }

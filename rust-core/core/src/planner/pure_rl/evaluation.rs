@@ -142,6 +142,12 @@ pub fn evaluate(planner: &PureRlPlanner, db: &MotionDb, density: Density, runs: 
     evaluate_layouts(planner, db, &held_out_layouts(density, runs))
 }
 
+/// `planner` on `runs` held-out layouts of every density, in `Density::ALL` order: its own
+/// environment and the two it was not trained in.
+pub fn cross_density(planner: &PureRlPlanner, db: &MotionDb, runs: usize) -> [(Density, EvalSummary); 3] {
+    Density::ALL.map(|d| (d, evaluate(planner, db, d, runs)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -188,5 +194,22 @@ mod tests {
         assert_eq!(after.fallback_rate, 0.0);
         assert_eq!(training.table_entries, trained.table_entries());
         assert!(training.steps > 600);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn cross_density_covers_every_environment_with_held_out_layouts() {
+        let db = synthetic_db(2, 5, 4, 3);
+        let untrained = PureRlPlanner::untrained(&db, Density::Sparse, &PureRlConfig::default()).unwrap();
+        let rows = cross_density(&untrained, &db, 2);
+        assert_eq!(rows.map(|r| r.0), Density::ALL);
+        for (_, s) in rows {
+            assert_eq!(s.runs, 2);
+            assert_eq!(s.reached + s.collisions + s.timeouts, 2);
+            assert_eq!(s.fallback_rate, 1.0);
+        }
+        // Held-out layouts are never the training ones.
+        let train = crate::planner::pure_rl::layout::Layout::training(Density::Sparse, 0, 0);
+        assert_ne!(held_out_layouts(Density::Sparse, 1)[0], train);
     }
 }

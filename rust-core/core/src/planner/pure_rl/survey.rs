@@ -104,12 +104,12 @@ pub fn survey(density: Density, layouts: u64, sensing_range: f64, agent_radius: 
     }
 }
 
-#[cfg(test)]
+/// Native only: the survey generates 180 layouts, too slow for the WebAssembly run.
+#[cfg(all(test, not(target_family = "wasm")))]
 mod tests {
     use super::*;
 
-    /// The slot counts are what the survey measures (native only: it generates 180 layouts).
-    #[cfg(not(target_family = "wasm"))]
+    /// The slot counts are what the survey measures.
     #[test]
     fn slot_counts_are_the_measured_90th_percentiles() {
         let surveys: Vec<ObstacleSurvey> = Density::ALL
