@@ -24,6 +24,9 @@ COMMANDS:
                                 score a policy against the random and greedy baselines
     plot-curve CURVE.csv -o CURVE.svg
                                 draw a learning curve from `stride train` as an SVG
+    motion build INPUT -o DB.json    build a motion database from a .glb/.gltf/.bvh file
+    motion inspect INPUT        summarize joints, clips, intervals and foot-skate
+    motion bench-knn INPUT      time the K-nearest-neighbour search (--intervals 5000)
     assets [-o DIR]             write the default character DIR/character.glb (public/models)
     planner-eval [--runs N] [--seed S] [--json]
                                 the fuzzy planner alone over N random scenes of each density
@@ -52,6 +55,7 @@ fn main() -> ExitCode {
         "perception-bench" => cmd::perception_bench::run(rest),
         "planner-eval" => cmd::planner_eval::run(rest),
         "train-pure-rl" => cmd::train_pure_rl::run(rest),
+        "motion" => cmd::motion::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
