@@ -7,6 +7,7 @@ pub mod dead_ahead;
 pub mod evaluation;
 pub mod fuzzy_planner;
 pub mod point_agent;
+pub mod pure_rl;
 pub mod trap_escape;
 pub mod trial;
 
