@@ -60,6 +60,6 @@ describe('scene edits', () => {
     expect(resizeObstacle(doc, 0, 'large').obstacles![0]).toMatchObject({ radius: CYLINDER_RADII.large });
     expect(resizeObstacle(doc, 1, 'small').obstacles![1]).toMatchObject({ size: BOX_SIZES.small });
     const asBox = setObstacleShape(resizeObstacle(doc, 0, 'small'), 0, 'box');
-    expect(asBox.obstacles![0]).toEqual({ shape: 'box', center: [5, 0.5], size: BOX_SIZES.small, rotation_deg: 0 });
+    expect(asBox.obstacles![0]).toEqual({ shape: 'box', center: (doc.obstacles![0] as { center: [number, number] }).center, size: BOX_SIZES.small, rotation_deg: 0 });
   });
 });

@@ -13,6 +13,7 @@ use super::scene_gen::{generate, Density};
 use super::world::{SimSettings, World};
 use crate::geometry::visibility::shortest_path_length;
 use crate::planner::fuzzy_planner::FuzzyPlanner;
+use crate::planner::pure_rl::planner::PureRlPlanner;
 
 /// One walk through one layout.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -54,7 +55,30 @@ pub fn run_fuzzy_rl(
     planner: &FuzzyPlanner,
     settings: SimSettings,
 ) -> crate::Result<RunResult> {
+    run(scene, character, planner, None, settings)
+}
+
+/// Walks the character through one scene with the pure-RL baseline choosing the intervals.
+pub fn run_pure_rl(
+    scene: &Scene,
+    character: &Arc<Character>,
+    pure: &Arc<PureRlPlanner>,
+    settings: SimSettings,
+) -> crate::Result<RunResult> {
+    run(scene, character, &FuzzyPlanner::default(), Some(pure), settings)
+}
+
+fn run(
+    scene: &Scene,
+    character: &Arc<Character>,
+    planner: &FuzzyPlanner,
+    pure: Option<&Arc<PureRlPlanner>>,
+    settings: SimSettings,
+) -> crate::Result<RunResult> {
     let mut world = World::new(scene.clone(), Arc::clone(character), planner, settings)?;
+    if let Some(p) = pure {
+        world.use_pure_rl(Arc::clone(p));
+    }
     while !world.finished() {
         world.step();
     }
@@ -117,4 +141,80 @@ pub fn summarize(results: &[RunResult]) -> Summary {
         foot_skate_mm_per_frame: all_mean(|r| r.foot_skate_mm_per_frame),
         transition_cost: all_mean(|r| r.transition_cost),
     }
+}
+
+/// Trajectories of two planners over one layout as an SVG picture (like the paper's Fig. 2):
+/// obstacles grey, fuzzy + RL blue, pure RL orange, start and goal marked.
+pub fn trajectory_svg(scene: &Scene, runs: &[(&str, &RunResult)]) -> String {
+    use std::fmt::Write as _;
+    let (mut lo, mut hi) = (
+        DVec2::from(scene.agent.position).min(DVec2::from(scene.goal)),
+        DVec2::from(scene.agent.position).max(DVec2::from(scene.goal)),
+    );
+    let shapes: Vec<_> = scene
+        .obstacles
+        .iter()
+        .filter_map(|o| crate::geometry::shape::Shape::from_obstacle(o).ok())
+        .collect();
+    for s in &shapes {
+        let (a, b) = s.aabb();
+        lo = lo.min(a);
+        hi = hi.max(b);
+    }
+    for (_, r) in runs {
+        for p in &r.trajectory {
+            lo = lo.min(DVec2::new(p[1], p[2]));
+            hi = hi.max(DVec2::new(p[1], p[2]));
+        }
+    }
+    let (lo, hi) = (lo - DVec2::splat(1.0), hi + DVec2::splat(1.0));
+    let scale = 600.0 / (hi - lo).max_element().max(1e-6);
+    let size = (hi - lo) * scale;
+    // Ground y points up: the picture's y is flipped.
+    let xy = |p: DVec2| ((p.x - lo.x) * scale, (hi.y - p.y) * scale);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{:.0}" height="{:.0}" viewBox="0 0 {:.0} {:.0}"><rect width="100%" height="100%" fill="white"/>"#,
+        size.x, size.y, size.x, size.y
+    );
+    for s in &shapes {
+        let points: Vec<String> = crate::geometry::visibility::inflated_outline(s, 0.0)
+            .iter()
+            .map(|p| {
+                let (x, y) = xy(*p);
+                format!("{x:.1},{y:.1}")
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            r##"<polygon points="{}" fill="#9aa0a6"/>"##,
+            points.join(" ")
+        );
+    }
+    for ((name, r), colour) in runs.iter().zip(["#1f77b4", "#ff7f0e", "#2ca02c"]) {
+        let points: Vec<String> = r
+            .trajectory
+            .iter()
+            .map(|p| {
+                let (x, y) = xy(DVec2::new(p[1], p[2]));
+                format!("{x:.1},{y:.1}")
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"><title>{name}: {}</title></polyline>"#,
+            points.join(" "),
+            r.outcome.as_str()
+        );
+    }
+    for (p, colour) in [
+        (DVec2::from(scene.agent.position), "#333"),
+        (DVec2::from(scene.goal), "#2ca02c"),
+    ] {
+        let (x, y) = xy(p);
+        let _ = writeln!(out, r#"<circle cx="{x:.1}" cy="{y:.1}" r="5" fill="{colour}"/>"#);
+    }
+    out.push_str("</svg>\n");
+    out
 }

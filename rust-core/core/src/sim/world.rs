@@ -20,6 +20,7 @@ use crate::geometry::perception::{perceive_into, Perception, PerceptionSettings,
 use crate::geometry::shape::Shape;
 use crate::geometry::spatial_grid::SpatialGrid;
 use crate::planner::fuzzy_planner::{Command, FuzzyPlanner};
+use crate::planner::pure_rl::planner::PureRlPlanner;
 use crate::policy::mdp::TaskState;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -136,6 +137,8 @@ pub struct World {
     steps: u64,
     pose_buffer: Vec<Quat>,
     near_buffer: Vec<usize>,
+    /// When set, the paper's baseline chooses the intervals instead of planner + policy.
+    pure_rl: Option<Arc<PureRlPlanner>>,
 }
 
 /// How far around an agent the every-step contact check looks, m (the minimum clearance
@@ -225,6 +228,7 @@ impl World {
             steps: 0,
             pose_buffer,
             near_buffer: Vec::new(),
+            pure_rl: None,
         };
         world.record_trajectories();
         Ok(world)
@@ -278,6 +282,12 @@ impl World {
                 self.scene.goal = goal;
             }
         }
+    }
+
+    /// Lets the pure-RL baseline choose every agent's intervals from now on (the paper's
+    /// comparison): its own state of goal and nearby obstacles instead of the fuzzy command.
+    pub fn use_pure_rl(&mut self, planner: Arc<PureRlPlanner>) {
+        self.pure_rl = Some(planner);
     }
 
     /// Replaces the static obstacles while the agents keep walking (the page's editor).
@@ -420,6 +430,17 @@ impl World {
         //    plays next among the interval's K neighbours.
         if played.interval_ended && agent.outcome.is_none() {
             self.perceive(i);
+            if let Some(pure) = self.pure_rl.clone() {
+                let agent = &mut self.agents[i];
+                let current = agent.player.current().interval;
+                let next = pure.choose_next(db, current, &agent.perception, &self.obstacles);
+                if let Some(n) = db.intervals[current].neighbors.iter().find(|n| n.id == next) {
+                    agent.metrics.transition_cost_sum += n.cost;
+                }
+                agent.metrics.transitions += 1;
+                agent.player.start(character.continuation(next));
+                return self.finish_step(i, dt);
+            }
             let agent = &mut self.agents[i];
             agent.command = agent.planner.plan(&agent.perception);
             agent.command.speed_mps = reachable_speed(
@@ -462,6 +483,14 @@ impl World {
             agent.metrics.transitions += 1;
             agent.player.start(character.continuation(next));
         }
+        self.finish_step(i, dt);
+    }
+
+    /// Steps 4 and 5 of [`Self::step_agent`]: foot-skate and the outcome.
+    fn finish_step(&mut self, i: usize, dt: f64) {
+        let character = Arc::clone(&self.character);
+        let db = &character.db;
+        let settings = self.settings;
         let agent = &mut self.agents[i];
 
         // 4. Feet: how far a planted foot slid this step.
@@ -757,5 +786,26 @@ mod tests {
         assert!(world.pose(0, &mut hips, &mut rotations));
         assert!(hips.y > 0.5 && hips.y < 1.3, "hips height {}", hips.y);
         assert!(rotations.iter().all(|q| (q.length() - 1.0).abs() < 1e-3));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_pure_rl_baseline_drives_the_same_character() {
+        use crate::planner::pure_rl::{planner::PureRlPlanner, PureRlConfig};
+        use crate::sim::scene_gen::Density;
+        let character = default_character();
+        let pure =
+            PureRlPlanner::untrained(&character.db, Density::Sparse, &PureRlConfig::default()).unwrap();
+        let scene = Scene::from_json(r#"{"version":1,"agent":{"position":[0,0]},"goal":[6,0]}"#).unwrap();
+        let mut world =
+            World::new(scene, character, &FuzzyPlanner::default(), SimSettings::default()).unwrap();
+        world.use_pure_rl(Arc::new(pure));
+        while !world.finished() {
+            world.step();
+        }
+        let agent = &world.agents()[0];
+        assert!(agent.metrics.transitions > 2, "{:?}", agent.metrics);
+        assert!(agent.outcome().is_some());
+        assert!(agent.position.is_finite());
     }
 }
