@@ -26,6 +26,11 @@ pub struct Character {
     start_interval: usize,
     /// The fastest turn of any moving interval, rad/s.
     max_turn_rate: f64,
+    /// Whether the start interval can be reached again from each interval, through the
+    /// transitions the simulation plays (neighbour, then its continuation). Motion graphs keep
+    /// to their largest strongly connected part for this reason (Kovar et al. 2002): the
+    /// default database has a closed set of sprint intervals from which no walk is reachable.
+    can_return: Vec<bool>,
 }
 
 impl Character {
@@ -58,13 +63,14 @@ impl Character {
             .filter(|it| !it.neighbors.is_empty())
             .min_by(|a, b| start_score(a.speed, a.turn_rate).total_cmp(&start_score(b.speed, b.turn_rate)))
             .map_or(0, |it| it.id);
-        let successors = (0..db.intervals.len()).map(|id| db.successor(id)).collect();
+        let successors: Vec<Option<usize>> = (0..db.intervals.len()).map(|id| db.successor(id)).collect();
         let max_turn_rate = db
             .intervals
             .iter()
             .filter(|it| it.speed >= MOVING_SPEED_MPS)
             .map(|it| it.turn_rate.abs().to_radians())
             .fold(0.0, f64::max);
+        let can_return = returning_intervals(&db, &successors, start_interval);
         Ok(Character {
             db,
             tracks,
@@ -73,6 +79,7 @@ impl Character {
             successors,
             start_interval,
             max_turn_rate,
+            can_return,
         })
     }
 
@@ -83,6 +90,11 @@ impl Character {
     /// `stride motion inspect` measures the foot-skate of both).
     pub fn continuation(&self, chosen: usize) -> usize {
         self.successors.get(chosen).copied().flatten().unwrap_or(chosen)
+    }
+
+    /// Whether playing `interval` keeps the way back to the start interval open.
+    pub fn can_return(&self, interval: usize) -> bool {
+        self.can_return.get(interval).copied().unwrap_or(false)
     }
 
     /// The fastest turn the clips can make while moving, rad/s.
@@ -112,6 +124,32 @@ impl Character {
             position
         })
     }
+}
+
+/// For every interval, whether `start` is reachable from it over the played transitions
+/// (interval -> continuation of each neighbour): a backwards search from `start`.
+fn returning_intervals(db: &MotionDb, successors: &[Option<usize>], start: usize) -> Vec<bool> {
+    let n = db.intervals.len();
+    let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
+    let mut incoming: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for it in &db.intervals {
+        for nb in &it.neighbors {
+            let to = continuation(nb.id);
+            if to < n {
+                incoming[to].push(it.id);
+            }
+        }
+    }
+    let mut can = vec![false; n];
+    let mut stack = vec![start.min(n.saturating_sub(1))];
+    while let Some(x) = stack.pop() {
+        if n == 0 || can[x] {
+            continue;
+        }
+        can[x] = true;
+        stack.extend(incoming[x].iter().copied().filter(|&y| !can[y]));
+    }
+    can
 }
 
 /// Lower is a better interval to start in: a straight walk at the usual speed.

@@ -452,11 +452,29 @@ impl World {
             let interval = &db.intervals[current];
             let state = TaskState::from_command(agent.command.turn_deg, agent.command.speed_mps, interval);
             let policy_state = character.policy.nearest_state(current, state);
-            let next = character
+            let mut next = character
                 .policy
                 .choose_next(current, state)
                 .or_else(|| interval.neighbors.first().map(|n| n.id))
                 .unwrap_or(current);
+            // Never into a part of the motion graph with no way back (a sprint with no
+            // transition to any walk): the most valuable neighbour that keeps the way open.
+            if !character.can_return(character.continuation(next)) {
+                let q = |k: usize| {
+                    policy_state
+                        .and_then(|s| character.policy.q_value(s, k))
+                        .unwrap_or(f64::NEG_INFINITY)
+                };
+                if let Some((_, n)) = interval
+                    .neighbors
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, n)| character.can_return(character.continuation(n.id)))
+                    .max_by(|(a, _), (b, _)| q(*a).total_cmp(&q(*b)))
+                {
+                    next = n.id;
+                }
+            }
             agent.last_decision = Some(Decision {
                 from: current,
                 state,
@@ -807,5 +825,24 @@ mod tests {
         assert!(agent.metrics.transitions > 2, "{:?}", agent.metrics);
         assert!(agent.outcome().is_some());
         assert!(agent.position.is_finite());
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn dead_ends_of_the_motion_graph_are_known() {
+        let character = default_character();
+        let db = &character.db;
+        assert!(character.can_return(character.start_interval()));
+        // In the default database the sprints lead only to sprints: a dead end of the graph.
+        let dead: Vec<&str> = db
+            .intervals
+            .iter()
+            .filter(|it| !character.can_return(it.id))
+            .map(|it| db.clips[it.clip].name.as_str())
+            .collect();
+        assert!(
+            !dead.is_empty() && dead.iter().all(|name| name.starts_with("sprint")),
+            "{dead:?}"
+        );
     }
 }
