@@ -60,6 +60,7 @@ export class App {
   #fpsSince = performance.now();
   #showTrail = true;
   #figure: Character | undefined;
+  #metricsFrame = 0;
 
   constructor(initial: SceneDoc) {
     const viewport = byId('viewport');
@@ -187,7 +188,7 @@ export class App {
     this.stage.render();
     this.jsFrameMs += 0.1 * (performance.now() - t0 - this.jsFrameMs);
     this.#updateStatus();
-    this.metrics.update({ time_s: this.session.time });
+    this.#updateMetrics();
     if (this.quality.observe(real)) this.stage.applyQuality(this.quality.current);
     this.#updateFps(now);
   }
@@ -203,6 +204,26 @@ export class App {
     this.#figure = walking ? figure : undefined;
     this.stage.setFigure(this.#figure?.root);
     this.stage.trail.clear();
+  }
+
+  /** The metrics panel, from the core's report of the walk (read every few frames). */
+  #updateMetrics(): void {
+    const sim = this.session.simulation;
+    if (!sim || this.#metricsFrame++ % 10 !== 0) {
+      if (!sim) this.metrics.update({ time_s: this.session.time });
+      return;
+    }
+    const r = sim.report(0) as {
+      path_length_m?: number;
+      transitions?: number;
+      foot_skate_mm_per_frame?: number;
+    } | null;
+    this.metrics.update({
+      time_s: this.session.time,
+      distance_m: r?.path_length_m,
+      transitions: r?.transitions,
+      foot_skate_mm_per_frame: r?.foot_skate_mm_per_frame,
+    });
   }
 
   /** Sets the character's bones from the core's pose of the walking agent. */

@@ -40,10 +40,15 @@ function looksDrawn(png: Buffer): { colours: number; dominant: number } {
 }
 
 describe('the built page', () => {
-  it('loads the core, walks the agent to the goal and draws a non-blank canvas', async () => {
+  it('loads the core, walks the character to the goal and draws a non-blank canvas', async () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     const status = page.getByTestId('status');
+    // Only the full simulation (the skinned character with planner and policy) reports the
+    // distance walked and the transitions made: the thin-slice point agent leaves them empty.
+    const walked = page.locator('[data-metric="distance_m"]');
+    await expect.poll(async () => walked.textContent(), { timeout: 40_000 }).toMatch(/^\d+\.\d+ m$/);
     await expect.poll(async () => status.textContent(), { timeout: 40_000 }).toMatch(/reached the goal in \d/);
+    expect(await page.locator('[data-metric="transitions"]').textContent()).toMatch(/^[1-9]\d*$/);
     expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
     const drawn = looksDrawn(await page.locator('#viewport canvas').screenshot());
     expect(drawn.colours).toBeGreaterThan(8);
