@@ -5,6 +5,7 @@
 use glam::DVec2;
 
 use super::scene::Scene;
+use crate::motion::heading::wrap_pi as wrap_angle;
 
 /// Walking speed of the point agent, m/s.
 const WALK_SPEED: f64 = 1.3;
@@ -78,16 +79,6 @@ impl PointAgentWorld {
     pub fn reached(&self) -> bool {
         self.reached
     }
-}
-
-/// Wraps an angle in radians to (-pi, pi].
-pub fn wrap_angle(a: f64) -> f64 {
-    let two_pi = std::f64::consts::TAU;
-    let mut r = a.rem_euclid(two_pi);
-    if r > std::f64::consts::PI {
-        r -= two_pi;
-    }
-    r
 }
 
 #[cfg(test)]

@@ -19,6 +19,7 @@ use super::scene::Scene;
 use crate::geometry::perception::{perceive_into, Perception, PerceptionSettings, Sighting, Viewer};
 use crate::geometry::shape::Shape;
 use crate::geometry::spatial_grid::SpatialGrid;
+use crate::motion::heading::wrap_pi;
 use crate::planner::fuzzy_planner::{Command, FuzzyPlanner};
 use crate::planner::pure_rl::planner::PureRlPlanner;
 use crate::policy::mdp::TaskState;
@@ -687,16 +688,6 @@ fn reachable_speed(speed: f64, perception: &Perception, max_turn_rate: f64) -> f
     }
     let radius = perception.goal_distance / (2.0 * sin);
     speed.min((max_turn_rate * radius).max(MIN_COMMAND_SPEED_MPS))
-}
-
-/// Wraps radians to (-pi, pi].
-pub fn wrap_pi(a: f64) -> f64 {
-    let two_pi = std::f64::consts::TAU;
-    let mut r = a.rem_euclid(two_pi);
-    if r > std::f64::consts::PI {
-        r -= two_pi;
-    }
-    r
 }
 
 #[cfg(test)]
