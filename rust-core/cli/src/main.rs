@@ -59,7 +59,7 @@ fn main() -> ExitCode {
         "train-pure-rl" => cmd::train_pure_rl::run(rest),
         "motion" => cmd::motion::run(rest),
         "help" | "--help" | "-h" => {
-            println!("{USAGE}");
+            crate::out!("{USAGE}");
             Ok(())
         }
         other => Err(cmd::CliError::Usage(format!(

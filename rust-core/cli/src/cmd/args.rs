@@ -76,3 +76,21 @@ impl Args {
 pub fn read_text(path: &str) -> CliResult<String> {
     std::fs::read_to_string(path).map_err(|e| CliError::Failed(format!("cannot read {path}: {e}")))
 }
+
+/// Writes one line to standard output. A closed pipe (`stride … | head`) ends the program
+/// quietly instead of panicking as `println!` does.
+pub fn write_line(args: std::fmt::Arguments<'_>) {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    if out.write_fmt(args).and_then(|()| out.write_all(b"\n")).is_err() {
+        std::process::exit(0);
+    }
+}
+
+/// `println!` for the subcommands, through [`write_line`].
+#[macro_export]
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::cmd::args::write_line(format_args!($($arg)*))
+    };
+}

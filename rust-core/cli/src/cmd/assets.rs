@@ -18,7 +18,7 @@ const USAGE: &str = "usage: stride assets [-o DIR]   (default DIR: public/models
 
 pub fn run(args: &[String]) -> CliResult {
     if args.iter().any(|a| a == "--help" || a == "-h") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let args = Args::parse(args, &["-o", "--out"], &[])?;

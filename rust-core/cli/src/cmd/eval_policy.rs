@@ -14,7 +14,7 @@ const USAGE: &str = "usage: stride eval-policy DB.json POLICY.json [--json] [--s
 pub fn run(args: &[String]) -> CliResult {
     let args = Args::parse(args, &["--sequences"], &["--json", "--help"])?;
     if args.has("--help") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let [db_path, policy_path] = args.positional.as_slice() else {
@@ -36,20 +36,28 @@ pub fn run(args: &[String]) -> CliResult {
             let metrics = serde_json::to_string(&m).map_err(|e| CliError::Failed(e.to_string()))?;
             fields.push(format!("\"{name}\":{metrics}"));
         }
-        println!("{{{}}}", fields.join(","));
+        crate::out!("{{{}}}", fields.join(","));
     } else {
-        println!(
+        crate::out!(
             "{} held-out sequences x {} decisions (lower score is better)",
-            config.sequences, config.steps_per_sequence
+            config.sequences,
+            config.steps_per_sequence
         );
-        println!(
+        crate::out!(
             "{:<18} {:>8} {:>12} {:>12} {:>12}",
-            "controller", "score", "heading deg", "speed m/s", "transition"
+            "controller",
+            "score",
+            "heading deg",
+            "speed m/s",
+            "transition"
         );
         for (name, m) in report.rows() {
-            println!(
+            crate::out!(
                 "{name:<18} {:>8.4} {:>12.3} {:>12.4} {:>12.4}",
-                m.score, m.heading_error_deg, m.speed_error_mps, m.transition_cost
+                m.score,
+                m.heading_error_deg,
+                m.speed_error_mps,
+                m.transition_cost
             );
         }
     }

@@ -27,7 +27,7 @@ pub fn run(args: &[String]) -> CliResult {
     value_flags.extend(CHARACTER_FLAGS);
     let args = Args::parse(args, &value_flags, &["--help"])?;
     if args.has("--help") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let runs: usize = args.parsed("--runs", 50)?;
@@ -138,7 +138,7 @@ pub fn run(args: &[String]) -> CliResult {
     let report = report(&rows, &cross, runs, seed);
     let path = format!("{dir}/report.md");
     std::fs::write(&path, report).map_err(|e| CliError::Failed(format!("cannot write {path}: {e}")))?;
-    println!("wrote {dir}/results.json, {dir}/report.md and the trajectory pictures");
+    crate::out!("wrote {dir}/results.json, {dir}/report.md and the trajectory pictures");
     Ok(())
 }
 

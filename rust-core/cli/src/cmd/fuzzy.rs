@@ -31,7 +31,7 @@ pub fn run(args: &[String]) -> CliResult {
         "bench" => bench(rest),
         "inputs" => inputs(rest),
         "--help" | "-h" | "help" => {
-            println!("{USAGE}");
+            crate::out!("{USAGE}");
             Ok(())
         }
         other => Err(CliError::Usage(format!(
@@ -204,9 +204,9 @@ fn bench(args: &[String]) -> CliResult {
             "rows": rows.len(),
             "runs": runs,
         });
-        println!("{out}");
+        crate::out!("{out}");
     } else {
-        println!(
+        crate::out!(
             "{}: {} rows x {runs} runs: {ns:.1} ns per evaluation",
             engine.name(),
             rows.len()

@@ -28,7 +28,7 @@ pub fn run(args: &[String]) -> CliResult {
         "inspect" => inspect(rest),
         "bench-knn" => bench(rest),
         "--help" | "-h" | "help" => {
-            println!("{USAGE}");
+            crate::out!("{USAGE}");
             Ok(())
         }
         other => Err(CliError::Usage(format!(
@@ -71,7 +71,7 @@ fn build(args: &[String]) -> CliResult {
     std::fs::write(out, db.to_json() + "\n")
         .map_err(|e| CliError::Failed(format!("cannot write {out}: {e}")))?;
     let used = report.clips.iter().filter(|c| c.intervals > 0).count();
-    println!(
+    crate::out!(
         "{out}: {} intervals from {used} of {} clips, k = {}",
         db.intervals.len(),
         report.clips.len(),
@@ -219,7 +219,7 @@ fn bench(args: &[String]) -> CliResult {
     let imported = import(&read_bytes(input)?, kind, Path::new(input).parent(), DEFAULT_FPS)?;
     let t0 = Instant::now();
     let (features, weights) = bench_features(&imported, count, samples)?;
-    println!(
+    crate::out!(
         "{input}: {count} intervals x {samples} samples x {} joints (features in {:.2} s)",
         features.joints,
         t0.elapsed().as_secs_f64()
@@ -233,7 +233,7 @@ fn bench(args: &[String]) -> CliResult {
         last = Some((rows, stats));
     }
     let (rows, stats) = last.ok_or_else(|| CliError::Failed("no run".into()))?;
-    println!(
+    crate::out!(
         "pruned, {threads} threads: median {:.3} s over {repeat} runs; {} of {} pairs evaluated ({:.2}%)",
         median(&mut times),
         stats.evaluations,
@@ -245,7 +245,7 @@ fn bench(args: &[String]) -> CliResult {
         let (brute, _) = neighbors(&features, &weights, k, Search::BruteForce);
         let bt = t.elapsed().as_secs_f64();
         let same = brute == rows;
-        println!("brute force, 1 thread: {bt:.3} s; identical lists: {same}");
+        crate::out!("brute force, 1 thread: {bt:.3} s; identical lists: {same}");
         if !same {
             return Err(CliError::Failed(
                 "pruned and brute-force neighbours differ".into(),

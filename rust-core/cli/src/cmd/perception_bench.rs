@@ -22,7 +22,7 @@ pub fn run(args: &[String]) -> CliResult {
         &["--json", "--no-sightings", "--help"],
     )?;
     if args.has("--help") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let agents: usize = args.parsed("--agents", 1000)?;
@@ -88,13 +88,13 @@ pub fn run(args: &[String]) -> CliResult {
     }
     let planned_ns = t1.elapsed().as_nanos() as f64 / (agents * steps) as f64;
     if args.has("--json") {
-        println!(
+        crate::out!(
             "{}",
             serde_json::json!({"agents": agents, "obstacles": obstacles, "steps": steps,
                 "ns_per_perception": perception_ns, "ns_per_perception_and_plan": planned_ns, "checksum": sink})
         );
     } else {
-        println!(
+        crate::out!(
             "{agents} agents, {obstacles} obstacles, {steps} steps: perception {perception_ns:.0} ns, \
 perception + fuzzy decision {planned_ns:.0} ns per agent-step (checksum {sink:.3})"
         );

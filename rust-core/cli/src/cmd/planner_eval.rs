@@ -17,7 +17,7 @@ pub fn run(args: &[String]) -> CliResult {
         &["--json", "--no-escape", "--no-tie-break", "--help"],
     )?;
     if args.has("--help") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let runs: usize = args.parsed("--runs", 100)?;
@@ -47,7 +47,7 @@ pub fn run(args: &[String]) -> CliResult {
                 }),
             );
         } else {
-            println!(
+            crate::out!(
                 "{:<15} reached {}/{} ({:.1}%)  collisions {}  stuck {}  timeouts {}  path ratio {:.3}  mean time {:.1} s",
                 density.name(),
                 s.reached,
@@ -60,12 +60,12 @@ pub fn run(args: &[String]) -> CliResult {
                 s.mean_time_s
             );
             if !s.failures.is_empty() {
-                println!("                failures (seed, outcome): {:?}", s.failures);
+                crate::out!("                failures (seed, outcome): {:?}", s.failures);
             }
         }
     }
     if args.has("--json") {
-        println!("{}", serde_json::Value::Object(report));
+        crate::out!("{}", serde_json::Value::Object(report));
     }
     Ok(())
 }

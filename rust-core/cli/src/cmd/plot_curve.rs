@@ -24,7 +24,7 @@ const PANELS: [(&str, &str, &str); 3] = [
 pub fn run(args: &[String]) -> CliResult {
     let args = Args::parse(args, &["-o"], &["--help"])?;
     if args.has("--help") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let ([csv_path], Some(out)) = (args.positional.as_slice(), args.value("-o")) else {
@@ -33,7 +33,7 @@ pub fn run(args: &[String]) -> CliResult {
     let csv = read_text(csv_path)?;
     let svg = curve_svg(&csv).map_err(|e| CliError::Failed(format!("{csv_path}: {e}")))?;
     write_text(std::path::Path::new(out), &svg)?;
-    println!("learning curve plot -> {out}");
+    crate::out!("learning curve plot -> {out}");
     Ok(())
 }
 

@@ -10,7 +10,7 @@ const USAGE: &str = "usage: stride scene-gen sparse|semi-cluttered|cluttered [--
 pub fn run(args: &[String]) -> CliResult {
     let args = Args::parse(args, &["--seed", "-o"], &["--help"])?;
     if args.has("--help") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let [density] = args.positional.as_slice() else {

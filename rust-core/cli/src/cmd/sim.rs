@@ -16,7 +16,7 @@ pub fn run(args: &[String]) -> CliResult {
     value_flags.extend(CHARACTER_FLAGS);
     let args = Args::parse(args, &value_flags, &["--json", "--help"])?;
     if args.has("--help") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let [path] = args.positional.as_slice() else {
@@ -77,9 +77,9 @@ pub fn run(args: &[String]) -> CliResult {
             "trajectory": agent.trajectory,
             "decisions": agent.decisions,
         });
-        println!("{out}");
+        crate::out!("{out}");
     } else {
-        println!("{outcome} in {time_s:.2} s: walked {:.2} m{}, {} transitions (mean cost {:.3}), min clearance {:.2} m, foot-skate {:.2} mm/frame",
+        crate::out!("{outcome} in {time_s:.2} s: walked {:.2} m{}, {} transitions (mean cost {:.3}), min clearance {:.2} m, foot-skate {:.2} mm/frame",
             m.path_length_m,
             ratio.map_or(String::new(), |r| format!(" ({r:.2}x the shortest path)")),
             m.transitions,

@@ -25,7 +25,7 @@ pub fn run(args: &[String]) -> CliResult {
         &["--quiet", "--help"],
     )?;
     if args.has("--help") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let ([db_path], Some(out)) = (args.positional.as_slice(), args.value("-o")) else {

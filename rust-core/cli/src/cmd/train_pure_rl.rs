@@ -33,7 +33,7 @@ pub fn run(args: &[String]) -> CliResult {
         &["--json", "--help"],
     )?;
     if args.has("--help") {
-        println!("{USAGE}");
+        crate::out!("{USAGE}");
         return Ok(());
     }
     let ([db_path], Some(out), Some(density)) = (
@@ -93,10 +93,10 @@ pub fn run(args: &[String]) -> CliResult {
             "seed": seed,
             "evaluation": evaluation,
         });
-        println!("{}", serde_json::to_string_pretty(&report).unwrap_or_default());
+        crate::out!("{}", serde_json::to_string_pretty(&report).unwrap_or_default());
         return Ok(());
     }
-    println!(
+    crate::out!(
         "trained on {}: {} episodes ({} decisions) on {} layouts in {:.2} s",
         density.name(),
         training.episodes,
@@ -104,21 +104,26 @@ pub fn run(args: &[String]) -> CliResult {
         config.layouts.min(config.episodes.max(1)),
         training.seconds
     );
-    println!(
+    crate::out!(
         "state parameters {} (obstacle slots {}), table entries {}",
         planner.state_parameters(),
         planner.encoder().slots,
         planner.table_entries()
     );
-    println!("planner -> {out}\nlearning curve -> {}", curve.display());
-    println!("\nheld-out layouts ({eval_runs} per density), kinematic model:");
-    println!(
+    crate::out!("planner -> {out}\nlearning curve -> {}", curve.display());
+    crate::out!("\nheld-out layouts ({eval_runs} per density), kinematic model:");
+    crate::out!(
         "{:<16} {:>8} {:>10} {:>9} {:>9} {:>14}",
-        "density", "planner", "success", "collide", "timeout", "fallback rate"
+        "density",
+        "planner",
+        "success",
+        "collide",
+        "timeout",
+        "fallback rate"
     );
     for (target, trained, fallback) in &rows {
         for (name, s) in [("trained", trained), ("untrained", fallback)] {
-            println!(
+            crate::out!(
                 "{:<16} {:>8} {:>9.1}% {:>9} {:>9} {:>13.1}%",
                 target.name(),
                 name,
