@@ -1,4 +1,5 @@
 /// <reference types="vitest/config" />
+import { existsSync, readFileSync } from 'node:fs';
 import { defineConfig, type Plugin } from 'vite';
 import { playwright } from '@vitest/browser-playwright';
 
@@ -14,6 +15,14 @@ export const CHROMIUM_ARGS = [
   '--use-angle=swiftshader',
   '--enable-unsafe-swiftshader',
 ];
+/**
+ * The opt-in WebAssembly fuzzy benchmark (`npm run bench:fuzzy-wasm`) reads its engine from the
+ * reference data beside the project; an ordinary run leaves it empty.
+ */
+const NAV_BENCH = '../shared/fuzzy-reference/nav_bench.fll';
+const NAV_BENCH_FLL =
+  process.env.VITE_STRIDE_FUZZY_BENCH === '1' && existsSync(NAV_BENCH) ? readFileSync(NAV_BENCH, 'utf8') : '';
+
 export const CHROMIUM_PATH = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 
 /**
@@ -62,6 +71,7 @@ export default defineConfig({
       },
       {
         extends: true,
+        define: { __STRIDE_NAV_BENCH_FLL__: JSON.stringify(NAV_BENCH_FLL) },
         test: {
           name: 'browser',
           include: ['tests/browser/**/*.test.ts'],
