@@ -31,4 +31,12 @@ export async function openPage(
 /** Waits until the page's app exists (the core is loaded). */
 export async function waitForApp(page: Page): Promise<void> {
   await page.waitForFunction(() => 'stride' in globalThis, undefined, { timeout: 30_000 });
+  // The default character is loaded after the page starts and then restarts the walk with the
+  // full simulation; tests act once that has happened, so that the restart cannot land between
+  // two of their steps.
+  await page.waitForFunction(
+    () => (globalThis as unknown as { stride: { session: { simulation?: unknown } } }).stride.session.simulation !== undefined,
+    undefined,
+    { timeout: 30_000 },
+  );
 }
