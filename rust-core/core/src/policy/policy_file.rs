@@ -57,13 +57,6 @@ pub struct PolicyFile {
     pub tables: Vec<PolicyTable>,
 }
 
-/// Just enough of a document to say what it is before reading it fully.
-#[derive(Deserialize)]
-struct Header {
-    format: Option<serde_json::Value>,
-    version: Option<serde_json::Value>,
-}
-
 impl PolicyFile {
     /// Parses and validates a policy document against the database it is to drive.
     pub fn from_json(text: &str, db: &MotionDb) -> crate::Result<Self> {
@@ -85,26 +78,7 @@ impl PolicyFile {
         if !text.trim_start().starts_with('{') && !text.trim().is_empty() {
             crate::bail!("not valid JSON for a policy: the document must be a JSON object");
         }
-        let header: Header = serde_json::from_str(text).map_err(|e| {
-            let hint = if e.is_eof() {
-                " (the file looks truncated)"
-            } else {
-                ""
-            };
-            crate::Error::new(format!("not valid JSON{hint}: {e}"))
-        })?;
-        match header.format {
-            Some(serde_json::Value::String(f)) if f == POLICY_FORMAT => {}
-            Some(other) => crate::bail!("format is {other}, expected \"{POLICY_FORMAT}\""),
-            None => crate::bail!("no \"format\" field: not a {POLICY_FORMAT} document"),
-        }
-        match header.version.as_ref().and_then(|v| v.as_u64()) {
-            Some(v) if v == u64::from(POLICY_VERSION) => {}
-            _ => crate::bail!(
-                "version is {}, this program reads version {POLICY_VERSION}",
-                header.version.map_or("missing".to_string(), |v| v.to_string())
-            ),
-        }
+        crate::io::document_header::check_format_and_version(text, POLICY_FORMAT, POLICY_VERSION)?;
         let policy: PolicyFile = serde_json::from_str(text).map_err(|e| crate::Error::new(e.to_string()))?;
         policy.check_shapes()?;
         Ok(policy)

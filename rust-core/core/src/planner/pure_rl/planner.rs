@@ -53,12 +53,6 @@ struct PlannerFile {
     table: Vec<TableEntry>,
 }
 
-#[derive(Deserialize)]
-struct Header {
-    format: Option<serde_json::Value>,
-    version: Option<serde_json::Value>,
-}
-
 /// One decision and where it came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Choice {
@@ -294,26 +288,7 @@ impl PureRlPlanner {
         if !text.trim_start().starts_with('{') {
             crate::bail!("not valid JSON for a planner: the document must be a JSON object");
         }
-        let header: Header = serde_json::from_str(text).map_err(|e| {
-            let hint = if e.is_eof() {
-                " (the file looks truncated)"
-            } else {
-                ""
-            };
-            crate::Error::new(format!("not valid JSON{hint}: {e}"))
-        })?;
-        match header.format {
-            Some(serde_json::Value::String(f)) if f == PURE_RL_FORMAT => {}
-            Some(other) => crate::bail!("format is {other}, expected \"{PURE_RL_FORMAT}\""),
-            None => crate::bail!("no \"format\" field: not a {PURE_RL_FORMAT} document"),
-        }
-        match header.version.as_ref().and_then(|v| v.as_u64()) {
-            Some(v) if v == u64::from(PURE_RL_VERSION) => {}
-            _ => crate::bail!(
-                "version is {}, this program reads version {PURE_RL_VERSION}",
-                header.version.map_or("missing".to_string(), |v| v.to_string())
-            ),
-        }
+        crate::io::document_header::check_format_and_version(text, PURE_RL_FORMAT, PURE_RL_VERSION)?;
         let file: PlannerFile = serde_json::from_str(text).map_err(|e| crate::Error::new(e.to_string()))?;
         file.config.validate()?;
         file.encoding.validate()?;
