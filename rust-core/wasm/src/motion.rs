@@ -35,6 +35,7 @@ impl RawMotionDb {
             samples: if samples == 0 { DEFAULT_SAMPLES } else { samples },
             manifest,
             search: Search::Pruned { threads: 1 },
+            ..BuildOptions::default()
         };
         let (db, _) = MotionDb::build_from_bytes(bytes, file_name, None, &options).map_err(js_error)?;
         Ok(RawMotionDb(db))

@@ -14,8 +14,9 @@ use super::args::{read_text, Args, CliError, CliResult};
 
 const USAGE: &str = "\
 usage:
-    stride motion build INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] -o DB.json
-    stride motion inspect INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8]
+    stride motion build INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] -o DB.json
+    stride motion inspect INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors]
+        (--all-neighbors: the paper's plain K nearest; by default at most one neighbour per clip)
     stride motion inspect DB.json --source INPUT.glb
     stride motion bench-knn INPUT.glb|.gltf|.bvh [--intervals 5000] [--samples 8] [--k 6] [--threads 2] [--repeat 3] [--check]";
 
@@ -52,6 +53,7 @@ fn options(args: &Args) -> CliResult<BuildOptions> {
         k: args.parsed("--k", DEFAULT_K)?,
         samples: args.parsed("--samples", DEFAULT_SAMPLES)?,
         manifest,
+        one_neighbor_per_clip: !args.has("--all-neighbors"),
         ..BuildOptions::default()
     })
 }
@@ -63,7 +65,11 @@ fn build_db(path: &str, args: &Args) -> CliResult<(MotionDb, stride_core::motion
 }
 
 fn build(args: &[String]) -> CliResult {
-    let args = Args::parse(args, &["--manifest", "--k", "--samples", "-o"], &[])?;
+    let args = Args::parse(
+        args,
+        &["--manifest", "--k", "--samples", "-o"],
+        &["--all-neighbors"],
+    )?;
     let ([input], Some(out)) = (args.positional.as_slice(), args.value("-o")) else {
         return Err(CliError::Usage(USAGE.into()));
     };
@@ -81,7 +87,11 @@ fn build(args: &[String]) -> CliResult {
 }
 
 fn inspect(args: &[String]) -> CliResult {
-    let args = Args::parse(args, &["--manifest", "--k", "--samples", "--source"], &[])?;
+    let args = Args::parse(
+        args,
+        &["--manifest", "--k", "--samples", "--source"],
+        &["--all-neighbors"],
+    )?;
     let [input] = args.positional.as_slice() else {
         return Err(CliError::Usage(USAGE.into()));
     };
@@ -228,7 +238,7 @@ fn bench(args: &[String]) -> CliResult {
     let mut last = None;
     for _ in 0..repeat {
         let t = Instant::now();
-        let (rows, stats) = neighbors(&features, &weights, k, Search::Pruned { threads });
+        let (rows, stats) = neighbors(&features, &weights, k, Search::Pruned { threads }, None);
         times.push(t.elapsed().as_secs_f64());
         last = Some((rows, stats));
     }
@@ -242,7 +252,7 @@ fn bench(args: &[String]) -> CliResult {
     );
     if args.has("--check") {
         let t = Instant::now();
-        let (brute, _) = neighbors(&features, &weights, k, Search::BruteForce);
+        let (brute, _) = neighbors(&features, &weights, k, Search::BruteForce, None);
         let bt = t.elapsed().as_secs_f64();
         let same = brute == rows;
         crate::out!("brute force, 1 thread: {bt:.3} s; identical lists: {same}");

@@ -4,15 +4,35 @@ use glam::DVec2;
 use stride_core::geometry::visibility::shortest_path_length;
 use stride_core::planner::fuzzy_planner::FuzzyPlanner;
 use stride_core::sim::scene::Scene;
-use stride_core::sim::world::{SimSettings, World};
+use stride_core::sim::world::{Guidance, SimSettings, World};
 
 use super::args::{read_text, Args, CliError, CliResult};
 use super::defaults::{load_character, CHARACTER_FLAGS};
 
-const USAGE: &str = "usage: stride sim SCENE.json [--planner fuzzy-rl] [--json] [--time-limit S] [--db DB.json --source FILE --policy POLICY.json]";
+const USAGE: &str = "\
+usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit S]
+                  [--db DB.json --source FILE --policy POLICY.json]
+                  [--pure-rl PLANNER.json | --train-density sparse|semi-cluttered|cluttered]
+                  [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance direct|route]
+  --planner pure-rl       the paper's baseline: a planner from `stride train-pure-rl` (--pure-rl),
+                          or one trained now on --train-density (default sparse, a few seconds)
+  --lookahead N           intervals the animation controller looks ahead (0: the paper's as is; 3)
+  --distance-scale F      the fuzzy planner reads obstacle distances divided by F (2.5)
+  --planning-margin M     metres added to the agent's radius in what the planner perceives (0)
+  --guidance G            the goal-seeking layer aims at the goal (direct, the paper) or at the next
+                          corner of the shortest route to it (route)";
 
 pub fn run(args: &[String]) -> CliResult {
-    let mut value_flags = vec!["--planner", "--time-limit"];
+    let mut value_flags = vec![
+        "--planner",
+        "--time-limit",
+        "--pure-rl",
+        "--train-density",
+        "--lookahead",
+        "--distance-scale",
+        "--planning-margin",
+        "--guidance",
+    ];
     value_flags.extend(CHARACTER_FLAGS);
     let args = Args::parse(args, &value_flags, &["--json", "--help"])?;
     if args.has("--help") {
@@ -22,18 +42,49 @@ pub fn run(args: &[String]) -> CliResult {
     let [path] = args.positional.as_slice() else {
         return Err(CliError::Usage(USAGE.into()));
     };
-    match args.value("--planner").unwrap_or("fuzzy-rl") {
-        "fuzzy-rl" => {}
-        other => return Err(CliError::Usage(format!("--planner {other}: expected fuzzy-rl"))),
-    }
+    let pure_rl = match args.value("--planner").unwrap_or("fuzzy-rl") {
+        "fuzzy-rl" => false,
+        "pure-rl" => true,
+        other => {
+            return Err(CliError::Usage(format!(
+                "--planner {other}: expected fuzzy-rl or pure-rl"
+            )))
+        }
+    };
     let scene = Scene::from_json(&read_text(path)?).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
+    let defaults = SimSettings::default();
     let settings = SimSettings {
-        time_limit_s: args.parsed("--time-limit", SimSettings::default().time_limit_s)?,
-        ..SimSettings::default()
+        time_limit_s: args.parsed("--time-limit", defaults.time_limit_s)?,
+        lookahead_depth: args.parsed("--lookahead", defaults.lookahead_depth)?,
+        obstacle_distance_scale: args.parsed("--distance-scale", defaults.obstacle_distance_scale)?,
+        planning_margin_m: args.parsed("--planning-margin", defaults.planning_margin_m)?,
+        guidance: match args.value("--guidance") {
+            Some(name) => {
+                Guidance::from_name(name).map_err(|e| CliError::Usage(format!("--guidance: {e}")))?
+            }
+            None => defaults.guidance,
+        },
+        ..defaults
     };
     if !(settings.time_limit_s.is_finite() && settings.time_limit_s > 0.0) {
         return Err(CliError::Usage(
             "--time-limit must be a positive number of seconds".into(),
+        ));
+    }
+    if settings.lookahead_depth > 5 {
+        return Err(CliError::Usage(format!(
+            "--lookahead {}: at most 5 (the search grows as K^depth)",
+            settings.lookahead_depth
+        )));
+    }
+    if !(settings.obstacle_distance_scale.is_finite() && settings.obstacle_distance_scale > 0.0) {
+        return Err(CliError::Usage(
+            "--distance-scale must be a positive number".into(),
+        ));
+    }
+    if !(settings.planning_margin_m.is_finite() && (0.0..=5.0).contains(&settings.planning_margin_m)) {
+        return Err(CliError::Usage(
+            "--planning-margin must be between 0 and 5 m".into(),
         ));
     }
     let character = load_character(&args)?;
@@ -43,7 +94,15 @@ pub fn run(args: &[String]) -> CliResult {
         }
         None => FuzzyPlanner::default(),
     };
+    let baseline = if pure_rl {
+        Some(std::sync::Arc::new(pure_rl_planner(&args, &character.db)?))
+    } else {
+        None
+    };
     let mut world = World::new(scene.clone(), character, &planner, settings)?;
+    if let Some(baseline) = baseline {
+        world.use_pure_rl(baseline);
+    }
     while !world.finished() {
         world.step();
     }
@@ -88,4 +147,25 @@ pub fn run(args: &[String]) -> CliResult {
             m.foot_skate_mm_per_frame());
     }
     Ok(())
+}
+
+/// The pure-RL baseline: read from `--pure-rl`, or trained now on `--train-density`.
+fn pure_rl_planner(
+    args: &Args,
+    db: &stride_core::motion::database::MotionDb,
+) -> CliResult<stride_core::planner::pure_rl::PureRlPlanner> {
+    use stride_core::planner::pure_rl::{PureRlConfig, PureRlPlanner};
+    use stride_core::sim::scene_gen::Density;
+    if let Some(path) = args.value("--pure-rl") {
+        return PureRlPlanner::from_json(&read_text(path)?, db)
+            .map_err(|e| CliError::Failed(format!("{path}: {e}")));
+    }
+    let density = Density::from_name(args.value("--train-density").unwrap_or("sparse"))
+        .map_err(|e| CliError::Usage(format!("--train-density: {e}")))?;
+    eprintln!(
+        "stride sim: training the pure-RL planner on {} layouts (pass --pure-rl FILE to reuse one)",
+        density.name()
+    );
+    let (planner, _) = PureRlPlanner::train(db, density, &PureRlConfig::default(), 1)?;
+    Ok(planner)
 }

@@ -181,6 +181,9 @@ pub struct BuildOptions {
     pub samples: usize,
     pub manifest: Manifest,
     pub search: Search,
+    /// At most one neighbour from each clip (the nearest of it); `false` is the paper's plain
+    /// K nearest. See [`super::knn`] for why the default keeps clips apart.
+    pub one_neighbor_per_clip: bool,
 }
 
 impl Default for BuildOptions {
@@ -190,6 +193,7 @@ impl Default for BuildOptions {
             samples: DEFAULT_SAMPLES,
             manifest: Manifest::default(),
             search: Search::Pruned { threads: 2 },
+            one_neighbor_per_clip: true,
         }
     }
 }
@@ -469,7 +473,9 @@ impl MotionDb {
         if intervals.len() < 2 {
             crate::bail!("only one locomotion interval found: at least two are needed to link neighbours");
         }
-        let (rows, stats) = neighbors(&features, &cost_weights, options.k, options.search);
+        let clip_of: Vec<usize> = intervals.iter().map(|it| it.clip).collect();
+        let groups = options.one_neighbor_per_clip.then_some(clip_of.as_slice());
+        let (rows, stats) = neighbors(&features, &cost_weights, options.k, options.search, groups);
         for (interval, row) in intervals.iter_mut().zip(rows) {
             interval.neighbors = row;
         }
@@ -889,7 +895,21 @@ mod tests {
         );
         assert!(db.intervals.len() >= 10, "{} intervals", db.intervals.len());
         for it in &db.intervals {
-            assert_eq!(it.neighbors.len(), 6);
+            // One neighbour per clip: five clips, so at most five (K = 6).
+            assert!(
+                !it.neighbors.is_empty() && it.neighbors.len() <= 5,
+                "{:?}",
+                it.neighbors
+            );
+            let mut clips: Vec<usize> = it.neighbors.iter().map(|n| db.intervals[n.id].clip).collect();
+            clips.sort_unstable();
+            clips.dedup();
+            assert_eq!(
+                clips.len(),
+                it.neighbors.len(),
+                "a clip twice among {:?}",
+                it.neighbors
+            );
             assert!(
                 it.speed > 0.3 && it.speed < 5.0,
                 "interval {} speed {}",

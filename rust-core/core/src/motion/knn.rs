@@ -8,6 +8,13 @@
 //! as its partial sum passes that K-th cost. Rows are split over threads with
 //! `std::thread::scope`. Ties are broken by the lower id, in both searches, so both return
 //! the same lists; a relative margin covers the rounding of the bound.
+//!
+//! With groups (the database passes each interval's clip) a row holds at most one interval of
+//! each group, the nearest of it: a looping clip repeats the same step every cycle, and its
+//! copies would otherwise fill the K slots with one motion (in the default database the six
+//! nearest of a straight walk were all straight walks, so the character could not turn). The
+//! bounds stay exact: a candidate costlier than the current K-th can neither enter nor displace
+//! a member of its own group, which is by then cheaper still.
 
 use super::database::Neighbor;
 use super::similarity::{interval_cost, CostWeights, IntervalFeatures};
@@ -37,18 +44,20 @@ fn better(a: (f64, usize), b: (f64, usize)) -> bool {
     a.0 < b.0 || (a.0 == b.0 && a.1 < b.1)
 }
 
-/// Keeps the `k` best `(cost, id)` in ascending order.
+/// Keeps the `k` best `(cost, id)` in ascending order, at most one of each group.
 #[derive(Debug)]
-struct Best {
+struct Best<'a> {
     k: usize,
     items: Vec<(f64, usize)>,
+    groups: Option<&'a [usize]>,
 }
 
-impl Best {
-    fn new(k: usize) -> Best {
+impl<'a> Best<'a> {
+    fn new(k: usize, groups: Option<&'a [usize]>) -> Best<'a> {
         Best {
             k,
             items: Vec::with_capacity(k + 1),
+            groups,
         }
     }
     fn worst(&self) -> f64 {
@@ -61,6 +70,19 @@ impl Best {
     fn offer(&mut self, cost: f64, id: usize) {
         if self.k == 0 {
             return;
+        }
+        if let Some(groups) = self.groups {
+            let group = groups[id];
+            if let Some(at) = self.items.iter().position(|x| groups[x.1] == group) {
+                if !better((cost, id), self.items[at]) {
+                    return;
+                }
+                // A nearer member of the same group takes its place: the row keeps its size.
+                self.items.remove(at);
+                let pos = self.items.partition_point(|&x| better(x, (cost, id)));
+                self.items.insert(pos, (cost, id));
+                return;
+            }
         }
         if self.items.len() == self.k {
             let last = self.items[self.k - 1];
@@ -96,21 +118,26 @@ fn to_neighbors(best: Best) -> Vec<Neighbor> {
         .collect()
 }
 
-/// The `k` nearest neighbours of every interval (never itself), nearest first.
+/// The `k` nearest neighbours of every interval (never itself), nearest first; with `groups`
+/// (one entry per interval) at most one of each group, so rows may be shorter than `k` when
+/// there are fewer groups.
 pub fn neighbors(
     features: &IntervalFeatures,
     w: &CostWeights,
     k: usize,
     search: Search,
+    groups: Option<&[usize]>,
 ) -> (Vec<Vec<Neighbor>>, SearchStats) {
     let n = features.len();
     let k = k.min(n.saturating_sub(1));
+    // A short or mismatched group list would index out of bounds: treat it as no groups.
+    let groups = groups.filter(|g| g.len() == n);
     match search {
         Search::BruteForce => {
             let mut evaluations = 0u64;
             let rows = (0..n)
                 .map(|i| {
-                    let mut best = Best::new(k);
+                    let mut best = Best::new(k, groups);
                     for j in (0..n).filter(|&j| j != i) {
                         best.offer(interval_cost(features, i, j, w, f64::INFINITY), j);
                         evaluations += 1;
@@ -126,7 +153,7 @@ pub fn neighbors(
                 },
             )
         }
-        Search::Pruned { threads } => pruned(features, w, k, threads.max(1)),
+        Search::Pruned { threads } => pruned(features, w, k, threads.max(1), groups),
     }
 }
 
@@ -135,6 +162,7 @@ fn pruned(
     w: &CostWeights,
     k: usize,
     threads: usize,
+    groups: Option<&[usize]>,
 ) -> (Vec<Vec<Neighbor>>, SearchStats) {
     let n = features.len();
     if n == 0 {
@@ -189,7 +217,7 @@ fn pruned(
             }
             lb - slack
         };
-        let mut best = Best::new(k);
+        let mut best = Best::new(k, groups);
         let mut evals = 0u64;
         let offer = |j: usize, best: &mut Best, evals: &mut u64| {
             let worst = best.worst();
@@ -335,8 +363,8 @@ mod tests {
     fn pruned_search_equals_brute_force() {
         let f = features(300, 6, 9);
         let w = weights(9);
-        let (brute, bs) = neighbors(&f, &w, 6, Search::BruteForce);
-        let (fast, fs) = neighbors(&f, &w, 6, Search::Pruned { threads: 2 });
+        let (brute, bs) = neighbors(&f, &w, 6, Search::BruteForce, None);
+        let (fast, fs) = neighbors(&f, &w, 6, Search::Pruned { threads: 2 }, None);
         assert_eq!(brute, fast);
         assert!(
             fs.evaluations < bs.evaluations,
@@ -376,7 +404,43 @@ mod tests {
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn k_is_limited_by_the_interval_count() {
         let f = features(4, 3, 2);
-        let (rows, _) = neighbors(&f, &weights(2), 6, Search::Pruned { threads: 2 });
+        let (rows, _) = neighbors(&f, &weights(2), 6, Search::Pruned { threads: 2 }, None);
         assert!(rows.iter().all(|r| r.len() == 3));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn one_neighbour_per_group_in_both_searches() {
+        let f = features(300, 6, 9);
+        let w = weights(9);
+        // Groups like clips: runs of 10 consecutive intervals.
+        let groups: Vec<usize> = (0..300).map(|i| i / 10).collect();
+        let (brute, _) = neighbors(&f, &w, 6, Search::BruteForce, Some(&groups));
+        let (fast, _) = neighbors(&f, &w, 6, Search::Pruned { threads: 2 }, Some(&groups));
+        assert_eq!(brute, fast);
+        let (plain, _) = neighbors(&f, &w, 6, Search::BruteForce, None);
+        let mut differs = 0;
+        for (i, row) in fast.iter().enumerate() {
+            assert_eq!(row.len(), 6);
+            let mut seen: Vec<usize> = row.iter().map(|n| groups[n.id]).collect();
+            seen.sort_unstable();
+            seen.dedup();
+            assert_eq!(seen.len(), 6, "row {i} repeats a group: {row:?}");
+            // Each entry is the nearest of its group (checked against brute force by hand).
+            for nb in row {
+                let nearest = (0..300)
+                    .filter(|&j| j != i && groups[j] == groups[nb.id])
+                    .map(|j| (interval_cost(&f, i, j, &w, f64::INFINITY), j))
+                    .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+                    .unwrap();
+                assert_eq!(nearest.1, nb.id, "row {i}");
+            }
+            differs += usize::from(row.iter().map(|n| n.id).ne(plain[i].iter().map(|n| n.id)));
+        }
+        assert!(differs > 0, "the groups changed no row: the test proves nothing");
+        // Fewer groups than K: shorter rows.
+        let two: Vec<usize> = (0..300).map(|i| i % 2).collect();
+        let (rows, _) = neighbors(&f, &w, 6, Search::Pruned { threads: 2 }, Some(&two));
+        assert!(rows.iter().all(|r| r.len() == 2));
     }
 }

@@ -43,6 +43,11 @@ pub struct PlannerConfig {
     /// a time would swing between them, so the wall follower takes over at once.
     pub boxed_in_clearance: f64,
     pub boxed_in_spread_deg: f64,
+    /// The engine reads the obstacle's clearance divided by this. The FLL's distance sets are
+    /// metres for the agent they were shaped on (one that turns at 180 deg/s and stops at
+    /// once); an agent that turns slower must start avoiding farther off, which stretching
+    /// the sets by this factor does without a second FLL file.
+    pub obstacle_distance_scale: f64,
 }
 
 impl Default for PlannerConfig {
@@ -56,6 +61,7 @@ impl Default for PlannerConfig {
             sector_half_angle_deg: 100.0,
             boxed_in_clearance: 0.3,
             boxed_in_spread_deg: 110.0,
+            obstacle_distance_scale: 1.0,
         }
     }
 }
@@ -211,7 +217,13 @@ impl FuzzyPlanner {
         };
         let bearing = finite_or(bearing, 0.0);
         self.engine.set_input(self.goal_angle, goal_angle);
-        self.engine.set_input(self.obstacle_distance, distance);
+        let scale = self.config.obstacle_distance_scale;
+        let scaled = if scale.is_finite() && scale > 0.0 {
+            distance / scale
+        } else {
+            distance
+        };
+        self.engine.set_input(self.obstacle_distance, scaled);
         self.engine.set_input(self.obstacle_bearing, bearing);
         self.engine.process();
         let value = |i: usize, fallback: f64| finite_or(self.engine.output(i), fallback);

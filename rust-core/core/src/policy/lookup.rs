@@ -242,6 +242,14 @@ impl PolicyLookup {
 
     /// The Q-value of action `action` (index into the interval's neighbour list) at the
     /// sampled state with flat index `state` (as [`Self::nearest_state`] returns it).
+    /// The scales of the task error the policy was trained with.
+    pub fn task_scales(&self) -> crate::policy::mdp::TaskScales {
+        crate::policy::mdp::TaskScales {
+            speed_mps: 1.0 / self.inv_scale[0],
+            heading_deg: 1.0 / self.inv_scale[1],
+        }
+    }
+
     pub fn q_value(&self, state: usize, action: usize) -> Option<f64> {
         let start = *self.q_starts.get(state)? as usize;
         let end = *self.q_starts.get(state + 1)? as usize;

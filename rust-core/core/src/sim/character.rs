@@ -5,6 +5,7 @@
 use glam::{Quat, Vec3};
 
 use super::clip_track::ClipTrack;
+use super::lookahead::Lookahead;
 use crate::motion::database::MotionDb;
 use crate::motion::humanoid::HumanoidMap;
 use crate::policy::lookup::PolicyLookup;
@@ -31,6 +32,7 @@ pub struct Character {
     /// to their largest strongly connected part for this reason (Kovar et al. 2002): the
     /// default database has a closed set of sprint intervals from which no walk is reachable.
     can_return: Vec<bool>,
+    lookahead: Lookahead,
 }
 
 impl Character {
@@ -71,6 +73,15 @@ impl Character {
             .map(|it| it.turn_rate.abs().to_radians())
             .fold(0.0, f64::max);
         let can_return = returning_intervals(&db, &successors, start_interval);
+        let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
+        let lookahead = Lookahead::new(&db, &tracks, |id| {
+            db.intervals[id]
+                .neighbors
+                .iter()
+                .map(|n| continuation(n.id))
+                .filter(|&next| can_return.get(next).copied().unwrap_or(false))
+                .collect()
+        });
         Ok(Character {
             db,
             tracks,
@@ -80,6 +91,7 @@ impl Character {
             start_interval,
             max_turn_rate,
             can_return,
+            lookahead,
         })
     }
 
@@ -95,6 +107,11 @@ impl Character {
     /// Whether playing `interval` keeps the way back to the start interval open.
     pub fn can_return(&self, interval: usize) -> bool {
         self.can_return.get(interval).copied().unwrap_or(false)
+    }
+
+    /// The root paths of the intervals and what can follow each, for looking ahead.
+    pub fn lookahead(&self) -> &Lookahead {
+        &self.lookahead
     }
 
     /// The fastest turn the clips can make while moving, rad/s.

@@ -15,6 +15,7 @@ use super::agent_grid::AgentGrid;
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
 use super::outcome::{AgentMetrics, Outcome};
+use super::route::Route;
 use super::scene::Scene;
 use crate::geometry::perception::{perceive_into, Perception, PerceptionSettings, Sighting, Viewer};
 use crate::geometry::shape::Shape;
@@ -43,6 +44,17 @@ pub struct SimSettings {
     /// more slowly than the point agent the planner's sets were tuned on (its clips turn at
     /// 60 deg/s at most), so it must start avoiding earlier. Collisions use the true radius.
     pub planning_margin_m: f64,
+    /// Each agent's planner reads obstacle distances divided by this
+    /// ([`crate::planner::fuzzy_planner::PlannerConfig::obstacle_distance_scale`]): the
+    /// characters turn at a third of the point agent's rate, so they avoid from farther off.
+    pub obstacle_distance_scale: f64,
+    /// Where the goal-seeking layer aims (see [`super::route`]).
+    pub guidance: Guidance,
+    /// How many intervals the animation controller looks ahead before it commits to the
+    /// policy's choice (0: never, the paper's controller as it is; see [`super::lookahead`]).
+    pub lookahead_depth: u32,
+    /// The clearance the look-ahead keeps along the predicted root path, m.
+    pub lookahead_margins: super::lookahead::Margins,
 }
 
 impl Default for SimSettings {
@@ -56,7 +68,40 @@ impl Default for SimSettings {
             stuck_progress_m: 0.5,
             measure_feet: true,
             trajectory_every: 6,
-            planning_margin_m: 0.5,
+            planning_margin_m: 0.0,
+            obstacle_distance_scale: 2.5,
+            guidance: Guidance::Direct,
+            lookahead_depth: 3,
+            lookahead_margins: super::lookahead::Margins {
+                moving_m: 0.15,
+                resting_m: 0.0,
+            },
+        }
+    }
+}
+
+/// What the planner's goal angle is measured to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Guidance {
+    /// The goal itself, as in the paper.
+    Direct,
+    /// The next corner of the shortest collision-free route to the goal.
+    Route,
+}
+
+impl Guidance {
+    pub fn from_name(name: &str) -> crate::Result<Guidance> {
+        match name {
+            "direct" => Ok(Guidance::Direct),
+            "route" => Ok(Guidance::Route),
+            other => crate::bail!("unknown guidance {other:?} (direct, route)"),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Guidance::Direct => "direct",
+            Guidance::Route => "route",
         }
     }
 }
@@ -67,6 +112,7 @@ pub struct Agent {
     /// Radians from +x, positive = left.
     pub heading: f64,
     pub goal: DVec2,
+    route: Route,
     player: AnimationPlayer,
     planner: FuzzyPlanner,
     perception: Perception,
@@ -194,11 +240,13 @@ impl World {
             .into_iter()
             .map(|(position, heading_deg, goal)| {
                 let mut planner = planner.clone();
+                planner.config.obstacle_distance_scale = settings.obstacle_distance_scale;
                 planner.reset();
                 Agent {
                     position,
                     heading: heading_deg.to_radians(),
                     goal,
+                    route: Route::default(),
                     player: AnimationPlayer::new(character.start_interval(), character.db.transition_time),
                     planner,
                     perception: Perception::default(),
@@ -231,6 +279,9 @@ impl World {
             near_buffer: Vec::new(),
             pure_rl: None,
         };
+        for i in 0..world.agents.len() {
+            world.plan_route(i);
+        }
         world.record_trajectories();
         Ok(world)
     }
@@ -282,7 +333,23 @@ impl World {
             if i == 0 {
                 self.scene.goal = goal;
             }
+            self.plan_route(i);
         }
+    }
+
+    /// Agent `i`'s route to its goal, planned anew from where it stands.
+    fn plan_route(&mut self, i: usize) {
+        let radius = self.perception_settings.agent_radius;
+        let a = &mut self.agents[i];
+        a.route = match self.settings.guidance {
+            Guidance::Direct => Route::default(),
+            Guidance::Route => Route::plan(a.position, a.goal, &self.obstacles, radius),
+        };
+    }
+
+    /// The corners agent `i` is steering along (empty when it aims at the goal directly).
+    pub fn route(&self, i: usize) -> &[DVec2] {
+        self.agents.get(i).map_or(&[], |a| a.route.corners())
     }
 
     /// Lets the pure-RL baseline choose every agent's intervals from now on (the paper's
@@ -305,6 +372,9 @@ impl World {
         self.grid = SpatialGrid::new(&shapes, 2.0);
         self.obstacles = shapes;
         self.scene = scene;
+        for i in 0..self.agents.len() {
+            self.plan_route(i);
+        }
         Ok(())
     }
 
@@ -476,6 +546,10 @@ impl World {
                     next = n.id;
                 }
             }
+            if settings.lookahead_depth > 0 {
+                next = self.keep_clear(i, current, next, state);
+            }
+            let agent = &mut self.agents[i];
             agent.last_decision = Some(Decision {
                 from: current,
                 state,
@@ -556,6 +630,95 @@ impl World {
         }
     }
 
+    /// The policy's choice `preferred` among the neighbours of `ended` if the look-ahead finds
+    /// that it keeps agent `i` clear; else the neighbour that does and comes nearest to the
+    /// command (`state`); else, with every way blocked, the one whose own step keeps the most
+    /// clearance.
+    fn keep_clear(&mut self, i: usize, ended: usize, preferred: usize, state: TaskState) -> usize {
+        let character = Arc::clone(&self.character);
+        let look = character.lookahead();
+        let settings = self.settings;
+        let depth = settings.lookahead_depth;
+        let radius = self.perception_settings.agent_radius;
+        let agent = &self.agents[i];
+        let from = super::lookahead::GroundPose {
+            position: agent.position,
+            heading: agent.heading,
+        };
+        let reach = look.reach_m(depth) + settings.lookahead_margins.moving_m;
+        // Everything the sequences could touch, gathered once: a few obstacles and agents.
+        let mut near = std::mem::take(&mut self.near_buffer);
+        self.grid.query_circle(from.position, reach + radius, &mut near);
+        let mut others: Vec<DVec2> = Vec::new();
+        if self.agents.len() > 1 {
+            let agents = &self.agents;
+            self.agent_grid
+                .for_each_near(from.position, reach + 2.0 * radius, |j| {
+                    if j != i && agents[j].outcome != Some(Outcome::Reached) {
+                        others.push(agents[j].position);
+                    }
+                });
+        }
+        let obstacles = &self.obstacles;
+        let clearance = |p: DVec2| {
+            let mut best = f64::INFINITY;
+            for &k in near.iter() {
+                best = best.min(obstacles[k].signed_distance(p) - radius);
+            }
+            for o in &others {
+                best = best.min((*o - p).length() - 2.0 * radius);
+            }
+            best
+        };
+        // Already closer than the margin (the cross-fade bends the path a little): ask only
+        // that it gets no closer, else every way out looks blocked.
+        let margin = settings
+            .lookahead_margins
+            .at_most((clearance(from.position) - 0.01).max(0.0));
+        let keeps = |id: usize| look.keeps_clear(character.continuation(id), from, depth, margin, &clearance);
+        let choice = if near.is_empty() && others.is_empty() || keeps(preferred) {
+            preferred
+        } else {
+            // Not the policy's Q-values: near its best action they rank the others poorly
+            // (turning on the spot to the left, then to the right, for ever). The task error
+            // after the step says which alternative follows the command best.
+            let db = &character.db;
+            let scales = character.policy.task_scales();
+            let error = |id: usize| {
+                let next = &db.intervals[character.continuation(id)];
+                state.after(&db.intervals[ended], next).task_error(scales)
+            };
+            let mut ranked: Vec<(usize, usize)> = db.intervals[ended]
+                .neighbors
+                .iter()
+                .enumerate()
+                .filter(|(_, n)| n.id != preferred && character.can_return(character.continuation(n.id)))
+                .map(|(k, n)| (k, n.id))
+                .collect();
+            // Nearest the command first; the database's nearest-first order breaks ties.
+            ranked.sort_by(|a, b| error(a.1).total_cmp(&error(b.1)).then(a.0.cmp(&b.0)));
+            ranked
+                .iter()
+                .map(|&(_, id)| id)
+                .find(|&id| keeps(id))
+                .unwrap_or_else(|| {
+                    std::iter::once(preferred)
+                        .chain(ranked.iter().map(|&(_, id)| id))
+                        .map(|id| (look.walk(character.continuation(id), from, &clearance).0, id))
+                        .fold((f64::NEG_INFINITY, preferred), |best, c| {
+                            if c.0 > best.0 {
+                                c
+                            } else {
+                                best
+                            }
+                        })
+                        .1
+                })
+        };
+        self.near_buffer = near;
+        choice
+    }
+
     /// The gap between agent `i`'s disk and the nearest obstacle or other walking agent within
     /// [`CLEARANCE_RANGE_M`] (infinite when none is that close); negative when they overlap.
     fn clearance(&mut self, i: usize) -> f64 {
@@ -583,12 +746,28 @@ impl World {
     /// Fills agent `i`'s perception: the static obstacles through their grid, then the other
     /// agents (disks of the agent radius) as moving obstacles.
     fn perceive(&mut self, i: usize) {
+        if self.settings.guidance == Guidance::Route {
+            let radius = self.perception_settings.agent_radius;
+            if !self.agents[i]
+                .route
+                .is_in_sight(self.agents[i].position, &self.obstacles, radius)
+            {
+                // Pushed off the route (avoiding, or by other agents): a new one from here.
+                self.plan_route(i);
+            }
+        }
+        let radius = self.perception_settings.agent_radius;
         let viewer = {
-            let a = &self.agents[i];
+            let a = &mut self.agents[i];
+            let aim = if self.settings.guidance == Guidance::Route {
+                a.route.target(a.position, a.goal, &self.obstacles, radius)
+            } else {
+                a.goal
+            };
             Viewer {
                 position: a.position,
                 heading_deg: a.heading.to_degrees(),
-                goal: a.goal,
+                goal: aim,
                 skip: None,
             }
         };
@@ -824,16 +1003,35 @@ mod tests {
         let character = default_character();
         let db = &character.db;
         assert!(character.can_return(character.start_interval()));
-        // In the default database the sprints lead only to sprints: a dead end of the graph.
-        let dead: Vec<&str> = db
+        // One neighbour per clip links every interval back to the walk in the default database.
+        let dead: Vec<usize> = (0..db.intervals.len())
+            .filter(|&i| !character.can_return(i))
+            .collect();
+        assert!(dead.is_empty(), "dead ends {dead:?}");
+        // The paper's plain K nearest left the sprints linked only to sprints: make that graph
+        // again and the sprints, and only they, are found to be a dead end.
+        let mut closed = db.clone();
+        let sprints: Vec<usize> = closed
             .intervals
             .iter()
-            .filter(|it| !character.can_return(it.id))
-            .map(|it| db.clips[it.clip].name.as_str())
+            .filter(|it| closed.clips[it.clip].name.starts_with("sprint"))
+            .map(|it| it.id)
             .collect();
-        assert!(
-            !dead.is_empty() && dead.iter().all(|name| name.starts_with("sprint")),
-            "{dead:?}"
-        );
+        assert!(sprints.len() > 2);
+        for &id in &sprints {
+            let others: Vec<usize> = sprints.iter().copied().filter(|&s| s != id).collect();
+            for (n, target) in closed.intervals[id]
+                .neighbors
+                .iter_mut()
+                .zip(others.iter().cycle())
+            {
+                n.id = *target;
+            }
+        }
+        let closed = Character::new(closed, character.policy.clone()).expect("character");
+        let dead: Vec<usize> = (0..db.intervals.len())
+            .filter(|&i| !closed.can_return(i))
+            .collect();
+        assert_eq!(dead, sprints);
     }
 }
