@@ -2,16 +2,20 @@
  * The page's application: one scene document, one simulation, one clock, one stage, and the
  * controls that change them. `main.ts` builds it; each piece of wiring is one small method.
  */
-import { Box3, Vector3 } from 'three';
+import { Box3, Group, Vector3 } from 'three';
 import { SimSession } from './sim/session';
-import type { WalkingCharacter } from './bridge/simulation';
+import type { PureRlPlanner, WalkingCharacter } from './bridge/simulation';
 import type { Character } from './scene/character';
+import { CrowdFigures, SKINNED_AGENTS } from './scene/crowd-figures';
+import { GHOST_COLOR, makeGhost } from './scene/ghost';
+import { PlannerOverlays } from './scene/planner-overlays';
+import { Trail } from './scene/trail';
 import { SimClock } from './ui/sim-clock';
 import { Stage } from './scene/stage';
 import { CameraRig } from './scene/camera-rig';
 import { PointerEditor } from './scene/pointer-editor';
 import { QualityGovernor } from './scene/quality';
-import { groundToThree } from './scene/ground-plane';
+import { groundToThree, headingToYaw } from './scene/ground-plane';
 import {
   addObstacle,
   deleteObstacle,
@@ -27,7 +31,7 @@ import type { SizeClass } from './scene/obstacle-sizes';
 import { AddressBar } from './share/address-bar';
 import { obstacleCenter, type SceneDoc } from './share/scene-doc';
 import { HelpOverlay } from './ui/help-overlay';
-import { MetricsPanel } from './ui/metrics-panel';
+import { MetricsPanel, type Metrics } from './ui/metrics-panel';
 import { actionForKey, type Action } from './ui/shortcuts';
 import { clearError, messageOf, setStatus, showError } from './ui/status';
 
@@ -40,6 +44,18 @@ export function byId<T extends HTMLElement = HTMLElement>(id: string): T {
 /** Rotation step of the rotate buttons and keys, degrees. */
 const ROTATE_STEP_DEG = 15;
 
+/** Which planner walks agent 0: the paper's fuzzy+RL, the pure-RL baseline, or both at once. */
+export type PlannerMode = 'fuzzy' | 'pure-rl' | 'compare';
+
+/** The status words of one walk's outcome at time `t` (s, one decimal). */
+function outcomeText(outcome: string, t: string): string | undefined {
+  if (outcome === 'reached') return `reached the goal in ${t} s`;
+  if (outcome === 'collision') return `collision at ${t} s`;
+  if (outcome === 'stuck') return `stuck at ${t} s (no progress towards the goal)`;
+  if (outcome === 'timeout') return `timed out at ${t} s`;
+  return undefined;
+}
+
 export class App {
   readonly clock = new SimClock();
   readonly stage: Stage;
@@ -50,8 +66,19 @@ export class App {
   readonly metrics: MetricsPanel;
   readonly help: HelpOverlay;
   session: SimSession;
+  /** The pure-RL walk of the same scene in compare mode (drawn as a ghost). */
+  compare: SimSession | undefined;
+  readonly crowd = new CrowdFigures();
+  readonly overlays = new PlannerOverlays();
+  /** Where the compare mode's ghost stands. */
+  readonly ghostRoot = new Group();
+  readonly ghostTrail = new Trail(4000, GHOST_COLOR);
   /** Milliseconds of JavaScript per frame (core step + figure update + render call), smoothed. */
   jsFrameMs = 0;
+  /** The same for the last frame alone, unsmoothed (the frame-cost benchmark takes medians). */
+  lastJsFrameMs = 0;
+  /** The last frame's JavaScript split: core steps, figures (poses, crowd, overlays), render call, ms. */
+  readonly lastFrameSplit = { stepMs: 0, figuresMs: 0, renderMs: 0, steps: 0 };
   /** Called each frame after the core stepped (plots, controller panel). */
   readonly afterStep: ((app: App) => void)[] = [];
   #editor: PointerEditor;
@@ -60,7 +87,10 @@ export class App {
   #fpsSince = performance.now();
   #showTrail = true;
   #figure: Character | undefined;
+  #ghost: Character | undefined;
   #metricsFrame = 0;
+  #mode: PlannerMode = 'fuzzy';
+  #pureRl: PureRlPlanner | undefined;
 
   constructor(initial: SceneDoc) {
     const viewport = byId('viewport');
@@ -82,6 +112,8 @@ export class App {
     this.help = new HelpOverlay(byId('help'), byId<HTMLTableElement>('help-keys'));
     this.stage.applyQuality(this.quality.current);
     this.stage.showScene(initial);
+    this.stage.scene.add(this.crowd.group, this.overlays.group, this.ghostRoot, this.ghostTrail.line);
+    this.ghostRoot.visible = this.ghostTrail.line.visible = false;
     this.#frameScene(initial);
     new ResizeObserver(() => this.stage.resize(viewport.clientWidth, viewport.clientHeight)).observe(viewport);
     this.address.schedule(initial);
@@ -111,19 +143,28 @@ export class App {
    * previous scene stays), the stage shows it and the address bar carries it.
    */
   setScene(next: SceneDoc, options: { restart?: boolean; frame?: boolean } = {}): boolean {
+    const startsBefore = JSON.stringify([this.doc.agent, (this.doc.agents ?? []).map((a) => a.position)]);
     try {
       if (options.restart) {
-        const session = new SimSession(next, this.session.character);
+        const session = new SimSession(next, this.session.character, this.session.pureRl);
         this.session.dispose();
         this.session = session;
+        if (this.compare) {
+          const compare = new SimSession(next, this.compare.character, this.compare.pureRl);
+          this.compare.dispose();
+          this.compare = compare;
+        }
       } else {
         this.session.applyScene(next);
+        this.compare?.applyScene(next);
       }
     } catch (e) {
       showError(`That scene was refused: ${messageOf(e)}`);
       return false;
     }
-    if (options.restart) this.stage.trail.clear();
+    const restarted = JSON.stringify([next.agent, (next.agents ?? []).map((a) => a.position)]) !== startsBefore;
+    if (options.restart || restarted) this.#clearTrails();
+    this.#syncCrowd();
     this.stage.showScene(next);
     if (options.frame) this.#frameScene(next);
     this.#updateSelectionTools();
@@ -147,7 +188,8 @@ export class App {
         break;
       case 'reset':
         this.session.reset();
-        this.stage.trail.clear();
+        this.compare?.reset();
+        this.#clearTrails();
         break;
       case 'follow':
         byId('follow').setAttribute('aria-pressed', String(this.rig.toggleFollow()));
@@ -173,20 +215,29 @@ export class App {
     this.#syncPlaybackControls();
   }
 
-  /** One animation frame: advance the clock, step the core, place the figure, render. */
+  /** One animation frame: advance the clock, step the core, place the figures, render. */
   frame(now: number): void {
     const real = (now - this.#last) / 1000;
     this.#last = now;
     const t0 = performance.now();
-    this.session.step(this.clock.advance(real));
+    const dt = this.clock.advance(real);
+    this.session.step(dt);
+    this.compare?.step(dt);
+    const t1 = performance.now();
     const a = this.session.agent();
     this.stage.placeAgent(a.x, a.y, a.headingDeg);
-    this.#poseFigure();
+    this.#poseFigures();
+    this.#placeGhost();
+    this.#updateOverlays([a.x, a.y, a.headingDeg]);
     if (this.#showTrail) this.stage.trail.push(a.x, a.y);
     for (const f of this.afterStep) f(this);
     this.rig.update(this.stage.agentRoot.position);
+    const t2 = performance.now();
     this.stage.render();
-    this.jsFrameMs += 0.1 * (performance.now() - t0 - this.jsFrameMs);
+    const t3 = performance.now();
+    this.lastJsFrameMs = t3 - t0;
+    Object.assign(this.lastFrameSplit, { stepMs: t1 - t0, figuresMs: t2 - t1, renderMs: t3 - t2, steps: Math.round(dt * 60) });
+    this.jsFrameMs += 0.1 * (this.lastJsFrameMs - this.jsFrameMs);
     this.#updateStatus();
     this.#updateMetrics();
     if (this.quality.observe(real)) this.stage.applyQuality(this.quality.current);
@@ -198,42 +249,153 @@ export class App {
    * poses it each frame. `undefined` goes back to the thin-slice point agent.
    */
   useWalkingCharacter(walking: WalkingCharacter | undefined, figure: Character | undefined): void {
+    // A pure-RL planner belongs to one motion database: another character walks with fuzzy+RL.
     const session = new SimSession(this.doc, walking);
     this.session.dispose();
     this.session = session;
+    this.compare?.dispose();
+    this.compare = undefined;
+    this.#mode = 'fuzzy';
+    this.#pureRl = undefined;
     this.#figure = walking ? figure : undefined;
     this.stage.setFigure(this.#figure?.root);
-    this.stage.trail.clear();
+    this.crowd.setTemplate(this.#figure, walking?.jointNames ?? []);
+    this.#ghost = this.#figure && walking ? makeGhost(this.#figure, walking.jointNames) : undefined;
+    this.ghostRoot.clear();
+    if (this.#ghost) this.ghostRoot.add(this.#ghost.root);
+    this.#syncCrowd();
+    this.#syncPlannerViews();
+    this.#clearTrails();
   }
 
-  /** The metrics panel, from the core's report of the walk (read every few frames). */
-  #updateMetrics(): void {
-    const sim = this.session.simulation;
-    if (!sim || this.#metricsFrame++ % 10 !== 0) {
-      if (!sim) this.metrics.update({ time_s: this.session.time });
-      return;
+  get plannerMode(): PlannerMode {
+    return this.#mode;
+  }
+
+  /**
+   * Walks agent 0 with `mode`: fuzzy+RL, the pure-RL baseline `planner` (trained for this
+   * character's database), or both on the same scene (the baseline as a translucent ghost).
+   * The walk starts again. Throws (changing nothing) when the core refuses the planner.
+   */
+  setPlannerMode(mode: PlannerMode, planner?: PureRlPlanner): void {
+    const character = this.session.character;
+    if (mode !== 'fuzzy' && (!character || !planner)) {
+      throw new Error('the pure-RL baseline needs the walking character and a trained planner');
     }
+    const main = new SimSession(this.doc, character, mode === 'pure-rl' ? planner : undefined);
+    let compare: SimSession | undefined;
+    try {
+      compare = mode === 'compare' ? new SimSession(this.doc, character, planner) : undefined;
+    } catch (e) {
+      main.dispose();
+      throw e;
+    }
+    this.session.dispose();
+    this.compare?.dispose();
+    this.session = main;
+    this.compare = compare;
+    this.#mode = mode;
+    this.#pureRl = mode === 'fuzzy' ? undefined : planner;
+    this.#syncPlannerViews();
+    this.#clearTrails();
+  }
+
+  /** The pure-RL planner in use (pure-RL and compare modes). */
+  get pureRlPlanner(): PureRlPlanner | undefined {
+    return this.#pureRl;
+  }
+
+  #syncPlannerViews(): void {
+    const comparing = this.compare !== undefined;
+    this.ghostRoot.visible = comparing && this.#ghost !== undefined;
+    this.ghostTrail.line.visible = comparing && this.#showTrail;
+    this.metrics.setColumns(comparing ? [this.session.plannerName, this.compare!.plannerName] : [this.session.plannerName]);
+    this.#metricsFrame = 0;
+  }
+
+  #clearTrails(): void {
+    this.stage.trail.clear();
+    this.ghostTrail.clear();
+  }
+
+  /** The crowd shown: every agent of the simulation besides agent 0 (none for the point agent). */
+  #syncCrowd(): void {
+    const agents = this.session.simulation ? (this.doc.agents ?? []) : [];
+    this.crowd.resize(agents.length, agents.map((a) => a.goal));
+  }
+
+  /** The metrics panel, from the core's report of each walk (read every few frames). */
+  #updateMetrics(): void {
+    if (this.#metricsFrame++ % 10 !== 0) return;
+    this.metrics.update(this.#metricsOf(this.session), 0);
+    if (this.compare) this.metrics.update(this.#metricsOf(this.compare), 1);
+  }
+
+  #metricsOf(session: SimSession): Metrics {
+    const sim = session.simulation;
+    const time_s = session.endedAt ?? session.time;
+    const outcome = session.outcome;
+    if (!sim) return { outcome, time_s };
     const r = sim.report(0) as {
       path_length_m?: number;
       transitions?: number;
       foot_skate_mm_per_frame?: number;
     } | null;
-    this.metrics.update({
-      time_s: this.session.time,
+    return {
+      outcome,
+      time_s,
       distance_m: r?.path_length_m,
+      path_length_ratio: session.pathLengthRatio(r?.path_length_m),
       transitions: r?.transitions,
       foot_skate_mm_per_frame: r?.foot_skate_mm_per_frame,
-    });
+    };
   }
 
-  /** Sets the character's bones from the core's pose of the walking agent. */
-  #poseFigure(): void {
+  /**
+   * Sets the bones of agent 0's character and of the crowd's skinned characters from the
+   * core's poses (one copy for all of them), and places the crowd.
+   */
+  #poseFigures(): void {
     const sim = this.session.simulation;
-    if (!sim || !this.#figure) return;
+    if (!sim) return;
+    const crowd = this.crowd.count > 0;
+    const skinned = crowd ? Math.min(this.crowd.count, SKINNED_AGENTS) : 0;
+    const wanted = this.#figure || skinned > 0 ? 1 + skinned : 0;
+    const poses = wanted > 0 ? sim.poses(wanted) : undefined;
+    const stride = poses && wanted > 0 ? poses.length / wanted : 0;
+    if (this.#figure && poses && stride > 3) {
+      this.#figure.applyRotations(poses.subarray(0, stride - 3));
+      this.#figure.applyRootPosition(poses[stride - 3]!, poses[stride - 2]!, poses[stride - 1]!);
+    }
+    if (crowd) this.crowd.update(sim.agentStates(), poses, stride);
+  }
+
+  /** The compare mode's pure-RL walk: the ghost figure posed by its own simulation. */
+  #placeGhost(): void {
+    const sim = this.compare?.simulation;
+    if (!sim) return;
+    const a = sim.agent(0);
+    groundToThree(a.x, a.y, 0, this.ghostRoot.position);
+    this.ghostRoot.rotation.y = headingToYaw(a.headingDeg);
+    if (this.#showTrail) this.ghostTrail.push(a.x, a.y);
+    if (!this.#ghost) return;
     const pose = sim.pose(0);
-    this.#figure.applyRotations(pose);
     const n = pose.length - 3;
-    this.#figure.applyRootPosition(pose[n]!, pose[n + 1]!, pose[n + 2]!);
+    if (n <= 0) return;
+    this.#ghost.applyRotations(pose);
+    this.#ghost.applyRootPosition(pose[n]!, pose[n + 1]!, pose[n + 2]!);
+  }
+
+  /** Agent 0's perception and command, read from the core only when an overlay is on. */
+  #updateOverlays(agent: [number, number, number]): void {
+    const sim = this.session.simulation;
+    if (!sim || !this.overlays.anyVisible) return;
+    this.overlays.update({
+      agent,
+      points: this.overlays.rays.visible ? sim.perceivedPoints(0) : [],
+      avoided: this.overlays.box.visible ? sim.perceivedObstacle(0) : [],
+      command: this.overlays.arrow.visible && !this.session.pureRl ? sim.command(0) : [],
+    });
   }
 
   start(): void {
@@ -251,14 +413,17 @@ export class App {
   }
 
   #updateStatus(): void {
+    const words = (session: SimSession): string | undefined =>
+      outcomeText(session.outcome, (session.endedAt ?? session.time).toFixed(1));
     const t = this.session.time.toFixed(1);
-    const outcome = this.session.outcome;
-    if (outcome === 'reached') setStatus(`reached the goal in ${t} s`);
-    else if (outcome === 'collision') setStatus(`collision at ${t} s`);
-    else if (outcome === 'stuck') setStatus(`stuck at ${t} s (no progress towards the goal)`);
-    else if (outcome === 'timeout') setStatus(`timed out at ${t} s`);
-    else if (this.clock.paused) setStatus(`paused at ${t} s`);
-    else setStatus(`running: ${t} s at ${this.clock.timeScale}×`);
+    const running = this.clock.paused ? `paused at ${t} s` : `running: ${t} s at ${this.clock.timeScale}×`;
+    if (!this.compare) {
+      setStatus(words(this.session) ?? running);
+      return;
+    }
+    // Compare mode: each planner's outcome in turn, named.
+    const part = (s: SimSession): string => `${s.plannerName} ${words(s) ?? (this.clock.paused ? 'paused' : 'walking')}`;
+    setStatus(`${part(this.session)} · ${part(this.compare)} (${running})`);
   }
 
   #updateFps(now: number): void {
@@ -354,7 +519,17 @@ export class App {
     byId<HTMLInputElement>('overlay-trail').addEventListener('change', (e) => {
       this.#showTrail = (e.target as HTMLInputElement).checked;
       this.stage.trail.line.visible = this.#showTrail;
+      this.ghostTrail.line.visible = this.#showTrail && this.compare !== undefined;
     });
+    for (const [id, key] of [
+      ['overlay-perception', 'rays'],
+      ['overlay-avoided', 'box'],
+      ['overlay-command', 'command'],
+    ] as const) {
+      byId<HTMLInputElement>(id).addEventListener('change', (e) => {
+        this.overlays.setVisible({ [key]: (e.target as HTMLInputElement).checked });
+      });
+    }
     this.#updateSelectionTools();
   }
 

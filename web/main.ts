@@ -11,6 +11,7 @@ import { wirePresets } from './ui/presets';
 import { wireFuzzyPanel } from './ui/fuzzy-panel';
 import { wirePolicyPanel } from './ui/policy-panel';
 import { wireCharacter } from './ui/character-panel';
+import { wirePlannerPanel } from './ui/planner-panel';
 
 /** The core is the one judge of a scene: building a World from it throws an Error naming the field. */
 const validateWithCore: SceneValidator = (json) => new World(json).dispose();
@@ -64,6 +65,7 @@ async function start(): Promise<void> {
   wireFuzzyPanel(app);
   wirePolicyPanel(app);
   wireCharacter(app);
+  wirePlannerPanel(app);
   // Reachable from the console (and the end-to-end tests) as `stride`.
   (globalThis as { stride?: App }).stride = app;
   app.start();

@@ -6,7 +6,7 @@
  * Proposed shape, all numbers from the core (metres, seconds, degrees, ground plane [x, y]):
  */
 import { rawExport } from './optional';
-import { RawCharacter, RawSimulation } from '../wasm-pkg/stride_wasm.js';
+import { RawCharacter, RawPureRlPlanner, RawSimulation } from '../wasm-pkg/stride_wasm.js';
 import type { AgentState } from './core';
 
 export type SimOutcome = 'running' | 'reached' | 'collision' | 'stuck' | 'timeout';
@@ -68,13 +68,91 @@ export class WalkingCharacter {
   }
 }
 
+/** The pure-RL baseline planner of one density, checked against the character it drives. */
+export class PureRlPlanner {
+  #raw: RawPureRlPlanner | undefined;
+
+  /** Throws the core's Error for a malformed planner or one trained on another database. */
+  constructor(json: string, character: WalkingCharacter) {
+    this.#raw = new RawPureRlPlanner(json, character.raw);
+  }
+
+  get raw(): RawPureRlPlanner {
+    if (!this.#raw) throw new Error('PureRlPlanner used after dispose()');
+    return this.#raw;
+  }
+
+  /** The environment it was trained in. */
+  get density(): string {
+    return this.raw.density();
+  }
+
+  get stateParameters(): number {
+    return this.raw.stateParameters();
+  }
+
+  get tableEntries(): number {
+    return this.raw.tableEntries();
+  }
+
+  dispose(): void {
+    this.#raw?.free();
+    this.#raw = undefined;
+  }
+}
+
 /** The full simulation: agents walking with the fuzzy planner and the learned interval policy. */
 export class Simulation {
   #raw: RawSimulation | undefined;
 
-  /** Throws the core's Error naming the field for a bad scene. */
-  constructor(sceneJson: string, character: WalkingCharacter) {
+  /**
+   * Throws the core's Error naming the field for a bad scene. With `pureRl` the baseline
+   * chooses the intervals instead of the fuzzy planner and the policy.
+   */
+  constructor(sceneJson: string, character: WalkingCharacter, pureRl?: PureRlPlanner) {
     this.#raw = new RawSimulation(sceneJson, character.raw, undefined);
+    if (pureRl) {
+      try {
+        this.#raw.usePureRl(pureRl.raw);
+      } catch (e) {
+        this.dispose();
+        throw e;
+      }
+    }
+  }
+
+  get agentCount(): number {
+    return this.#live().agentCount();
+  }
+
+  /** `[x, y, heading_deg]` of every agent, agent 0 first. */
+  agentStates(): Float64Array {
+    return this.#live().agentStates();
+  }
+
+  /** The poses of agents `0..count` one after the other (`4 * joints + 3` numbers each). */
+  poses(count: number): Float32Array {
+    return this.#live().poses(count);
+  }
+
+  /** Shortest collision-free path for the agents' disk among the obstacles, m (NaN: none). */
+  shortestPathLength(from: readonly [number, number], to: readonly [number, number]): number {
+    return this.#live().shortestPathLength(from[0], from[1], to[0], to[1]);
+  }
+
+  /** `[desired_turn_deg, desired_speed_mps]` of the planner's last command to agent `i`. */
+  command(i = 0): Float64Array {
+    return this.#live().command(i);
+  }
+
+  /** Nearest surface point of each obstacle agent `i` perceived, `[x, y]` pairs. */
+  perceivedPoints(i = 0): Float64Array {
+    return this.#live().perceivedPoints(i);
+  }
+
+  /** `[index, min x, min y, max x, max y]` of the obstacle agent `i` avoids, or empty. */
+  perceivedObstacle(i = 0): Float64Array {
+    return this.#live().perceivedObstacle(i);
   }
 
   #live(): RawSimulation {

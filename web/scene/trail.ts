@@ -13,12 +13,12 @@ export class Trail {
   #lastX = NaN;
   #lastY = NaN;
 
-  constructor(readonly capacity = 4000) {
+  constructor(readonly capacity = 4000, color = 0xffd166) {
     this.#positions = new Float32Array(capacity * 3);
     const geometry = new BufferGeometry();
     geometry.setAttribute('position', new BufferAttribute(this.#positions, 3));
     geometry.setDrawRange(0, 0);
-    this.line = new Line(geometry, new LineBasicMaterial({ color: 0xffd166 }));
+    this.line = new Line(geometry, new LineBasicMaterial({ color }));
     this.line.frustumCulled = false;
   }
 

@@ -5,28 +5,82 @@
  * new documents; goals and obstacles go to the running simulation, a moved start restarts it.
  */
 import { World, type AgentState } from '../bridge/core';
-import { Simulation, type SimOutcome, type WalkingCharacter } from '../bridge/simulation';
+import { Simulation, type PureRlPlanner, type SimOutcome, type WalkingCharacter } from '../bridge/simulation';
 import { cloneScene, type SceneDoc } from '../share/scene-doc';
 
 export type Outcome = SimOutcome;
+
+/**
+ * One leg of agent 0's walk: from where it stood when it was given its goal (the start, or where
+ * it was when the goal was moved) with how far it had walked by then. The path-length ratio is
+ * what it walked on this leg over the shortest collision-free path of the leg.
+ */
+interface Leg {
+  from: [number, number];
+  walkedBefore: number;
+  /** The shortest path's length, computed once per leg when first asked for (NaN: no path). */
+  shortest?: number;
+}
 
 export class SimSession {
   #doc: SceneDoc;
   #world: World | Simulation;
   readonly character: WalkingCharacter | undefined;
+  /** The pure-RL baseline chooses the intervals instead of planner and policy, when set. */
+  readonly pureRl: PureRlPlanner | undefined;
   /** Simulated time before the current World was built (edits that rebuild it keep the clock). */
   #timeOffset = 0;
+  #leg: Leg;
+  /** When agent 0's walk ended (reached, collision, stuck), s; undefined while it walks. */
+  #endedAt: number | undefined;
 
   /** Throws the core's Error (naming the field) if the scene is invalid. */
-  constructor(doc: SceneDoc, character?: WalkingCharacter) {
+  constructor(doc: SceneDoc, character?: WalkingCharacter, pureRl?: PureRlPlanner) {
     this.character = character;
+    this.pureRl = character ? pureRl : undefined;
     this.#world = this.#build(doc);
     this.#doc = cloneScene(doc);
+    this.#leg = { from: [...doc.agent.position], walkedBefore: 0 };
   }
 
   #build(doc: SceneDoc): World | Simulation {
     const json = JSON.stringify(doc);
-    return this.character ? new Simulation(json, this.character) : new World(json);
+    return this.character ? new Simulation(json, this.character, this.pureRl) : new World(json);
+  }
+
+  /** `fuzzy+RL`, `pure-RL` or `point agent` (the thin slice, before a character is ready). */
+  get plannerName(): string {
+    if (!this.character) return 'point agent';
+    return this.pureRl ? 'pure-RL' : 'fuzzy+RL';
+  }
+
+  /**
+   * Agent 0's path-length ratio once it has reached its goal: walked over the shortest
+   * collision-free path of the current leg (undefined while walking, or with no path).
+   */
+  pathLengthRatio(walked: number | undefined): number | undefined {
+    const sim = this.simulation;
+    if (!sim || this.outcome !== 'reached' || walked === undefined) return undefined;
+    this.#leg.shortest ??= sim.shortestPathLength(this.#leg.from, this.#doc.goal);
+    const shortest = this.#leg.shortest;
+    // A leg shorter than the goal radius (a goal dropped on the agent) has no meaningful ratio.
+    if (!(shortest > 0.5)) return undefined;
+    return (walked - this.#leg.walkedBefore) / shortest;
+  }
+
+  #startLeg(from: [number, number], walkedBefore: number): void {
+    this.#leg = { from, walkedBefore };
+    this.#endedAt = undefined;
+  }
+
+  /** When agent 0's walk (this leg) ended, s; undefined while it walks. */
+  get endedAt(): number | undefined {
+    return this.#endedAt;
+  }
+
+  #walked(): number {
+    const r = this.simulation?.report(0) as { path_length_m?: number } | null | undefined;
+    return r?.path_length_m ?? 0;
   }
 
   /** The full simulation, when this session walks a character. */
@@ -52,13 +106,16 @@ export class SimSession {
   }
 
   step(dt: number): void {
-    if (dt > 0) this.#world.step(dt);
+    if (!(dt > 0)) return;
+    this.#world.step(dt);
+    if (this.#endedAt === undefined && this.outcome !== 'running') this.#endedAt = this.time;
   }
 
   /** Starts the walk again from the scene's start. */
   reset(): void {
     this.#replaceWorld(this.#doc);
     this.#timeOffset = 0;
+    this.#startLeg([...this.#doc.agent.position], 0);
   }
 
   /**
@@ -70,13 +127,31 @@ export class SimSession {
   applyScene(next: SceneDoc): void {
     const prev = this.#doc;
     const sameExceptGoal = JSON.stringify({ ...prev, goal: null }) === JSON.stringify({ ...next, goal: null });
+    const goalMoved = prev.goal[0] !== next.goal[0] || prev.goal[1] !== next.goal[1];
+    // The crowd's starts: other agents' goals go to the running simulation like agent 0's.
+    const starts = (d: SceneDoc): string => JSON.stringify((d.agents ?? []).map((a) => [a.position, a.heading_deg ?? 0]));
+    const sameAgents = starts(prev) === starts(next);
     if (sameExceptGoal) {
+      const a = this.#world.agent();
+      this.#startLeg([a.x, a.y], this.#walked());
       this.#world.setGoal(next.goal[0], next.goal[1]);
-    } else if (this.#world instanceof Simulation && JSON.stringify(prev.agent) === JSON.stringify(next.agent)) {
+    } else if (
+      this.#world instanceof Simulation &&
+      JSON.stringify(prev.agent) === JSON.stringify(next.agent) &&
+      sameAgents
+    ) {
       this.#world.setScene(JSON.stringify(next)); // throws before anything changes
-    } else if (JSON.stringify(prev.agent) !== JSON.stringify(next.agent)) {
+      if (goalMoved) {
+        const a = this.#world.agent();
+        this.#startLeg([a.x, a.y], this.#walked());
+      } else {
+        this.#leg.shortest = undefined; // the obstacles changed: the same leg, another shortest path
+      }
+    } else if (JSON.stringify(prev.agent) !== JSON.stringify(next.agent) || !sameAgents) {
+      // A moved start or another crowd: the walk starts again.
       this.#replaceWorld(next);
       this.#timeOffset = 0;
+      this.#startLeg([...next.agent.position], 0);
     } else {
       const a = this.#world.agent();
       const time = this.time;

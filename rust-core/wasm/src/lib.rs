@@ -5,12 +5,14 @@
 mod fuzzy;
 mod motion;
 mod policy;
+mod pure_rl;
 mod simulation;
 mod world;
 
 pub use fuzzy::RawEngine;
 pub use motion::RawMotionDb;
 pub use policy::{RawPolicy, RawTrainer};
+pub use pure_rl::RawPureRlPlanner;
 pub use simulation::{generate_scene, RawCharacter, RawSimulation};
 pub use world::RawWorld;
 

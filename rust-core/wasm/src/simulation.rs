@@ -1,9 +1,11 @@
 use std::sync::Arc;
 
-use glam::{Quat, Vec3};
+use glam::{DVec2, Quat, Vec3};
 use js_sys::{Float32Array, Float64Array};
+use stride_core::geometry::visibility::shortest_path_length;
 use stride_core::motion::database::MotionDb;
 use stride_core::planner::fuzzy_planner::FuzzyPlanner;
+use stride_core::policy::fingerprint::db_fingerprint;
 use stride_core::policy::lookup::PolicyLookup;
 use stride_core::sim::character::Character;
 use stride_core::sim::scene::Scene;
@@ -11,6 +13,7 @@ use stride_core::sim::world::{SimSettings, World};
 use wasm_bindgen::prelude::*;
 
 use crate::js_error;
+use crate::pure_rl::RawPureRlPlanner;
 
 /// A character ready to walk: its motion database with clips attached, and its policy.
 /// Built once and shared by every simulation of that character.
@@ -64,6 +67,12 @@ impl RawCharacter {
     #[wasm_bindgen(js_name = clipName)]
     pub fn clip_name(&self, clip: usize) -> Option<String> {
         self.0.db.clips.get(clip).map(|c| c.name.clone())
+    }
+}
+
+impl RawCharacter {
+    pub(crate) fn character(&self) -> &Character {
+        &self.0
     }
 }
 
@@ -269,6 +278,95 @@ impl RawSimulation {
             self.world.set_goal(k + 1, a.goal);
         }
         Ok(())
+    }
+}
+
+/// The page's crowds, compare mode, metrics and overlays.
+#[wasm_bindgen]
+impl RawSimulation {
+    /// Lets the pure-RL baseline choose every agent's intervals from now on (compare mode).
+    /// Refused when the planner was trained on another character's motion database.
+    #[wasm_bindgen(js_name = usePureRl)]
+    pub fn use_pure_rl(&mut self, planner: &RawPureRlPlanner) -> Result<(), JsError> {
+        if db_fingerprint(&self.world.character().db) != planner.fingerprint {
+            return Err(JsError::new(
+                "pure-RL planner: it was trained on another motion database than this simulation's character",
+            ));
+        }
+        self.world.use_pure_rl(Arc::clone(&planner.planner));
+        Ok(())
+    }
+
+    /// The poses of agents `0..count` (clamped to the agent count), one after the other, each
+    /// laid out as [`RawSimulation::pose`]: one copy across the boundary for a whole crowd.
+    pub fn poses(&mut self, count: usize) -> Float32Array {
+        let count = count.min(self.world.agents().len());
+        let stride = 4 * self.rotations.len() + 3;
+        let mut v = Vec::with_capacity(count * stride);
+        let mut hips = Vec3::ZERO;
+        for i in 0..count {
+            if !self.world.pose(i, &mut hips, &mut self.rotations) {
+                return Float32Array::new_with_length(0);
+            }
+            for q in &self.rotations {
+                v.extend(q.to_array());
+            }
+            v.extend(hips.to_array());
+        }
+        Float32Array::from(v.as_slice())
+    }
+
+    /// Length of the shortest collision-free path for the agents' disk from `(x0, y0)` to
+    /// `(x1, y1)` among the current obstacles (visibility graph), m: the denominator of the
+    /// path-length ratio. NaN when an end is inside an obstacle or no path exists.
+    #[wasm_bindgen(js_name = shortestPathLength)]
+    pub fn shortest_path_length(&self, x0: f64, y0: f64, x1: f64, y1: f64) -> f64 {
+        shortest_path_length(
+            DVec2::new(x0, y0),
+            DVec2::new(x1, y1),
+            self.world.obstacles(),
+            self.world.settings().agent_radius_m,
+        )
+        .unwrap_or(f64::NAN)
+    }
+
+    /// Radius of the agents' disk, m.
+    #[wasm_bindgen(js_name = agentRadius)]
+    pub fn agent_radius(&self) -> f64 {
+        self.world.settings().agent_radius_m
+    }
+
+    /// The obstacle agent `i` avoids (the nearest in its forward sector at its last decision):
+    /// `[index, min x, min y, max x, max y]` with its ground-plane bounding box; an index at or
+    /// past the obstacle count is another agent (`index - obstacles` is that agent). Empty when
+    /// nothing is in the sector.
+    #[wasm_bindgen(js_name = perceivedObstacle)]
+    pub fn perceived_obstacle(&self, agent: usize) -> Float64Array {
+        let Some(s) = self
+            .world
+            .agents()
+            .get(agent)
+            .and_then(|a| a.perception().nearest_in_sector)
+        else {
+            return Float64Array::new_with_length(0);
+        };
+        let obstacles = self.world.obstacles();
+        let (lo, hi) = match obstacles.get(s.index) {
+            Some(shape) => shape.aabb(),
+            None => {
+                // Another agent: its disk, seen from its centre.
+                let Some(other) = s
+                    .index
+                    .checked_sub(obstacles.len())
+                    .and_then(|j| self.world.agents().get(j))
+                else {
+                    return Float64Array::new_with_length(0);
+                };
+                let r = DVec2::splat(self.world.settings().agent_radius_m);
+                (other.position - r, other.position + r)
+            }
+        };
+        Float64Array::from([s.index as f64, lo.x, lo.y, hi.x, hi.y].as_slice())
     }
 }
 

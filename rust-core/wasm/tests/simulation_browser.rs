@@ -55,3 +55,36 @@ fn bad_scenes_and_policies_are_errors_not_panics() {
     assert!(generate_scene("dense", 1).is_err());
     assert!(generate_scene("cluttered", 1).unwrap().contains("\"obstacles\""));
 }
+
+#[wasm_bindgen_test]
+fn a_crowd_poses_in_one_copy_and_the_page_gets_paths_and_perceived_obstacles() {
+    let c = character();
+    let mut sim = RawSimulation::new(
+        r#"{"version":1,"agent":{"position":[0,0]},"goal":[10,0],
+            "obstacles":[{"shape":"box","center":[5,0],"size":[1,4]}],
+            "agents":[{"position":[10,3],"heading_deg":180,"goal":[0,3]},
+                      {"position":[0,-3],"goal":[10,-3]}]}"#,
+        &c,
+        None,
+    )
+    .unwrap();
+    for _ in 0..90 {
+        sim.step(1.0 / 60.0);
+    }
+    let stride = 4 * sim.joint_names().len() + 3;
+    let all = sim.poses(99).to_vec();
+    assert_eq!(all.len(), 3 * stride);
+    assert_eq!(&all[stride..2 * stride], sim.pose(1).to_vec().as_slice());
+    // Around the 4 m wall: longer than the straight 10 m, shorter than a wide detour.
+    let shortest = sim.shortest_path_length(0.0, 0.0, 10.0, 0.0);
+    assert!(shortest > 10.0 && shortest < 12.0, "{shortest}");
+    assert!(sim.shortest_path_length(5.0, 0.0, 10.0, 0.0).is_nan());
+    let seen = sim.perceived_obstacle(0).to_vec();
+    assert_eq!(seen.len(), 5, "the wall ahead is perceived: {seen:?}");
+    assert_eq!(seen[0], 0.0);
+    assert!(
+        (seen[1] - 4.5).abs() < 1e-9 && (seen[4] - 2.0).abs() < 1e-9,
+        "{seen:?}"
+    );
+    assert!(sim.perceived_obstacle(7).to_vec().is_empty());
+}

@@ -1,0 +1,58 @@
+//! The pure-RL baseline for the page's planner selection and compare mode: a `stride-pure-rl`
+//! document (made by `stride train-pure-rl`) checked against the character it is to drive.
+
+use std::sync::Arc;
+
+use stride_core::planner::pure_rl::PureRlPlanner;
+use stride_core::policy::fingerprint::db_fingerprint;
+use wasm_bindgen::prelude::*;
+
+use crate::js_error;
+use crate::simulation::RawCharacter;
+
+/// A pure-RL planner trained on one density, for one character's motion database.
+#[wasm_bindgen]
+#[derive(Debug, Clone)]
+pub struct RawPureRlPlanner {
+    pub(crate) planner: Arc<PureRlPlanner>,
+    /// The database it was checked against: a simulation of another character refuses it.
+    pub(crate) fingerprint: String,
+}
+
+#[wasm_bindgen]
+impl RawPureRlPlanner {
+    /// Parses `planner_json` and checks it was trained on `character`'s motion database; a
+    /// malformed, truncated or mismatched document throws an `Error` saying what is wrong.
+    #[wasm_bindgen(constructor)]
+    pub fn new(planner_json: &str, character: &RawCharacter) -> Result<RawPureRlPlanner, JsError> {
+        let db = &character.character().db;
+        let planner = PureRlPlanner::from_json(planner_json, db).map_err(js_error)?;
+        Ok(RawPureRlPlanner {
+            planner: Arc::new(planner),
+            fingerprint: db_fingerprint(db),
+        })
+    }
+
+    /// `sparse`, `semi-cluttered` or `cluttered`: the environment it was trained in.
+    pub fn density(&self) -> String {
+        self.planner.density().name().to_string()
+    }
+
+    /// Rows of its Q table.
+    #[wasm_bindgen(js_name = tableEntries)]
+    pub fn table_entries(&self) -> usize {
+        self.planner.table_entries()
+    }
+
+    /// Parameters of its state (grows with the density).
+    #[wasm_bindgen(js_name = stateParameters)]
+    pub fn state_parameters(&self) -> usize {
+        self.planner.state_parameters()
+    }
+
+    /// Share of its decisions so far that the table did not know (the fallback rule chose).
+    #[wasm_bindgen(js_name = fallbackRate)]
+    pub fn fallback_rate(&self) -> f64 {
+        self.planner.fallback_rate()
+    }
+}

@@ -1,0 +1,129 @@
+/**
+ * The other agents of a crowd (agent 0 is the stage's own figure): the first few as full
+ * skinned characters posed by the core (clones of the loaded character, SkeletonUtils), the
+ * rest as one instanced lower-detail figure each (one draw call for all of them), and a small
+ * goal marker per agent.
+ */
+import { Group, InstancedMesh, Matrix4, MeshLambertMaterial, TorusGeometry, Vector3, Quaternion } from 'three';
+import { clone as cloneSkinned } from 'three/examples/jsm/utils/SkeletonUtils.js';
+import { Character } from './character';
+import { Crowd } from './crowd';
+import { groundToThree, headingToYaw } from './ground-plane';
+
+/** Agents besides agent 0 drawn as skinned characters; beyond them, instanced figures. */
+export const SKINNED_AGENTS = 8;
+
+export class CrowdFigures {
+  readonly group = new Group();
+  #skinned: Character[] = [];
+  #instanced: Crowd | undefined;
+  #goals: InstancedMesh | undefined;
+  #template: Character | undefined;
+  #jointNames: readonly string[] = [];
+  #count = 0;
+  #states = new Float64Array(0);
+  #matrix = new Matrix4();
+  #position = new Vector3();
+  #unit = new Vector3(1, 1, 1);
+  #identity = new Quaternion();
+
+  /** How many agents besides agent 0 there are. */
+  get count(): number {
+    return this.#count;
+  }
+
+  /** How many of them are skinned characters (the rest are instanced). */
+  get skinnedCount(): number {
+    return this.#skinned.filter((c) => c.root.visible).length;
+  }
+
+  get instancedCount(): number {
+    return this.#instanced?.mesh.count ?? 0;
+  }
+
+  /** The character the skinned agents are clones of (undefined: every agent instanced). */
+  setTemplate(template: Character | undefined, jointNames: readonly string[]): void {
+    if (template === this.#template) return;
+    this.#template = template;
+    this.#jointNames = jointNames;
+    for (const c of this.#skinned) this.group.remove(c.root);
+    this.#skinned = [];
+    this.resize(this.#count);
+  }
+
+  /** Makes room for `n` agents besides agent 0 (their goals are `goals`, ground `[x, y]`). */
+  resize(n: number, goals?: readonly (readonly [number, number])[]): void {
+    this.#count = Math.max(0, n);
+    const skinned = this.#template ? Math.min(SKINNED_AGENTS, this.#count) : 0;
+    while (this.#template && this.#skinned.length < skinned) {
+      const source = this.#template.root.children[0];
+      if (!source) break;
+      const figure = new Character(cloneSkinned(source), this.#template.clipNames);
+      figure.bindJoints(this.#jointNames);
+      this.#skinned.push(figure);
+      this.group.add(figure.root);
+    }
+    this.#skinned.forEach((c, k) => (c.root.visible = k < skinned));
+    const instanced = this.#count - skinned;
+    if (instanced > 0 && (this.#instanced?.capacity ?? 0) < instanced) {
+      if (this.#instanced) {
+        this.group.remove(this.#instanced.mesh);
+        this.#instanced.dispose();
+      }
+      this.#instanced = new Crowd(Math.max(instanced, 2 * (this.#instanced?.capacity ?? 0)));
+      this.#instanced.mesh.castShadow = true;
+      this.group.add(this.#instanced.mesh);
+    }
+    if (this.#instanced) this.#instanced.place([]);
+    if (goals) this.#placeGoals(goals);
+    this.#states = new Float64Array(3 * instanced);
+  }
+
+  #placeGoals(goals: readonly (readonly [number, number])[]): void {
+    if (!this.#goals || this.#goals.count < goals.length) {
+      if (this.#goals) {
+        this.group.remove(this.#goals);
+        this.#goals.dispose();
+      }
+      const ring = new TorusGeometry(0.22, 0.04, 6, 20);
+      ring.rotateX(Math.PI / 2);
+      ring.translate(0, 0.05, 0);
+      this.#goals = new InstancedMesh(ring, new MeshLambertMaterial({ color: 0x9ad0ff }), Math.max(1, goals.length));
+      this.#goals.frustumCulled = false;
+      this.group.add(this.#goals);
+    }
+    goals.forEach(([x, y], i) => {
+      groundToThree(x, y, 0, this.#position);
+      this.#matrix.compose(this.#position, this.#identity, this.#unit);
+      this.#goals!.setMatrixAt(i, this.#matrix);
+    });
+    this.#goals.count = goals.length;
+    this.#goals.instanceMatrix.needsUpdate = true;
+  }
+
+  /**
+   * Places every agent but agent 0 from the core's `[x, y, heading_deg]` per agent (agent 0
+   * first), posing the skinned ones from `poses` (agents 0.. one after the other, `stride`
+   * numbers each: rotations then the hips position).
+   */
+  update(states: Float64Array, poses: Float32Array | undefined, stride: number): void {
+    const n = Math.min(this.#count, Math.floor(states.length / 3) - 1);
+    let k = 0;
+    for (; k < n && k < this.#skinned.length && this.#skinned[k]!.root.visible; k++) {
+      const figure = this.#skinned[k]!;
+      const agent = k + 1;
+      groundToThree(states[3 * agent]!, states[3 * agent + 1]!, 0, figure.root.position);
+      figure.root.rotation.y = headingToYaw(states[3 * agent + 2]!);
+      if (poses && poses.length >= (agent + 1) * stride) {
+        const pose = poses.subarray(agent * stride, (agent + 1) * stride);
+        figure.applyRotations(pose);
+        figure.applyRootPosition(pose[stride - 3]!, pose[stride - 2]!, pose[stride - 1]!);
+      }
+    }
+    if (!this.#instanced) return;
+    const rest = Math.max(0, n - k);
+    const view = this.#states.length >= 3 * rest ? this.#states : (this.#states = new Float64Array(3 * rest));
+    view.set(states.subarray(3 * (k + 1), 3 * (k + 1 + rest)));
+    this.#instanced.place(view.subarray(0, 3 * rest));
+  }
+}

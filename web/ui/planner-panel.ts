@@ -1,0 +1,116 @@
+/**
+ * Planner selection (fuzzy+RL | pure-RL | compare) and the crowd control. The pure-RL baseline
+ * is trained per density (`stride train-pure-rl`, see docs/pure-rl.md): one small pretrained
+ * planner per density ships in `public/planners/`, fetched when first needed and checked by the
+ * core against the walking character's database. The crowd goes into the scene document, so
+ * share links carry it.
+ */
+import type { App, PlannerMode } from '../app';
+import { byId } from '../app';
+import { fetchText } from '../bridge/assets';
+import { PureRlPlanner, type WalkingCharacter } from '../bridge/simulation';
+import { withCrowd, MAX_CROWD } from '../scene/crowd-layout';
+import { SKINNED_AGENTS } from '../scene/crowd-figures';
+import type { SceneDoc } from '../share/scene-doc';
+import { DENSITIES } from './presets';
+import { messageOf, showError } from './status';
+
+export type Density = (typeof DENSITIES)[number];
+/** Largest planner file read, bytes. */
+const MAX_PLANNER_BYTES = 32 * 1024 * 1024;
+
+export const plannerUrl = (density: Density): string => `./planners/pure-rl-${density}.json`;
+
+/**
+ * The density a scene looks like by its obstacle count: the generator's 8 / 16 / 28 obstacles
+ * in a 20 m square; the nearest of the three.
+ */
+export function densityOf(doc: SceneDoc): Density {
+  const n = doc.obstacles?.length ?? 0;
+  if (n <= 12) return 'sparse';
+  if (n <= 22) return 'semi-cluttered';
+  return 'cluttered';
+}
+
+/** The planners loaded, per character and density (a planner belongs to one database). */
+const cache = new WeakMap<WalkingCharacter, Map<Density, Promise<PureRlPlanner>>>();
+
+function plannerFor(character: WalkingCharacter, density: Density): Promise<PureRlPlanner> {
+  let byDensity = cache.get(character);
+  if (!byDensity) cache.set(character, (byDensity = new Map()));
+  let planner = byDensity.get(density);
+  if (!planner) {
+    planner = fetchText(plannerUrl(density), MAX_PLANNER_BYTES).then((json) => new PureRlPlanner(json, character));
+    // A failure is not kept: the next try fetches again.
+    planner.catch(() => byDensity.delete(density));
+    byDensity.set(density, planner);
+  }
+  return planner;
+}
+
+function describe(app: App): string {
+  const p = app.pureRlPlanner;
+  if (app.plannerMode === 'fuzzy' || !p) return 'fuzzy+RL: the layered fuzzy planner commands, the learned policy picks the intervals.';
+  const what = `pure-RL trained on ${p.density} layouts (state of ${p.stateParameters} parameters, ${p.tableEntries} table rows)`;
+  return app.plannerMode === 'compare' ? `Compare: fuzzy+RL (the character) and ${what} (the orange ghost) on the same scene.` : `${what}.`;
+}
+
+export function wirePlannerPanel(app: App): void {
+  const mode = byId<HTMLSelectElement>('planner-mode');
+  const density = byId<HTMLSelectElement>('planner-density');
+  const note = byId('planner-note');
+  note.textContent = describe(app);
+  /** Last request wins: a slow fetch for an older choice does not override a newer one. */
+  let request = 0;
+  let loading = false;
+  const apply = async (): Promise<void> => {
+    const wanted = mode.value as PlannerMode;
+    const mine = ++request;
+    try {
+      if (wanted === 'fuzzy') {
+        app.setPlannerMode('fuzzy');
+      } else {
+        const character = app.session.character;
+        if (!character) throw new Error('the character is not walking yet (its database and policy are loading)');
+        const d = density.value === 'auto' ? densityOf(app.doc) : (density.value as Density);
+        note.textContent = `loading the pure-RL planner for ${d} layouts…`;
+        loading = true;
+        const planner = await plannerFor(character, d).finally(() => (loading = false));
+        if (mine !== request) return;
+        app.setPlannerMode(wanted, planner);
+      }
+    } catch (e) {
+      if (mine !== request) return;
+      showError(`The pure-RL baseline could not be used: ${messageOf(e)}. Staying with ${app.plannerMode}.`);
+      mode.value = app.plannerMode;
+    }
+    note.textContent = describe(app);
+  };
+  mode.addEventListener('change', () => void apply());
+  density.addEventListener('change', () => {
+    if (app.plannerMode !== 'fuzzy') void apply();
+  });
+  // Another character resets the planner to fuzzy+RL (the shipped baselines fit the default one).
+  app.afterStep.push(() => {
+    if (!loading && mode.value !== app.plannerMode) {
+      mode.value = app.plannerMode;
+      note.textContent = describe(app);
+    }
+  });
+
+  const count = byId<HTMLInputElement>('crowd-count');
+  const seed = byId<HTMLInputElement>('crowd-seed');
+  const crowdNote = byId('crowd-note');
+  count.max = String(MAX_CROWD);
+  byId('crowd-add').addEventListener('click', (e) => {
+    (e.currentTarget as HTMLElement).blur();
+    const n = Math.max(0, Math.min(MAX_CROWD, Math.floor(Number(count.value) || 0)));
+    const next = withCrowd(app.doc, n, Math.max(0, Math.floor(Number(seed.value) || 0)));
+    if (!app.setScene(next)) return;
+    const placed = next.agents?.length ?? 0;
+    crowdNote.textContent =
+      n === 0
+        ? 'no crowd'
+        : `${placed} more agents${placed < n ? ` (no room for ${n - placed} more)` : ''}: ${Math.min(placed, SKINNED_AGENTS)} skinned, ${Math.max(0, placed - SKINNED_AGENTS)} instanced.`;
+  });
+}
