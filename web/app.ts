@@ -6,7 +6,7 @@ import { Box3, Group, Vector3 } from 'three';
 import { SimSession } from './sim/session';
 import type { PureRlPlanner, WalkingCharacter } from './bridge/simulation';
 import type { Character } from './scene/character';
-import { CrowdFigures, SKINNED_AGENTS } from './scene/crowd-figures';
+import { CrowdFigures } from './scene/crowd-figures';
 import { GHOST_COLOR, makeGhost } from './scene/ghost';
 import { PlannerOverlays } from './scene/planner-overlays';
 import { Trail } from './scene/trail';
@@ -110,7 +110,7 @@ export class App {
     );
     this.metrics = new MetricsPanel(byId('metrics'), 'not measured by this build of the core yet');
     this.help = new HelpOverlay(byId('help'), byId<HTMLTableElement>('help-keys'));
-    this.stage.applyQuality(this.quality.current);
+    this.applyQuality();
     this.stage.showScene(initial);
     this.stage.scene.add(this.crowd.group, this.overlays.group, this.ghostRoot, this.ghostTrail.line);
     this.ghostRoot.visible = this.ghostTrail.line.visible = false;
@@ -240,7 +240,7 @@ export class App {
     this.jsFrameMs += 0.1 * (this.lastJsFrameMs - this.jsFrameMs);
     this.#updateStatus();
     this.#updateMetrics();
-    if (this.quality.observe(real)) this.stage.applyQuality(this.quality.current);
+    if (this.quality.observe(real)) this.applyQuality();
     this.#updateFps(now);
   }
 
@@ -266,6 +266,13 @@ export class App {
     this.#syncCrowd();
     this.#syncPlannerViews();
     this.#clearTrails();
+  }
+
+  /** Puts the quality governor's current level into effect: renderer, materials, crowd detail. */
+  applyQuality(): void {
+    const level = this.quality.current;
+    this.stage.applyQuality(level);
+    this.crowd.setSkinnedLimit(level.skinnedAgents);
   }
 
   get plannerMode(): PlannerMode {
@@ -359,7 +366,7 @@ export class App {
     const sim = this.session.simulation;
     if (!sim) return;
     const crowd = this.crowd.count > 0;
-    const skinned = crowd ? Math.min(this.crowd.count, SKINNED_AGENTS) : 0;
+    const skinned = crowd ? this.crowd.skinnedCount : 0;
     const wanted = this.#figure || skinned > 0 ? 1 + skinned : 0;
     const poses = wanted > 0 ? sim.poses(wanted) : undefined;
     const stride = poses && wanted > 0 ? poses.length / wanted : 0;

@@ -27,6 +27,8 @@ interface Shown {
   crowd: number;
   skinned: number;
   instanced: number;
+  /** Skinned agents the current quality level allows. */
+  allowed: number;
   states: number[];
 }
 const shown = (page: Page): Promise<Shown> =>
@@ -34,6 +36,7 @@ const shown = (page: Page): Promise<Shown> =>
     type App = {
       session: { simulation?: { agentCount: number; agentStates(): Float64Array } };
       crowd: { count: number; skinnedCount: number; instancedCount: number };
+      quality: { current: { skinnedAgents: number } };
     };
     const app = (globalThis as unknown as { stride: App }).stride;
     const sim = app.session.simulation;
@@ -42,6 +45,7 @@ const shown = (page: Page): Promise<Shown> =>
       crowd: app.crowd.count,
       skinned: app.crowd.skinnedCount,
       instanced: app.crowd.instancedCount,
+      allowed: app.quality.current.skinnedAgents,
       states: sim ? Array.from(sim.agentStates()) : [],
     };
   });
@@ -49,7 +53,7 @@ const shown = (page: Page): Promise<Shown> =>
 const metric = (page: Page, key: string, column = 0) => page.locator(`[data-metric="${key}"][data-column="${column}"]`);
 
 describe('crowds, compare mode, metrics and overlays', () => {
-  it('adds a seeded crowd: every agent walks, 8 skinned and the rest instanced, and the link carries it', async () => {
+  it('adds a seeded crowd: every agent walks, a few skinned and the rest instanced, and the link carries it', async () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     await waitForApp(page);
     await page.locator('#crowd-count').fill('20');
@@ -57,7 +61,10 @@ describe('crowds, compare mode, metrics and overlays', () => {
     await page.locator('#crowd-add').click();
     await expect.poll(async () => (await shown(page)).agents, { timeout: 10_000 }).toBe(21);
     const first = await shown(page);
-    expect(first).toMatchObject({ crowd: 20, skinned: 8, instanced: 12 });
+    expect(first.crowd).toBe(20);
+    expect(first.skinned).toBeGreaterThanOrEqual(2);
+    expect(first.skinned).toBe(Math.min(first.allowed, 20));
+    expect(first.instanced).toBe(20 - first.skinned);
     expect(await page.locator('#crowd-note').textContent()).toMatch(/20 more agents/);
     // They walk: every agent moves within a couple of seconds.
     await page.waitForTimeout(2000);

@@ -4,7 +4,7 @@
  * JavaScript time of a frame (core step + pose upload + render call, as the page measures it,
  * each frame on its own) and the frame rate, on the cluttered preset (28 obstacles) with one
  * character and with 50 agents (the preset plus a seeded crowd of 49: 9 skinned characters,
- * 41 instanced figures). Skipped in the ordinary test run. STRIDE_FRAME_BENCH_QUICK=1 measures
+ * 41 instanced figures at levels 0-1, fewer skinned at 2-3). Skipped in the ordinary test run. STRIDE_FRAME_BENCH_QUICK=1 measures
  * only 1280x720 at the page's starting level.
  */
 import { afterAll, beforeAll, expect, inject, it } from 'vitest';
@@ -50,11 +50,11 @@ it('measures the frame cost', async (ctx) => {
         }
         // Hold the level fixed (the governor would move it) and sample the page's own figures.
         const stats = await page.evaluate(async (lv) => {
-          type App = { quality: { level: number; observe(s: number): boolean; current: unknown }; stage: { applyQuality(q: unknown): void }; lastJsFrameMs: number; lastFrameSplit: { stepMs: number; figuresMs: number; renderMs: number; steps: number } };
+          type App = { quality: { level: number; observe(s: number): boolean; current: unknown }; applyQuality(): void; lastJsFrameMs: number; lastFrameSplit: { stepMs: number; figuresMs: number; renderMs: number; steps: number } };
           const app = (globalThis as unknown as { stride: App }).stride;
           app.quality.observe = () => false;
           app.quality.level = lv;
-          app.stage.applyQuality(app.quality.current);
+          app.applyQuality();
           await new Promise((r) => setTimeout(r, 1500));
           const js: number[] = [];
           const frames: number[] = [];

@@ -10,7 +10,7 @@ import { Character } from './character';
 import { Crowd } from './crowd';
 import { groundToThree, headingToYaw } from './ground-plane';
 
-/** Agents besides agent 0 drawn as skinned characters; beyond them, instanced figures. */
+/** Most agents besides agent 0 drawn as skinned characters; beyond them, instanced figures. */
 export const SKINNED_AGENTS = 8;
 
 export class CrowdFigures {
@@ -21,6 +21,8 @@ export class CrowdFigures {
   #template: Character | undefined;
   #jointNames: readonly string[] = [];
   #count = 0;
+  /** Skinned agents allowed now (the quality level lowers it when frames are slow). */
+  #skinnedLimit = SKINNED_AGENTS;
   #states = new Float64Array(0);
   #matrix = new Matrix4();
   #position = new Vector3();
@@ -51,10 +53,18 @@ export class CrowdFigures {
     this.resize(this.#count);
   }
 
+  /** At most `n` skinned agents (0..SKINNED_AGENTS); the others become instanced figures. */
+  setSkinnedLimit(n: number): void {
+    const limit = Math.max(0, Math.min(SKINNED_AGENTS, Math.floor(n)));
+    if (limit === this.#skinnedLimit) return;
+    this.#skinnedLimit = limit;
+    this.resize(this.#count);
+  }
+
   /** Makes room for `n` agents besides agent 0 (their goals are `goals`, ground `[x, y]`). */
   resize(n: number, goals?: readonly (readonly [number, number])[]): void {
     this.#count = Math.max(0, n);
-    const skinned = this.#template ? Math.min(SKINNED_AGENTS, this.#count) : 0;
+    const skinned = this.#template ? Math.min(this.#skinnedLimit, this.#count) : 0;
     while (this.#template && this.#skinned.length < skinned) {
       const source = this.#template.root.children[0];
       if (!source) break;

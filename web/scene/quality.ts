@@ -1,6 +1,6 @@
 /**
  * Holds the frame rate near a target on machines without a GPU (software WebGL) by stepping
- * through quality levels: pixel ratio, shadows and material. Pure logic: fed frame times, it says
+ * through quality levels: pixel ratio, shadows, material and how many crowd agents are skinned. Pure logic: fed frame times, it says
  * which level to use; the stage applies it.
  */
 export interface QualityLevel {
@@ -9,14 +9,16 @@ export interface QualityLevel {
   shadows: boolean;
   /** 'standard' is three's PBR material; 'lambert' is about twice as fast in SwiftShader. */
   material: 'standard' | 'lambert';
+  /** Crowd agents drawn as skinned characters (the rest are instanced lower-detail figures). */
+  skinnedAgents: number;
 }
 
 /** Best first. */
 export const QUALITY_LEVELS: readonly QualityLevel[] = [
-  { name: 'high', pixelRatio: 1.5, shadows: true, material: 'standard' },
-  { name: 'medium', pixelRatio: 1, shadows: true, material: 'lambert' },
-  { name: 'low', pixelRatio: 0.75, shadows: false, material: 'lambert' },
-  { name: 'lowest', pixelRatio: 0.5, shadows: false, material: 'lambert' },
+  { name: 'high', pixelRatio: 1.5, shadows: true, material: 'standard', skinnedAgents: 8 },
+  { name: 'medium', pixelRatio: 1, shadows: true, material: 'lambert', skinnedAgents: 8 },
+  { name: 'low', pixelRatio: 0.75, shadows: false, material: 'lambert', skinnedAgents: 4 },
+  { name: 'lowest', pixelRatio: 0.5, shadows: false, material: 'lambert', skinnedAgents: 2 },
 ];
 
 export class QualityGovernor {

@@ -10,7 +10,6 @@ import { byId } from '../app';
 import { fetchText } from '../bridge/assets';
 import { PureRlPlanner, type WalkingCharacter } from '../bridge/simulation';
 import { withCrowd, MAX_CROWD } from '../scene/crowd-layout';
-import { SKINNED_AGENTS } from '../scene/crowd-figures';
 import type { SceneDoc } from '../share/scene-doc';
 import { DENSITIES } from './presets';
 import { messageOf, showError } from './status';
@@ -111,6 +110,6 @@ export function wirePlannerPanel(app: App): void {
     crowdNote.textContent =
       n === 0
         ? 'no crowd'
-        : `${placed} more agents${placed < n ? ` (no room for ${n - placed} more)` : ''}: ${Math.min(placed, SKINNED_AGENTS)} skinned, ${Math.max(0, placed - SKINNED_AGENTS)} instanced.`;
+        : `${placed} more agents${placed < n ? ` (no room for ${n - placed} more)` : ''}: ${app.crowd.skinnedCount} skinned, ${app.crowd.instancedCount} instanced (more skinned when frames are fast).`;
   });
 }

@@ -1,7 +1,7 @@
 //! The full simulation as WebAssembly in headless Chromium: the shipped character walks.
 #![cfg(target_family = "wasm")]
 
-use stride_wasm::{generate_scene, RawCharacter, RawSimulation};
+use stride_wasm::{generate_scene, RawCharacter, RawPureRlPlanner, RawSimulation};
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -62,8 +62,8 @@ fn a_crowd_poses_in_one_copy_and_the_page_gets_paths_and_perceived_obstacles() {
     let mut sim = RawSimulation::new(
         r#"{"version":1,"agent":{"position":[0,0]},"goal":[10,0],
             "obstacles":[{"shape":"box","center":[5,0],"size":[1,4]}],
-            "agents":[{"position":[10,3],"heading_deg":180,"goal":[0,3]},
-                      {"position":[0,-3],"goal":[10,-3]}]}"#,
+            "agents":[{"position":[10,7],"heading_deg":180,"goal":[0,7]},
+                      {"position":[0,-7],"goal":[10,-7]}]}"#,
         &c,
         None,
     )
@@ -87,4 +87,27 @@ fn a_crowd_poses_in_one_copy_and_the_page_gets_paths_and_perceived_obstacles() {
         "{seen:?}"
     );
     assert!(sim.perceived_obstacle(7).to_vec().is_empty());
+}
+
+#[wasm_bindgen_test]
+fn the_shipped_pure_rl_baseline_walks_the_character_and_a_broken_one_is_refused() {
+    let c = character();
+    let planner =
+        RawPureRlPlanner::new(include_str!("../../../public/planners/pure-rl-sparse.json"), &c).unwrap();
+    assert_eq!(planner.density(), "sparse");
+    assert_eq!(planner.state_parameters(), 11);
+    let mut sim = RawSimulation::new(
+        r#"{"version":1,"agent":{"position":[0,0]},"goal":[8,0]}"#,
+        &c,
+        None,
+    )
+    .unwrap();
+    sim.use_pure_rl(&planner).unwrap();
+    for _ in 0..240 {
+        sim.step(1.0 / 60.0);
+    }
+    let report = sim.metrics(0);
+    assert!(report.contains("\"transitions\""), "{report}");
+    assert!(planner.fallback_rate() <= 1.0);
+    assert!(RawPureRlPlanner::new(r#"{"format":"stride-pure-rl","version":1,"table":["#, &c).is_err());
 }
