@@ -534,7 +534,9 @@ export class App {
       ['overlay-command', 'command'],
     ] as const) {
       byId<HTMLInputElement>(id).addEventListener('change', (e) => {
-        this.overlays.setVisible({ [key]: (e.target as HTMLInputElement).checked });
+        const box = e.target as HTMLInputElement;
+        this.overlays.setVisible({ [key]: box.checked });
+        box.blur(); // so that Space pauses rather than toggling the box again
       });
     }
     this.#updateSelectionTools();

@@ -4,6 +4,7 @@
  * of at least 1 when the walk ends at the goal.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
+import { InstancedMesh, MeshLambertMaterial } from 'three';
 import { loadCore } from '../../web/bridge/core';
 import { PureRlPlanner, WalkingCharacter } from '../../web/bridge/simulation';
 import { parseCharacter, type Character } from '../../web/scene/character';
@@ -42,12 +43,14 @@ describe('crowd figures', () => {
     crowd.setTemplate(figure, walking.jointNames);
     crowd.setSkinnedLimit(3);
     crowd.resize(11, doc.agents!.map((a) => a.goal));
-    expect([crowd.count, crowd.skinnedCount, crowd.instancedCount]).toEqual([11, 3, 0]);
+    expect([crowd.count, crowd.skinnedCount, crowd.instancedCount]).toEqual([11, 3, 8]);
     const sim = session.simulation!;
     const poses = sim.poses(4);
     const stride = poses.length / 4;
+    const figures = crowd.group.children.find((c): c is InstancedMesh => c instanceof InstancedMesh && c.material instanceof MeshLambertMaterial && c.geometry.getAttribute('position').count > 300);
+    expect(figures?.count).toBe(0);
     crowd.update(sim.agentStates(), poses, stride);
-    expect(crowd.instancedCount).toBe(8);
+    expect(figures?.count).toBe(8);
     // The clones have their own bones (SkeletonUtils), set from their own agent's pose.
     const clones = crowd.group.children.filter((c) => c.visible && c.type === 'Group');
     expect(clones).toHaveLength(3);

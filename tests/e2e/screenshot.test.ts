@@ -38,3 +38,34 @@ it('makes a non-blank screenshot of the page mid-walk', async () => {
   }
   await page.close();
 });
+
+/**
+ * A second picture beside the first (`screenshot-crowd.png` in the same folder): a crowd of 12 in
+ * the semi-cluttered preset, compare mode (the orange ghost is the pure-RL baseline) with the
+ * perception, avoided-box and command overlays on. Only made by `npm run screenshot`.
+ */
+it('makes a picture of a crowd in compare mode with the overlays', async (ctx) => {
+  const out = process.env.STRIDE_SCREENSHOT;
+  if (!out) {
+    console.log('skipped: a picture for the README, made by `npm run screenshot`');
+    ctx.skip();
+    return;
+  }
+  const { page } = await openPage(browser, inject('pageUrl'), { width: 1280, height: 720 });
+  await waitForApp(page);
+  await page.locator('#preset').selectOption('semi-cluttered');
+  await expect.poll(async () => page.evaluate(() => (globalThis as unknown as { stride: { doc: { obstacles?: unknown[] } } }).stride.doc.obstacles?.length)).toBe(16);
+  await page.locator('#crowd-count').fill('12');
+  await page.locator('#crowd-add').click();
+  await page.locator('#planner-mode').selectOption('compare');
+  await expect.poll(async () => page.locator('#metrics .column-name').count(), { timeout: 20_000 }).toBe(2);
+  for (const id of ['overlay-perception', 'overlay-avoided', 'overlay-command']) await page.locator(`#${id}`).check();
+  await page.waitForTimeout(5000);
+  await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+  await page.keyboard.press(' ');
+  await page.waitForTimeout(300);
+  const file = `${dirname(out)}/screenshot-crowd.png`;
+  writeFileSync(file, await page.screenshot());
+  console.log(`wrote ${file}`);
+  await page.close();
+});

@@ -39,8 +39,9 @@ export class CrowdFigures {
     return this.#skinned.filter((c) => c.root.visible).length;
   }
 
+  /** How many are instanced figures (drawn from the next `update`). */
   get instancedCount(): number {
-    return this.#instanced?.mesh.count ?? 0;
+    return this.#count - this.skinnedCount;
   }
 
   /** The character the skinned agents are clones of (undefined: every agent instanced). */

@@ -2,7 +2,8 @@
  * Many agents drawn as one instanced mesh (one draw call however many there are): for crowds
  * beyond a few dozen, where a skinned character each would not hold the frame rate.
  */
-import { ConeGeometry, InstancedMesh, Matrix4, MeshLambertMaterial, Quaternion, Vector3 } from 'three';
+import { BoxGeometry, CapsuleGeometry, InstancedMesh, Matrix4, MeshLambertMaterial, Quaternion, SphereGeometry, Vector3 } from 'three';
+import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import { groundToThree, headingToYaw } from './ground-plane';
 
 const HEIGHT = 1.7;
@@ -16,8 +17,7 @@ export class Crowd {
   #scale = new Vector3(1, 1, 1);
 
   constructor(readonly capacity: number) {
-    const geometry = new ConeGeometry(0.3, HEIGHT, 10);
-    geometry.translate(0, HEIGHT / 2, 0);
+    const geometry = lowDetailFigure();
     this.mesh = new InstancedMesh(geometry, new MeshLambertMaterial({ color: 0x9ad0ff }), Math.max(1, capacity));
     this.mesh.count = 0;
     this.mesh.frustumCulled = false;
@@ -40,4 +40,21 @@ export class Crowd {
     this.mesh.geometry.dispose();
     this.mesh.dispose();
   }
+}
+
+/**
+ * A lower-detail person, one geometry (about 200 triangles): a capsule body, a head, and a
+ * nose-like box in front of the head so the heading reads from afar (glTF +z forward).
+ */
+function lowDetailFigure(): ReturnType<typeof mergeGeometries> {
+  const body = new CapsuleGeometry(0.22, HEIGHT - 0.7, 3, 8);
+  body.translate(0, (HEIGHT - 0.7) / 2 + 0.22, 0);
+  const head = new SphereGeometry(0.15, 8, 6);
+  head.translate(0, HEIGHT - 0.15, 0);
+  const nose = new BoxGeometry(0.08, 0.08, 0.16);
+  nose.translate(0, HEIGHT - 0.17, 0.16);
+  // Same attributes for all three (position, normal, uv), so they merge into one.
+  const merged = mergeGeometries([body.toNonIndexed(), head.toNonIndexed(), nose.toNonIndexed()]);
+  for (const g of [body, head, nose]) g.dispose();
+  return merged;
 }
