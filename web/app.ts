@@ -100,7 +100,7 @@ export class App {
     this.#editor = new PointerEditor(
       this.stage.renderer.domElement,
       this.stage.camera,
-      () => this.stage.pickables(),
+      () => [...this.stage.pickables(), ...this.crowd.pickables()],
       {
         onPick: (h) => this.#select(h?.kind === 'obstacle' ? h.index : undefined),
         onDrag: (h, to) => this.#drag(h, to),
@@ -130,10 +130,15 @@ export class App {
     return this.session.doc;
   }
 
-  /** Where a marker is on screen, in client pixels (for the console and the end-to-end tests). */
-  screenOf(what: 'goal' | 'start' | 'agent'): [number, number] {
+  /**
+   * Where a marker is on screen, in client pixels (for the console and the end-to-end tests);
+   * `agent-goal` is the goal marker of crowd agent `index` (`agents[index]`).
+   */
+  screenOf(what: 'goal' | 'start' | 'agent' | 'agent-goal', index = 0): [number, number] {
     const object = what === 'goal' ? this.stage.goal : what === 'start' ? this.stage.start : this.stage.agentRoot;
-    const p = object.getWorldPosition(new Vector3()).project(this.stage.camera);
+    const at = what === 'agent-goal' ? this.crowd.goalMarker(index) : object.getWorldPosition(new Vector3());
+    if (!at) return [NaN, NaN];
+    const p = at.project(this.stage.camera);
     const r = this.stage.renderer.domElement.getBoundingClientRect();
     return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height];
   }

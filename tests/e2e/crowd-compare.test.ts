@@ -85,7 +85,7 @@ describe('crowds, compare mode, metrics and overlays', () => {
     await page.close();
   });
 
-  it('drags agent 0 goal in a crowd: the other agents keep walking', async () => {
+  it('drags agent 0 goal and another agent goal in a crowd: the crowd keeps walking', async () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     await waitForApp(page);
     await page.locator('#crowd-count').fill('5');
@@ -103,6 +103,18 @@ describe('crowds, compare mode, metrics and overlays', () => {
     // Not restarted: the crowd is farther along than at its start.
     const progressed = [1, 2, 3, 4, 5].some((i) => Math.hypot(after.states[3 * i]! - before.states[3 * i]!, after.states[3 * i + 1]! - before.states[3 * i + 1]!) > 0.3);
     expect(progressed).toBe(true);
+    // Another agent's goal marker drags too: agents[2] gets a new goal, the others keep theirs.
+    const goalsBefore = (await sceneInAddressBar(page))!.agents!.map((a) => a.goal);
+    const [mx, my] = await page.evaluate(() => (globalThis as unknown as { stride: { screenOf(w: string, i: number): [number, number] } }).stride.screenOf('agent-goal', 2));
+    expect(Number.isFinite(mx)).toBe(true);
+    await page.mouse.move(mx, my);
+    await page.mouse.down();
+    for (let k = 1; k <= 8; k++) await page.mouse.move(mx + 8 * k, my + 6 * k);
+    await page.mouse.up();
+    await expect.poll(async () => (await sceneInAddressBar(page))?.agents?.[2]?.goal, { timeout: 10_000 }).not.toEqual(goalsBefore[2]);
+    const goalsAfter = (await sceneInAddressBar(page))!.agents!.map((a) => a.goal);
+    expect(goalsAfter.filter((g, i) => i !== 2)).toEqual(goalsBefore.filter((g, i) => i !== 2));
+    expect((await shown(page)).crowd).toBe(5);
     expect(errors).toEqual([]);
     await page.close();
   });

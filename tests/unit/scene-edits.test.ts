@@ -27,6 +27,16 @@ describe('scene edits', () => {
     expect(JSON.stringify(doc)).toBe(before);
   });
 
+  it('moves a crowd agent goal and nothing else', () => {
+    const doc: SceneDoc = { ...scene(), agents: [{ position: [1, 1], goal: [5, 5] }, { position: [2, 2], goal: [6, 6] }] };
+    const moved = moveHandle(doc, { kind: 'agent-goal', index: 1 }, [-3.00049, 4]);
+    expect(moved.agents).toEqual([{ position: [1, 1], goal: [5, 5] }, { position: [2, 2], goal: [-3, 4] }]);
+    expect(moved.goal).toEqual(doc.goal);
+    expect(doc.agents![1]!.goal).toEqual([6, 6]);
+    expect(moveHandle(doc, { kind: 'agent-goal', index: 2 }, [0, 0])).toBe(doc);
+    expect(moveHandle(scene(), { kind: 'agent-goal', index: 0 }, [0, 0]).agents).toBeUndefined();
+  });
+
   it('moves a polygon by its vertex mean, keeping its shape', () => {
     const doc = addObstacle(scene(), { shape: 'polygon', points: [[0, 0], [2, 0], [1, 2]] });
     const moved = moveHandle(doc, { kind: 'obstacle', index: 2 }, [11, 10]);

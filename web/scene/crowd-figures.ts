@@ -4,7 +4,7 @@
  * rest as one instanced lower-detail figure each (one draw call for all of them), and a small
  * goal marker per agent.
  */
-import { Group, InstancedMesh, Matrix4, MeshLambertMaterial, TorusGeometry, Vector3, Quaternion } from 'three';
+import { CylinderGeometry, Group, InstancedMesh, Matrix4, MeshLambertMaterial, type Object3D, Vector3, Quaternion } from 'three';
 import { clone as cloneSkinned } from 'three/examples/jsm/utils/SkeletonUtils.js';
 import { Character } from './character';
 import { Crowd } from './crowd';
@@ -96,11 +96,14 @@ export class CrowdFigures {
         this.group.remove(this.#goals);
         this.#goals.dispose();
       }
-      const ring = new TorusGeometry(0.22, 0.04, 6, 20);
-      ring.rotateX(Math.PI / 2);
-      ring.translate(0, 0.05, 0);
-      this.#goals = new InstancedMesh(ring, new MeshLambertMaterial({ color: 0x9ad0ff }), Math.max(1, goals.length));
+      // A flat translucent disk: visible on the grid and big enough to grab.
+      const disk = new CylinderGeometry(0.3, 0.3, 0.04, 20);
+      disk.translate(0, 0.03, 0);
+      const material = new MeshLambertMaterial({ color: 0x9ad0ff, transparent: true, opacity: 0.7 });
+      this.#goals = new InstancedMesh(disk, material, Math.max(1, goals.length));
       this.#goals.frustumCulled = false;
+      // Dragging one moves that agent's goal (the pointer editor reads the instance).
+      this.#goals.userData.instanceHandle = 'agent-goal';
       this.group.add(this.#goals);
     }
     goals.forEach(([x, y], i) => {
@@ -110,6 +113,21 @@ export class CrowdFigures {
     });
     this.#goals.count = goals.length;
     this.#goals.instanceMatrix.needsUpdate = true;
+    // Raycasts test against the bounds of all instances: they moved.
+    this.#goals.boundingSphere = null;
+    this.#goals.boundingBox = null;
+  }
+
+  /** What a pointer may pick among the crowd: the goal markers. */
+  pickables(): Object3D[] {
+    return this.#goals && this.#goals.count > 0 ? [this.#goals] : [];
+  }
+
+  /** Ground position of crowd agent `index`'s goal marker (`agents[index]`), if shown. */
+  goalMarker(index: number): Vector3 | undefined {
+    if (!this.#goals || index < 0 || index >= this.#goals.count) return undefined;
+    this.#goals.getMatrixAt(index, this.#matrix);
+    return new Vector3().setFromMatrixPosition(this.#matrix);
   }
 
   /**

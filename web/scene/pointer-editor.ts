@@ -19,7 +19,12 @@ export interface PointerEditorEvents {
 
 const GROUND = new Plane(new Vector3(0, 1, 0), 0);
 
-export function handleOf(object: Object3D | null): Handle | undefined {
+/**
+ * The handle a ray hit: the nearest object (or ancestor) carrying `userData.handle`; for an
+ * instanced mesh of markers, `userData.instanceHandle` names the kind and the instance is the index.
+ */
+export function handleOf(object: Object3D | null, instanceId?: number): Handle | undefined {
+  if (object?.userData.instanceHandle === 'agent-goal' && instanceId !== undefined) return { kind: 'agent-goal', index: instanceId };
   for (let o: Object3D | null = object; o; o = o.parent) {
     if (o.userData.handle) return o.userData.handle as Handle;
   }
@@ -67,13 +72,14 @@ export class PointerEditor {
     if (e.button !== 0 || this.#drag) return;
     this.#aim(e.clientX, e.clientY);
     const hits = this.#raycaster.intersectObjects(this.pickables(), true);
-    const handle = hits.length > 0 ? handleOf(hits[0]!.object) : undefined;
+    const handle = hits.length > 0 ? handleOf(hits[0]!.object, hits[0]!.instanceId) : undefined;
     this.events.onPick(handle);
     if (!handle) return;
     const at = this.groundPoint(e.clientX, e.clientY);
     const anchor = hits[0]!.object;
     let offset: Point = [0, 0];
-    if (at) {
+    // An instanced marker is small: its centre may snap to the pointer.
+    if (at && handle.kind !== 'agent-goal') {
       // Keep the grab point under the pointer instead of snapping the centre to it.
       let root: Object3D = anchor;
       while (root.parent && !root.userData.handle) root = root.parent;

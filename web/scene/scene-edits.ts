@@ -6,7 +6,12 @@ import { cloneScene, obstacleCenter, type ObstacleDoc, type Point, type SceneDoc
 import { BOX_SIZES, CYLINDER_RADII, SIZE_CLASSES, type SizeClass } from './obstacle-sizes';
 
 /** What a pointer can pick and drag. */
-export type Handle = { kind: 'goal' } | { kind: 'start' } | { kind: 'obstacle'; index: number };
+export type Handle =
+  | { kind: 'goal' }
+  | { kind: 'start' }
+  | { kind: 'obstacle'; index: number }
+  /** The goal of `agents[index]` (a crowd agent besides agent 0). */
+  | { kind: 'agent-goal'; index: number };
 
 /** Coordinates in documents are rounded to millimetres so links stay short and readable. */
 export function roundMm(v: number): number {
@@ -22,7 +27,11 @@ export function moveHandle(doc: SceneDoc, handle: Handle, to: Point): SceneDoc {
   const at = roundPoint(to);
   if (handle.kind === 'goal') next.goal = at;
   else if (handle.kind === 'start') next.agent.position = at;
-  else {
+  else if (handle.kind === 'agent-goal') {
+    const agent = next.agents?.[handle.index];
+    if (!agent) return doc;
+    agent.goal = at;
+  } else {
     const o = next.obstacles?.[handle.index];
     if (!o) return doc;
     if (o.shape === 'polygon') {
