@@ -341,6 +341,24 @@ export class App {
     if (this.#metricsFrame++ % 10 !== 0) return;
     this.metrics.update(this.#metricsOf(this.session), 0);
     if (this.compare) this.metrics.update(this.#metricsOf(this.compare), 1);
+    const crowd = byId('crowd-status');
+    const text = this.crowd.count > 0 ? this.crowdSummary() : '';
+    if (crowd.textContent !== text) crowd.textContent = text;
+  }
+
+  /** The crowd's outcomes in words: `crowd of 12: 7 walking, 4 reached, 1 collision`. */
+  crowdSummary(): string {
+    const sim = this.session.simulation;
+    if (!sim) return '';
+    const counts = new Map<string, number>();
+    for (let i = 1; i < sim.agentCount; i++) {
+      const o = sim.outcome(i);
+      const word = o === 'running' ? 'walking' : o;
+      counts.set(word, (counts.get(word) ?? 0) + 1);
+    }
+    // A fixed order, not the map's insertion order, so the line does not reshuffle.
+    const parts = ['walking', 'reached', 'collision', 'stuck', 'timeout'].filter((w) => counts.has(w)).map((w) => `${counts.get(w)} ${w}`);
+    return `crowd of ${sim.agentCount - 1}: ${parts.join(', ')}`;
   }
 
   #metricsOf(session: SimSession): Metrics {

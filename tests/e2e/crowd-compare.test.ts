@@ -66,6 +66,7 @@ describe('crowds, compare mode, metrics and overlays', () => {
     expect(first.skinned).toBe(Math.min(first.allowed, 20));
     expect(first.instanced).toBe(20 - first.skinned);
     expect(await page.locator('#crowd-note').textContent()).toMatch(/20 more agents/);
+    await expect.poll(async () => page.locator('#crowd-status').textContent(), { timeout: 5_000 }).toMatch(/^crowd of 20: \d+ walking/);
     // They walk: every agent moves within a couple of seconds.
     await page.waitForTimeout(2000);
     const later = await shown(page);
