@@ -164,6 +164,21 @@ describe('crowds, compare mode, metrics and overlays', () => {
     await page.close();
   });
 
+  it('trains the pure-RL baseline in the page when no shipped planner fits', async () => {
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    // As if the shipped planner were missing (or made for another database).
+    await page.route('**/planners/pure-rl-sparse.json', (r) => r.fulfill({ status: 404, body: 'not here' }));
+    await waitForApp(page);
+    await page.locator('#planner-mode').selectOption('pure-rl');
+    await expect.poll(async () => page.locator('#planner-note').textContent(), { timeout: 60_000 }).toMatch(/trained in the page in \d/);
+    expect(await page.locator('#metrics .column-name').allTextContents()).toEqual(['pure-RL']);
+    await expect.poll(async () => metric(page, 'transitions').textContent(), { timeout: 20_000 }).toMatch(/^[1-9]\d*$/);
+    expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
+    // The 404 of the routed file is the only console error.
+    expect(errors.filter((e) => !/404/.test(e))).toEqual([]);
+    await page.close();
+  });
+
   it('overlay toggles draw the perception rays, the avoided obstacle box and the command arrow', async () => {
     // An obstacle right ahead, so there is something to perceive and avoid.
     const scene: SceneDoc = {

@@ -62,6 +62,11 @@ export class WalkingCharacter {
     return this.raw.jointNames();
   }
 
+  /** Its motion database as a `stride-motion-db` document (to train a pure-RL planner for it). */
+  databaseJson(): string {
+    return this.raw.databaseJson();
+  }
+
   dispose(): void {
     this.#raw?.free();
     this.#raw = undefined;

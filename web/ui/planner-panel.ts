@@ -2,7 +2,8 @@
  * Planner selection (fuzzy+RL | pure-RL | compare) and the crowd control. The pure-RL baseline
  * is trained per density (`stride train-pure-rl`, see docs/pure-rl.md): one small pretrained
  * planner per density ships in `public/planners/`, fetched when first needed and checked by the
- * core against the walking character's database. The crowd goes into the scene document, so
+ * core against the walking character's database; when none fits (another character, a rebuilt
+ * database) one is trained in a Web Worker. The crowd goes into the scene document, so
  * share links carry it.
  */
 import type { App, PlannerMode } from '../app';
@@ -12,6 +13,7 @@ import { PureRlPlanner, type WalkingCharacter } from '../bridge/simulation';
 import { withCrowd, MAX_CROWD } from '../scene/crowd-layout';
 import type { SceneDoc } from '../share/scene-doc';
 import { DENSITIES } from './presets';
+import { trainPureRlInWorker } from '../policy/pure-rl-training';
 import { messageOf, showError } from './status';
 
 export type Density = (typeof DENSITIES)[number];
@@ -34,13 +36,35 @@ export function densityOf(doc: SceneDoc): Density {
 /** The planners loaded, per character and density (a planner belongs to one database). */
 const cache = new WeakMap<WalkingCharacter, Map<Density, Promise<PureRlPlanner>>>();
 
-function plannerFor(character: WalkingCharacter, density: Density): Promise<PureRlPlanner> {
+/**
+ * The shipped planner for `density` when it fits the character's database; otherwise (another
+ * character, a rebuilt database, a missing file) one trained in a Web Worker with the same
+ * episodes and seed as the shipped ones. `say` tells the user what is happening.
+ */
+async function loadOrTrain(character: WalkingCharacter, density: Density, say: (text: string) => void): Promise<PureRlPlanner> {
+  let why: string;
+  try {
+    return new PureRlPlanner(await fetchText(plannerUrl(density), MAX_PLANNER_BYTES), character);
+  } catch (e) {
+    why = messageOf(e);
+  }
+  say(`No shipped pure-RL planner fits this character (${why}): training one for ${density} layouts in the page…`);
+  const { plannerJson, seconds } = await trainPureRlInWorker(character.databaseJson(), density);
+  const planner = new PureRlPlanner(plannerJson, character);
+  trainedNotes.set(planner, `trained in the page in ${seconds.toFixed(1)} s`);
+  return planner;
+}
+
+/** How a planner was made, when it was not the shipped file. */
+const trainedNotes = new WeakMap<PureRlPlanner, string>();
+
+function plannerFor(character: WalkingCharacter, density: Density, say: (text: string) => void): Promise<PureRlPlanner> {
   let byDensity = cache.get(character);
   if (!byDensity) cache.set(character, (byDensity = new Map()));
   let planner = byDensity.get(density);
   if (!planner) {
-    planner = fetchText(plannerUrl(density), MAX_PLANNER_BYTES).then((json) => new PureRlPlanner(json, character));
-    // A failure is not kept: the next try fetches again.
+    planner = loadOrTrain(character, density, say);
+    // A failure is not kept: the next try starts again.
     planner.catch(() => byDensity.delete(density));
     byDensity.set(density, planner);
   }
@@ -50,7 +74,8 @@ function plannerFor(character: WalkingCharacter, density: Density): Promise<Pure
 function describe(app: App): string {
   const p = app.pureRlPlanner;
   if (app.plannerMode === 'fuzzy' || !p) return 'fuzzy+RL: the layered fuzzy planner commands, the learned policy picks the intervals.';
-  const what = `pure-RL trained on ${p.density} layouts (state of ${p.stateParameters} parameters, ${p.tableEntries} table rows)`;
+  const made = trainedNotes.get(p);
+  const what = `pure-RL trained on ${p.density} layouts (state of ${p.stateParameters} parameters, ${p.tableEntries} table rows${made ? `, ${made}` : ''})`;
   return app.plannerMode === 'compare' ? `Compare: fuzzy+RL (the character) and ${what} (the orange ghost) on the same scene.` : `${what}.`;
 }
 
@@ -74,7 +99,9 @@ export function wirePlannerPanel(app: App): void {
         const d = density.value === 'auto' ? densityOf(app.doc) : (density.value as Density);
         note.textContent = `loading the pure-RL planner for ${d} layouts…`;
         loading = true;
-        const planner = await plannerFor(character, d).finally(() => (loading = false));
+        const planner = await plannerFor(character, d, (text) => {
+          if (mine === request) note.textContent = text;
+        }).finally(() => (loading = false));
         if (mine !== request) return;
         app.setPlannerMode(wanted, planner);
       }

@@ -12,7 +12,7 @@ mod world;
 pub use fuzzy::RawEngine;
 pub use motion::RawMotionDb;
 pub use policy::{RawPolicy, RawTrainer};
-pub use pure_rl::RawPureRlPlanner;
+pub use pure_rl::{train_pure_rl, RawPureRlPlanner};
 pub use simulation::{generate_scene, RawCharacter, RawSimulation};
 pub use world::RawWorld;
 

@@ -56,3 +56,28 @@ impl RawPureRlPlanner {
         self.planner.fallback_rate()
     }
 }
+
+/// Trains a pure-RL planner for `density` (`sparse`, `semi-cluttered`, `cluttered`) on a
+/// `stride-motion-db` document, as `stride train-pure-rl DB.json --density D --episodes N
+/// --seed S` does (the same bytes for the same inputs), and returns its JSON. For the page's
+/// Web Worker, when no shipped planner fits the walking character's database. At most
+/// 1,000,000 episodes (0: the core's default).
+#[wasm_bindgen(js_name = trainPureRl)]
+pub fn train_pure_rl(db_json: &str, density: &str, episodes: u32, seed: u64) -> Result<String, JsError> {
+    use stride_core::motion::database::MotionDb;
+    use stride_core::planner::pure_rl::PureRlConfig;
+    use stride_core::sim::scene_gen::Density;
+    let density = Density::from_name(density).map_err(js_error)?;
+    let db = MotionDb::from_json(db_json).map_err(|e| js_error(e.context("motion database")))?;
+    let defaults = PureRlConfig::default();
+    let config = PureRlConfig {
+        episodes: if episodes == 0 {
+            defaults.episodes
+        } else {
+            episodes.min(1_000_000)
+        },
+        ..defaults
+    };
+    let (planner, _) = PureRlPlanner::train(&db, density, &config, seed).map_err(js_error)?;
+    Ok(planner.to_json())
+}

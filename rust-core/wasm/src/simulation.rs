@@ -68,6 +68,12 @@ impl RawCharacter {
     pub fn clip_name(&self, clip: usize) -> Option<String> {
         self.0.db.clips.get(clip).map(|c| c.name.clone())
     }
+
+    /// Its motion database as a `stride-motion-db` document (to train a planner for it).
+    #[wasm_bindgen(js_name = databaseJson)]
+    pub fn database_json(&self) -> String {
+        self.0.db.to_json()
+    }
 }
 
 impl RawCharacter {
