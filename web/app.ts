@@ -229,9 +229,11 @@ export class App {
     this.session.step(dt);
     this.compare?.step(dt);
     const t1 = performance.now();
-    const a = this.session.agent();
+    // Every agent's [x, y, heading] in one copy (agent 0 first), when the full simulation runs.
+    const states = this.session.simulation?.agentStates();
+    const a = states ? { x: states[0]!, y: states[1]!, headingDeg: states[2]! } : this.session.agent();
     this.stage.placeAgent(a.x, a.y, a.headingDeg);
-    this.#poseFigures();
+    this.#poseFigures(states);
     this.#placeGhost();
     this.#updateOverlays([a.x, a.y, a.headingDeg]);
     if (this.#showTrail) this.stage.trail.push(a.x, a.y);
@@ -385,9 +387,9 @@ export class App {
    * Sets the bones of agent 0's character and of the crowd's skinned characters from the
    * core's poses (one copy for all of them), and places the crowd.
    */
-  #poseFigures(): void {
+  #poseFigures(states: Float64Array | undefined): void {
     const sim = this.session.simulation;
-    if (!sim) return;
+    if (!sim || !states) return;
     const crowd = this.crowd.count > 0;
     const skinned = crowd ? this.crowd.skinnedCount : 0;
     const wanted = this.#figure || skinned > 0 ? 1 + skinned : 0;
@@ -397,7 +399,7 @@ export class App {
       this.#figure.applyRotations(poses.subarray(0, stride - 3));
       this.#figure.applyRootPosition(poses[stride - 3]!, poses[stride - 2]!, poses[stride - 1]!);
     }
-    if (crowd) this.crowd.update(sim.agentStates(), poses, stride);
+    if (crowd) this.crowd.update(states, poses, stride);
   }
 
   /** The compare mode's pure-RL walk: the ghost figure posed by its own simulation. */
