@@ -81,6 +81,8 @@ export class App {
   readonly lastFrameSplit = { stepMs: 0, figuresMs: 0, renderMs: 0, steps: 0 };
   /** Called each frame after the core stepped (plots, controller panel). */
   readonly afterStep: ((app: App) => void)[] = [];
+  /** Called when a new scene replaced the old one (preset, random layout, link, file). */
+  readonly afterSceneRestart: ((app: App) => void)[] = [];
   #editor: PointerEditor;
   #last = performance.now();
   #fpsFrames = 0;
@@ -174,6 +176,7 @@ export class App {
     if (options.frame) this.#frameScene(next);
     this.#updateSelectionTools();
     this.address.schedule(next);
+    if (options.restart) for (const f of this.afterSceneRestart) f(this);
     return true;
   }
 

@@ -156,6 +156,10 @@ describe('crowds, compare mode, metrics and overlays', () => {
         return app.ghostRoot.visible ? Math.hypot(app.ghostRoot.position.x - app.stage.agentRoot.position.x, app.ghostRoot.position.z - app.stage.agentRoot.position.z) : -1;
       });
     await expect.poll(apart, { timeout: 20_000 }).toBeGreaterThan(0.05);
+    // A cluttered preset: "auto" takes the planner trained on cluttered layouts.
+    await page.locator('#preset').selectOption('cluttered');
+    await expect.poll(async () => page.locator('#planner-note').textContent(), { timeout: 20_000 }).toMatch(/pure-RL trained on cluttered layouts/);
+    expect(await page.locator('#metrics .column-name').allTextContents()).toEqual(['fuzzy+RL', 'pure-RL']);
     // Back to one planner: one column.
     await page.locator('#planner-mode').selectOption('pure-rl');
     await expect.poll(async () => page.locator('#metrics .column-name').allTextContents(), { timeout: 10_000 }).toEqual(['pure-RL']);

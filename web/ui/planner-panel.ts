@@ -116,6 +116,10 @@ export function wirePlannerPanel(app: App): void {
   density.addEventListener('change', () => {
     if (app.plannerMode !== 'fuzzy') void apply();
   });
+  // A new scene of another density gets the planner trained for it (with "auto").
+  app.afterSceneRestart.push(() => {
+    if (app.plannerMode !== 'fuzzy' && density.value === 'auto' && app.pureRlPlanner?.density !== densityOf(app.doc)) void apply();
+  });
   // Another character resets the planner to fuzzy+RL (the shipped baselines fit the default one).
   app.afterStep.push(() => {
     if (!loading && mode.value !== app.plannerMode) {
