@@ -153,14 +153,19 @@ export class App {
     const startsBefore = JSON.stringify([this.doc.agent, (this.doc.agents ?? []).map((a) => a.position)]);
     try {
       if (options.restart) {
+        // Both walks are built before either replaces the old one, so a refusal changes nothing.
         const session = new SimSession(next, this.session.character, this.session.pureRl);
-        this.session.dispose();
-        this.session = session;
-        if (this.compare) {
-          const compare = new SimSession(next, this.compare.character, this.compare.pureRl);
-          this.compare.dispose();
-          this.compare = compare;
+        let compare: SimSession | undefined;
+        try {
+          compare = this.compare && new SimSession(next, this.compare.character, this.compare.pureRl);
+        } catch (e) {
+          session.dispose();
+          throw e;
         }
+        this.session.dispose();
+        this.compare?.dispose();
+        this.session = session;
+        this.compare = compare;
       } else {
         this.session.applyScene(next);
         this.compare?.applyScene(next);
