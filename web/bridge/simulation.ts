@@ -3,7 +3,7 @@
  * controller): `Simulation` over `RawSimulation`, `WalkingCharacter` over `RawCharacter`. The page
  * falls back to `World` (the thin-slice point agent) until a character is ready to walk.
  *
- * Proposed shape, all numbers from the core (metres, seconds, degrees, ground plane [x, y]):
+ * The binding's shape, all numbers from the core (metres, seconds, degrees, ground plane [x, y]):
  */
 import { rawExport } from './optional';
 import { RawCharacter, RawPureRlPlanner, RawSimulation } from '../wasm-pkg/stride_wasm.js';
@@ -35,8 +35,16 @@ export interface RawSimulationApi {
   perceivedPoints(agent: number): Float64Array;
   /** `[playing, chosen, k, neighbour ids..., weights..., q values...]` */
   controllerState(agent: number): Float64Array;
-  /** `{time_s, distance_m, path_length_ratio, transitions, foot_skate_mm_per_frame}` as JSON. */
+  /** `{time_s, path_length_m, transitions, foot_skate_mm_per_frame, …}` as JSON. */
   metrics(agent: number): string;
+  /** The poses of agents `0..count` one after the other (one copy for a crowd). */
+  poses(count: number): Float32Array;
+  /** Shortest collision-free path length for the agents' disk between two points, m (NaN: none). */
+  shortestPathLength(x0: number, y0: number, x1: number, y1: number): number;
+  /** `[index, min x, min y, max x, max y]` of the obstacle the agent avoids, or empty. */
+  perceivedObstacle(agent: number): Float64Array;
+  /** The pure-RL baseline chooses every agent's intervals from now on. */
+  usePureRl(planner: RawPureRlPlanner): void;
 }
 
 export function simulationAvailable(): boolean {
