@@ -12,6 +12,7 @@ export const OPTIONAL_BINDINGS = {
   RawPolicy: 'loading policies (the core\u2019s policy reader)',
   RawTrainer: 'training in the page (the core\u2019s trainer)',
   generateScene: 'random layouts (the core\u2019s scene generator)',
+  trainPureRl: 'training the pure-RL baseline in the page (the core\u2019s pure-RL trainer)',
 } as const;
 
 export type OptionalBinding = keyof typeof OPTIONAL_BINDINGS;
