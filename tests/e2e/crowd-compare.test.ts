@@ -67,8 +67,10 @@ describe('crowds, compare mode, metrics and overlays', () => {
     expect(first.instanced).toBe(20 - first.skinned);
     expect(await page.locator('#crowd-note').textContent()).toMatch(/20 more agents/);
     await expect.poll(async () => page.locator('#crowd-status').textContent(), { timeout: 5_000 }).toMatch(/^crowd of 20: \d+ walking/);
-    // They walk: every agent moves within a couple of seconds.
-    await page.waitForTimeout(2000);
+    // They walk: every agent moves within two simulated seconds (however slow the frames).
+    const simTime = () => page.evaluate(() => (globalThis as unknown as { stride: { session: { time: number } } }).stride.session.time);
+    const t0 = await simTime();
+    await expect.poll(simTime, { timeout: 60_000 }).toBeGreaterThan(t0 + 2);
     const later = await shown(page);
     for (let i = 1; i < 21; i++) {
       const moved = Math.hypot(later.states[3 * i]! - first.states[3 * i]!, later.states[3 * i + 1]! - first.states[3 * i + 1]!);
