@@ -197,7 +197,9 @@ describe('crowds, compare mode, metrics and overlays', () => {
     await waitForApp(page);
     const drawn = () => page.evaluate(() => (globalThis as unknown as { stride: { overlays: { drawn: unknown } } }).stride.overlays.drawn) as Promise<{ rays: number; boxEdges: number; arrow: boolean }>;
     expect(await drawn()).toEqual({ rays: 0, boxEdges: 0, arrow: false });
-    await page.waitForTimeout(1500); // the first decisions
+    // The first decisions (an interval lasts well under a second of simulated time).
+    const simTime = () => page.evaluate(() => (globalThis as unknown as { stride: { session: { time: number } } }).stride.session.time);
+    await expect.poll(simTime, { timeout: 60_000 }).toBeGreaterThan(1.5);
     await page.keyboard.press(' '); // pause, so the two screenshots differ only by the overlays
     await page.waitForTimeout(200);
     const canvas = page.locator('#viewport canvas');
