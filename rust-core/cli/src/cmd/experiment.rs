@@ -17,7 +17,9 @@ use super::args::{Args, CliError, CliResult};
 use super::defaults::{load_character, CHARACTER_FLAGS};
 
 const USAGE: &str =
-    "usage: stride experiment [--runs N] [--seed S] [--density D] [--pure-rl-episodes N] -o DIR";
+    "usage: stride experiment [--runs N] [--seed S] [--density D] [--pure-rl-episodes N] -o DIR
+       [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance direct|route] [--time-limit S]
+       (the walk's tuning flags as in `stride sim --help`)";
 
 /// The fuzzy + RL state: the playing interval, the speed error and the heading error.
 const FUZZY_RL_STATE_PARAMETERS: usize = 3;
@@ -25,6 +27,7 @@ const FUZZY_RL_STATE_PARAMETERS: usize = 3;
 pub fn run(args: &[String]) -> CliResult {
     let mut value_flags = vec!["--runs", "--seed", "-o", "--density", "--pure-rl-episodes"];
     value_flags.extend(CHARACTER_FLAGS);
+    value_flags.extend(super::sim::WALK_FLAGS);
     let args = Args::parse(args, &value_flags, &["--help"])?;
     if args.has("--help") {
         crate::out!("{USAGE}");
@@ -45,13 +48,7 @@ pub fn run(args: &[String]) -> CliResult {
     std::fs::create_dir_all(dir).map_err(|e| CliError::Failed(format!("cannot create {dir}: {e}")))?;
     let character = load_character(&args)?;
     let planner = FuzzyPlanner::default();
-    let settings = SimSettings {
-        planning_margin_m: std::env::var("STRIDE_MARGIN")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(SimSettings::default().planning_margin_m),
-        ..SimSettings::default()
-    };
+    let settings: SimSettings = super::sim::sim_settings(&args)?;
 
     let episodes: Option<u32> = match args.value("--pure-rl-episodes") {
         Some(v) => Some(

@@ -23,16 +23,8 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
                           corner of the shortest route to it (route)";
 
 pub fn run(args: &[String]) -> CliResult {
-    let mut value_flags = vec![
-        "--planner",
-        "--time-limit",
-        "--pure-rl",
-        "--train-density",
-        "--lookahead",
-        "--distance-scale",
-        "--planning-margin",
-        "--guidance",
-    ];
+    let mut value_flags = vec!["--planner", "--pure-rl", "--train-density"];
+    value_flags.extend(WALK_FLAGS);
     value_flags.extend(CHARACTER_FLAGS);
     let args = Args::parse(args, &value_flags, &["--json", "--help"])?;
     if args.has("--help") {
@@ -52,41 +44,7 @@ pub fn run(args: &[String]) -> CliResult {
         }
     };
     let scene = Scene::from_json(&read_text(path)?).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
-    let defaults = SimSettings::default();
-    let settings = SimSettings {
-        time_limit_s: args.parsed("--time-limit", defaults.time_limit_s)?,
-        lookahead_depth: args.parsed("--lookahead", defaults.lookahead_depth)?,
-        obstacle_distance_scale: args.parsed("--distance-scale", defaults.obstacle_distance_scale)?,
-        planning_margin_m: args.parsed("--planning-margin", defaults.planning_margin_m)?,
-        guidance: match args.value("--guidance") {
-            Some(name) => {
-                Guidance::from_name(name).map_err(|e| CliError::Usage(format!("--guidance: {e}")))?
-            }
-            None => defaults.guidance,
-        },
-        ..defaults
-    };
-    if !(settings.time_limit_s.is_finite() && settings.time_limit_s > 0.0) {
-        return Err(CliError::Usage(
-            "--time-limit must be a positive number of seconds".into(),
-        ));
-    }
-    if settings.lookahead_depth > 5 {
-        return Err(CliError::Usage(format!(
-            "--lookahead {}: at most 5 (the search grows as K^depth)",
-            settings.lookahead_depth
-        )));
-    }
-    if !(settings.obstacle_distance_scale.is_finite() && settings.obstacle_distance_scale > 0.0) {
-        return Err(CliError::Usage(
-            "--distance-scale must be a positive number".into(),
-        ));
-    }
-    if !(settings.planning_margin_m.is_finite() && (0.0..=5.0).contains(&settings.planning_margin_m)) {
-        return Err(CliError::Usage(
-            "--planning-margin must be between 0 and 5 m".into(),
-        ));
-    }
+    let settings = sim_settings(&args)?;
     let character = load_character(&args)?;
     let planner = match scene.planner.as_ref().and_then(|p| p.engine_fll.as_deref()) {
         Some(fll) => {
@@ -169,3 +127,52 @@ fn pure_rl_planner(
     let (planner, _) = PureRlPlanner::train(db, density, &PureRlConfig::default(), 1)?;
     Ok(planner)
 }
+
+/// The walk's tuning flags shared by `sim` and `experiment` (see [`WALK_FLAGS`]).
+pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
+    let defaults = SimSettings::default();
+    let settings = SimSettings {
+        time_limit_s: args.parsed("--time-limit", defaults.time_limit_s)?,
+        lookahead_depth: args.parsed("--lookahead", defaults.lookahead_depth)?,
+        obstacle_distance_scale: args.parsed("--distance-scale", defaults.obstacle_distance_scale)?,
+        planning_margin_m: args.parsed("--planning-margin", defaults.planning_margin_m)?,
+        guidance: match args.value("--guidance") {
+            Some(name) => {
+                Guidance::from_name(name).map_err(|e| CliError::Usage(format!("--guidance: {e}")))?
+            }
+            None => defaults.guidance,
+        },
+        ..defaults
+    };
+    if !(settings.time_limit_s.is_finite() && settings.time_limit_s > 0.0) {
+        return Err(CliError::Usage(
+            "--time-limit must be a positive number of seconds".into(),
+        ));
+    }
+    if settings.lookahead_depth > 5 {
+        return Err(CliError::Usage(format!(
+            "--lookahead {}: at most 5 (the search grows as K^depth)",
+            settings.lookahead_depth
+        )));
+    }
+    if !(settings.obstacle_distance_scale.is_finite() && settings.obstacle_distance_scale > 0.0) {
+        return Err(CliError::Usage(
+            "--distance-scale must be a positive number".into(),
+        ));
+    }
+    if !(settings.planning_margin_m.is_finite() && (0.0..=5.0).contains(&settings.planning_margin_m)) {
+        return Err(CliError::Usage(
+            "--planning-margin must be between 0 and 5 m".into(),
+        ));
+    }
+    Ok(settings)
+}
+
+/// Value flags read by [`sim_settings`].
+pub const WALK_FLAGS: [&str; 5] = [
+    "--time-limit",
+    "--lookahead",
+    "--distance-scale",
+    "--planning-margin",
+    "--guidance",
+];

@@ -74,7 +74,7 @@ impl Route {
 fn in_sight(from: DVec2, to: DVec2, obstacles: &[Shape], radius: f64) -> bool {
     let d = to - from;
     let length = d.length();
-    if !(length > 1e-9) {
+    if length.is_nan() || length <= 1e-9 {
         return true;
     }
     let dir = d / length;

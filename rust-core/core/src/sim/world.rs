@@ -948,6 +948,36 @@ mod tests {
 
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_look_ahead_turns_a_collision_into_a_walk_to_the_goal() {
+        // Semi-cluttered layout 1: without looking ahead the character walks into an
+        // obstacle; with it, the same planner and policy reach the goal.
+        let character = default_character();
+        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::SemiCluttered, 1);
+        let run = |depth: u32| {
+            let settings = SimSettings {
+                lookahead_depth: depth,
+                trajectory_every: 0,
+                measure_feet: false,
+                ..SimSettings::default()
+            };
+            let mut world = World::new(
+                scene.clone(),
+                Arc::clone(&character),
+                &FuzzyPlanner::default(),
+                settings,
+            )
+            .unwrap();
+            while !world.finished() {
+                world.step();
+            }
+            world.agents()[0].outcome()
+        };
+        assert_eq!(run(0), Some(Outcome::Collision));
+        assert_eq!(run(3), Some(Outcome::Reached));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn crowd_agents_see_each_other_and_bad_edits_are_refused() {
         let character = default_character();
         let scene = Scene::from_json(
