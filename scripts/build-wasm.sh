@@ -1,24 +1,25 @@
 #!/usr/bin/env bash
-# Builds the WebAssembly core into web/wasm-pkg (ES module + .wasm), optimised with wasm-opt when
-# a recent enough one is installed. `--dev` skips wasm-opt for a faster start.
+# Builds the WebAssembly core into web/wasm-pkg (ES module + .wasm) and prints its size.
+# `--dev` (`npm start`) builds with the ordinary release profile instead: quicker to rebuild, larger.
+#
+# Size (issue #7, figures in docs/benchmarks.md): the `wasm-release` profile of rust-core/Cargo.toml
+# (opt-level "z" for the dependencies, fat LTO, one codegen unit) and wasm-bindgen's
+# --remove-name-section (the function names were a third of the file). wasm-opt is not run: with
+# binaryen 132 -Oz the file gets 13% smaller but 7% larger gzipped, and Debian 12's binaryen 108
+# turns the externref table that wasm-bindgen sets up into a funcref table, so the module fails
+# to start ("WebAssembly.Table.set(): Argument 1 is invalid").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
 
-profile=--release
-optimise=1
-if [ "${1:-}" = "--dev" ]; then optimise=0; fi
-
-wasm-pack build rust-core/wasm $profile --target web --out-dir ../../web/wasm-pkg --out-name stride_wasm --no-pack >&2
-wasm=web/wasm-pkg/stride_wasm_bg.wasm
-# Debian 12's wasm-opt (binaryen 108) was seen to turn the externref table that wasm-bindgen sets
-# up for rustc's reference-types output into a funcref table: the module then fails to start
-# ("WebAssembly.Table.set(): Argument 1 is invalid"). Later binaryen releases are assumed to be
-# fixed (untested here); with an older one rustc's output is kept as it is.
-opt_version=$(wasm-opt --version 2>/dev/null | awk '{print $3}' || true)
-if [ "$optimise" = 1 ] && [ "${opt_version:-0}" -gt 108 ] 2>/dev/null; then
-  wasm-opt -O3 --all-features "$wasm" -o "$wasm.opt" && mv "$wasm.opt" "$wasm"
-elif [ "$optimise" = 1 ]; then
-  echo "build-wasm: wasm-opt ${opt_version:-absent} is the version seen to break the module, skipping it" >&2
-fi
+profile=wasm-release
+if [ "${1:-}" = "--dev" ]; then profile=release; fi
+out=web/wasm-pkg
+cargo build --manifest-path rust-core/Cargo.toml --lib --profile "$profile" \
+  --target wasm32-unknown-unknown -p stride-wasm >&2
+# wasm-bindgen directly rather than wasm-pack build: wasm-pack cannot pass --remove-name-section.
+wasm-bindgen --target web --out-dir "$out" --out-name stride_wasm \
+  --remove-name-section --remove-producers-section \
+  "rust-core/target/wasm32-unknown-unknown/$profile/stride_wasm.wasm"
+wasm=$out/stride_wasm_bg.wasm
 printf 'build-wasm: %s (%s bytes, %s gzipped)\n' "$wasm" "$(wc -c <"$wasm")" "$(gzip -9c "$wasm" | wc -c)" >&2
