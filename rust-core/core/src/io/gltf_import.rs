@@ -1,4 +1,4 @@
-//! glTF 2.0 (`.gltf` / `.glb`) import through the `gltf` crate: the largest skin's joint tree
+//! glTF 2.0 (`.gltf` / `.glb`) import (read by [`GltfDocument`]): the largest skin's joint tree
 //! becomes the [`Skeleton`] (topologically ordered, the transforms of nodes above the root and
 //! uniform node scales folded in, so positions are metres in the world frame), and every
 //! animation becomes a [`Clip`] resampled at a fixed rate. Animations that share a name (or
@@ -8,8 +8,8 @@
 use std::collections::BTreeMap;
 
 use glam::{Mat4, Quat, Vec3, Vec4};
-use gltf::animation::util::ReadOutputs;
-use gltf::animation::{Interpolation, Property};
+
+use crate::io::gltf_document::{ChannelPath as Property, GltfDocument, Interpolation, NodeTransform};
 
 use crate::motion::clip::Clip;
 use crate::motion::manifest::ClipManifest;
@@ -44,32 +44,32 @@ pub fn import_gltf(
     base_dir: Option<&std::path::Path>,
     fps: f32,
 ) -> crate::Result<ImportedMotion> {
-    let gltf::Gltf { document, blob } = gltf::Gltf::from_slice(bytes)
-        .map_err(|e| crate::Error::new(format!("not a valid glTF/GLB file: {e}")))?;
-    let buffers = gltf::import_buffers(&document, base_dir, blob)
-        .map_err(|e| crate::Error::new(format!("glTF buffers: {e}")))?;
+    let document = GltfDocument::parse(bytes, base_dir)
+        .map_err(|e| crate::Error::new(format!("not a valid glTF/GLB file: {}", e.message())))?;
     let mut notes = Vec::new();
 
-    let skin = document
-        .skins()
-        .max_by_key(|s| (s.joints().count(), std::cmp::Reverse(s.index())))
+    let (skin_index, skin) = document
+        .skins
+        .iter()
+        .enumerate()
+        .max_by_key(|(i, s)| (s.joints.len(), std::cmp::Reverse(*i)))
         .ok_or_else(|| {
             crate::Error::new("the glTF file has no skin: a skinned character (joints) is needed")
         })?;
-    if document.skins().count() > 1 {
+    if document.skins.len() > 1 {
         notes.push(format!(
             "{} skins: using skin {} with {} joints",
-            document.skins().count(),
-            skin.index(),
-            skin.joints().count()
+            document.skins.len(),
+            skin_index,
+            skin.joints.len()
         ));
     }
 
-    let node_count = document.nodes().count();
+    let node_count = document.nodes.len();
     let mut node_parent: Vec<Option<usize>> = vec![None; node_count];
-    for node in document.nodes() {
-        for child in node.children() {
-            node_parent[child.index()] = Some(node.index());
+    for (index, node) in document.nodes.iter().enumerate() {
+        for &child in &node.children {
+            node_parent[child] = Some(index);
         }
     }
     let ancestors = |mut n: usize| {
@@ -85,7 +85,7 @@ pub fn import_gltf(
         }
         chain
     };
-    let skin_joints: Vec<usize> = skin.joints().map(|n| n.index()).collect();
+    let skin_joints: Vec<usize> = skin.joints.clone();
     let in_skin: Vec<bool> = {
         let mut v = vec![false; node_count];
         for &j in &skin_joints {
@@ -137,14 +137,10 @@ pub fn import_gltf(
         }
         order.push(n);
         let node = document
-            .nodes()
-            .nth(n)
+            .nodes
+            .get(n)
             .ok_or_else(|| crate::Error::new("node index out of range"))?;
-        let children: Vec<usize> = node
-            .children()
-            .map(|c| c.index())
-            .filter(|&c| member[c])
-            .collect();
+        let children: Vec<usize> = node.children.iter().copied().filter(|&c| member[c]).collect();
         for c in children.into_iter().rev() {
             stack.push(c);
         }
@@ -155,18 +151,18 @@ pub fn import_gltf(
     }
 
     // Rest transforms. Uniform scale is folded into translations (cumulative down the tree).
-    let nodes: Vec<gltf::Node> = document.nodes().collect();
+    let nodes = &document.nodes;
     let rest: Vec<(Vec3, Quat, f32)> = order
         .iter()
         .map(|&n| {
-            let (t, r, s) = nodes[n].transform().decomposed();
-            (Vec3::from(t), Quat::from_array(r).normalize(), uniform(s))
+            let (t, r, s) = decomposed(nodes[n].transform);
+            (t, r.normalize(), uniform(s.to_array()))
         })
         .collect();
     // World transform of the root's parent (the armature and anything above it).
     let mut above = Mat4::IDENTITY;
     for a in ancestors(root).into_iter().rev() {
-        above *= Mat4::from_cols_array_2d(&nodes[a].transform().matrix());
+        above *= matrix(nodes[a].transform);
     }
     let (above_scale3, above_rot, above_pos) = above.to_scale_rotation_translation();
     let above_scale = uniform(above_scale3.to_array());
@@ -189,10 +185,7 @@ pub fn import_gltf(
             (t * ps, r)
         };
         joints.push(Joint {
-            name: nodes[n]
-                .name()
-                .map(str::to_string)
-                .unwrap_or_else(|| format!("node{n}")),
+            name: nodes[n].name.clone().unwrap_or_else(|| format!("node{n}")),
             parent,
             bind_translation,
             bind_rotation,
@@ -201,39 +194,42 @@ pub fn import_gltf(
     let skeleton = Skeleton { joints };
 
     // Animations, grouped into clips.
-    let get = |b: gltf::Buffer| buffers.get(b.index()).map(|d| &d.0[..]);
     let mut pending: Vec<PendingClip> = Vec::new();
     let mut ignored_nodes = 0usize;
     let mut ignored_scale = 0usize;
-    for anim in document.animations() {
-        let base_name = anim.name().unwrap_or(UNNAMED).to_string();
-        let place = format!("animation {} ('{}')", anim.index(), base_name);
+    for (anim_index, anim) in document.animations.iter().enumerate() {
+        let base_name = anim.name.as_deref().unwrap_or(UNNAMED).to_string();
+        let place = format!("animation {} ('{}')", anim_index, base_name);
         let mut tracks = Vec::new();
-        for channel in anim.channels() {
-            let node = channel.target().node().index();
-            let Some(joint) = joint_of_node[node] else {
+        for channel in &anim.channels {
+            let Some(joint) = joint_of_node[channel.node] else {
                 ignored_nodes += 1;
                 continue;
             };
-            let property = channel.target().property();
+            let property = channel.path;
             if !matches!(property, Property::Translation | Property::Rotation) {
                 ignored_scale += 1;
                 continue;
             }
-            let sampler = channel.sampler();
-            check_accessor(&sampler.input(), &buffers).map_err(|e| e.context(&place))?;
-            check_accessor(&sampler.output(), &buffers).map_err(|e| e.context(&place))?;
-            let reader = channel.reader(get);
-            let times: Vec<f32> = reader
-                .read_inputs()
-                .ok_or_else(|| crate::Error::new(format!("{place}: channel without key times")))?
-                .collect();
-            let values: Vec<Vec4> = match reader.read_outputs() {
-                Some(ReadOutputs::Translations(it)) => it.map(|v| Vec3::from(v).extend(0.0)).collect(),
-                Some(ReadOutputs::Rotations(r)) => r.into_f32().map(Vec4::from).collect(),
-                _ => crate::bail!("{place}: channel output cannot be read"),
+            // The document checked that sampler and accessor indices are in range.
+            let sampler = &anim.samplers[channel.sampler];
+            let times = document
+                .read_floats(sampler.input, 1)
+                .map_err(|e| e.context(&format!("{place}: key times")))?;
+            let values: Vec<Vec4> = if property == Property::Translation {
+                let v = document
+                    .read_floats(sampler.output, 3)
+                    .map_err(|e| e.context(&format!("{place}: translations")))?;
+                v.chunks_exact(3)
+                    .map(|c| Vec3::from_slice(c).extend(0.0))
+                    .collect()
+            } else {
+                let v = document
+                    .read_floats(sampler.output, 4)
+                    .map_err(|e| e.context(&format!("{place}: rotations")))?;
+                v.chunks_exact(4).map(Vec4::from_slice).collect()
             };
-            let interpolation = sampler.interpolation();
+            let interpolation = sampler.interpolation;
             let per_key = if interpolation == Interpolation::CubicSpline {
                 3
             } else {
@@ -265,7 +261,7 @@ pub fn import_gltf(
             notes.push(format!("{place}: drives no joint of the skeleton, skipped"));
             continue;
         }
-        let stated = parse_extras(anim.extras(), &place, &mut notes);
+        let stated = parse_extras(anim.extras.as_ref(), &place, &mut notes);
         // Merge into an earlier animation of the same name that drives other joints.
         let targets = |ts: &[Track]| {
             ts.iter()
@@ -319,11 +315,34 @@ pub fn import_gltf(
     })
 }
 
-fn node_name(doc: &gltf::Document, n: usize) -> String {
-    doc.nodes()
-        .nth(n)
-        .and_then(|x| x.name().map(str::to_string))
+fn node_name(doc: &GltfDocument, n: usize) -> String {
+    doc.nodes
+        .get(n)
+        .and_then(|x| x.name.clone())
         .unwrap_or_else(|| format!("node{n}"))
+}
+
+/// A node's transform as translation, rotation, scale (a matrix is decomposed).
+fn decomposed(t: NodeTransform) -> (Vec3, Quat, Vec3) {
+    match t {
+        NodeTransform::Matrix(m) => {
+            let (s, r, t) = Mat4::from_cols_array(&m).to_scale_rotation_translation();
+            (t, r, s)
+        }
+        NodeTransform::Decomposed(t, r, s) => (Vec3::from(t), Quat::from_array(r), Vec3::from(s)),
+    }
+}
+
+/// A node's transform as a matrix, T * R * S as glTF composes it.
+fn matrix(t: NodeTransform) -> Mat4 {
+    match t {
+        NodeTransform::Matrix(m) => Mat4::from_cols_array(&m),
+        NodeTransform::Decomposed(t, r, s) => {
+            Mat4::from_translation(Vec3::from(t))
+                * Mat4::from_quat(Quat::from_array(r))
+                * Mat4::from_scale(Vec3::from(s))
+        }
+    }
 }
 
 /// Mean of a scale's components; glTF rigs are uniformly scaled in practice.
@@ -331,39 +350,7 @@ fn uniform(s: [f32; 3]) -> f32 {
     (s[0] + s[1] + s[2]) / 3.0
 }
 
-/// Checks an accessor's bytes lie inside its buffer, so the `gltf` reader cannot index past
-/// the end of a truncated or inconsistent file.
-fn check_accessor(accessor: &gltf::Accessor, buffers: &[gltf::buffer::Data]) -> crate::Result<()> {
-    if accessor.sparse().is_some() {
-        crate::bail!(
-            "accessor {}: sparse accessors are not supported in animations",
-            accessor.index()
-        );
-    }
-    let Some(view) = accessor.view() else {
-        crate::bail!("accessor {} has no buffer view", accessor.index());
-    };
-    let buffer = buffers
-        .get(view.buffer().index())
-        .ok_or_else(|| crate::Error::new(format!("accessor {}: missing buffer", accessor.index())))?;
-    let size = accessor.size();
-    let stride = view.stride().unwrap_or(size);
-    let count = accessor.count();
-    let needed = if count == 0 {
-        0
-    } else {
-        accessor.offset() + stride * (count - 1) + size
-    };
-    if needed > view.length() || view.offset() + view.length() > buffer.0.len() {
-        crate::bail!(
-            "accessor {}: data runs past the end of its buffer (file truncated or inconsistent)",
-            accessor.index()
-        );
-    }
-    Ok(())
-}
-
-fn parse_extras(extras: &gltf::json::Extras, place: &str, notes: &mut Vec<String>) -> ClipManifest {
+fn parse_extras(extras: Option<&serde_json::Value>, place: &str, notes: &mut Vec<String>) -> ClipManifest {
     #[derive(serde::Deserialize)]
     struct Stated {
         speed: Option<f64>,
@@ -374,7 +361,7 @@ fn parse_extras(extras: &gltf::json::Extras, place: &str, notes: &mut Vec<String
     let Some(raw) = extras else {
         return ClipManifest::default();
     };
-    match serde_json::from_str::<Stated>(raw.get()) {
+    match <Stated as serde::Deserialize>::deserialize(raw) {
         Ok(s) => {
             let ok = |v: Option<f64>| v.filter(|x| x.is_finite());
             ClipManifest {

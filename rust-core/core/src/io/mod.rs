@@ -3,4 +3,5 @@
 pub mod bvh;
 pub mod document_header;
 pub mod glb_writer;
+pub mod gltf_document;
 pub mod gltf_import;
