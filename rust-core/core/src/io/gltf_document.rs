@@ -240,11 +240,6 @@ impl GltfDocument {
         })
     }
 
-    /// Number of elements of accessor `index` (keys of an animation input, say).
-    pub fn accessor_count(&self, index: usize) -> usize {
-        self.accessors.get(index).map_or(0, |a| a.count)
-    }
-
     /// Accessor `index` as floats, `components` per element: FLOAT data as it is, normalized
     /// integers mapped to [-1, 1] / [0, 1] as glTF 2.0 §3.11 specifies (for rotations).
     pub fn read_floats(&self, index: usize, components: usize) -> crate::Result<Vec<f32>> {
@@ -471,7 +466,7 @@ fn each<T>(
             let item = item
                 .as_object()
                 .ok_or_else(|| crate::Error::new(format!("{key}[{i}] is not an object")))?;
-            read(item).map_err(|e| e.context(&format!("{key}[{i}]")))
+            read(item).map_err(|e| e.context(format!("{key}[{i}]")))
         })
         .collect()
 }

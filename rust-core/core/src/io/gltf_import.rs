@@ -215,18 +215,18 @@ pub fn import_gltf(
             let sampler = &anim.samplers[channel.sampler];
             let times = document
                 .read_floats(sampler.input, 1)
-                .map_err(|e| e.context(&format!("{place}: key times")))?;
+                .map_err(|e| e.context(format!("{place}: key times")))?;
             let values: Vec<Vec4> = if property == Property::Translation {
                 let v = document
                     .read_floats(sampler.output, 3)
-                    .map_err(|e| e.context(&format!("{place}: translations")))?;
+                    .map_err(|e| e.context(format!("{place}: translations")))?;
                 v.chunks_exact(3)
                     .map(|c| Vec3::from_slice(c).extend(0.0))
                     .collect()
             } else {
                 let v = document
                     .read_floats(sampler.output, 4)
-                    .map_err(|e| e.context(&format!("{place}: rotations")))?;
+                    .map_err(|e| e.context(format!("{place}: rotations")))?;
                 v.chunks_exact(4).map(Vec4::from_slice).collect()
             };
             let interpolation = sampler.interpolation;
