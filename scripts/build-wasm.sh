@@ -15,8 +15,8 @@ export PATH="$HOME/.cargo/bin:$PATH"
 profile=wasm-release
 if [ "${1:-}" = "--dev" ]; then profile=release; fi
 out=web/wasm-pkg
-cargo build --manifest-path rust-core/Cargo.toml --lib --profile "$profile" \
-  --target wasm32-unknown-unknown -p stride-wasm >&2
+# From rust-core/: cargo reads rust-core/.cargo/config.toml (+simd128) only from there.
+(cd rust-core && cargo build --lib --profile "$profile" --target wasm32-unknown-unknown -p stride-wasm >&2)
 # wasm-bindgen directly rather than wasm-pack build: wasm-pack cannot pass --remove-name-section.
 wasm-bindgen --target web --out-dir "$out" --out-name stride_wasm \
   --remove-name-section --remove-producers-section \
