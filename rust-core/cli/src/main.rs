@@ -31,6 +31,8 @@ COMMANDS:
     assets [-o DIR]             write the default character DIR/character.glb (public/models)
     planner-eval [--runs N] [--seed S] [--json]
                                 the fuzzy planner alone over N random scenes of each density
+    bench sim [--agents N] [--obstacles M] [--steps S] [--seed X] [--feet on|off|both] [--json]
+                                the crowd benchmark: ns per agent-step of the full simulation
     perception-bench [--agents N] [--obstacles M] [--steps S] [--json]
                                 ns per agent-step of perception and of a fuzzy decision
     train-pure-rl DB.json --density D -o PLANNER.json [--episodes N] [--seed S]
@@ -55,6 +57,7 @@ fn main() -> ExitCode {
         "plot-curve" => cmd::plot_curve::run(rest),
         "assets" => cmd::assets::run(rest),
         "perception-bench" => cmd::perception_bench::run(rest),
+        "bench" => cmd::bench::run(rest),
         "planner-eval" => cmd::planner_eval::run(rest),
         "train-pure-rl" => cmd::train_pure_rl::run(rest),
         "motion" => cmd::motion::run(rest),

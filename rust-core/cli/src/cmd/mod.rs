@@ -2,6 +2,8 @@
 
 pub mod args;
 pub mod assets;
+pub mod bench;
+pub mod bench_sim;
 pub mod defaults;
 pub mod eval_policy;
 pub mod experiment;

@@ -4,6 +4,7 @@ pub mod agent_grid;
 pub mod animation_player;
 pub mod character;
 pub mod clip_track;
+pub mod crowd_bench;
 pub mod experiment;
 pub mod outcome;
 pub mod point_agent_world;

@@ -285,6 +285,25 @@ impl World {
         }
     }
 
+    /// Puts agent `i` down afresh at `position` facing `heading_deg` with a new goal, whatever
+    /// its outcome (the crowd benchmark's way to keep a collided agent walking): it restarts
+    /// its walk from the start interval, keeping its metrics. Non-finite input is ignored.
+    pub fn respawn(&mut self, i: usize, position: [f64; 2], heading_deg: f64, goal: [f64; 2]) {
+        let finite = position.iter().chain(goal.iter()).all(|v| v.is_finite()) && heading_deg.is_finite();
+        let (Some(a), true) = (self.agents.get_mut(i), finite) else {
+            return;
+        };
+        a.position = DVec2::from(position);
+        a.heading = wrap_pi(heading_deg.to_radians());
+        a.player = AnimationPlayer::new(self.character.start_interval(), self.character.db.transition_time);
+        a.planner.reset();
+        a.outcome = None;
+        a.feet = None;
+        a.last_decision = None;
+        a.command = Command::default();
+        self.set_goal(i, goal);
+    }
+
     /// Lets the pure-RL baseline choose every agent's intervals from now on (the paper's
     /// comparison): its own state of goal and nearby obstacles instead of the fuzzy command.
     pub fn use_pure_rl(&mut self, planner: Arc<PureRlPlanner>) {
