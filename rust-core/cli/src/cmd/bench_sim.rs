@@ -76,12 +76,27 @@ pub fn run(args: &[String]) -> CliResult {
         bench.run(warmup, &mut clock);
     }
     let mut reports: Vec<Vec<CrowdBenchReport>> = vec![Vec::new(); benches.len()];
+    let mut cpu_ns: Vec<Vec<f64>> = vec![Vec::new(); benches.len()];
     for _ in 0..rounds {
-        for (bench, out) in benches.iter_mut().zip(reports.iter_mut()) {
-            out.push(bench.run(steps, &mut clock));
+        for ((bench, out), cpu) in benches.iter_mut().zip(reports.iter_mut()).zip(cpu_ns.iter_mut()) {
+            let cpu_start = thread_cpu_ns();
+            let report = bench.run(steps, &mut clock);
+            // The scheduler's counter moves in ticks: too coarse for a run of a few ms.
+            if let (Some(a), Some(b), true) = (cpu_start, thread_cpu_ns(), report.wall_s > 0.2) {
+                cpu.push((b - a) / (report.agents as f64 * steps as f64));
+            }
+            out.push(report);
         }
     }
-    let summaries: Vec<serde_json::Value> = reports.iter().map(|r| summary(r)).collect();
+    let summaries: Vec<serde_json::Value> = reports
+        .iter()
+        .zip(&cpu_ns)
+        .map(|(r, cpu)| {
+            let mut s = summary(r);
+            s["cpu_ns_per_agent_step"] = serde_json::json!((!cpu.is_empty()).then(|| median(cpu)));
+            s
+        })
+        .collect();
     if args.has("--json") {
         crate::out!("{}", serde_json::json!({ "runs": summaries }));
     } else {
@@ -89,18 +104,20 @@ pub fn run(args: &[String]) -> CliResult {
             "{agents} agents, {obstacles} obstacles ({:.0} m square), {steps} steps x {rounds} rounds after {warmup} warm-up steps:",
             benches[0].side_m()
         );
-        for r in &reports {
+        for (r, cpu) in reports.iter().zip(&cpu_ns) {
             let ns: Vec<f64> = r.iter().map(|x| x.ns_per_agent_step).collect();
             let last = totals(r);
             crate::out!(
-                "  foot-skate measurement {}: {:.0} ns per agent-step (median; rounds {}), {} decisions, {} goals reached, {} stuck, {} collisions",
+                "  foot-skate measurement {}: {:.0} ns per agent-step wall (median; rounds {}), {} ns CPU time; {} decisions, {} goals reached, {} stuck, {} collisions, state {:016x}",
                 if r[0].measure_feet { "on " } else { "off" },
                 median(&ns),
                 ns.iter().map(|x| format!("{x:.0}")).collect::<Vec<_>>().join(" "),
+                if cpu.is_empty() { "n/a".to_string() } else { format!("{:.0}", median(cpu)) },
                 last.decisions,
                 last.goals_reached,
                 last.stuck,
-                last.collisions
+                last.collisions,
+                last.state_hash
             );
         }
     }
@@ -127,6 +144,7 @@ fn summary(rounds: &[CrowdBenchReport]) -> serde_json::Value {
         "goals_reached": t.goals_reached,
         "stuck": t.stuck,
         "collisions": t.collisions,
+        "state_hash": format!("{:016x}", t.state_hash),
     })
 }
 
@@ -138,8 +156,17 @@ fn totals(rounds: &[CrowdBenchReport]) -> CrowdBenchReport {
         t.goals_reached += r.goals_reached;
         t.stuck += r.stuck;
         t.collisions += r.collisions;
+        t.state_hash = r.state_hash;
     }
     t
+}
+
+/// Nanoseconds this thread has run on a CPU (Linux's `/proc/thread-self/schedstat`), or `None`
+/// elsewhere: on a shared machine the wall time also counts the time other processes had the
+/// core, the CPU time does not.
+fn thread_cpu_ns() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
 }
 
 fn median(values: &[f64]) -> f64 {

@@ -99,7 +99,33 @@ impl AnimationPlayer {
     /// y up, z forward) and every joint's local rotation (joint 0's slot holds the hips
     /// rotation relative to the root frame).
     pub fn pose(&self, db: &MotionDb, tracks: &[ClipTrack], rotations: &mut [Quat]) -> Vec3 {
-        let (offset, hips) = sample_pose(db, tracks, self.current, rotations);
+        self.blend(db, tracks, rotations, 1..usize::MAX)
+    }
+
+    /// [`Self::pose`] for the hips and the listed joints only (ascending, each at least 1);
+    /// the other slots of `rotations` are left as they are. The listed joints get exactly the
+    /// rotations `pose` gives them (same operations), so forward kinematics of a few chains,
+    /// the feet for foot-skate, costs a few joints' interpolation instead of the skeleton's.
+    pub fn pose_joints(
+        &self,
+        db: &MotionDb,
+        tracks: &[ClipTrack],
+        joints: &[usize],
+        rotations: &mut [Quat],
+    ) -> Vec3 {
+        self.blend(db, tracks, rotations, joints.iter().copied())
+    }
+
+    /// The blend of the current and the fading interval for the hips and the `joints` that
+    /// exist in `rotations` (and, for the current interval's sample, in its clip).
+    fn blend(
+        &self,
+        db: &MotionDb,
+        tracks: &[ClipTrack],
+        rotations: &mut [Quat],
+        joints: impl Iterator<Item = usize> + Clone,
+    ) -> Vec3 {
+        let (offset, hips) = sample_pose(db, tracks, self.current, rotations, joints.clone());
         let Some(out) = self.fading else {
             if let Some(r) = rotations.first_mut() {
                 *r = hips;
@@ -110,8 +136,9 @@ impl AnimationPlayer {
         let it = &db.intervals[out.interval];
         let clip = &db.clips[it.clip];
         let t = clip_time(it.start, out.time, f64::from(clip.duration()));
-        for (j, r) in rotations.iter_mut().enumerate().skip(1) {
-            *r = nlerp(clip.sample_rotation(t, j), *r, w);
+        let count = rotations.len();
+        for j in joints.take_while(|&j| j < count).filter(|&j| j >= 1) {
+            rotations[j] = nlerp(clip.sample_rotation(t, j), rotations[j], w);
         }
         let (old_offset, old_hips) = tracks[it.clip].hips_at(t);
         if let Some(r) = rotations.first_mut() {
@@ -143,12 +170,19 @@ fn advance(db: &MotionDb, tracks: &[ClipTrack], p: &mut Playback, dt: f64) -> Ro
     tracks[it.clip].delta(t0, t0 + dt)
 }
 
-fn sample_pose(db: &MotionDb, tracks: &[ClipTrack], p: Playback, rotations: &mut [Quat]) -> (Vec3, Quat) {
+fn sample_pose(
+    db: &MotionDb,
+    tracks: &[ClipTrack],
+    p: Playback,
+    rotations: &mut [Quat],
+    joints: impl Iterator<Item = usize>,
+) -> (Vec3, Quat) {
     let it = &db.intervals[p.interval];
     let clip = &db.clips[it.clip];
     let t = clip_time(it.start, p.time, f64::from(clip.duration()));
-    for (j, r) in rotations.iter_mut().enumerate().take(clip.joint_count).skip(1) {
-        *r = clip.sample_rotation(t, j);
+    let count = rotations.len().min(clip.joint_count);
+    for j in joints.take_while(|&j| j < count).filter(|&j| j >= 1) {
+        rotations[j] = clip.sample_rotation(t, j);
     }
     tracks[it.clip].hips_at(t)
 }

@@ -21,6 +21,8 @@ pub struct Character {
     pub policy: PolicyLookup,
     /// Joint chains from the hips (exclusive) down to each foot (inclusive): `[left, right]`.
     foot_chains: [Vec<usize>; 2],
+    /// Both chains' joints, ascending, each once: the joints foot-skate needs posed.
+    foot_joints: Vec<usize>,
     /// The interval that follows each one in its own clip.
     successors: Vec<Option<usize>>,
     start_interval: usize,
@@ -57,6 +59,9 @@ impl Character {
             chain
         };
         let foot_chains = [chain(map.left_foot), chain(map.right_foot)];
+        let mut foot_joints: Vec<usize> = foot_chains.concat();
+        foot_joints.sort_unstable();
+        foot_joints.dedup();
         let start_interval = db
             .intervals
             .iter()
@@ -76,6 +81,7 @@ impl Character {
             tracks,
             policy,
             foot_chains,
+            foot_joints,
             successors,
             start_interval,
             max_turn_rate,
@@ -108,6 +114,11 @@ impl Character {
 
     pub fn joint_count(&self) -> usize {
         self.db.skeleton.len()
+    }
+
+    /// The joints [`Self::feet_in_root_frame`] reads besides the hips (slot 0), ascending.
+    pub fn foot_joints(&self) -> &[usize] {
+        &self.foot_joints
     }
 
     /// Positions of the two feet in the character's root frame (x left, y up, z forward) for a

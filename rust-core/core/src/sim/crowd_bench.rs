@@ -32,6 +32,9 @@ const MIN_SIDE_M: f64 = 20.0;
 const OBSTACLE_CLEARANCE_M: f64 = 1.0;
 /// Distance between two agents' starts, m.
 const START_SPACING_M: f64 = 1.2;
+/// Shortest and longest walk to a new goal, m.
+const MIN_WALK_M: f64 = 6.0;
+const MAX_WALK_M: f64 = 18.0;
 /// Random placements tried per obstacle or agent before the square is declared too full.
 const PLACEMENT_TRIES: usize = 200;
 
@@ -79,6 +82,8 @@ pub struct CrowdBenchReport {
     pub stuck: u64,
     /// Collisions (each followed by a respawn).
     pub collisions: u64,
+    /// [`CrowdBench::state_hash`] at the end of the run.
+    pub state_hash: u64,
 }
 
 impl CrowdBenchReport {
@@ -97,6 +102,7 @@ impl CrowdBenchReport {
             "goals_reached": self.goals_reached,
             "stuck": self.stuck,
             "collisions": self.collisions,
+            "state_hash": format!("{:016x}", self.state_hash),
         })
     }
 }
@@ -289,7 +295,29 @@ impl CrowdBench {
             goals_reached: self.goals_reached - reached_before,
             stuck: self.stuck - stuck_before,
             collisions: self.collisions - collisions_before,
+            state_hash: self.state_hash(),
         }
+    }
+
+    /// FNV-1a over the bits of every agent's position, heading, path length and foot-skate
+    /// sum: equal hashes mean the same walk to the last bit (a cheap determinism check between
+    /// runs, builds and targets).
+    pub fn state_hash(&self) -> u64 {
+        let mut hash = 0xcbf2_9ce4_8422_2325u64;
+        for a in self.world.agents() {
+            for v in [
+                a.position.x,
+                a.position.y,
+                a.heading,
+                a.metrics.path_length_m,
+                a.metrics.skate_sum_m,
+            ] {
+                for byte in v.to_bits().to_le_bytes() {
+                    hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+        hash
     }
 
     fn decisions(&self) -> u64 {
@@ -373,15 +401,19 @@ fn place_starts(
     Ok(starts)
 }
 
-/// A new goal clear of the obstacles and at least a few metres from `from`, so every goal is a
-/// walk. Gives up on the clearance after many tries rather than loop for ever (a square packed
-/// with obstacles): the agent then simply walks towards a goal it may not reach, and is stuck.
+/// A new goal clear of the obstacles, a walk of [`MIN_WALK_M`] to [`MAX_WALK_M`] from `from` in
+/// a random direction (kept inside the square), so goals keep being reached in a large crowd.
+/// Gives up on the clearance after many tries rather than loop for ever (a square packed with
+/// obstacles): the agent then walks towards a goal it may not reach, and is soon stuck.
 fn draw_goal(rng: &mut Rng, shapes: &[Shape], side: f64, from: DVec2) -> DVec2 {
     let half = side / 2.0 - 1.0;
-    let min_walk = (side / 4.0).min(8.0);
+    let max_walk = MAX_WALK_M.min(half);
+    let min_walk = MIN_WALK_M.min(max_walk / 2.0);
     let mut goal = DVec2::ZERO;
     for _ in 0..PLACEMENT_TRIES {
-        goal = DVec2::new(rng.range(-half, half), rng.range(-half, half));
+        let (sin, cos) = rng.range(-std::f64::consts::PI, std::f64::consts::PI).sin_cos();
+        let walk = rng.range(min_walk, max_walk);
+        goal = (from + DVec2::new(cos, sin) * walk).clamp(DVec2::splat(-half), DVec2::splat(half));
         if goal.distance(from) >= min_walk
             && shapes
                 .iter()
@@ -446,6 +478,51 @@ mod tests {
             assert!(a.position.is_finite() && a.position.abs().max_element() < bench.side_m());
             assert!(a.outcome().is_none());
         }
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn posing_only_the_legs_gives_the_feet_of_the_full_pose_bit_for_bit() {
+        let character = default_character();
+        let config = CrowdBenchConfig {
+            agents: 20,
+            obstacles: 5,
+            seed: 4,
+            measure_feet: true,
+        };
+        let mut bench = CrowdBench::new(Arc::clone(&character), &FuzzyPlanner::default(), config).unwrap();
+        let n = character.joint_count();
+        let (mut full, mut legs) = (vec![glam::Quat::IDENTITY; n], vec![glam::Quat::IDENTITY; n]);
+        let mut fading_seen = 0;
+        for _ in 0..40 {
+            bench.run(7, &mut || 0.0);
+            for a in bench.world().agents() {
+                let player = a.player();
+                fading_seen += usize::from(player.fading().is_some());
+                let offset = player.pose(&character.db, &character.tracks, &mut full);
+                let partial = player.pose_joints(
+                    &character.db,
+                    &character.tracks,
+                    character.foot_joints(),
+                    &mut legs,
+                );
+                assert_eq!(offset, partial);
+                assert_eq!(full[0], legs[0]);
+                for &j in character.foot_joints() {
+                    assert_eq!(full[j], legs[j], "joint {j}");
+                }
+                assert_eq!(
+                    character.feet_in_root_frame(offset, &full),
+                    character.feet_in_root_frame(partial, &legs)
+                );
+            }
+        }
+        assert!(fading_seen > 20, "cross-fades covered: {fading_seen}");
+        assert!(
+            character.foot_joints().len() < n / 2,
+            "{:?}",
+            character.foot_joints()
+        );
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]

@@ -134,6 +134,11 @@ pub struct World {
     agents: Vec<Agent>,
     agent_grid: AgentGrid,
     positions: Vec<DVec2>,
+    /// Every agent's position and whether it has reached its goal, kept equal to `agents`
+    /// (refreshed after each agent's step and on every goal change): the neighbour queries of
+    /// a crowd read these 24 bytes per agent instead of touching each large `Agent`, which
+    /// made them cache-bound with a thousand agents.
+    crowd_view: Vec<(DVec2, bool)>,
     time: f64,
     steps: u64,
     pose_buffer: Vec<Quat>,
@@ -225,12 +230,14 @@ impl World {
             agents,
             agent_grid: AgentGrid::default(),
             positions: Vec::new(),
+            crowd_view: Vec::new(),
             time: 0.0,
             steps: 0,
             pose_buffer,
             near_buffer: Vec::new(),
             pure_rl: None,
         };
+        world.crowd_view = (0..world.agents.len()).map(|i| world.crowd_entry(i)).collect();
         world.record_trajectories();
         Ok(world)
     }
@@ -282,7 +289,13 @@ impl World {
             if i == 0 {
                 self.scene.goal = goal;
             }
+            self.crowd_view[i] = self.crowd_entry(i);
         }
+    }
+
+    fn crowd_entry(&self, i: usize) -> (DVec2, bool) {
+        let a = &self.agents[i];
+        (a.position, a.outcome == Some(Outcome::Reached))
     }
 
     /// Puts agent `i` down afresh at `position` facing `heading_deg` with a new goal, whatever
@@ -390,6 +403,7 @@ impl World {
         );
         for i in 0..self.agents.len() {
             self.step_agent(i, dt);
+            self.crowd_view[i] = self.crowd_entry(i);
         }
         self.time += dt;
         self.steps += 1;
@@ -533,7 +547,14 @@ impl World {
 
         // 4. Feet: how far a planted foot slid this step.
         if settings.measure_feet {
-            let offset = agent.player.pose(db, &character.tracks, &mut self.pose_buffer);
+            // Only the leg chains are posed: the feet need nothing else (same rotations as a
+            // full pose, a third of the joints).
+            let offset = agent.player.pose_joints(
+                db,
+                &character.tracks,
+                character.foot_joints(),
+                &mut self.pose_buffer,
+            );
             let feet_local = character.feet_in_root_frame(offset, &self.pose_buffer);
             let (sin, cos) = agent.heading.sin_cos();
             let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
@@ -588,11 +609,12 @@ impl World {
         }
         self.near_buffer = near;
         if self.agents.len() > 1 {
-            let agents = &self.agents;
+            let crowd = &self.crowd_view;
             self.agent_grid
                 .for_each_near(p, CLEARANCE_RANGE_M + 2.0 * radius, |j| {
-                    if j != i && agents[j].outcome != Some(Outcome::Reached) {
-                        best = best.min((agents[j].position - p).length() - 2.0 * radius);
+                    let (position, reached) = crowd[j];
+                    if j != i && !reached {
+                        best = best.min((position - p).length() - 2.0 * radius);
                     }
                 });
         }
@@ -624,13 +646,13 @@ impl World {
         if self.agents.len() > 1 {
             let radius = settings.agent_radius;
             let reach = agent_reach(settings.sensing_range);
-            let agents = &self.agents;
+            let crowd = &self.crowd_view;
             let base = self.obstacles.len();
             self.agent_grid.for_each_near(viewer.position, reach, |j| {
-                if j == i || agents[j].outcome == Some(Outcome::Reached) {
+                let (other, reached) = crowd[j];
+                if j == i || reached {
                     return;
                 }
-                let other = agents[j].position;
                 let to = other - viewer.position;
                 let centre_distance = to.length();
                 if centre_distance > reach + radius || centre_distance <= 1e-9 {
