@@ -10,7 +10,7 @@ use crate::js_error;
 pub struct RawEngine(Engine);
 
 /// Milliseconds from `performance.now()` when the host has it (browsers, Node), else `Date.now()`.
-fn now_ms() -> f64 {
+pub(crate) fn now_ms() -> f64 {
     let global = js_sys::global();
     if let Ok(performance) = js_sys::Reflect::get(&global, &JsValue::from_str("performance")) {
         if let Ok(now) = js_sys::Reflect::get(&performance, &JsValue::from_str("now")) {

@@ -2,12 +2,14 @@
 //! out. Errors cross as JavaScript `Error`s carrying the core's message; nothing here panics on
 //! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
 
+mod crowd_bench;
 mod fuzzy;
 mod motion;
 mod policy;
 mod simulation;
 mod world;
 
+pub use crowd_bench::RawCrowdBench;
 pub use fuzzy::RawEngine;
 pub use motion::RawMotionDb;
 pub use policy::{RawPolicy, RawTrainer};

@@ -16,7 +16,7 @@ use crate::js_error;
 /// Built once and shared by every simulation of that character.
 #[wasm_bindgen]
 #[derive(Debug, Clone)]
-pub struct RawCharacter(Arc<Character>);
+pub struct RawCharacter(pub(crate) Arc<Character>);
 
 #[wasm_bindgen]
 impl RawCharacter {

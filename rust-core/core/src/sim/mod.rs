@@ -12,3 +12,6 @@ pub mod rng;
 pub mod scene;
 pub mod scene_gen;
 pub mod world;
+
+#[cfg(test)]
+mod trajectory_golden_tests;

@@ -1,0 +1,130 @@
+//! A long run of the crowd benchmark: a million agent-steps (100 agents x 10,000 steps, goals
+//! re-drawn from the seeded generator whenever reached, collided agents put down again) with
+//! no NaN anywhere, no drift of the character off its root, unit joint rotations, and no memory
+//! growth once warm (an instrumented global allocator counts the bytes).
+//!
+//! Too slow for a debug build (about a minute), so it is ignored there and `scripts/test.sh`
+//! runs it in release: `cargo test --release -p stride-core --test crowd_soak -- --ignored`
+//! (a few seconds).
+#![cfg(not(target_family = "wasm"))] // native only: a global allocator
+
+use std::sync::Arc;
+
+use glam::{Quat, Vec3};
+use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
+use std::alloc::System;
+use stride_core::motion::database::MotionDb;
+use stride_core::planner::fuzzy_planner::FuzzyPlanner;
+use stride_core::policy::lookup::PolicyLookup;
+use stride_core::sim::character::Character;
+use stride_core::sim::crowd_bench::{CrowdBench, CrowdBenchConfig};
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+const AGENTS: usize = 100;
+const STEPS: u64 = 10_000;
+const WARM_UP_STEPS: u64 = 1_000;
+const CHECK_EVERY: u64 = 100;
+/// Net heap growth allowed after the warm-up, bytes: a leak of one small allocation per
+/// agent-step would be megabytes.
+const MAX_GROWTH_BYTES: isize = 64 * 1024;
+
+fn default_character() -> Arc<Character> {
+    let glb = include_bytes!("../../../public/models/character.glb");
+    let db_json = include_str!("../../../public/motion/default-db.json");
+    let policy_json = include_str!("../../../public/policies/default-policy.json");
+    let db = MotionDb::load(db_json, glb).expect("default database loads");
+    let policy = PolicyLookup::from_json(policy_json, &db).expect("default policy loads");
+    Arc::new(Character::new(db, policy).expect("character"))
+}
+
+/// Everything a drawn frame would show is finite and attached to its agent.
+fn check(bench: &CrowdBench, rotations: &mut [Quat], step: u64) {
+    let world = bench.world();
+    let half = bench.side_m() / 2.0 + 1.0;
+    for (i, a) in world.agents().iter().enumerate() {
+        let m = &a.metrics;
+        assert!(
+            a.position.is_finite() && a.heading.is_finite() && a.goal.is_finite(),
+            "step {step} agent {i}: position {:?} heading {} goal {:?}",
+            a.position,
+            a.heading,
+            a.goal
+        );
+        assert!(
+            a.position.abs().max_element() <= half,
+            "step {step} agent {i} left the square: {:?}",
+            a.position
+        );
+        assert!(
+            m.path_length_m.is_finite() && m.skate_sum_m.is_finite() && !m.min_clearance_m.is_nan(),
+            "step {step} agent {i}: metrics {m:?}"
+        );
+        let command = a.command();
+        assert!(
+            command.turn_deg.is_finite() && command.speed_mps.is_finite(),
+            "step {step} agent {i}: {command:?}"
+        );
+        let mut hips = Vec3::ZERO;
+        assert!(world.pose(i, &mut hips, rotations));
+        // The hips stay over the root (x left, z forward) at a standing or walking height.
+        assert!(
+            hips.is_finite() && hips.x.abs() < 0.5 && hips.z.abs() < 0.5 && hips.y > 0.4 && hips.y < 1.4,
+            "step {step} agent {i}: hips {hips} in the root frame"
+        );
+        for (j, q) in rotations.iter().enumerate() {
+            assert!(
+                q.is_finite() && (q.length() - 1.0).abs() < 1e-4,
+                "step {step} agent {i} joint {j}: rotation {q} of length {}",
+                q.length()
+            );
+        }
+    }
+}
+
+#[test]
+#[ignore = "a million agent-steps: run in release by scripts/test.sh (--release -- --ignored)"]
+fn a_million_agent_steps_stay_finite_attached_and_flat_in_memory() {
+    let character = default_character();
+    let config = CrowdBenchConfig {
+        agents: AGENTS,
+        obstacles: 20,
+        seed: 2026,
+        measure_feet: true,
+    };
+    let mut bench = CrowdBench::new(Arc::clone(&character), &FuzzyPlanner::default(), config).expect("crowd");
+    let mut rotations = vec![Quat::IDENTITY; character.joint_count()];
+    let mut region = None;
+    let mut agent_steps = 0u64;
+    for step in 1..=STEPS {
+        agent_steps += bench.step() as u64;
+        if step == WARM_UP_STEPS {
+            region = Some(Region::new(GLOBAL));
+        }
+        if step % CHECK_EVERY == 0 {
+            check(&bench, &mut rotations, step);
+        }
+    }
+    let stats = region.expect("warm-up ended").change();
+    let growth = stats.bytes_allocated as isize - stats.bytes_deallocated as isize + stats.bytes_reallocated;
+    assert!(
+        growth <= MAX_GROWTH_BYTES,
+        "the heap grew by {growth} bytes over {} steps after the warm-up: {stats:?}",
+        STEPS - WARM_UP_STEPS
+    );
+    assert!(agent_steps >= 990_000, "{agent_steps} walking agent-steps");
+    // Goals keep changing: many are reached (or given up) and new ones drawn.
+    assert!(
+        bench.goals_reached() + bench.collisions() > 100,
+        "reached {}, collisions {}",
+        bench.goals_reached(),
+        bench.collisions()
+    );
+    eprintln!(
+        "soak: {agent_steps} walking agent-steps, {} goals reached, {} collisions, heap growth {growth} bytes ({} allocations after the warm-up)",
+        bench.goals_reached(),
+        bench.collisions(),
+        stats.allocations
+    );
+}
