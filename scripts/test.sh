@@ -24,6 +24,9 @@ cargo clippy --manifest-path rust-core/Cargo.toml --workspace --all-targets -- -
 step "cargo test (native)"
 keep cargo-native cargo test --manifest-path rust-core/Cargo.toml --workspace
 
+step "soak: a million agent-steps of the crowd simulation (release; ignored in the debug run above)"
+keep cargo-soak cargo test --manifest-path rust-core/Cargo.toml --release -p stride-core --test crowd_soak -- --ignored
+
 step "wasm-pack test --headless --chrome (the core's tests as WebAssembly in Chromium)"
 # webdriver.json passes --no-sandbox etc. to Chromium (root in CI has no sandbox).
 for crate in core wasm; do

@@ -213,17 +213,17 @@ impl Term {
             }
             TermKind::Gaussian => {
                 let (mean, sd) = (at(0), at(1));
-                h * (-(x - mean) * (x - mean) / (2.0 * sd * sd)).exp()
+                h * libm::exp(-(x - mean) * (x - mean) / (2.0 * sd * sd))
             }
             TermKind::GaussianProduct => {
                 let (mean_a, sd_a, mean_b, sd_b) = (at(0), at(1), at(2), at(3));
                 let a = if x < mean_a {
-                    (-(x - mean_a) * (x - mean_a) / (2.0 * sd_a * sd_a)).exp()
+                    libm::exp(-(x - mean_a) * (x - mean_a) / (2.0 * sd_a * sd_a))
                 } else {
                     1.0
                 };
                 let b = if x > mean_b {
-                    (-(x - mean_b) * (x - mean_b) / (2.0 * sd_b * sd_b)).exp()
+                    libm::exp(-(x - mean_b) * (x - mean_b) / (2.0 * sd_b * sd_b))
                 } else {
                     1.0
                 };
@@ -231,11 +231,11 @@ impl Term {
             }
             TermKind::Bell => {
                 let (center, width, slope) = (at(0), at(1), at(2));
-                h / (1.0 + ((x - center) / width).abs().powf(2.0 * slope))
+                h / (1.0 + libm::pow(((x - center) / width).abs(), 2.0 * slope))
             }
             TermKind::Sigmoid => {
                 let (inflection, slope) = (at(0), at(1));
-                h / (1.0 + (-slope * (x - inflection)).exp())
+                h / (1.0 + libm::exp(-slope * (x - inflection)))
             }
             TermKind::SShape => h * s_shape(x, at(0), at(1)),
             TermKind::ZShape => h * z_shape(x, at(0), at(1)),

@@ -25,12 +25,12 @@ pub fn bearing_deg(origin: DVec2, heading_deg: f64, target: DVec2) -> f64 {
     if d.length_squared() == 0.0 {
         return 0.0;
     }
-    wrap_deg(d.y.atan2(d.x).to_degrees() - heading_deg)
+    wrap_deg(libm::atan2(d.y, d.x).to_degrees() - heading_deg)
 }
 
 /// Unit vector of a heading in degrees.
 pub fn heading_vector(heading_deg: f64) -> DVec2 {
-    let (s, c) = heading_deg.to_radians().sin_cos();
+    let (s, c) = libm::sincos(heading_deg.to_radians());
     DVec2::new(c, s)
 }
 

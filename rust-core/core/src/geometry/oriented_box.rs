@@ -16,7 +16,7 @@ pub struct OrientedBox {
 impl OrientedBox {
     /// `size` is the full extent along the box's x and y axes, `rotation_deg` counter-clockwise.
     pub fn new(center: DVec2, size: DVec2, rotation_deg: f64) -> OrientedBox {
-        let (s, c) = rotation_deg.to_radians().sin_cos();
+        let (s, c) = libm::sincos(rotation_deg.to_radians());
         OrientedBox {
             center,
             half_extents: size * 0.5,

@@ -133,11 +133,7 @@ pub fn perceive_into(
     let mut goal_free = goal_reach;
     let forward = heading_vector(viewer.heading_deg);
     // |bearing| <= half angle  <=>  cos(bearing) >= cos(half angle): no atan2 per obstacle.
-    let sector_cos = settings
-        .sector_half_angle_deg
-        .clamp(0.0, 180.0)
-        .to_radians()
-        .cos();
+    let sector_cos = libm::cos(settings.sector_half_angle_deg.clamp(0.0, 180.0).to_radians());
     let in_sector = |point: DVec2| {
         let d = point - p;
         let len = d.length();

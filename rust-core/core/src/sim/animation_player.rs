@@ -5,7 +5,7 @@
 
 use glam::{Quat, Vec3};
 
-use super::clip_track::{nlerp, ClipTrack, RootDelta};
+use super::clip_track::{nlerp, sample_rotation, ClipTrack, RootDelta};
 use crate::motion::database::MotionDb;
 
 /// One interval being played: which, and how far into it (seconds since its start).
@@ -138,7 +138,7 @@ impl AnimationPlayer {
         let t = clip_time(it.start, out.time, f64::from(clip.duration()));
         let count = rotations.len();
         for j in joints.take_while(|&j| j < count).filter(|&j| j >= 1) {
-            rotations[j] = nlerp(clip.sample_rotation(t, j), rotations[j], w);
+            rotations[j] = nlerp(sample_rotation(clip, t, j), rotations[j], w);
         }
         let (old_offset, old_hips) = tracks[it.clip].hips_at(t);
         if let Some(r) = rotations.first_mut() {
@@ -182,7 +182,7 @@ fn sample_pose(
     let t = clip_time(it.start, p.time, f64::from(clip.duration()));
     let count = rotations.len().min(clip.joint_count);
     for j in joints.take_while(|&j| j < count).filter(|&j| j >= 1) {
-        rotations[j] = clip.sample_rotation(t, j);
+        rotations[j] = sample_rotation(clip, t, j);
     }
     tracks[it.clip].hips_at(t)
 }

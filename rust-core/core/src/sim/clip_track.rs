@@ -124,7 +124,7 @@ impl ClipTrack {
         let (g1, h1) = self.root_at(t1);
         let (dx, dz) = (g1[0] - g0[0], g1[1] - g0[1]);
         // Facing at heading h is (sin h, cos h) in (x, z); the left of it is (cos h, -sin h).
-        let (sin, cos) = h0.sin_cos();
+        let (sin, cos) = libm::sincos(h0);
         RootDelta {
             forward: dx * sin + dz * cos,
             left: dx * cos - dz * sin,
@@ -158,5 +158,122 @@ pub fn nlerp(a: Quat, b: Quat, t: f32) -> Quat {
         q / len
     } else {
         a
+    }
+}
+
+/// A clip's local rotation of `joint` at clip time `t`: [`Clip::sample_rotation`]'s frames and
+/// blend factor, interpolated with [`slerp`] (the simulation's poses, for drawing and for the
+/// feet's forward kinematics).
+pub fn sample_rotation(clip: &crate::motion::clip::Clip, t: f64, joint: usize) -> Quat {
+    let (a, b, s) = clip.frame_at(t);
+    slerp(clip.rotation(a, joint), clip.rotation(b, joint), s)
+}
+
+/// Spherical linear interpolation along the shorter arc, normalized, in plain scalar `f32`
+/// arithmetic. glam's `Quat::slerp` takes the sine from SSE2 code natively but from `libm`'s
+/// `sinf` in WebAssembly: slower there (three library calls per joint) and not the same bits
+/// as natively. Here the arc cosine is glam's DirectXMath polynomial and the sines a Taylor
+/// polynomial, both only additions, multiplications and one square root, which IEEE 754 rounds
+/// the same on every target (Rust never fuses them), so poses agree to the bit natively and in
+/// the browser.
+pub fn slerp(a: Quat, b: Quat, s: f32) -> Quat {
+    let [ax, ay, az, aw] = a.to_array();
+    let [mut bx, mut by, mut bz, mut bw] = b.to_array();
+    let mut dot = ax * bx + ay * by + az * bz + aw * bw;
+    // q and -q are the same rotation: take the end in the start's hemisphere.
+    if dot < 0.0 {
+        (bx, by, bz, bw, dot) = (-bx, -by, -bz, -bw, -dot);
+    }
+    // Nearly equal rotations: sin(theta) would be ~0, and the linear blend is exact enough.
+    let (wa, wb) = if dot > 1.0 - f32::EPSILON {
+        (1.0 - s, s)
+    } else {
+        let theta = acos_approx(dot);
+        let inv = 1.0 / sin_approx(theta);
+        (sin_approx((1.0 - s) * theta) * inv, sin_approx(s * theta) * inv)
+    };
+    let (x, y, z, w) = (
+        ax * wa + bx * wb,
+        ay * wa + by * wb,
+        az * wa + bz * wb,
+        aw * wa + bw * wb,
+    );
+    let len = (x * x + y * y + z * z + w * w).sqrt();
+    if len > 1e-6 {
+        Quat::from_xyzw(x / len, y / len, z / len, w / len)
+    } else {
+        a
+    }
+}
+
+/// `acos(x)` for `x` in [0, 1] (DirectXMath's `XMScalarAcos` 7th-degree minimax polynomial,
+/// as glam uses; absolute error below 1e-6 rad).
+fn acos_approx(x: f32) -> f32 {
+    let x = x.clamp(0.0, 1.0);
+    let root = (1.0 - x).sqrt();
+    #[allow(clippy::approx_constant)]
+    let p = ((((((-0.001_262_491_1 * x + 0.006_670_09) * x - 0.017_088_126) * x + 0.030_891_88) * x
+        - 0.050_174_303)
+        * x
+        + 0.088_978_99)
+        * x
+        - 0.214_598_8)
+        * x
+        + 1.570_796_3;
+    p * root
+}
+
+/// `sin(x)` for `x` in [0, pi/2]: the Taylor series to x^11 (truncation error below 6e-8 there,
+/// under an `f32`'s rounding), evaluated in x^2 by Horner's rule.
+fn sin_approx(x: f32) -> f32 {
+    const C3: f32 = -1.0 / 6.0;
+    const C5: f32 = 1.0 / 120.0;
+    const C7: f32 = -1.0 / 5040.0;
+    const C9: f32 = 1.0 / 362_880.0;
+    const C11: f32 = -1.0 / 39_916_800.0;
+    let x2 = x * x;
+    x * (1.0 + x2 * (C3 + x2 * (C5 + x2 * (C7 + x2 * (C9 + x2 * C11)))))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::rng::Rng;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn random_rotation(rng: &mut Rng) -> Quat {
+        let axis = Vec3::new(
+            rng.range(-1.0, 1.0) as f32,
+            rng.range(-1.0, 1.0) as f32,
+            rng.range(-1.0, 1.0) as f32,
+        );
+        Quat::from_axis_angle(axis.normalize_or(Vec3::Y), rng.range(-3.2, 3.2) as f32)
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn scalar_slerp_matches_glam_and_keeps_unit_length() {
+        let mut rng = Rng::new(17);
+        for k in 0..5000 {
+            let a = random_rotation(&mut rng);
+            // Near pairs (adjacent frames) and far pairs, both hemispheres.
+            let b = if k % 2 == 0 {
+                (a * Quat::from_rotation_x(rng.range(-0.3, 0.3) as f32)).normalize()
+            } else {
+                random_rotation(&mut rng)
+            };
+            let b = if k % 3 == 0 { -b } else { b };
+            let s = rng.next_f64() as f32;
+            let ours = slerp(a, b, s);
+            let glam = a.slerp(b, s).normalize();
+            assert!((ours.length() - 1.0).abs() < 1e-6, "{ours}");
+            // Same rotation (q and -q alike) within a few f32 roundings.
+            assert!(ours.dot(glam).abs() > 1.0 - 1e-6, "{a} {b} {s}: {ours} vs {glam}");
+        }
+        assert_eq!(slerp(Quat::IDENTITY, Quat::IDENTITY, 0.3), Quat::IDENTITY);
+        let quarter = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
+        let half = slerp(Quat::IDENTITY, quarter, 0.5);
+        assert!(half.angle_between(Quat::from_rotation_y(std::f32::consts::FRAC_PI_4)) < 1e-5);
     }
 }

@@ -25,6 +25,7 @@ use crate::policy::lookup::PolicyLookup;
 use wasm_bindgen_test::wasm_bindgen_test;
 
 const GOLDEN: &str = include_str!("golden/trajectories.json");
+#[cfg(not(target_family = "wasm"))]
 const GOLDEN_PATH: &str = "src/sim/golden/trajectories.json";
 const BLESS: &str =
     "STRIDE_BLESS=1 cargo test --manifest-path rust-core/Cargo.toml -p stride-core --lib trajectory_golden";

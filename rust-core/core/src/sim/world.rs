@@ -442,7 +442,7 @@ impl World {
         // 1. Play: root motion from the blended intervals.
         let agent = &mut self.agents[i];
         let played = agent.player.step(db, &character.tracks, dt);
-        let (sin, cos) = agent.heading.sin_cos();
+        let (sin, cos) = libm::sincos(agent.heading);
         let forward = DVec2::new(cos, sin);
         let left = DVec2::new(-sin, cos);
         let moved = forward * played.root.forward + left * played.root.left;
@@ -556,7 +556,7 @@ impl World {
                 &mut self.pose_buffer,
             );
             let feet_local = character.feet_in_root_frame(offset, &self.pose_buffer);
-            let (sin, cos) = agent.heading.sin_cos();
+            let (sin, cos) = libm::sincos(agent.heading);
             let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
             let feet = feet_local.map(|f| agent.position + forward * f64::from(f.z) + left * f64::from(f.x));
             let contacts = agent.player.contacts(db, &character.tracks);
@@ -723,7 +723,7 @@ const MIN_COMMAND_SPEED_MPS: f64 = 0.8;
 /// circle the goal for ever. The circle through the agent, tangent to its heading, through the
 /// goal has radius `d / (2 sin|angle|)`; walking it needs `speed <= max turn rate * radius`.
 fn reachable_speed(speed: f64, perception: &Perception, max_turn_rate: f64) -> f64 {
-    let sin = perception.goal_angle_deg.to_radians().sin().abs();
+    let sin = libm::sin(perception.goal_angle_deg.to_radians()).abs();
     if !(speed.is_finite() && max_turn_rate > 0.0) || sin < 1e-6 {
         return speed;
     }
