@@ -446,22 +446,22 @@ mod tests {
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn a_small_crowd_walks_reaches_goals_and_gets_new_ones() {
         let config = CrowdBenchConfig {
-            agents: 12,
+            agents: 8,
             obstacles: 10,
             seed: 3,
             measure_feet: true,
         };
         let mut bench = CrowdBench::new(default_character(), &FuzzyPlanner::default(), config).unwrap();
-        assert_eq!(bench.world().agents().len(), 12);
+        assert_eq!(bench.world().agents().len(), 8);
         assert_eq!(bench.world().obstacles().len(), 10);
         let mut ticks = 0.0;
-        let report = bench.run(1500, &mut || {
+        let report = bench.run(1200, &mut || {
             ticks += 1.0;
             ticks
         });
         assert_eq!(report.wall_s, 1.0, "one tick of the fake clock");
-        assert_eq!(report.steps, 1500);
-        assert!(report.decisions > 12 * 10, "{report:?}");
+        assert_eq!(report.steps, 1200);
+        assert!(report.decisions > 8 * 10, "{report:?}");
         // The walk's success rate is not this test's business: only that every ending
         // (reached, stuck, collided) is followed by a new walk, which the next line checks.
         assert!(
@@ -470,10 +470,10 @@ mod tests {
         );
         assert_eq!(
             report.walking_agent_steps,
-            12 * 1500,
+            8 * 1200,
             "every agent walks every step"
         );
-        crate::assert_approx!(report.ns_per_agent_step, 1e9 / (12.0 * 1500.0), 1e-6);
+        crate::assert_approx!(report.ns_per_agent_step, 1e9 / (8.0 * 1200.0), 1e-6);
         for a in bench.world().agents() {
             assert!(a.position.is_finite() && a.position.abs().max_element() < bench.side_m());
             assert!(a.outcome().is_none());

@@ -29,8 +29,13 @@ const GOLDEN: &str = include_str!("golden/trajectories.json");
 const GOLDEN_PATH: &str = "src/sim/golden/trajectories.json";
 const BLESS: &str =
     "STRIDE_BLESS=1 cargo test --manifest-path rust-core/Cargo.toml -p stride-core --lib trajectory_golden";
-/// The agreement asked between targets and with the reference, m (and degrees for headings).
+/// The agreement asked between targets and with the reference, m.
 const TOLERANCE: f64 = 1e-6;
+/// The same for headings, degrees. The motion database's clip headings come from `f32`
+/// `atan2` (`motion::heading::yaw_of`), which is the C library's natively and Rust's `libm` in
+/// WebAssembly: they can differ in the last bit, which shows as about 1e-6 deg of heading
+/// after a few seconds' walk (and far less than 1e-6 m of position).
+const HEADING_TOLERANCE_DEG: f64 = 1e-4;
 
 fn default_character() -> Arc<Character> {
     let glb = include_bytes!("../../../../public/models/character.glb");
@@ -46,7 +51,9 @@ fn simulate() -> Vec<(String, Vec<[f64; 5]>)> {
     let character = default_character();
     let mut out = Vec::new();
 
-    // One agent through the preset semi-cluttered layout, to its end (or 40 s).
+    // One agent through the preset semi-cluttered layout, to its end or for 15 s. (Kept short:
+    // a debug WebAssembly test that runs for tens of seconds blocks the page past the test
+    // runner's webdriver timeout.)
     let scene = Scene::from_json(include_str!("../../../../public/scenes/semi-cluttered.json"))
         .expect("preset scene");
     let settings = SimSettings {
@@ -56,7 +63,7 @@ fn simulate() -> Vec<(String, Vec<[f64; 5]>)> {
     let mut world =
         World::new(scene, Arc::clone(&character), &FuzzyPlanner::default(), settings).expect("world");
     let mut rows = Vec::new();
-    for step in 0..2400u32 {
+    for step in 0..900u32 {
         if world.finished() {
             break;
         }
@@ -76,14 +83,14 @@ fn simulate() -> Vec<(String, Vec<[f64; 5]>)> {
 
     // A small crowd of the benchmark: agents in each other's way, new goals, respawns.
     let config = CrowdBenchConfig {
-        agents: 6,
+        agents: 4,
         obstacles: 8,
         seed: 11,
         measure_feet: true,
     };
     let mut bench = CrowdBench::new(character, &FuzzyPlanner::default(), config).expect("crowd");
     let mut rows = Vec::new();
-    for step in 0..900u32 {
+    for step in 0..600u32 {
         bench.step();
         if step % 60 == 59 {
             for (k, a) in bench.world().agents().iter().enumerate() {
@@ -97,7 +104,7 @@ fn simulate() -> Vec<(String, Vec<[f64; 5]>)> {
             }
         }
     }
-    out.push(("crowd bench, 6 agents, 8 obstacles, seed 11".to_string(), rows));
+    out.push(("crowd bench, 4 agents, 8 obstacles, seed 11".to_string(), rows));
     out
 }
 
@@ -179,7 +186,7 @@ fn trajectory_golden_native_and_wasm_walk_as_the_reference() {
             let off = (row[2] - want[2]).hypot(row[3] - want[3]);
             let heading = (row[4] - want[4]).abs();
             assert!(
-                off <= TOLERANCE && heading <= TOLERANCE,
+                off <= TOLERANCE && heading <= HEADING_TOLERANCE_DEG,
                 "{name}: step {} agent {}: at ({}, {}) heading {} deg, the reference says ({}, {}) {} deg \
                  ({off:e} m off). If the walk was meant to change, regenerate: {BLESS}",
                 row[0],
