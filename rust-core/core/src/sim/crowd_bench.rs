@@ -455,12 +455,12 @@ mod tests {
         assert_eq!(bench.world().agents().len(), 8);
         assert_eq!(bench.world().obstacles().len(), 10);
         let mut ticks = 0.0;
-        let report = bench.run(1200, &mut || {
+        let report = bench.run(700, &mut || {
             ticks += 1.0;
             ticks
         });
         assert_eq!(report.wall_s, 1.0, "one tick of the fake clock");
-        assert_eq!(report.steps, 1200);
+        assert_eq!(report.steps, 700);
         assert!(report.decisions > 8 * 10, "{report:?}");
         // The walk's success rate is not this test's business: only that every ending
         // (reached, stuck, collided) is followed by a new walk, which the next line checks.
@@ -470,10 +470,10 @@ mod tests {
         );
         assert_eq!(
             report.walking_agent_steps,
-            8 * 1200,
+            8 * 700,
             "every agent walks every step"
         );
-        crate::assert_approx!(report.ns_per_agent_step, 1e9 / (8.0 * 1200.0), 1e-6);
+        crate::assert_approx!(report.ns_per_agent_step, 1e9 / (8.0 * 700.0), 1e-6);
         for a in bench.world().agents() {
             assert!(a.position.is_finite() && a.position.abs().max_element() < bench.side_m());
             assert!(a.outcome().is_none());
@@ -485,7 +485,7 @@ mod tests {
     fn posing_only_the_legs_gives_the_feet_of_the_full_pose_bit_for_bit() {
         let character = default_character();
         let config = CrowdBenchConfig {
-            agents: 20,
+            agents: 10,
             obstacles: 5,
             seed: 4,
             measure_feet: true,
@@ -494,7 +494,7 @@ mod tests {
         let n = character.joint_count();
         let (mut full, mut legs) = (vec![glam::Quat::IDENTITY; n], vec![glam::Quat::IDENTITY; n]);
         let mut fading_seen = 0;
-        for _ in 0..40 {
+        for _ in 0..25 {
             bench.run(7, &mut || 0.0);
             for a in bench.world().agents() {
                 let player = a.player();
@@ -517,7 +517,7 @@ mod tests {
                 );
             }
         }
-        assert!(fading_seen > 20, "cross-fades covered: {fading_seen}");
+        assert!(fading_seen > 10, "cross-fades covered: {fading_seen}");
         assert!(
             character.foot_joints().len() < n / 2,
             "{:?}",

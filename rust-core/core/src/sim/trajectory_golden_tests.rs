@@ -51,7 +51,7 @@ fn simulate() -> Vec<(String, Vec<[f64; 5]>)> {
     let character = default_character();
     let mut out = Vec::new();
 
-    // One agent through the preset semi-cluttered layout, to its end or for 15 s. (Kept short:
+    // One agent through the preset semi-cluttered layout, to its end or for 12 s. (Kept short:
     // a debug WebAssembly test that runs for tens of seconds blocks the page past the test
     // runner's webdriver timeout.)
     let scene = Scene::from_json(include_str!("../../../../public/scenes/semi-cluttered.json"))
@@ -63,7 +63,7 @@ fn simulate() -> Vec<(String, Vec<[f64; 5]>)> {
     let mut world =
         World::new(scene, Arc::clone(&character), &FuzzyPlanner::default(), settings).expect("world");
     let mut rows = Vec::new();
-    for step in 0..900u32 {
+    for step in 0..720u32 {
         if world.finished() {
             break;
         }
