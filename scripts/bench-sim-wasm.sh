@@ -2,7 +2,8 @@
 # The crowd benchmark natively and as WebAssembly in Chromium on the same scene, one after the
 # other in one run (`npm run bench:sim-wasm`): `stride bench sim` (release), then
 # tests/browser/sim-bench.test.ts on the release WebAssembly build; prints both medians, the
-# ratio, and whether both walked the same (the state hashes of the last round).
+# ratio, and whether both walked the same (the state hashes of the last round: they differ in a
+# large crowd, see docs/benchmarks.md). Wall times on a shared machine: run it several times.
 # Settings: AGENTS=1000 OBSTACLES=50 STEPS=300 ROUNDS=3 SEED=1 WARMUP=60.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,7 +27,8 @@ for (const n of native) {
   const w = wasm.find((x) => x.measure_feet === n.measure_feet);
   const feet = n.measure_feet ? 'on ' : 'off';
   if (!w) { console.log(`feet ${feet}: no WebAssembly figure`); process.exitCode = 1; continue; }
-  console.log(`${n.agents} agents, ${n.obstacles} obstacles, foot-skate ${feet}: native ${n.ns_per_agent_step.toFixed(0)} ns, ` +
+  const cpu = n.cpu_ns_per_agent_step == null ? '' : ` (CPU time ${n.cpu_ns_per_agent_step.toFixed(0)} ns)`;
+  console.log(`${n.agents} agents, ${n.obstacles} obstacles, foot-skate ${feet}: native ${n.ns_per_agent_step.toFixed(0)} ns${cpu}, ` +
     `wasm in Chromium ${w.ns_per_agent_step.toFixed(0)} ns per agent-step (medians of ${n.rounds} rounds x ${n.steps} steps): ` +
     `wasm / native ${(w.ns_per_agent_step / n.ns_per_agent_step).toFixed(2)}x; ` +
     `same walk: ${n.state_hash === w.state_hash ? 'yes' : `NO (native ${n.state_hash}, wasm ${w.state_hash})`}`);
