@@ -6,6 +6,7 @@ mod crowd_bench;
 mod fuzzy;
 mod motion;
 mod policy;
+mod pure_rl;
 mod simulation;
 mod world;
 
@@ -13,6 +14,7 @@ pub use crowd_bench::RawCrowdBench;
 pub use fuzzy::RawEngine;
 pub use motion::RawMotionDb;
 pub use policy::{RawPolicy, RawTrainer};
+pub use pure_rl::{train_pure_rl, RawPureRlPlanner};
 pub use simulation::{generate_scene, RawCharacter, RawSimulation};
 pub use world::RawWorld;
 
