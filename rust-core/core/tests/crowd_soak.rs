@@ -115,9 +115,9 @@ fn a_million_agent_steps_stay_finite_attached_and_flat_in_memory() {
             check(&bench, &mut rotations, step);
         }
     }
-    let net = |stats: stats_alloc::Stats| {
-        stats.bytes_allocated as isize - stats.bytes_deallocated as isize + stats.bytes_reallocated
-    };
+    // stats_alloc counts a reallocation's growth in `bytes_allocated` (and a shrink in
+    // `bytes_deallocated`) already: the difference is the net change of live heap bytes.
+    let net = |stats: stats_alloc::Stats| stats.bytes_allocated as isize - stats.bytes_deallocated as isize;
     let late_stats = late.expect("half-way").change();
     let stats = region.expect("warm-up ended").change();
     let (growth, late_growth) = (net(stats), net(late_stats));
