@@ -4,6 +4,7 @@ pub mod agent_grid;
 pub mod animation_player;
 pub mod character;
 pub mod clip_track;
+pub mod crowd_bench;
 pub mod experiment;
 pub mod lookahead;
 pub mod outcome;
@@ -13,3 +14,6 @@ pub mod route;
 pub mod scene;
 pub mod scene_gen;
 pub mod world;
+
+#[cfg(test)]
+mod trajectory_golden_tests;

@@ -180,6 +180,11 @@ pub struct World {
     agents: Vec<Agent>,
     agent_grid: AgentGrid,
     positions: Vec<DVec2>,
+    /// Every agent's position and whether it has reached its goal, kept equal to `agents`
+    /// (refreshed after each agent's step and on every goal change): the neighbour queries of
+    /// a crowd read these 24 bytes per agent instead of touching each large `Agent`, which
+    /// made them cache-bound with a thousand agents.
+    crowd_view: Vec<(DVec2, bool)>,
     time: f64,
     steps: u64,
     pose_buffer: Vec<Quat>,
@@ -273,12 +278,14 @@ impl World {
             agents,
             agent_grid: AgentGrid::default(),
             positions: Vec::new(),
+            crowd_view: Vec::new(),
             time: 0.0,
             steps: 0,
             pose_buffer,
             near_buffer: Vec::new(),
             pure_rl: None,
         };
+        world.crowd_view = (0..world.agents.len()).map(|i| world.crowd_entry(i)).collect();
         for i in 0..world.agents.len() {
             world.plan_route(i);
         }
@@ -333,8 +340,33 @@ impl World {
             if i == 0 {
                 self.scene.goal = goal;
             }
+            self.crowd_view[i] = self.crowd_entry(i);
             self.plan_route(i);
         }
+    }
+
+    fn crowd_entry(&self, i: usize) -> (DVec2, bool) {
+        let a = &self.agents[i];
+        (a.position, a.outcome == Some(Outcome::Reached))
+    }
+
+    /// Puts agent `i` down afresh at `position` facing `heading_deg` with a new goal, whatever
+    /// its outcome (the crowd benchmark's way to keep a collided agent walking): it restarts
+    /// its walk from the start interval, keeping its metrics. Non-finite input is ignored.
+    pub fn respawn(&mut self, i: usize, position: [f64; 2], heading_deg: f64, goal: [f64; 2]) {
+        let finite = position.iter().chain(goal.iter()).all(|v| v.is_finite()) && heading_deg.is_finite();
+        let (Some(a), true) = (self.agents.get_mut(i), finite) else {
+            return;
+        };
+        a.position = DVec2::from(position);
+        a.heading = wrap_pi(heading_deg.to_radians());
+        a.player = AnimationPlayer::new(self.character.start_interval(), self.character.db.transition_time);
+        a.planner.reset();
+        a.outcome = None;
+        a.feet = None;
+        a.last_decision = None;
+        a.command = Command::default();
+        self.set_goal(i, goal);
     }
 
     /// Agent `i`'s route to its goal, planned anew from where it stands.
@@ -441,6 +473,7 @@ impl World {
         );
         for i in 0..self.agents.len() {
             self.step_agent(i, dt);
+            self.crowd_view[i] = self.crowd_entry(i);
         }
         self.time += dt;
         self.steps += 1;
@@ -479,7 +512,7 @@ impl World {
         // 1. Play: root motion from the blended intervals.
         let agent = &mut self.agents[i];
         let played = agent.player.step(db, &character.tracks, dt);
-        let (sin, cos) = agent.heading.sin_cos();
+        let (sin, cos) = libm::sincos(agent.heading);
         let forward = DVec2::new(cos, sin);
         let left = DVec2::new(-sin, cos);
         let moved = forward * played.root.forward + left * played.root.left;
@@ -588,9 +621,16 @@ impl World {
 
         // 4. Feet: how far a planted foot slid this step.
         if settings.measure_feet {
-            let offset = agent.player.pose(db, &character.tracks, &mut self.pose_buffer);
+            // Only the leg chains are posed: the feet need nothing else (same rotations as a
+            // full pose, a third of the joints).
+            let offset = agent.player.pose_joints(
+                db,
+                &character.tracks,
+                character.foot_joints(),
+                &mut self.pose_buffer,
+            );
             let feet_local = character.feet_in_root_frame(offset, &self.pose_buffer);
-            let (sin, cos) = agent.heading.sin_cos();
+            let (sin, cos) = libm::sincos(agent.heading);
             let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
             let feet = feet_local.map(|f| agent.position + forward * f64::from(f.z) + left * f64::from(f.x));
             let contacts = agent.player.contacts(db, &character.tracks);
@@ -732,11 +772,12 @@ impl World {
         }
         self.near_buffer = near;
         if self.agents.len() > 1 {
-            let agents = &self.agents;
+            let crowd = &self.crowd_view;
             self.agent_grid
                 .for_each_near(p, CLEARANCE_RANGE_M + 2.0 * radius, |j| {
-                    if j != i && agents[j].outcome != Some(Outcome::Reached) {
-                        best = best.min((agents[j].position - p).length() - 2.0 * radius);
+                    let (position, reached) = crowd[j];
+                    if j != i && !reached {
+                        best = best.min((position - p).length() - 2.0 * radius);
                     }
                 });
         }
@@ -784,13 +825,13 @@ impl World {
         if self.agents.len() > 1 {
             let radius = settings.agent_radius;
             let reach = agent_reach(settings.sensing_range);
-            let agents = &self.agents;
+            let crowd = &self.crowd_view;
             let base = self.obstacles.len();
             self.agent_grid.for_each_near(viewer.position, reach, |j| {
-                if j == i || agents[j].outcome == Some(Outcome::Reached) {
+                let (other, reached) = crowd[j];
+                if j == i || reached {
                     return;
                 }
-                let other = agents[j].position;
                 let to = other - viewer.position;
                 let centre_distance = to.length();
                 if centre_distance > reach + radius || centre_distance <= 1e-9 {
@@ -861,7 +902,7 @@ const MIN_COMMAND_SPEED_MPS: f64 = 0.8;
 /// circle the goal for ever. The circle through the agent, tangent to its heading, through the
 /// goal has radius `d / (2 sin|angle|)`; walking it needs `speed <= max turn rate * radius`.
 fn reachable_speed(speed: f64, perception: &Perception, max_turn_rate: f64) -> f64 {
-    let sin = perception.goal_angle_deg.to_radians().sin().abs();
+    let sin = libm::sin(perception.goal_angle_deg.to_radians()).abs();
     if !(speed.is_finite() && max_turn_rate > 0.0) || sin < 1e-6 {
         return speed;
     }
