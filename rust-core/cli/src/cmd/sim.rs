@@ -17,7 +17,7 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
   --planner pure-rl       the paper's baseline: a planner from `stride train-pure-rl` (--pure-rl),
                           or one trained now on --train-density (default sparse, a few seconds)
   --lookahead N           intervals the animation controller looks ahead (0: the paper's as is; 3)
-  --distance-scale F      the fuzzy planner reads obstacle distances divided by F (2.5)
+  --distance-scale F      the fuzzy planner reads obstacle distances ahead divided by F (3.0)
   --planning-margin M     metres added to the agent's radius in what the planner perceives (0)
   --guidance G            the goal-seeking layer aims at the goal (direct, the paper) or at the next
                           corner of the shortest route to it (route)";

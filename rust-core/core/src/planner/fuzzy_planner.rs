@@ -219,7 +219,11 @@ impl FuzzyPlanner {
         self.engine.set_input(self.goal_angle, goal_angle);
         let scale = self.config.obstacle_distance_scale;
         let scaled = if scale.is_finite() && scale > 0.0 {
-            distance / scale
+            // Only what lies ahead is closed in on: the stretch fades with the cosine of the
+            // bearing (the closing speed), so an obstacle abeam is read at its true distance
+            // and does not push the agent away from a gap it is walking through.
+            let ahead = libm::cos(bearing.to_radians()).max(0.0);
+            distance / (1.0 + (scale - 1.0) * ahead)
         } else {
             distance
         };

@@ -69,7 +69,7 @@ impl Default for SimSettings {
             measure_feet: true,
             trajectory_every: 6,
             planning_margin_m: 0.0,
-            obstacle_distance_scale: 2.5,
+            obstacle_distance_scale: 3.0,
             guidance: Guidance::Direct,
             lookahead_depth: 3,
             lookahead_margins: super::lookahead::Margins {
@@ -990,10 +990,10 @@ mod tests {
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn the_look_ahead_turns_a_collision_into_a_walk_to_the_goal() {
-        // Semi-cluttered layout 1: without looking ahead the character walks into an
-        // obstacle; with it, the same planner and policy reach the goal.
+        // Sparse layout 7: without looking ahead the character walks into an obstacle; with it,
+        // the same planner and policy reach the goal.
         let character = default_character();
-        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::SemiCluttered, 1);
+        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Sparse, 7);
         let run = |depth: u32| {
             let settings = SimSettings {
                 lookahead_depth: depth,
