@@ -43,7 +43,8 @@ pub struct PlannerConfig {
     /// a time would swing between them, so the wall follower takes over at once.
     pub boxed_in_clearance: f64,
     pub boxed_in_spread_deg: f64,
-    /// The engine reads the obstacle's clearance divided by this. The FLL's distance sets are
+    /// The engine reads the clearance of an obstacle straight ahead divided by this (less
+    /// towards the side, not at all abeam: see `plan`). The FLL's distance sets are
     /// metres for the agent they were shaped on (one that turns at 180 deg/s and stops at
     /// once); an agent that turns slower must start avoiding farther off, which stretching
     /// the sets by this factor does without a second FLL file.
