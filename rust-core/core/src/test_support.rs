@@ -17,6 +17,19 @@ pub fn shared_dir() -> Option<std::path::PathBuf> {
     }
 }
 
+/// The shipped character, database and policy, built into the test binary so that tests
+/// using it run as WebAssembly too.
+#[allow(dead_code)]
+pub fn default_character() -> std::sync::Arc<crate::sim::character::Character> {
+    let glb = include_bytes!("../../../public/models/character.glb");
+    let db_json = include_str!("../../../public/motion/default-db.json");
+    let policy_json = include_str!("../../../public/policies/default-policy.json");
+    let db = crate::motion::database::MotionDb::load(db_json, glb).expect("default database loads");
+    let policy =
+        crate::policy::lookup::PolicyLookup::from_json(policy_json, &db).expect("default policy loads");
+    std::sync::Arc::new(crate::sim::character::Character::new(db, policy).expect("character"))
+}
+
 /// Assert two floats are within `eps`, printing both and the difference.
 #[macro_export]
 macro_rules! assert_approx {

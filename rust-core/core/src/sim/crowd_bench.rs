@@ -428,19 +428,9 @@ fn draw_goal(rng: &mut Rng, shapes: &[Shape], side: f64, from: DVec2) -> DVec2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::motion::database::MotionDb;
-    use crate::policy::lookup::PolicyLookup;
+    use crate::test_support::default_character;
     #[cfg(target_family = "wasm")]
     use wasm_bindgen_test::wasm_bindgen_test;
-
-    fn default_character() -> Arc<Character> {
-        let glb = include_bytes!("../../../../public/models/character.glb");
-        let db_json = include_str!("../../../../public/motion/default-db.json");
-        let policy_json = include_str!("../../../../public/policies/default-policy.json");
-        let db = MotionDb::load(db_json, glb).expect("default database loads");
-        let policy = PolicyLookup::from_json(policy_json, &db).expect("default policy loads");
-        Arc::new(Character::new(db, policy).expect("character"))
-    }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]

@@ -163,23 +163,14 @@ impl Lookahead {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::character::Character;
+    use crate::test_support::default_character;
     #[cfg(target_family = "wasm")]
     use wasm_bindgen_test::wasm_bindgen_test;
-
-    fn character() -> Character {
-        let glb = include_bytes!("../../../../public/models/character.glb");
-        let db_json = include_str!("../../../../public/motion/default-db.json");
-        let policy_json = include_str!("../../../../public/policies/default-policy.json");
-        let db = MotionDb::load(db_json, glb).expect("default database loads");
-        let policy = crate::policy::lookup::PolicyLookup::from_json(policy_json, &db).expect("policy");
-        Character::new(db, policy).expect("character")
-    }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn a_wall_close_ahead_is_seen_and_open_ground_is_clear() {
-        let c = character();
+        let c = default_character();
         let look = c.lookahead();
         let start = c.start_interval();
         let at = GroundPose {

@@ -14,13 +14,11 @@
 
 use std::sync::Arc;
 
-use super::character::Character;
 use super::crowd_bench::{CrowdBench, CrowdBenchConfig};
 use super::scene::Scene;
 use super::world::{SimSettings, World};
-use crate::motion::database::MotionDb;
 use crate::planner::fuzzy_planner::FuzzyPlanner;
-use crate::policy::lookup::PolicyLookup;
+use crate::test_support::default_character;
 #[cfg(target_family = "wasm")]
 use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -36,15 +34,6 @@ const TOLERANCE: f64 = 1e-6;
 /// WebAssembly: they can differ in the last bit, which shows as about 1e-6 deg of heading
 /// after a few seconds' walk (and far less than 1e-6 m of position).
 const HEADING_TOLERANCE_DEG: f64 = 1e-4;
-
-fn default_character() -> Arc<Character> {
-    let glb = include_bytes!("../../../../public/models/character.glb");
-    let db_json = include_str!("../../../../public/motion/default-db.json");
-    let policy_json = include_str!("../../../../public/policies/default-policy.json");
-    let db = MotionDb::load(db_json, glb).expect("default database loads");
-    let policy = PolicyLookup::from_json(policy_json, &db).expect("default policy loads");
-    Arc::new(Character::new(db, policy).expect("character"))
-}
 
 /// `[step, agent, x, y, heading_deg]` rows of each fixed scene.
 fn simulate() -> Vec<(String, Vec<[f64; 5]>)> {

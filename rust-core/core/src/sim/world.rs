@@ -913,20 +913,9 @@ fn reachable_speed(speed: f64, perception: &Perception, max_turn_rate: f64) -> f
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::motion::database::MotionDb;
-    use crate::policy::lookup::PolicyLookup;
+    use crate::test_support::default_character;
     #[cfg(target_family = "wasm")]
     use wasm_bindgen_test::wasm_bindgen_test;
-
-    /// The shipped character, database and policy, built into the test so it runs in wasm too.
-    fn default_character() -> Arc<Character> {
-        let glb = include_bytes!("../../../../public/models/character.glb");
-        let db_json = include_str!("../../../../public/motion/default-db.json");
-        let policy_json = include_str!("../../../../public/policies/default-policy.json");
-        let db = MotionDb::load(db_json, glb).expect("default database loads");
-        let policy = PolicyLookup::from_json(policy_json, &db).expect("default policy loads");
-        Arc::new(Character::new(db, policy).expect("character"))
-    }
 
     fn walk(scene: &str, character: &Arc<Character>) -> World {
         let scene = Scene::from_json(scene).unwrap();
