@@ -17,7 +17,7 @@ use super::character::Character;
 use super::outcome::Outcome;
 use super::rng::Rng;
 use super::scene::{AgentSpec, AgentStart, Obstacle, Scene, MAX_AGENTS, MAX_OBSTACLES, SCENE_VERSION};
-use super::scene_gen::{BOX_SIZES, CYLINDER_RADII, MIN_GAP};
+use super::scene_gen::{paper_obstacle, MIN_GAP};
 use super::world::{SimSettings, World};
 use crate::geometry::Shape;
 use crate::planner::fuzzy_planner::FuzzyPlanner;
@@ -344,19 +344,7 @@ fn place_obstacles(rng: &mut Rng, count: usize, side: f64) -> crate::Result<(Vec
     while obstacles.len() < count {
         let placed = (0..PLACEMENT_TRIES).find_map(|_| {
             let center = [rng.range(-half, half), rng.range(-half, half)];
-            let size = rng.below(3) as usize;
-            let obstacle = if rng.below(2) == 0 {
-                Obstacle::Cylinder {
-                    center,
-                    radius: CYLINDER_RADII[size],
-                }
-            } else {
-                Obstacle::Box {
-                    center,
-                    size: BOX_SIZES[size],
-                    rotation_deg: rng.range(0.0, 180.0),
-                }
-            };
+            let obstacle = paper_obstacle(rng, center, |deg| deg);
             let shape = Shape::from_obstacle(&obstacle).ok()?;
             (!shapes.iter().any(|s| s.distance_to(&shape) < MIN_GAP)).then_some((obstacle, shape))
         });

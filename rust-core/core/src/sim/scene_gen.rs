@@ -73,6 +73,25 @@ impl Density {
     }
 }
 
+/// One of the paper's obstacles at `center`: a box or a cylinder in one of three sizes, a box
+/// at a random rotation (passed through `rotation`, e.g. to round it). The draws come in a
+/// fixed order (size, kind, rotation) so that a seed always gives the same obstacle.
+pub(crate) fn paper_obstacle(rng: &mut Rng, center: [f64; 2], rotation: impl Fn(f64) -> f64) -> Obstacle {
+    let size = rng.below(3) as usize;
+    if rng.below(2) == 0 {
+        Obstacle::Cylinder {
+            center,
+            radius: CYLINDER_RADII[size],
+        }
+    } else {
+        Obstacle::Box {
+            center,
+            size: BOX_SIZES[size],
+            rotation_deg: rotation(rng.range(0.0, 180.0)),
+        }
+    }
+}
+
 /// A random scene of `density`; the same seed always gives the same scene.
 pub fn generate(density: Density, seed: u64) -> Scene {
     // Mixing the density into the stream keeps "seed 5" different across densities.
@@ -101,19 +120,7 @@ fn attempt(density: Density, seed: u64, rng: &mut Rng) -> Option<Scene> {
             round_to(rng.range(-lim, lim), 1e-3),
             round_to(rng.range(-lim, lim), 1e-3),
         ];
-        let size = rng.below(3) as usize;
-        let obstacle = if rng.below(2) == 0 {
-            Obstacle::Cylinder {
-                center,
-                radius: CYLINDER_RADII[size],
-            }
-        } else {
-            Obstacle::Box {
-                center,
-                size: BOX_SIZES[size],
-                rotation_deg: round_to(rng.range(0.0, 180.0), 0.1),
-            }
-        };
+        let obstacle = paper_obstacle(rng, center, |deg| round_to(deg, 0.1));
         let shape = Shape::from_obstacle(&obstacle).ok()?;
         if shape.signed_distance(start) < ENDPOINT_CLEARANCE
             || shape.signed_distance(goal) < ENDPOINT_CLEARANCE
