@@ -13,13 +13,14 @@ const USAGE: &str = "\
 usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit S]
                   [--db DB.json --source FILE --policy POLICY.json]
                   [--pure-rl PLANNER.json | --train-density sparse|semi-cluttered|cluttered]
-                  [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance direct|route]
+                  [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance field|direct|route]
   --planner pure-rl       the paper's baseline: a planner from `stride train-pure-rl` (--pure-rl),
                           or one trained now on --train-density (default sparse, a few seconds)
   --lookahead N           intervals the animation controller looks ahead (0: the paper's as is; 3)
-  --distance-scale F      the fuzzy planner reads obstacle distances ahead divided by F (3.0)
+  --distance-scale F      the fuzzy planner reads obstacle distances ahead divided by F (2.0)
   --planning-margin M     metres added to the agent's radius in what the planner perceives (0)
-  --guidance G            the goal-seeking layer aims at the goal (direct, the paper) or at the next
+  --guidance G            the goal-seeking layer aims down the navigation field of the goal (field,
+                          the default), at the goal itself (direct, the paper) or at the next
                           corner of the shortest route to it (route)";
 
 pub fn run(args: &[String]) -> CliResult {

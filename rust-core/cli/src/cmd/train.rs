@@ -14,14 +14,17 @@ use stride_core::policy::trainer::Trainer;
 use super::args::{read_text, Args, CliError, CliResult};
 
 const USAGE: &str =
-    "usage: stride train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q] [--quiet]";
+    "usage: stride train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q]
+                    [--beta B] [--delta D] [--quiet]
+  --beta B, --delta D   the weights of equation (4): similarity weight and task success
+                        (defaults 1 and gamma / ((1 - gamma) K))";
 /// Progress-bar updates over a run.
 const PROGRESS_STEPS: u32 = 100;
 
 pub fn run(args: &[String]) -> CliResult {
     let args = Args::parse(
         args,
-        &["-o", "--seed", "--episodes", "--algorithm"],
+        &["-o", "--seed", "--episodes", "--algorithm", "--beta", "--delta"],
         &["--quiet", "--help"],
     )?;
     if args.has("--help") {
@@ -39,8 +42,23 @@ pub fn run(args: &[String]) -> CliResult {
         Some(name) => Algorithm::parse(name).map_err(|e| CliError::Usage(e.to_string()))?,
         None => defaults.algorithm,
     };
+    let beta: Option<f64> = args
+        .value("--beta")
+        .map(|_| args.parsed("--beta", 0.0))
+        .transpose()?;
+    let delta: Option<f64> = args
+        .value("--delta")
+        .map(|_| args.parsed("--delta", 0.0))
+        .transpose()?;
+    for (flag, value) in [("--beta", beta), ("--delta", delta)] {
+        if value.is_some_and(|v| !v.is_finite() || v < 0.0) {
+            return Err(CliError::Usage(format!("{flag} must be a number at least 0")));
+        }
+    }
     let db = load_db(db_path)?;
     let mut hp = Hyperparameters::defaults_for_k(db.k);
+    hp.beta = beta.unwrap_or(hp.beta);
+    hp.delta = delta.unwrap_or(hp.delta);
     hp.seed = seed;
     hp.episodes = episodes;
     hp.algorithm = algorithm;

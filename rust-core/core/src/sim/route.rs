@@ -71,7 +71,7 @@ impl Route {
 
 /// Whether a disk of `radius` can move straight from `from` to `to` without touching any
 /// obstacle.
-fn in_sight(from: DVec2, to: DVec2, obstacles: &[Shape], radius: f64) -> bool {
+pub(crate) fn in_sight(from: DVec2, to: DVec2, obstacles: &[Shape], radius: f64) -> bool {
     let d = to - from;
     let length = d.length();
     if length.is_nan() || length <= 1e-9 {

@@ -17,6 +17,7 @@ use super::character::Character;
 use super::outcome::{AgentMetrics, Outcome};
 use super::route::Route;
 use super::scene::Scene;
+use crate::geometry::nav_field::{NavField, NavFieldSettings};
 use crate::geometry::perception::{perceive_into, Perception, PerceptionSettings, Sighting, Viewer};
 use crate::geometry::shape::Shape;
 use crate::geometry::spatial_grid::SpatialGrid;
@@ -47,9 +48,17 @@ pub struct SimSettings {
     /// Each agent's planner reads obstacle distances divided by this
     /// ([`crate::planner::fuzzy_planner::PlannerConfig::obstacle_distance_scale`]): the
     /// characters turn at a third of the point agent's rate, so they avoid from farther off.
+    /// 2.0 by default, measured best with `Guidance::Field` (with `Guidance::Direct`, 3.0 is:
+    /// without a field to lead it round them, the planner must see obstacles sooner).
     pub obstacle_distance_scale: f64,
-    /// Where the goal-seeking layer aims (see [`super::route`]).
+    /// Where the goal-seeking layer aims (see [`super::route`] and [`Guidance::Field`]).
     pub guidance: Guidance,
+    /// The navigation field's cells and the room it prefers (`Guidance::Field`).
+    pub field: NavFieldSettings,
+    /// With more agents than this, `Guidance::Field` aims at the goal directly: a field per
+    /// agent is built at every goal or obstacle change (a few milliseconds each), which a
+    /// large crowd cannot afford.
+    pub field_max_agents: usize,
     /// How many intervals the animation controller looks ahead before it commits to the
     /// policy's choice (0: never, the paper's controller as it is; see [`super::lookahead`]).
     pub lookahead_depth: u32,
@@ -69,8 +78,13 @@ impl Default for SimSettings {
             measure_feet: true,
             trajectory_every: 6,
             planning_margin_m: 0.0,
-            obstacle_distance_scale: 3.0,
-            guidance: Guidance::Direct,
+            obstacle_distance_scale: 2.0,
+            guidance: Guidance::Field,
+            field: NavFieldSettings {
+                comfort_m: 1.5,
+                ..NavFieldSettings::default()
+            },
+            field_max_agents: 16,
             lookahead_depth: 3,
             lookahead_margins: super::lookahead::Margins {
                 moving_m: 0.15,
@@ -87,6 +101,9 @@ pub enum Guidance {
     Direct,
     /// The next corner of the shortest collision-free route to the goal.
     Route,
+    /// A point a little way down the navigation field of the goal (walking distance round
+    /// the obstacles, keeping room where there is room; see [`crate::geometry::nav_field`]).
+    Field,
 }
 
 impl Guidance {
@@ -94,7 +111,8 @@ impl Guidance {
         match name {
             "direct" => Ok(Guidance::Direct),
             "route" => Ok(Guidance::Route),
-            other => crate::bail!("unknown guidance {other:?} (direct, route)"),
+            "field" => Ok(Guidance::Field),
+            other => crate::bail!("unknown guidance {other:?} (direct, route, field)"),
         }
     }
 
@@ -102,6 +120,7 @@ impl Guidance {
         match self {
             Guidance::Direct => "direct",
             Guidance::Route => "route",
+            Guidance::Field => "field",
         }
     }
 }
@@ -113,6 +132,7 @@ pub struct Agent {
     pub heading: f64,
     pub goal: DVec2,
     route: Route,
+    field: Option<Arc<NavField>>,
     player: AnimationPlayer,
     planner: FuzzyPlanner,
     perception: Perception,
@@ -189,6 +209,7 @@ pub struct World {
     steps: u64,
     pose_buffer: Vec<Quat>,
     near_buffer: Vec<usize>,
+    path_buffer: Vec<DVec2>,
     /// When set, the paper's baseline chooses the intervals instead of planner + policy.
     pure_rl: Option<Arc<PureRlPlanner>>,
 }
@@ -230,6 +251,9 @@ impl World {
         }
         let mut settings = settings;
         settings.agent_radius_m = perception_settings.agent_radius;
+        if settings.guidance == Guidance::Field && 1 + scene.agents.len() > settings.field_max_agents {
+            settings.guidance = Guidance::Direct;
+        }
         let mut starts = vec![(
             DVec2::from(scene.agent.position),
             scene.agent.heading_deg,
@@ -246,12 +270,18 @@ impl World {
             .map(|(position, heading_deg, goal)| {
                 let mut planner = planner.clone();
                 planner.config.obstacle_distance_scale = settings.obstacle_distance_scale;
+                if settings.guidance == Guidance::Field {
+                    // The field has no pockets to escape from, and the escape's progress
+                    // monitor would watch the aim point, which moves ahead with the agent.
+                    planner.config.disable_escape = true;
+                }
                 planner.reset();
                 Agent {
                     position,
                     heading: heading_deg.to_radians(),
                     goal,
                     route: Route::default(),
+                    field: None,
                     player: AnimationPlayer::new(character.start_interval(), character.db.transition_time),
                     planner,
                     perception: Perception::default(),
@@ -283,6 +313,7 @@ impl World {
             steps: 0,
             pose_buffer,
             near_buffer: Vec::new(),
+            path_buffer: Vec::new(),
             pure_rl: None,
         };
         world.crowd_view = (0..world.agents.len()).map(|i| world.crowd_entry(i)).collect();
@@ -374,9 +405,32 @@ impl World {
         let radius = self.perception_settings.agent_radius;
         let a = &mut self.agents[i];
         a.route = match self.settings.guidance {
-            Guidance::Direct => Route::default(),
             Guidance::Route => Route::plan(a.position, a.goal, &self.obstacles, radius),
+            Guidance::Direct | Guidance::Field => Route::default(),
         };
+        // The field is built when the agent next decides, not here: a goal or an obstacle
+        // dragged in the page changes many times between two decisions, and a crowd's
+        // fields are then built one agent at a time, as each reaches a foot plant.
+        a.field = None;
+    }
+
+    /// Agent `i`'s navigation field, built now if its goal or the obstacles changed since.
+    fn field(&mut self, i: usize) -> Option<Arc<NavField>> {
+        if self.settings.guidance != Guidance::Field {
+            return None;
+        }
+        let radius = self.perception_settings.agent_radius;
+        let a = &mut self.agents[i];
+        let field = a.field.get_or_insert_with(|| {
+            Arc::new(NavField::build(
+                a.goal,
+                a.position,
+                &self.obstacles,
+                radius,
+                &self.settings.field,
+            ))
+        });
+        Some(Arc::clone(field))
     }
 
     /// The corners agent `i` is steering along (empty when it aims at the goal directly).
@@ -549,9 +603,24 @@ impl World {
             agent.command = agent.planner.plan(&agent.perception);
             agent.command.speed_mps = reachable_speed(
                 agent.command.speed_mps,
-                &agent.perception,
+                agent.perception.goal_distance,
+                agent.perception.goal_angle_deg,
                 character.max_turn_rate(),
             );
+            // Slow down to arrive, and to turn onto the goal itself: with field or route
+            // guidance the planner's goal angle is to a point on the way, not to the goal.
+            let to_goal = agent.goal - agent.position;
+            let goal_bearing =
+                crate::geometry::angles::bearing_deg(agent.position, agent.heading.to_degrees(), agent.goal);
+            agent.command.speed_mps = arrival_speed(agent.command.speed_mps, to_goal.length());
+            if settings.guidance != Guidance::Direct {
+                agent.command.speed_mps = reachable_speed(
+                    agent.command.speed_mps,
+                    to_goal.length(),
+                    goal_bearing,
+                    character.max_turn_rate(),
+                );
+            }
             let current = agent.player.current().interval;
             let interval = &db.intervals[current];
             let state = TaskState::from_command(agent.command.turn_deg, agent.command.speed_mps, interval);
@@ -798,12 +867,16 @@ impl World {
             }
         }
         let radius = self.perception_settings.agent_radius;
+        let field = self.field(i);
         let viewer = {
             let a = &mut self.agents[i];
-            let aim = if self.settings.guidance == Guidance::Route {
-                a.route.target(a.position, a.goal, &self.obstacles, radius)
-            } else {
-                a.goal
+            let aim = match self.settings.guidance {
+                Guidance::Route => a.route.target(a.position, a.goal, &self.obstacles, radius),
+                Guidance::Field => field
+                    .as_deref()
+                    .and_then(|f| field_aim(f, a.position, &self.obstacles, radius, &mut self.path_buffer))
+                    .unwrap_or(a.goal),
+                Guidance::Direct => a.goal,
             };
             Viewer {
                 position: a.position,
@@ -893,6 +966,64 @@ fn agent_reach(sensing_range: f64) -> f64 {
     }
 }
 
+/// How far down the navigation field the goal-seeking layer looks, m (`Guidance::Field`).
+const FIELD_AIM_AHEAD_M: f64 = 8.0;
+/// Room the straight line to the aim keeps from the obstacles beyond the agent's radius, m.
+const FIELD_AIM_MARGIN_M: f64 = 0.15;
+/// The aim is never nearer than this along the field's path, m, even when a corner hides
+/// what lies beyond (so the agent does not circle a point it has just overshot).
+const FIELD_AIM_MIN_M: f64 = 1.5;
+
+/// Where the goal-seeking layer aims with `Guidance::Field`: the farthest point of the
+/// field's downhill path within [`FIELD_AIM_AHEAD_M`] that the agent's disk can walk to in a
+/// straight line (the path's corners pulled tight), at least [`FIELD_AIM_MIN_M`] along it.
+fn field_aim(
+    field: &NavField,
+    from: DVec2,
+    obstacles: &[Shape],
+    radius: f64,
+    path: &mut Vec<DVec2>,
+) -> Option<DVec2> {
+    field.downhill_path(from, FIELD_AIM_AHEAD_M, path);
+    if path.is_empty() {
+        return None;
+    }
+    // The index of the first point at least FIELD_AIM_MIN_M along (the last if none is).
+    let mut walked = 0.0;
+    let mut previous = from;
+    let mut nearest = path.len() - 1;
+    for (k, &p) in path.iter().enumerate() {
+        walked += (p - previous).length();
+        previous = p;
+        if walked >= FIELD_AIM_MIN_M {
+            nearest = k;
+            break;
+        }
+    }
+    // From the far end back, every few cells: the first point in plain sight.
+    let mut k = path.len() - 1;
+    while k > nearest {
+        if super::route::in_sight(from, path[k], obstacles, radius + FIELD_AIM_MARGIN_M) {
+            return Some(path[k]);
+        }
+        k = k.saturating_sub(3).max(nearest);
+    }
+    Some(path[nearest])
+}
+
+/// Time to the goal under which the character slows down, s: an interval is decided for
+/// about half a second, and a run's clip cannot turn back onto a goal it has overshot.
+const ARRIVAL_TIME_S: f64 = 1.5;
+
+/// Caps the speed so the character arrives rather than runs past: at most the goal's
+/// (true, not the aim point's) distance over [`ARRIVAL_TIME_S`], never under a slow walk.
+fn arrival_speed(speed: f64, goal_distance: f64) -> f64 {
+    if !(speed.is_finite() && goal_distance.is_finite()) {
+        return speed;
+    }
+    speed.min((goal_distance / ARRIVAL_TIME_S).max(MIN_COMMAND_SPEED_MPS))
+}
+
 /// The slowest speed the planner may ask for, m/s (a slow walk).
 const MIN_COMMAND_SPEED_MPS: f64 = 0.8;
 
@@ -901,12 +1032,12 @@ const MIN_COMMAND_SPEED_MPS: f64 = 0.8;
 /// turn at about 60 deg/s, and at run speed with the goal well to one side the character would
 /// circle the goal for ever. The circle through the agent, tangent to its heading, through the
 /// goal has radius `d / (2 sin|angle|)`; walking it needs `speed <= max turn rate * radius`.
-fn reachable_speed(speed: f64, perception: &Perception, max_turn_rate: f64) -> f64 {
-    let sin = libm::sin(perception.goal_angle_deg.to_radians()).abs();
+fn reachable_speed(speed: f64, goal_distance: f64, goal_angle_deg: f64, max_turn_rate: f64) -> f64 {
+    let sin = libm::sin(goal_angle_deg.to_radians()).abs();
     if !(speed.is_finite() && max_turn_rate > 0.0) || sin < 1e-6 {
         return speed;
     }
-    let radius = perception.goal_distance / (2.0 * sin);
+    let radius = goal_distance / (2.0 * sin);
     speed.min((max_turn_rate * radius).max(MIN_COMMAND_SPEED_MPS))
 }
 
@@ -1004,6 +1135,54 @@ mod tests {
         };
         assert_eq!(run(0), Some(Outcome::Collision));
         assert_eq!(run(3), Some(Outcome::Reached));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_navigation_field_leads_out_of_the_pocket_the_direct_goal_angle_gets_stuck_in() {
+        // Cluttered layout 13: aiming at the goal itself, avoidance pushes the character north
+        // into a pocket and it is stuck; aiming down the field it reaches the goal.
+        let character = default_character();
+        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Cluttered, 13);
+        let run = |guidance: Guidance, scale: f64| {
+            let settings = SimSettings {
+                guidance,
+                obstacle_distance_scale: scale,
+                trajectory_every: 0,
+                measure_feet: false,
+                ..SimSettings::default()
+            };
+            let mut world = World::new(
+                scene.clone(),
+                Arc::clone(&character),
+                &FuzzyPlanner::default(),
+                settings,
+            )
+            .unwrap();
+            while !world.finished() {
+                world.step();
+            }
+            world.agents()[0].outcome()
+        };
+        assert_eq!(run(Guidance::Direct, 3.0), Some(Outcome::Stuck));
+        assert_eq!(run(Guidance::Field, 2.0), Some(Outcome::Reached));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn a_crowd_larger_than_the_field_limit_aims_at_its_goals_directly() {
+        let character = default_character();
+        let agents: Vec<String> = (0..16)
+            .map(|k| format!(r#"{{"position":[{k},5],"goal":[{k},-5]}}"#))
+            .collect();
+        let scene = format!(
+            r#"{{"version":1,"agent":{{"position":[0,0]}},"goal":[10,0],"agents":[{}]}}"#,
+            agents.join(",")
+        );
+        let scene = Scene::from_json(&scene).unwrap();
+        let world = World::new(scene, character, &FuzzyPlanner::default(), SimSettings::default()).unwrap();
+        assert_eq!(world.agents().len(), 17);
+        assert_eq!(world.settings().guidance, Guidance::Direct);
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]

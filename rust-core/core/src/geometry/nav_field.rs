@@ -1,0 +1,415 @@
+//! A navigation field: the walking distance from every cell of a ground grid to one goal,
+//! around the obstacles inflated by the agent's radius (Dijkstra on an 8-connected grid).
+//!
+//! Why a field and not only the visibility graph's shortest route: the route hugs the
+//! inflated obstacles and its corners change whenever the agent is pushed off it, while a
+//! field answers "which way is downhill from here" for any point, has no local minima (the
+//! pockets a reactive planner walks into) and can prefer room to spare: each step costs more
+//! the nearer it passes an obstacle (`comfort_m`), so its paths keep to the middle of a gap
+//! when the gap is wide enough and squeeze through only when there is no other way.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use glam::DVec2;
+
+use super::shape::Shape;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NavFieldSettings {
+    /// Cell edge, m.
+    pub cell_m: f64,
+    /// Clearance (beyond the agent's radius) under which a step costs extra, m.
+    pub comfort_m: f64,
+    /// Extra cost of a step that touches an inflated obstacle, relative to its length: a
+    /// step at clearance 0 costs `1 + crowding_cost` times its length.
+    pub crowding_cost: f64,
+    /// Ground around the obstacles, start and goal that the grid covers, m.
+    pub border_m: f64,
+    /// The grid is never more than this many cells (a scene spread very wide gets coarser
+    /// cells instead), so building stays within a few milliseconds.
+    pub max_cells: usize,
+}
+
+impl Default for NavFieldSettings {
+    fn default() -> Self {
+        NavFieldSettings {
+            cell_m: 0.15,
+            comfort_m: 0.6,
+            crowding_cost: 4.0,
+            border_m: 3.0,
+            max_cells: 160_000,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct NavField {
+    origin: DVec2,
+    cell: f64,
+    width: usize,
+    height: usize,
+    /// Clearance of each cell's centre beyond the agent's radius, m (capped at `comfort_m`).
+    clearance: Vec<f64>,
+    /// Walking cost from each cell's centre to the goal; infinite where the goal cannot be
+    /// reached (inside an inflated obstacle, or walled off).
+    cost: Vec<f64>,
+    goal: DVec2,
+}
+
+/// Heap entry, cheapest first; ties by cell index so the order is the same everywhere.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Open {
+    cost: f64,
+    cell: usize,
+}
+
+impl Eq for Open {}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .cost
+            .total_cmp(&self.cost)
+            .then_with(|| other.cell.cmp(&self.cell))
+    }
+}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// The 8 neighbour offsets and their lengths in cells.
+const NEIGHBOURS: [(i64, i64, f64); 8] = [
+    (1, 0, 1.0),
+    (-1, 0, 1.0),
+    (0, 1, 1.0),
+    (0, -1, 1.0),
+    (1, 1, std::f64::consts::SQRT_2),
+    (1, -1, std::f64::consts::SQRT_2),
+    (-1, 1, std::f64::consts::SQRT_2),
+    (-1, -1, std::f64::consts::SQRT_2),
+];
+
+impl NavField {
+    /// The field of `goal` for a disk of `radius` among `obstacles`, covering them, `start`
+    /// and the goal. Non-finite input gives a field where nothing reaches the goal.
+    pub fn build(
+        goal: DVec2,
+        start: DVec2,
+        obstacles: &[Shape],
+        radius: f64,
+        settings: &NavFieldSettings,
+    ) -> NavField {
+        let mut lo = goal.min(start);
+        let mut hi = goal.max(start);
+        for o in obstacles {
+            let (a, b) = o.aabb();
+            lo = lo.min(a);
+            hi = hi.max(b);
+        }
+        let finite = lo.is_finite() && hi.is_finite() && radius.is_finite();
+        let border = settings.border_m.max(0.0) + radius.max(0.0);
+        let (lo, hi) = if finite {
+            (lo - DVec2::splat(border), hi + DVec2::splat(border))
+        } else {
+            (DVec2::ZERO, DVec2::ONE)
+        };
+        let span = hi - lo;
+        // Coarser cells for a very wide scene: cell^2 * max_cells >= area.
+        let min_cell = (span.x * span.y / settings.max_cells.max(1) as f64).sqrt();
+        let cell = settings.cell_m.max(min_cell).max(1e-3);
+        let width = ((span.x / cell).ceil() as usize).max(1);
+        let height = ((span.y / cell).ceil() as usize).max(1);
+        let n = width * height;
+        let comfort = settings.comfort_m.max(0.0);
+        let mut clearance = vec![comfort; n];
+        if finite {
+            for o in obstacles {
+                let (a, b) = o.aabb();
+                let reach = radius + comfort + cell;
+                let (x0, y0) = cell_of(lo, cell, a - DVec2::splat(reach));
+                let (x1, y1) = cell_of(lo, cell, b + DVec2::splat(reach));
+                for y in y0.max(0)..=y1.min(height as i64 - 1) {
+                    for x in x0.max(0)..=x1.min(width as i64 - 1) {
+                        let k = y as usize * width + x as usize;
+                        let c = centre(lo, cell, x as usize, y as usize);
+                        let gap = o.signed_distance(c) - radius;
+                        if gap < clearance[k] {
+                            clearance[k] = gap;
+                        }
+                    }
+                }
+            }
+        }
+        let mut field = NavField {
+            origin: lo,
+            cell,
+            width,
+            height,
+            clearance,
+            cost: vec![f64::INFINITY; n],
+            goal,
+        };
+        if finite {
+            field.flood(settings);
+        }
+        field
+    }
+
+    /// Dijkstra from the goal's cell over the free cells.
+    fn flood(&mut self, settings: &NavFieldSettings) {
+        let Some(goal_cell) = self.index_of(self.goal) else {
+            return;
+        };
+        if self.clearance[goal_cell] < 0.0 {
+            return;
+        }
+        let comfort = settings.comfort_m;
+        let crowding = settings.crowding_cost.max(0.0);
+        // Cost factor of standing in a cell: 1 with room to spare, up to 1 + crowding at
+        // the inflated obstacle's edge (quadratic, so a gap just wider than the comfort is
+        // crossed at its middle without a detour).
+        let factor = |c: f64| {
+            if comfort <= 0.0 {
+                return 1.0;
+            }
+            let t = (1.0 - (c / comfort).clamp(0.0, 1.0)).powi(2);
+            1.0 + crowding * t
+        };
+        let mut heap = BinaryHeap::new();
+        self.cost[goal_cell] = 0.0;
+        heap.push(Open {
+            cost: 0.0,
+            cell: goal_cell,
+        });
+        while let Some(Open { cost, cell }) = heap.pop() {
+            if cost > self.cost[cell] {
+                continue;
+            }
+            let (x, y) = ((cell % self.width) as i64, (cell / self.width) as i64);
+            let here = factor(self.clearance[cell]);
+            for (dx, dy, len) in NEIGHBOURS {
+                let (nx, ny) = (x + dx, y + dy);
+                if nx < 0 || ny < 0 || nx >= self.width as i64 || ny >= self.height as i64 {
+                    continue;
+                }
+                let next = ny as usize * self.width + nx as usize;
+                if self.clearance[next] < 0.0 {
+                    continue;
+                }
+                // A diagonal step may not cut the corner of a blocked cell.
+                if dx != 0 && dy != 0 {
+                    let side_a = y as usize * self.width + nx as usize;
+                    let side_b = ny as usize * self.width + x as usize;
+                    if self.clearance[side_a] < 0.0 || self.clearance[side_b] < 0.0 {
+                        continue;
+                    }
+                }
+                let step = len * self.cell * 0.5 * (here + factor(self.clearance[next]));
+                let total = cost + step;
+                if total < self.cost[next] {
+                    self.cost[next] = total;
+                    heap.push(Open {
+                        cost: total,
+                        cell: next,
+                    });
+                }
+            }
+        }
+    }
+
+    pub fn goal(&self) -> DVec2 {
+        self.goal
+    }
+
+    /// Walking cost from `p` to the goal (infinite when off the grid or cut off).
+    pub fn cost_at(&self, p: DVec2) -> f64 {
+        self.index_of(p).map_or(f64::INFINITY, |k| self.cost[k])
+    }
+
+    /// Whether the goal can be reached from `p`'s cell or one next to it.
+    pub fn reaches(&self, p: DVec2) -> bool {
+        self.start_cell(p).is_some()
+    }
+
+    /// The cell centres met walking down the field from `p` (each cell's cheapest
+    /// neighbour next) for up to `ahead_m`, into `out` (cleared first); the goal last if it
+    /// is reached within that. Empty when `p` is off the grid or the goal cannot be reached
+    /// from it or the cells beside it.
+    pub fn downhill_path(&self, p: DVec2, ahead_m: f64, out: &mut Vec<DVec2>) {
+        out.clear();
+        let Some(mut k) = self.start_cell(p) else {
+            return;
+        };
+        let goal_cell = self.index_of(self.goal);
+        let mut walked = 0.0;
+        while walked < ahead_m {
+            if Some(k) == goal_cell {
+                out.push(self.goal);
+                return;
+            }
+            let (x, y) = ((k % self.width) as i64, (k / self.width) as i64);
+            let mut best = (self.cost[k], k, 0.0);
+            for (dx, dy, len) in NEIGHBOURS {
+                let (nx, ny) = (x + dx, y + dy);
+                if nx < 0 || ny < 0 || nx >= self.width as i64 || ny >= self.height as i64 {
+                    continue;
+                }
+                let next = ny as usize * self.width + nx as usize;
+                if self.cost[next] < best.0 {
+                    best = (self.cost[next], next, len);
+                }
+            }
+            if best.1 == k {
+                return;
+            }
+            k = best.1;
+            walked += best.2 * self.cell;
+            out.push(centre(self.origin, self.cell, k % self.width, k / self.width));
+        }
+    }
+
+    /// The point `ahead_m` of walking down the field from `p`, or the goal if it is nearer
+    /// along the way; `None` where [`Self::downhill_path`] is empty.
+    pub fn downhill_point(&self, p: DVec2, ahead_m: f64) -> Option<DVec2> {
+        let mut path = Vec::new();
+        self.downhill_path(p, ahead_m, &mut path);
+        path.last().copied()
+    }
+
+    /// `p`'s cell if the goal is reached from it, else the cheapest reaching cell beside it
+    /// (an agent brushing an obstacle stands in a cell the inflated obstacle covers).
+    fn start_cell(&self, p: DVec2) -> Option<usize> {
+        let k = self.index_of(p)?;
+        if self.cost[k].is_finite() {
+            return Some(k);
+        }
+        let (x, y) = ((k % self.width) as i64, (k / self.width) as i64);
+        let mut best: Option<(f64, usize)> = None;
+        // Up to 3 cells around: about half a metre at the default cell size.
+        for dy in -3..=3_i64 {
+            for dx in -3..=3_i64 {
+                let (nx, ny) = (x + dx, y + dy);
+                if nx < 0 || ny < 0 || nx >= self.width as i64 || ny >= self.height as i64 {
+                    continue;
+                }
+                let next = ny as usize * self.width + nx as usize;
+                let c = self.cost[next];
+                if c.is_finite() && best.is_none_or(|(b, _)| c < b) {
+                    best = Some((c, next));
+                }
+            }
+        }
+        best.map(|(_, k)| k)
+    }
+
+    fn index_of(&self, p: DVec2) -> Option<usize> {
+        if !p.is_finite() {
+            return None;
+        }
+        let (x, y) = cell_of(self.origin, self.cell, p);
+        (x >= 0 && y >= 0 && x < self.width as i64 && y < self.height as i64)
+            .then(|| y as usize * self.width + x as usize)
+    }
+
+    /// Grid size in cells (width, height) and the cell edge, m.
+    pub fn dimensions(&self) -> (usize, usize, f64) {
+        (self.width, self.height, self.cell)
+    }
+}
+
+fn cell_of(origin: DVec2, cell: f64, p: DVec2) -> (i64, i64) {
+    let q = (p - origin) / cell;
+    (q.x.floor() as i64, q.y.floor() as i64)
+}
+
+fn centre(origin: DVec2, cell: f64, x: usize, y: usize) -> DVec2 {
+    origin + DVec2::new(x as f64 + 0.5, y as f64 + 0.5) * cell
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn open_ground_costs_the_straight_distance_and_points_at_the_goal() {
+        let goal = DVec2::new(6.0, 2.0);
+        let field = NavField::build(goal, DVec2::ZERO, &[], 0.3, &NavFieldSettings::default());
+        // 8-connected steps overestimate a straight line by at most 8%.
+        let c = field.cost_at(DVec2::ZERO);
+        let d = goal.length();
+        assert!(c >= d - 0.3 && c <= d * 1.09, "{c} vs {d}");
+        // Walking down the field ends at the goal, by a path no longer than the cost says.
+        let mut path = Vec::new();
+        field.downhill_path(DVec2::ZERO, 20.0, &mut path);
+        assert_eq!(path.last(), Some(&goal));
+        let mut length = 0.0;
+        let mut previous = DVec2::ZERO;
+        for p in &path {
+            length += (*p - previous).length();
+            previous = *p;
+        }
+        assert!(length <= d * 1.09 + 0.2, "{length} vs {d}");
+        // Each step heads roughly at the goal (an 8-connected grid: within 45 degrees).
+        let first = path[0];
+        let angle = (first.y.atan2(first.x) - goal.y.atan2(goal.x)).to_degrees().abs();
+        assert!(angle <= 45.0 + 1e-9, "{angle}");
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_field_goes_round_a_wall_and_out_of_a_pocket() {
+        // A cup open to the left, the agent inside it, the goal to the right behind it:
+        // straight at the goal is a dead end, downhill leads out of the open side.
+        let cup = [
+            Shape::oriented_box(DVec2::new(2.0, 0.0), DVec2::new(0.4, 4.0), 0.0),
+            Shape::oriented_box(DVec2::new(0.0, 2.0), DVec2::new(4.0, 0.4), 0.0),
+            Shape::oriented_box(DVec2::new(0.0, -2.0), DVec2::new(4.0, 0.4), 0.0),
+        ];
+        let goal = DVec2::new(6.0, 0.0);
+        let field = NavField::build(goal, DVec2::ZERO, &cup, 0.3, &NavFieldSettings::default());
+        assert!(field.reaches(DVec2::ZERO));
+        let p = field.downhill_point(DVec2::ZERO, 1.0).unwrap();
+        assert!(
+            p.x < -0.5,
+            "downhill from inside the cup leads out of its open side: {p}"
+        );
+        // The walk round is longer than the straight line through the wall.
+        assert!(
+            field.cost_at(DVec2::ZERO) > 10.0,
+            "{}",
+            field.cost_at(DVec2::ZERO)
+        );
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn a_walled_in_goal_or_bad_input_reaches_nothing() {
+        let ring: Vec<Shape> = (0..4)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::FRAC_PI_2;
+                let c = DVec2::new(10.0 + 1.0 * a.cos(), 1.0 * a.sin());
+                Shape::oriented_box(c, DVec2::new(0.4, 2.4), k as f64 * 90.0)
+            })
+            .collect();
+        let goal = DVec2::new(10.0, 0.0);
+        let field = NavField::build(goal, DVec2::ZERO, &ring, 0.3, &NavFieldSettings::default());
+        assert!(!field.reaches(DVec2::ZERO));
+        assert_eq!(field.downhill_point(DVec2::ZERO, 1.0), None);
+        let nan = NavField::build(
+            DVec2::new(f64::NAN, 0.0),
+            DVec2::ZERO,
+            &ring,
+            0.3,
+            &NavFieldSettings::default(),
+        );
+        assert!(!nan.reaches(DVec2::ZERO));
+        assert_eq!(nan.cost_at(DVec2::new(f64::NAN, 1.0)), f64::INFINITY);
+    }
+}
