@@ -416,7 +416,7 @@ impl World {
 
     /// Agent `i`'s navigation field, built now if its goal or the obstacles changed since.
     fn field(&mut self, i: usize) -> Option<Arc<NavField>> {
-        if self.settings.guidance != Guidance::Field {
+        if self.settings.guidance != Guidance::Field || self.pure_rl.is_some() {
             return None;
         }
         let radius = self.perception_settings.agent_radius;
@@ -868,9 +868,15 @@ impl World {
         }
         let radius = self.perception_settings.agent_radius;
         let field = self.field(i);
+        // The pure-RL baseline's state holds the goal itself, as in the paper: no guidance.
+        let guidance = if self.pure_rl.is_some() {
+            Guidance::Direct
+        } else {
+            self.settings.guidance
+        };
         let viewer = {
             let a = &mut self.agents[i];
-            let aim = match self.settings.guidance {
+            let aim = match guidance {
                 Guidance::Route => a.route.target(a.position, a.goal, &self.obstacles, radius),
                 Guidance::Field => field
                     .as_deref()
