@@ -43,6 +43,13 @@ impl GroundPose {
     }
 }
 
+/// Where a walk ends well: within `radius` of `center`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GoalDisk {
+    pub center: DVec2,
+    pub radius: f64,
+}
+
 /// The clearance a predicted path must keep, m: more while moving (the cross-fade into a
 /// moving interval bends its path by a few centimetres per m/s), less standing.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -158,6 +165,46 @@ impl Lookahead {
             .iter()
             .any(|&next| self.keeps_clear(next, end, depth - 1, margin, clearance))
     }
+
+    /// How many intervals, `interval` first and at most `depth` in all, it takes a clear
+    /// sequence played from `from` to bring the root into `goal` (the first sample inside
+    /// counts: the walk ends there), or `None` if none does.
+    pub fn intervals_to_reach(
+        &self,
+        interval: usize,
+        from: GroundPose,
+        depth: u32,
+        goal: GoalDisk,
+        margin: Margins,
+        clearance: &impl Fn(DVec2) -> f64,
+    ) -> Option<u32> {
+        let path = self.paths.get(interval)?;
+        let resting = self.resting.get(interval).copied().unwrap_or(false);
+        let needed = if resting {
+            margin.resting_m
+        } else {
+            margin.moving_m
+        };
+        for d in path {
+            let p = from.moved(*d).position;
+            let c = clearance(p);
+            if c.is_nan() || c < needed {
+                return None;
+            }
+            if p.distance(goal.center) <= goal.radius {
+                return Some(1);
+            }
+        }
+        if depth <= 1 {
+            return None;
+        }
+        let end = from.moved(path[PATH_SAMPLES - 1]);
+        self.options[interval]
+            .iter()
+            .filter_map(|&next| self.intervals_to_reach(next, end, depth - 1, goal, margin, clearance))
+            .min()
+            .map(|n| n + 1)
+    }
 }
 
 #[cfg(test)]
@@ -203,5 +250,94 @@ mod tests {
         assert!(!look.keeps_clear(usize::MAX, at, 3, m, &open));
         let nan = |_: DVec2| f64::NAN;
         assert!(!look.keeps_clear(start, at, 3, m, &nan));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn a_goal_within_a_few_steps_is_found_and_one_behind_a_wall_is_not() {
+        let c = default_character();
+        let look = c.lookahead();
+        let start = c.start_interval();
+        let at = GroundPose {
+            position: DVec2::ZERO,
+            heading: 0.0,
+        };
+        let m = Margins {
+            moving_m: 0.05,
+            resting_m: 0.0,
+        };
+        let open = |_: DVec2| f64::INFINITY;
+        let step = look.walk(start, at, &open).1.position.length();
+        // A goal at the end of the first step is reached by it; one three steps out takes more.
+        assert_eq!(
+            look.intervals_to_reach(
+                start,
+                at,
+                3,
+                GoalDisk {
+                    center: DVec2::new(step, 0.0),
+                    radius: 0.3
+                },
+                m,
+                &open
+            ),
+            Some(1)
+        );
+        let far = look.intervals_to_reach(
+            start,
+            at,
+            3,
+            GoalDisk {
+                center: DVec2::new(2.5 * step, 0.0),
+                radius: 0.3,
+            },
+            m,
+            &open,
+        );
+        assert!(far.is_some_and(|n| n > 1), "{far:?}");
+        // Out of reach, or behind a wall across the way: none.
+        assert_eq!(
+            look.intervals_to_reach(
+                start,
+                at,
+                3,
+                GoalDisk {
+                    center: DVec2::new(100.0, 0.0),
+                    radius: 0.3
+                },
+                m,
+                &open
+            ),
+            None
+        );
+        let wall = |p: DVec2| (0.5 * step - p.x).abs() - 0.1;
+        assert_eq!(
+            look.intervals_to_reach(
+                start,
+                at,
+                3,
+                GoalDisk {
+                    center: DVec2::new(step, 0.0),
+                    radius: 0.3
+                },
+                m,
+                &wall
+            ),
+            None
+        );
+        assert_eq!(
+            look.intervals_to_reach(
+                usize::MAX,
+                at,
+                3,
+                GoalDisk {
+                    center: DVec2::ZERO,
+                    radius: 0.3
+                },
+                m,
+                &open
+            ),
+            None
+        );
     }
 }

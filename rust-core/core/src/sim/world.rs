@@ -785,7 +785,43 @@ impl World {
             .lookahead_margins
             .at_most((clearance(from.position) - 0.01).max(0.0));
         let keeps = |id: usize| look.keeps_clear(character.continuation(id), from, depth, margin, &clearance);
-        let choice = if near.is_empty() && others.is_empty() || keeps(preferred) {
+        // The goal within a few steps: the way that reaches it soonest (the policy's if it is
+        // among the soonest). Without this a character circles a goal it passes within a
+        // metre of, its slow turns being too wide and a stop not among their neighbours.
+        let goal = agent.goal;
+        let goal_radius = settings.goal_radius_m * GOAL_APPROACH_FRACTION;
+        let arrival = if from.position.distance(goal) <= reach + goal_radius {
+            let soonest = |id: usize| {
+                look.intervals_to_reach(
+                    character.continuation(id),
+                    from,
+                    depth,
+                    super::lookahead::GoalDisk {
+                        center: goal,
+                        radius: goal_radius,
+                    },
+                    margin,
+                    &clearance,
+                )
+            };
+            let preferred_arrival = soonest(preferred);
+            let best = character.db.intervals[ended]
+                .neighbors
+                .iter()
+                .filter(|n| character.can_return(character.continuation(n.id)))
+                .filter_map(|n| soonest(n.id).map(|t| (t, n.id)))
+                .min_by_key(|&(t, _)| t);
+            match (preferred_arrival, best) {
+                (Some(p), Some((b, _))) if p <= b => Some(preferred),
+                (_, Some((_, id))) => Some(id),
+                _ => None,
+            }
+        } else {
+            None
+        };
+        let choice = if let Some(id) = arrival {
+            id
+        } else if near.is_empty() && others.is_empty() || keeps(preferred) {
             preferred
         } else {
             // Not the policy's Q-values: near its best action they rank the others poorly
@@ -1016,6 +1052,10 @@ fn field_aim(
     }
     Some(path[nearest])
 }
+
+/// The look-ahead aims to bring the root this far inside the goal radius (the cross-fade
+/// bends the real path by a few centimetres).
+const GOAL_APPROACH_FRACTION: f64 = 0.8;
 
 /// Time to the goal under which the character slows down, s: an interval is decided for
 /// about half a second, and a run's clip cannot turn back onto a goal it has overshot.
