@@ -48,6 +48,13 @@ const ROTATE_STEP_DEG = 15;
 export type PlannerMode = 'fuzzy' | 'pure-rl' | 'compare';
 
 /** The status words of one walk's outcome at time `t` (s, one decimal). */
+/** `[x, y]` the planner aimed at, from a `report()` (empty when it has none). */
+function plannerAim(report: Record<string, unknown> | null): number[] {
+  const planner = report?.['planner'] as { aim?: unknown } | undefined;
+  const aim = planner?.aim;
+  return Array.isArray(aim) && aim.length === 2 && aim.every((v) => typeof v === 'number') ? (aim as number[]) : [];
+}
+
 function outcomeText(outcome: string, t: string): string | undefined {
   if (outcome === 'reached') return `reached the goal in ${t} s`;
   if (outcome === 'collision') return `collision at ${t} s`;
@@ -435,6 +442,7 @@ export class App {
       points: this.overlays.rays.visible ? sim.perceivedPoints(0) : [],
       avoided: this.overlays.box.visible ? sim.perceivedObstacle(0) : [],
       command: this.overlays.arrow.visible && !this.session.pureRl ? sim.command(0) : [],
+      aim: this.overlays.aim.visible && !this.session.pureRl ? plannerAim(sim.report(0)) : [],
     });
   }
 
@@ -565,6 +573,7 @@ export class App {
       ['overlay-perception', 'rays'],
       ['overlay-avoided', 'box'],
       ['overlay-command', 'command'],
+      ['overlay-aim', 'aim'],
     ] as const) {
       byId<HTMLInputElement>(id).addEventListener('change', (e) => {
         const box = e.target as HTMLInputElement;

@@ -195,8 +195,8 @@ describe('crowds, compare mode, metrics and overlays', () => {
     };
     const { page, errors } = await openPage(browser, `${inject('pageUrl')}#scene=${await encodeScene(scene)}`);
     await waitForApp(page);
-    const drawn = () => page.evaluate(() => (globalThis as unknown as { stride: { overlays: { drawn: unknown } } }).stride.overlays.drawn) as Promise<{ rays: number; boxEdges: number; arrow: boolean }>;
-    expect(await drawn()).toEqual({ rays: 0, boxEdges: 0, arrow: false });
+    const drawn = () => page.evaluate(() => (globalThis as unknown as { stride: { overlays: { drawn: unknown } } }).stride.overlays.drawn) as Promise<{ rays: number; boxEdges: number; arrow: boolean; aim: boolean }>;
+    expect(await drawn()).toEqual({ rays: 0, boxEdges: 0, arrow: false, aim: false });
     // The first decisions (an interval lasts well under a second of simulated time).
     const simTime = () => page.evaluate(() => (globalThis as unknown as { stride: { session: { time: number } } }).stride.session.time);
     await expect.poll(simTime, { timeout: 60_000 }).toBeGreaterThan(1.5);
@@ -204,16 +204,17 @@ describe('crowds, compare mode, metrics and overlays', () => {
     await page.waitForTimeout(200);
     const canvas = page.locator('#viewport canvas');
     const off = await canvas.screenshot();
-    for (const id of ['overlay-perception', 'overlay-avoided', 'overlay-command']) await page.locator(`#${id}`).check();
+    for (const id of ['overlay-perception', 'overlay-avoided', 'overlay-command', 'overlay-aim']) await page.locator(`#${id}`).check();
     await expect.poll(async () => (await drawn()).rays, { timeout: 5_000 }).toBeGreaterThanOrEqual(1);
     const on = await drawn();
     expect(on.boxEdges).toBe(12);
     expect(on.arrow).toBe(true);
+    expect(on.aim).toBe(true);
     await page.waitForTimeout(200);
     const withOverlays = await canvas.screenshot();
     expect(withOverlays.equals(off)).toBe(false);
-    for (const id of ['overlay-perception', 'overlay-avoided', 'overlay-command']) await page.locator(`#${id}`).uncheck();
-    expect(await drawn()).toEqual({ rays: 0, boxEdges: 0, arrow: false });
+    for (const id of ['overlay-perception', 'overlay-avoided', 'overlay-command', 'overlay-aim']) await page.locator(`#${id}`).uncheck();
+    expect(await drawn()).toEqual({ rays: 0, boxEdges: 0, arrow: false, aim: false });
     expect(errors).toEqual([]);
     await page.close();
   });

@@ -1,8 +1,10 @@
 /**
  * What the planner of agent 0 perceived and decided, drawn over the scene (each a toggle):
  * a ray from the agent to the nearest surface point of every obstacle it perceived, the
- * bounding box of the obstacle it avoids, and its command as an arrow (desired heading: the
- * current heading turned by the commanded turn; length: the desired speed, 1 m per m/s).
+ * bounding box of the obstacle it avoids, its command as an arrow (desired heading: the
+ * current heading turned by the commanded turn; length: the desired speed, 1 m per m/s), and
+ * the point its goal-seeking layer aims at (a line to it: the goal itself with the paper's
+ * direct guidance, a point down the navigation field with the default field guidance).
  */
 import { ArrowHelper, BufferAttribute, BufferGeometry, Group, LineBasicMaterial, LineSegments, Vector3 } from 'three';
 import { groundToThree, headingToYaw } from './ground-plane';
@@ -23,6 +25,8 @@ export interface PerceivedState {
   avoided: ArrayLike<number>;
   /** `[turn_deg, speed_mps]` or empty (pure-RL gives no command). */
   command: ArrayLike<number>;
+  /** `[x, y]` the goal-seeking layer aims at, or empty. */
+  aim: ArrayLike<number>;
 }
 
 export class PlannerOverlays {
@@ -30,6 +34,8 @@ export class PlannerOverlays {
   readonly rays: LineSegments;
   readonly box: LineSegments;
   readonly arrow: ArrowHelper;
+  readonly aim: LineSegments;
+  #aimPositions = new Float32Array(2 * 3);
   #rayPositions = new Float32Array(MAX_RAYS * 6);
   #boxPositions = new Float32Array(24 * 3);
   #a = new Vector3();
@@ -45,27 +51,33 @@ export class PlannerOverlays {
     box.setDrawRange(0, 0);
     this.box = new LineSegments(box, new LineBasicMaterial({ color: 0xffe08a }));
     this.arrow = new ArrowHelper(new Vector3(1, 0, 0), new Vector3(), 1, 0x7cf2c0, 0.3, 0.18);
-    for (const o of [this.rays, this.box, this.arrow]) o.frustumCulled = false;
-    this.group.add(this.rays, this.box, this.arrow);
-    this.setVisible({ rays: false, box: false, command: false });
+    const aim = new BufferGeometry();
+    aim.setAttribute('position', new BufferAttribute(this.#aimPositions, 3));
+    aim.setDrawRange(0, 0);
+    this.aim = new LineSegments(aim, new LineBasicMaterial({ color: 0x9ecbff }));
+    for (const o of [this.rays, this.box, this.arrow, this.aim]) o.frustumCulled = false;
+    this.group.add(this.rays, this.box, this.arrow, this.aim);
+    this.setVisible({ rays: false, box: false, command: false, aim: false });
   }
 
-  setVisible(v: { rays?: boolean; box?: boolean; command?: boolean }): void {
+  setVisible(v: { rays?: boolean; box?: boolean; command?: boolean; aim?: boolean }): void {
     if (v.rays !== undefined) this.rays.visible = v.rays;
     if (v.box !== undefined) this.box.visible = v.box;
     if (v.command !== undefined) this.arrow.visible = v.command;
+    if (v.aim !== undefined) this.aim.visible = v.aim;
   }
 
   get anyVisible(): boolean {
-    return this.rays.visible || this.box.visible || this.arrow.visible;
+    return this.rays.visible || this.box.visible || this.arrow.visible || this.aim.visible;
   }
 
-  /** How many rays, box edges and arrows are drawn now (the end-to-end tests read it). */
-  get drawn(): { rays: number; boxEdges: number; arrow: boolean } {
+  /** How many rays, box edges, arrows and aim lines are drawn now (the end-to-end tests read it). */
+  get drawn(): { rays: number; boxEdges: number; arrow: boolean; aim: boolean } {
     return {
       rays: this.rays.visible ? this.rays.geometry.drawRange.count / 2 : 0,
       boxEdges: this.box.visible ? this.box.geometry.drawRange.count / 2 : 0,
       arrow: this.arrow.visible && this.arrow.line.visible,
+      aim: this.aim.visible && this.aim.geometry.drawRange.count === 2,
     };
   }
 
@@ -74,6 +86,7 @@ export class PlannerOverlays {
     groundToThree(x, y, HEIGHT, this.#a);
     if (this.rays.visible) this.#updateRays(s.points);
     if (this.box.visible) this.#updateBox(s.avoided);
+    if (this.aim.visible) this.#updateAim(s.aim);
     if (this.arrow.visible) {
       const speed = s.command[1];
       const turn = s.command[0];
@@ -86,6 +99,20 @@ export class PlannerOverlays {
         this.arrow.setLength(Math.max(0.4, speed), 0.3, 0.18);
       }
     }
+  }
+
+  /** A line from the agent to its aim point at overlay height. */
+  #updateAim(aim: ArrayLike<number>): void {
+    const g = this.aim.geometry;
+    const [x, y] = [aim[0], aim[1]];
+    if (x === undefined || y === undefined || !Number.isFinite(x) || !Number.isFinite(y)) {
+      g.setDrawRange(0, 0);
+      return;
+    }
+    groundToThree(x, y, HEIGHT, this.#b);
+    this.#aimPositions.set([this.#a.x, this.#a.y, this.#a.z, this.#b.x, this.#b.y, this.#b.z]);
+    g.setDrawRange(0, 2);
+    (g.getAttribute('position') as BufferAttribute).needsUpdate = true;
   }
 
   #updateRays(points: ArrayLike<number>): void {

@@ -136,6 +136,9 @@ pub struct Agent {
     player: AnimationPlayer,
     planner: FuzzyPlanner,
     perception: Perception,
+    /// Where the goal-seeking layer aimed at the last decision: the goal itself, or a point
+    /// on the way to it with field or route guidance.
+    aim: DVec2,
     command: Command,
     outcome: Option<Outcome>,
     pub metrics: AgentMetrics,
@@ -285,6 +288,7 @@ impl World {
                     player: AnimationPlayer::new(character.start_interval(), character.db.transition_time),
                     planner,
                     perception: Perception::default(),
+                    aim: goal,
                     command: Command::default(),
                     outcome: None,
                     metrics: AgentMetrics::new(),
@@ -509,6 +513,7 @@ impl World {
                 "goal_turn_deg": trace.goal_turn_deg,
                 "avoid_turn_deg": trace.avoid_turn_deg,
                 "mask": trace.mask.is_finite().then_some(trace.mask),
+                "aim": [a.aim.x, a.aim.y],
                 "wall_following": trace.wall_following,
             },
             "playing": { "interval": playing.interval, "time_s": playing.time, "fading": a.player.fading().map(|f| f.interval), "weight": a.player.current_weight() },
@@ -920,6 +925,7 @@ impl World {
                     .unwrap_or(a.goal),
                 Guidance::Direct => a.goal,
             };
+            a.aim = aim;
             Viewer {
                 position: a.position,
                 heading_deg: a.heading.to_degrees(),
@@ -1212,6 +1218,42 @@ mod tests {
         };
         assert_eq!(run(Guidance::Direct, 3.0), Some(Outcome::Stuck));
         assert_eq!(run(Guidance::Field, 2.0), Some(Outcome::Reached));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_report_says_where_the_planner_aims() {
+        // A wall between start and goal: the field aims round its end, within 8 m; aiming
+        // directly, at the goal.
+        let character = default_character();
+        let scene = Scene::from_json(
+            r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[10,0],
+                "obstacles":[{"shape":"box","center":[4,0],"size":[0.4,6],"rotation_deg":0}]}"#,
+        )
+        .unwrap();
+        let aim_after_first_decision = |guidance: Guidance| {
+            let settings = SimSettings {
+                guidance,
+                ..SimSettings::default()
+            };
+            let mut world = World::new(
+                scene.clone(),
+                Arc::clone(&character),
+                &FuzzyPlanner::default(),
+                settings,
+            )
+            .unwrap();
+            while world.agents()[0].metrics.transitions == 0 {
+                world.step();
+            }
+            let report = world.report(0).unwrap();
+            let aim = &report["planner"]["aim"];
+            DVec2::new(aim[0].as_f64().unwrap(), aim[1].as_f64().unwrap())
+        };
+        let direct = aim_after_first_decision(Guidance::Direct);
+        assert_eq!(direct, DVec2::new(10.0, 0.0));
+        let field = aim_after_first_decision(Guidance::Field);
+        assert!(field.y.abs() > 3.0 && field.length() <= 8.5, "aim {field}");
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
