@@ -24,6 +24,10 @@ pub struct NavFieldSettings {
     /// Extra cost of a step that touches an inflated obstacle, relative to its length: a
     /// step at clearance 0 costs `1 + crowding_cost` times its length.
     pub crowding_cost: f64,
+    /// Cells with less clearance than this (beyond the agent's radius) are not walked, m:
+    /// the margin the animation controller keeps while moving, so the field does not lead
+    /// into a gap the controller will not walk through.
+    pub min_clearance_m: f64,
     /// Ground around the obstacles, start and goal that the grid covers, m.
     pub border_m: f64,
     /// The grid is never more than this many cells (a scene spread very wide gets coarser
@@ -37,6 +41,7 @@ impl Default for NavFieldSettings {
             cell_m: 0.15,
             comfort_m: 0.6,
             crowding_cost: 4.0,
+            min_clearance_m: 0.0,
             border_m: 3.0,
             max_cells: 160_000,
         }
@@ -164,7 +169,8 @@ impl NavField {
         let Some(goal_cell) = self.index_of(self.goal) else {
             return;
         };
-        if self.clearance[goal_cell] < 0.0 {
+        let blocked = settings.min_clearance_m.max(0.0);
+        if self.clearance[goal_cell] < blocked {
             return;
         }
         let comfort = settings.comfort_m;
@@ -197,14 +203,14 @@ impl NavField {
                     continue;
                 }
                 let next = ny as usize * self.width + nx as usize;
-                if self.clearance[next] < 0.0 {
+                if self.clearance[next] < blocked {
                     continue;
                 }
                 // A diagonal step may not cut the corner of a blocked cell.
                 if dx != 0 && dy != 0 {
                     let side_a = y as usize * self.width + nx as usize;
                     let side_b = ny as usize * self.width + x as usize;
-                    if self.clearance[side_a] < 0.0 || self.clearance[side_b] < 0.0 {
+                    if self.clearance[side_a] < blocked || self.clearance[side_b] < blocked {
                         continue;
                     }
                 }
@@ -228,6 +234,19 @@ impl NavField {
     /// Walking cost from `p` to the goal (infinite when off the grid or cut off).
     pub fn cost_at(&self, p: DVec2) -> f64 {
         self.index_of(p).map_or(f64::INFINITY, |k| self.cost[k])
+    }
+
+    /// The cost of walking from `p` to the goal: its cell's, or (standing where the
+    /// inflated obstacles cover the ground, as an agent brushing one does) that of the
+    /// cheapest reaching cell beside it plus the step to it. Infinite when cut off.
+    pub fn walking_distance(&self, p: DVec2) -> f64 {
+        match self.start_cell(p) {
+            Some(k) => {
+                let c = centre(self.origin, self.cell, k % self.width, k / self.width);
+                self.cost[k] + (p - c).length()
+            }
+            None => f64::INFINITY,
+        }
     }
 
     /// Whether the goal can be reached from `p`'s cell or one next to it.

@@ -82,6 +82,7 @@ impl Default for SimSettings {
             guidance: Guidance::Field,
             field: NavFieldSettings {
                 comfort_m: 1.5,
+                min_clearance_m: 0.2,
                 ..NavFieldSettings::default()
             },
             field_max_agents: 16,
@@ -133,6 +134,10 @@ pub struct Agent {
     pub goal: DVec2,
     route: Route,
     field: Option<Arc<NavField>>,
+    /// The walking distance to the goal round the obstacles (no preference for room), for
+    /// the stuck monitor: progress is measured along it, so a detour round a row of obstacles
+    /// is progress and circling in a pocket is not.
+    progress_field: Option<Arc<NavField>>,
     player: AnimationPlayer,
     planner: FuzzyPlanner,
     perception: Perception,
@@ -285,6 +290,7 @@ impl World {
                     goal,
                     route: Route::default(),
                     field: None,
+                    progress_field: None,
                     player: AnimationPlayer::new(character.start_interval(), character.db.transition_time),
                     planner,
                     perception: Perception::default(),
@@ -292,7 +298,7 @@ impl World {
                     command: Command::default(),
                     outcome: None,
                     metrics: AgentMetrics::new(),
-                    best_goal_distance: (goal - position).length(),
+                    best_goal_distance: f64::INFINITY,
                     last_progress_time: 0.0,
                     feet: None,
                     trajectory: Vec::new(),
@@ -370,7 +376,7 @@ impl World {
             {
                 a.outcome = None;
             }
-            a.best_goal_distance = (a.goal - a.position).length();
+            a.best_goal_distance = f64::INFINITY;
             a.last_progress_time = self.time;
             if i == 0 {
                 self.scene.goal = goal;
@@ -416,6 +422,39 @@ impl World {
         // dragged in the page changes many times between two decisions, and a crowd's
         // fields are then built one agent at a time, as each reaches a foot plant.
         a.field = None;
+        a.progress_field = None;
+    }
+
+    /// How far agent `i` still has to walk, for the stuck monitor: along the obstacles (the
+    /// walking distance of its progress field, built when first asked after a goal or
+    /// obstacle change) in worlds of at most `field_max_agents` agents, the straight-line
+    /// distance in larger crowds or where the field finds no way.
+    fn distance_to_go(&mut self, i: usize) -> f64 {
+        let straight = (self.agents[i].goal - self.agents[i].position).length();
+        if self.agents.len() > self.settings.field_max_agents {
+            return straight;
+        }
+        let radius = self.perception_settings.agent_radius;
+        let a = &mut self.agents[i];
+        let field = a.progress_field.get_or_insert_with(|| {
+            Arc::new(NavField::build(
+                a.goal,
+                a.position,
+                &self.obstacles,
+                radius,
+                &NavFieldSettings {
+                    comfort_m: 0.0,
+                    crowding_cost: 0.0,
+                    ..self.settings.field
+                },
+            ))
+        });
+        let walking = field.walking_distance(a.position);
+        if walking.is_finite() {
+            walking
+        } else {
+            straight
+        }
     }
 
     /// Agent `i`'s navigation field, built now if its goal or the obstacles changed since.
@@ -426,12 +465,21 @@ impl World {
         let radius = self.perception_settings.agent_radius;
         let a = &mut self.agents[i];
         let field = a.field.get_or_insert_with(|| {
+            let roomy = NavField::build(a.goal, a.position, &self.obstacles, radius, &self.settings.field);
+            if roomy.reaches(a.position) || self.settings.field.min_clearance_m <= 0.0 {
+                return Arc::new(roomy);
+            }
+            // Only tight gaps lead there: a field through them, the controller may yet pass.
+            let tight = NavFieldSettings {
+                min_clearance_m: 0.0,
+                ..self.settings.field
+            };
             Arc::new(NavField::build(
                 a.goal,
                 a.position,
                 &self.obstacles,
                 radius,
-                &self.settings.field,
+                &tight,
             ))
         });
         Some(Arc::clone(field))
@@ -724,8 +772,10 @@ impl World {
         if agent.outcome.is_none() && d <= settings.goal_radius_m {
             agent.outcome = Some(Outcome::Reached);
         }
-        if d < agent.best_goal_distance - settings.stuck_progress_m {
-            agent.best_goal_distance = d;
+        let to_go = self.distance_to_go(i);
+        let agent = &mut self.agents[i];
+        if to_go < agent.best_goal_distance - settings.stuck_progress_m {
+            agent.best_goal_distance = to_go;
             agent.last_progress_time = self.time;
         }
         if agent.outcome.is_none() && self.time - agent.last_progress_time > settings.stuck_after_s {
@@ -1085,8 +1135,16 @@ const MIN_COMMAND_SPEED_MPS: f64 = 0.8;
 /// circle the goal for ever. The circle through the agent, tangent to its heading, through the
 /// goal has radius `d / (2 sin|angle|)`; walking it needs `speed <= max turn rate * radius`.
 fn reachable_speed(speed: f64, goal_distance: f64, goal_angle_deg: f64, max_turn_rate: f64) -> f64 {
+    if !(speed.is_finite() && max_turn_rate > 0.0) {
+        return speed;
+    }
+    // Behind: the circle through it grows without bound as it comes to lie straight behind,
+    // but the way there is a U-turn, made tightest at a slow walk.
+    if goal_angle_deg.abs() > 90.0 {
+        return speed.min(MIN_COMMAND_SPEED_MPS);
+    }
     let sin = libm::sin(goal_angle_deg.to_radians()).abs();
-    if !(speed.is_finite() && max_turn_rate > 0.0) || sin < 1e-6 {
+    if sin < 1e-6 {
         return speed;
     }
     let radius = goal_distance / (2.0 * sin);
