@@ -21,6 +21,9 @@ cargo fmt --manifest-path rust-core/Cargo.toml --all -- --check
 step "cargo clippy -D warnings"
 cargo clippy --manifest-path rust-core/Cargo.toml --workspace --all-targets -- -D warnings
 
+step "pure-RL planners into public/planners (generated, not in git: the tests and the page load them)"
+bash scripts/build-planners.sh
+
 step "cargo test (native)"
 keep cargo-native cargo test --manifest-path rust-core/Cargo.toml --workspace
 

@@ -1,4 +1,6 @@
 //! The full simulation as WebAssembly in headless Chromium: the shipped character walks.
+//! The pure-RL test builds in `public/planners/pure-rl-sparse.json`, which is generated: run
+//! `scripts/build-planners.sh` first (`npm test` does).
 #![cfg(target_family = "wasm")]
 
 use stride_wasm::{generate_scene, RawCharacter, RawPureRlPlanner, RawSimulation};
