@@ -2,7 +2,7 @@
 //! training and evaluation commands that behaves like the planner: values concentrated where
 //! the planner's output terms peak, held for a few decisions, then changed.
 
-use super::rng::PolicyRng;
+use crate::sim::rng::PolicyRng;
 
 /// The fuzzy planner's output range (the `turn` and `speed` output variables of the default
 /// engine): turns in degrees, positive = left; speeds in metres per second.
@@ -105,7 +105,7 @@ fn sample_terms(
 ) -> f64 {
     let mut u = rng.next_f64();
     let value = if u < uniform_share {
-        rng.uniform(range.0, range.1)
+        rng.range(range.0, range.1)
     } else {
         u -= uniform_share;
         let total: f64 = terms.iter().map(|t| t.2).sum();

@@ -4,8 +4,8 @@
 
 use super::command::CommandSampler;
 use super::mdp::TaskState;
-use super::rng::PolicyRng;
 use crate::motion::database::MotionDb;
+use crate::sim::rng::PolicyRng;
 
 /// What one decision did.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -14,8 +14,8 @@ use super::command::CommandSampler;
 use super::environment::TaskEnv;
 use super::lookup::PolicyLookup;
 use super::mdp::{check_db, mean_neighbor_cost, TaskState};
-use super::rng::PolicyRng;
 use crate::motion::database::MotionDb;
+use crate::sim::rng::PolicyRng;
 
 /// Units of the score's error terms.
 pub const SCORE_HEADING_DEG: f64 = 30.0;

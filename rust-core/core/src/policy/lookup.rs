@@ -292,8 +292,8 @@ mod tests {
     use crate::policy::policy_file::{
         DatabaseRef, PolicyTable, TrainingSummary, POLICY_FORMAT, POLICY_VERSION,
     };
-    use crate::policy::rng::PolicyRng;
     use crate::policy::synthetic_db::synthetic_db;
+    use crate::sim::rng::PolicyRng;
     #[cfg(target_family = "wasm")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -312,11 +312,8 @@ mod tests {
                 };
                 let states: Vec<[f64; 2]> = (0..n)
                     .map(|i| match interval.id % 3 {
-                        0 => [rng.uniform(-7.0, 7.0), rng.uniform(-180.0, 180.0)],
-                        1 => [
-                            rng.uniform(-0.3, 0.4) + (i % 3) as f64,
-                            rng.uniform(-5.0, 5.0) * 0.5,
-                        ],
+                        0 => [rng.range(-7.0, 7.0), rng.range(-180.0, 180.0)],
+                        1 => [rng.range(-0.3, 0.4) + (i % 3) as f64, rng.range(-5.0, 5.0) * 0.5],
                         _ => [
                             (rng.below(20) as f64) * 0.5 - 5.0,
                             (rng.below(18) as f64) * 20.0 - 170.0,
@@ -326,7 +323,7 @@ mod tests {
                 let k = interval.neighbors.len();
                 let q = states
                     .iter()
-                    .map(|_| (0..k).map(|_| rng.uniform(-1.0, 1.0)).collect())
+                    .map(|_| (0..k).map(|_| rng.range(-1.0, 1.0)).collect())
                     .collect();
                 PolicyTable {
                     interval: interval.id,
@@ -381,12 +378,12 @@ mod tests {
                 // Inside the tables' span, far outside it, and exactly on sampled states.
                 let s = match rng.below(3) {
                     0 => TaskState {
-                        speed_error_mps: rng.uniform(-8.0, 8.0),
-                        heading_error_deg: rng.uniform(-180.0, 180.0),
+                        speed_error_mps: rng.range(-8.0, 8.0),
+                        heading_error_deg: rng.range(-180.0, 180.0),
                     },
                     1 => TaskState {
-                        speed_error_mps: rng.uniform(-60.0, 60.0),
-                        heading_error_deg: rng.uniform(-900.0, 900.0),
+                        speed_error_mps: rng.range(-60.0, 60.0),
+                        heading_error_deg: rng.range(-900.0, 900.0),
                     },
                     _ if !range.is_empty() => {
                         let p = policy.tables[interval].states[rng.below(range.len())];

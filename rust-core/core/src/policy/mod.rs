@@ -11,6 +11,5 @@ pub mod lookup;
 pub mod mdp;
 pub mod policy_file;
 pub mod q_table;
-pub mod rng;
 pub mod synthetic_db;
 pub mod trainer;

@@ -3,8 +3,8 @@
 //! linked to its K cheapest successors with equation (2)-like costs that grow with the
 //! difference in speed, turn rate and foot contact, plus noise, and equation (3) weights.
 
-use super::rng::PolicyRng;
 use crate::motion::database::{ContactPhase, MotionDb, Neighbor, MOTION_DB_FORMAT, MOTION_DB_VERSION};
+use crate::sim::rng::PolicyRng;
 
 /// An interval as this module builds it; turned into the database's JSON form at the end.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -30,7 +30,7 @@ pub fn synthetic_db(speeds: usize, turns: usize, k: usize, seed: u64) -> MotionD
             let speed = lerp(0.8, 6.0, si, speeds);
             let turn_rate = lerp(-90.0, 90.0, ti, turns);
             // Faster gaits have shorter steps, as real ones do.
-            let duration = 0.55 - 0.04 * speed + rng.uniform(-0.03, 0.03);
+            let duration = 0.55 - 0.04 * speed + rng.range(-0.03, 0.03);
             for (phase, contact) in [ContactPhase::LeftStance, ContactPhase::RightStance]
                 .into_iter()
                 .enumerate()
@@ -44,7 +44,7 @@ pub fn synthetic_db(speeds: usize, turns: usize, k: usize, seed: u64) -> MotionD
                     end: start + duration,
                     duration,
                     contact,
-                    speed: speed + rng.uniform(-0.05, 0.05),
+                    speed: speed + rng.range(-0.05, 0.05),
                     turn_rate,
                     heading_change: turn_rate * duration,
                     neighbors: Vec::new(),
@@ -94,11 +94,11 @@ pub fn clip_db(clips: usize, per_clip: usize, k: usize, seed: u64) -> MotionDb {
     let per_clip = per_clip.max(2);
     let mut intervals = Vec::new();
     for clip in 0..clips {
-        let speed = if clip == 0 { 0.0 } else { rng.uniform(0.5, 6.0) };
+        let speed = if clip == 0 { 0.0 } else { rng.range(0.5, 6.0) };
         let turn_rate = if clip % 3 == 0 {
             0.0
         } else {
-            rng.uniform(-90.0, 90.0)
+            rng.range(-90.0, 90.0)
         };
         let duration = 0.55 - 0.04 * speed;
         for f in 0..per_clip {

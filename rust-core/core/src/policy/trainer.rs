@@ -14,8 +14,8 @@ use super::hyperparameters::{Algorithm, Hyperparameters};
 use super::mdp::{check_db, reward, task_success, TaskScales, TaskState};
 use super::policy_file::{DatabaseRef, PolicyFile, TrainingSummary, POLICY_FORMAT, POLICY_VERSION};
 use super::q_table::{argmax, QTables};
-use super::rng::PolicyRng;
 use crate::motion::database::MotionDb;
+use crate::sim::rng::PolicyRng;
 
 /// Decimal places of the Q values written to a policy file (keeps files small; far finer
 /// than the differences between actions).

@@ -77,7 +77,7 @@ impl Density {
 /// at a random rotation (passed through `rotation`, e.g. to round it). The draws come in a
 /// fixed order (size, kind, rotation) so that a seed always gives the same obstacle.
 pub(crate) fn paper_obstacle(rng: &mut Rng, center: [f64; 2], rotation: impl Fn(f64) -> f64) -> Obstacle {
-    let size = rng.below(3) as usize;
+    let size = rng.below(3);
     if rng.below(2) == 0 {
         Obstacle::Cylinder {
             center,

@@ -236,7 +236,7 @@ impl Run<'_> {
             }
             let row = self.row(current, key);
             let action = if self.rng.next_f64() < epsilon {
-                self.rng.below(neighbors.len() as u64) as usize
+                self.rng.below(neighbors.len())
             } else {
                 match &row {
                     Some(q) => argmax(q),
