@@ -48,6 +48,9 @@ mod tests {
         crate::assert_approx!(wrap_deg(540.0), 180.0, 0.0);
         crate::assert_approx!(wrap_deg(-190.0), 170.0, 1e-12);
         crate::assert_approx!(wrap_deg(359.0), -1.0, 1e-12);
+        crate::assert_approx!(wrap_deg(730.0), 10.0, 1e-12);
+        // rem_euclid rounds a tiny negative angle up to exactly 360.
+        crate::assert_approx!(wrap_deg(-1e-300), 0.0, 0.0);
         for k in -50..50 {
             let a = wrap_deg(k as f64 * 37.3);
             assert!(a > -180.0 && a <= 180.0, "{a}");

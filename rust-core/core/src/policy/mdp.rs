@@ -8,6 +8,7 @@
 //! - Reward, equation (4): `R(s, a_i) = β·w_i + δ·T(s')`, `w_i` the neighbour weight of
 //!   equation (3), `T(s')` the task success: how much the normalized task error shrank.
 
+use crate::geometry::wrap_deg;
 use crate::motion::database::{Interval, MotionDb};
 
 /// The continuous part of the state: how far the character is from the command.
@@ -25,13 +26,6 @@ pub struct TaskState {
 pub struct TaskScales {
     pub speed_mps: f64,
     pub heading_deg: f64,
-}
-
-/// Wraps an angle into `(-180, 180]` degrees (the project's convention).
-pub fn wrap_deg(angle: f64) -> f64 {
-    let wrapped = 180.0 - (180.0 - angle).rem_euclid(360.0);
-    // rem_euclid can round up to exactly 360 for tiny inputs; keep within the interval.
-    wrapped.clamp(-180.0, 180.0)
 }
 
 impl TaskState {
@@ -141,18 +135,6 @@ mod tests {
         speed_mps: 0.5,
         heading_deg: 30.0,
     };
-
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
-    fn wrap_keeps_angles_in_range() {
-        assert_approx!(wrap_deg(190.0), -170.0, 1e-12);
-        assert_approx!(wrap_deg(-190.0), 170.0, 1e-12);
-        assert_approx!(wrap_deg(45.0), 45.0, 1e-12);
-        assert_approx!(wrap_deg(720.0 + 10.0), 10.0, 1e-9);
-        assert_approx!(wrap_deg(-180.0), 180.0, 0.0);
-        assert_approx!(wrap_deg(180.0), 180.0, 0.0);
-        assert!((-180.0..=180.0).contains(&wrap_deg(-1e-300)));
-    }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
