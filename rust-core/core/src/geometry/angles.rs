@@ -18,6 +18,17 @@ pub fn wrap_deg(a: f64) -> f64 {
     }
 }
 
+/// Wraps an angle in radians to (-pi, pi].
+pub fn wrap_pi(a: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let mut x = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
+    // Adding pi rounds, so an input just above -pi can come out at exactly -pi.
+    if x <= -std::f64::consts::PI {
+        x += two_pi;
+    }
+    x
+}
+
 /// Bearing of `target` seen from `origin` facing `heading_deg`: degrees in (-180, 180],
 /// positive when the target is to the left. A target at the origin has bearing 0.
 pub fn bearing_deg(origin: DVec2, heading_deg: f64, target: DVec2) -> f64 {
@@ -54,6 +65,21 @@ mod tests {
         for k in -50..50 {
             let a = wrap_deg(k as f64 * 37.3);
             assert!(a > -180.0 && a <= 180.0, "{a}");
+        }
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn wrap_pi_is_half_open() {
+        use std::f64::consts::PI;
+        crate::assert_approx!(wrap_pi(PI), PI, 0.0);
+        crate::assert_approx!(wrap_pi(-PI), PI, 0.0);
+        crate::assert_approx!(wrap_pi(3.0 * PI), PI, 1e-12);
+        crate::assert_approx!(wrap_pi(-0.5), -0.5, 1e-15);
+        crate::assert_approx!(wrap_pi(2.0 * PI - 0.25), -0.25, 1e-12);
+        for k in -50..50 {
+            let a = wrap_pi(k as f64 * 0.73);
+            assert!(a > -PI && a <= PI, "{a}");
         }
     }
 

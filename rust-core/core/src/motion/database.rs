@@ -764,7 +764,7 @@ impl MotionDb {
             .map(|(g, h)| RootSample {
                 position: [g[0], -g[1]],
                 // Yaw about +Y from +Z, minus the quarter turn from ground +x to world +Z.
-                heading_deg: super::heading::wrap_pi(h - std::f64::consts::FRAC_PI_2).to_degrees(),
+                heading_deg: crate::geometry::angles::wrap_pi(h - std::f64::consts::FRAC_PI_2).to_degrees(),
             })
             .collect())
     }

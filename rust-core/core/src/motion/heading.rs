@@ -4,6 +4,8 @@
 
 use glam::{Quat, Vec3};
 
+use crate::geometry::angles::wrap_pi;
+
 /// Yaw of a rotation: the angle of its forward (+Z) axis projected on the ground plane.
 /// When the forward axis is (nearly) vertical the up axis tilts the other way, so the
 /// projected -Y (forward-leaning) or +Y axis is used instead to stay defined.
@@ -16,16 +18,6 @@ pub fn yaw_of(rotation: Quat) -> f32 {
     let up = rotation * Vec3::Y;
     let dir = if forward.y > 0.0 { -up } else { up };
     dir.x.atan2(dir.z)
-}
-
-/// Wraps an angle in radians to (-pi, pi].
-pub fn wrap_pi(a: f64) -> f64 {
-    let two_pi = std::f64::consts::TAU;
-    let mut x = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
-    if x <= -std::f64::consts::PI {
-        x += two_pi;
-    }
-    x
 }
 
 /// Removes 2*pi jumps so that consecutive angles differ by less than pi.

@@ -8,7 +8,7 @@
 
 use super::analysis::{ClipAnalysis, LEFT, RIGHT};
 use super::database::ContactPhase;
-use super::heading::wrap_pi;
+use crate::geometry::angles::wrap_pi;
 
 pub const MIN_INTERVAL_S: f64 = 0.2;
 /// Below both of these an interval is standing still (m/s, deg/s).

@@ -5,7 +5,7 @@
 use glam::DVec2;
 
 use super::scene::Scene;
-use crate::motion::heading::wrap_pi as wrap_angle;
+use crate::geometry::angles::wrap_pi as wrap_angle;
 
 /// Walking speed of the point agent, m/s.
 const WALK_SPEED: f64 = 1.3;

@@ -5,6 +5,7 @@
 use glam::{Quat, Vec3};
 
 use super::humanoid::{world_transforms, Side, HEEL_FROM_ANKLE};
+use crate::geometry::angles::wrap_pi;
 use crate::motion::clip::Clip;
 use crate::motion::skeleton::Skeleton;
 
@@ -56,9 +57,7 @@ impl ClipMetrics {
             if let Some((p, h)) = previous {
                 path += Vec3::new(root.x - p.x, 0.0, root.z - p.z).length();
                 // Frame-to-frame heading steps are small: wrap each to (-pi, pi].
-                let mut d = heading - h;
-                d = (d + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI;
-                unwrapped += d;
+                unwrapped += wrap_pi(f64::from(heading - h)) as f32;
             }
             previous = Some((root, heading));
             for side in Side::BOTH {

@@ -74,7 +74,10 @@ pub struct FootPlan {
     pub stances: [Vec<Stance>; 2],
 }
 
-/// Smallest signed difference of two angles (rad).
+/// Smallest signed difference of two angles (rad), in (-pi, pi]. Not
+/// `geometry::angles::wrap_pi(to - from)`: that one adds pi before wrapping, which rounds
+/// differently in the last bits, and the committed `public/models/character.glb` was synthesised
+/// with this one (swapping them changes the file).
 fn angle_difference(to: f64, from: f64) -> f64 {
     let d = (to - from).rem_euclid(std::f64::consts::TAU);
     if d > std::f64::consts::PI {
