@@ -128,6 +128,39 @@ fn push_term(terms: &mut Vec<Term>, term: Term, variable: &str, line: usize) -> 
     Ok(())
 }
 
+/// Sets a key that inputs and outputs both have (`description`, `enabled`, `range`,
+/// `lock-range`, `term`) on either kind, noting in `$has_range` that the range was given; `false`
+/// when the key is none of these. A macro because the two kinds are separate types that only
+/// share these field names.
+macro_rules! set_variable_key {
+    ($v:expr, $key:expr, $value:expr, $line:expr, $has_range:expr) => {
+        match $key {
+            "description" => {
+                $v.description = $value.to_string();
+                true
+            }
+            "enabled" => {
+                $v.enabled = parse_bool($value, $key, $line)?;
+                true
+            }
+            "range" => {
+                ($v.minimum, $v.maximum) = parse_range($value, $line)?;
+                $has_range = true;
+                true
+            }
+            "lock-range" => {
+                $v.lock_range = parse_bool($value, $key, $line)?;
+                true
+            }
+            "term" => {
+                push_term(&mut $v.terms, parse_term($value, $line)?, &$v.name, $line)?;
+                true
+            }
+            _ => false,
+        }
+    };
+}
+
 pub fn parse(text: &str) -> Result<Engine> {
     // Editors on Windows may start the file with a byte-order mark.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -228,33 +261,19 @@ pub fn parse(text: &str) -> Result<Engine> {
             },
             Section::Input(i) => {
                 let v = &mut inputs[i];
-                match key {
-                    "description" => v.description = value.to_string(),
-                    "enabled" => v.enabled = parse_bool(value, key, line)?,
-                    "range" => {
-                        (v.minimum, v.maximum) = parse_range(value, line)?;
-                        lines.inputs[i].1 = true;
-                    }
-                    "lock-range" => v.lock_range = parse_bool(value, key, line)?,
-                    "term" => push_term(&mut v.terms, parse_term(value, line)?, &v.name, line)?,
-                    _ => {
-                        return Err(at(
-                            line,
-                            format!("unknown key '{key}' in InputVariable '{}'", v.name),
-                        ))
-                    }
+                if !set_variable_key!(v, key, value, line, lines.inputs[i].1) {
+                    return Err(at(
+                        line,
+                        format!("unknown key '{key}' in InputVariable '{}'", v.name),
+                    ));
                 }
             }
             Section::Output(o) => {
                 let v = &mut outputs[o];
+                if set_variable_key!(v, key, value, line, lines.outputs[o].1) {
+                    continue;
+                }
                 match key {
-                    "description" => v.description = value.to_string(),
-                    "enabled" => v.enabled = parse_bool(value, key, line)?,
-                    "range" => {
-                        (v.minimum, v.maximum) = parse_range(value, line)?;
-                        lines.outputs[o].1 = true;
-                    }
-                    "lock-range" => v.lock_range = parse_bool(value, key, line)?,
                     // `accumulation` and `lock-valid` are fuzzylite 5's names.
                     "aggregation" | "accumulation" => {
                         v.aggregation = SNorm::parse_optional(value).map_err(|e| at(line, e))?
@@ -264,7 +283,6 @@ pub fn parse(text: &str) -> Result<Engine> {
                     }
                     "default" => v.default_value = parse_number(value, "default", line)?,
                     "lock-previous" | "lock-valid" => v.lock_previous = parse_bool(value, key, line)?,
-                    "term" => push_term(&mut v.terms, parse_term(value, line)?, &v.name, line)?,
                     _ => {
                         return Err(at(
                             line,

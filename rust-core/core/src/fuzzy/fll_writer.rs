@@ -34,6 +34,25 @@ fn optional(name: Option<&'static str>) -> &'static str {
     name.unwrap_or("none")
 }
 
+/// The lines every variable starts with, for inputs and outputs alike: a macro because the two
+/// kinds are separate types that only share these field names.
+macro_rules! write_variable_head {
+    ($out:expr, $section:literal, $v:expr) => {
+        let _ = writeln!($out, "{}: {}", $section, $v.name);
+        if !$v.description.is_empty() {
+            let _ = writeln!($out, "  description: {}", $v.description);
+        }
+        let _ = writeln!($out, "  enabled: {}", $v.enabled);
+        let _ = writeln!(
+            $out,
+            "  range: {} {}",
+            format_number($v.minimum),
+            format_number($v.maximum)
+        );
+        let _ = writeln!($out, "  lock-range: {}", $v.lock_range);
+    };
+}
+
 pub fn write(engine: &Engine) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "Engine: {}", engine.name());
@@ -41,35 +60,13 @@ pub fn write(engine: &Engine) -> String {
         let _ = writeln!(out, "  description: {}", engine.description());
     }
     for v in engine.inputs() {
-        let _ = writeln!(out, "InputVariable: {}", v.name);
-        if !v.description.is_empty() {
-            let _ = writeln!(out, "  description: {}", v.description);
-        }
-        let _ = writeln!(out, "  enabled: {}", v.enabled);
-        let _ = writeln!(
-            out,
-            "  range: {} {}",
-            format_number(v.minimum),
-            format_number(v.maximum)
-        );
-        let _ = writeln!(out, "  lock-range: {}", v.lock_range);
+        write_variable_head!(out, "InputVariable", v);
         for t in &v.terms {
             term_line(&mut out, t);
         }
     }
     for v in engine.outputs() {
-        let _ = writeln!(out, "OutputVariable: {}", v.name);
-        if !v.description.is_empty() {
-            let _ = writeln!(out, "  description: {}", v.description);
-        }
-        let _ = writeln!(out, "  enabled: {}", v.enabled);
-        let _ = writeln!(
-            out,
-            "  range: {} {}",
-            format_number(v.minimum),
-            format_number(v.maximum)
-        );
-        let _ = writeln!(out, "  lock-range: {}", v.lock_range);
+        write_variable_head!(out, "OutputVariable", v);
         let _ = writeln!(
             out,
             "  aggregation: {}",
