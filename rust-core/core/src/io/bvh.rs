@@ -251,16 +251,7 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
             translations.push(pos_in[a * jc + j].lerp(pos_in[b * jc + j], s));
         }
     }
-    let clip = Clip {
-        name: "take".into(),
-        fps,
-        frames,
-        joint_count: jc,
-        rotations,
-        translations,
-        looping: false,
-    };
-    clip.validate()?;
+    let clip = Clip::imported("take".into(), fps, frames, jc, rotations, translations)?;
     Ok(ImportedMotion {
         skeleton,
         clips: vec![ImportedClip {

@@ -480,17 +480,7 @@ fn resample(
             rotations.push(rot);
         }
     }
-    let clip = Clip {
-        name: p.name.clone(),
-        fps,
-        frames,
-        joint_count: jc,
-        rotations,
-        translations,
-        looping: false,
-    };
-    clip.validate()?;
-    Ok(clip)
+    Clip::imported(p.name.clone(), fps, frames, jc, rotations, translations)
 }
 
 #[cfg(test)]

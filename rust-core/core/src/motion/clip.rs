@@ -23,6 +23,29 @@ pub struct Clip {
 }
 
 impl Clip {
+    /// A clip read from a file (glTF or BVH): it plays once (that a take loops is found out
+    /// later), and its sizes and numbers are checked ([`Clip::validate`]).
+    pub fn imported(
+        name: String,
+        fps: f32,
+        frames: usize,
+        joint_count: usize,
+        rotations: Vec<Quat>,
+        translations: Vec<Vec3>,
+    ) -> crate::Result<Clip> {
+        let clip = Clip {
+            name,
+            fps,
+            frames,
+            joint_count,
+            rotations,
+            translations,
+            looping: false,
+        };
+        clip.validate()?;
+        Ok(clip)
+    }
+
     pub fn duration(&self) -> f32 {
         if self.frames < 2 {
             0.0
