@@ -108,14 +108,19 @@ pub fn weights(costs: &[f64]) -> Vec<f64> {
     }
 }
 
-fn to_neighbors(best: Best) -> Vec<Neighbor> {
-    let costs: Vec<f64> = best.items.iter().map(|x| x.0).collect();
-    let w = weights(&costs);
-    best.items
+/// Neighbour entries from `(cost, interval id)` pairs, in their order, weighted by
+/// equation (3) over those pairs.
+pub fn weighted_neighbors(candidates: &[(f64, usize)]) -> Vec<Neighbor> {
+    let costs: Vec<f64> = candidates.iter().map(|x| x.0).collect();
+    candidates
         .iter()
-        .zip(w)
+        .zip(weights(&costs))
         .map(|(&(cost, id), weight)| Neighbor { id, cost, weight })
         .collect()
+}
+
+fn to_neighbors(best: Best) -> Vec<Neighbor> {
+    weighted_neighbors(&best.items)
 }
 
 /// The `k` nearest neighbours of every interval (never itself), nearest first; with `groups`

@@ -4,6 +4,7 @@
 //! difference in speed, turn rate and foot contact, plus noise, and equation (3) weights.
 
 use crate::motion::database::{ContactPhase, MotionDb, Neighbor, MOTION_DB_FORMAT, MOTION_DB_VERSION};
+use crate::motion::knn::weighted_neighbors;
 use crate::sim::rng::PolicyRng;
 
 /// An interval as this module builds it; turned into the database's JSON form at the end.
@@ -71,15 +72,7 @@ pub fn synthetic_db(speeds: usize, turns: usize, k: usize, seed: u64) -> MotionD
             .collect();
         candidates.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
         candidates.truncate(k);
-        let total: f64 = candidates.iter().map(|c| c.0).sum();
-        intervals[i].neighbors = candidates
-            .iter()
-            .map(|&(cost, id)| Neighbor {
-                id,
-                cost,
-                weight: 1.0 - cost / total,
-            })
-            .collect();
+        intervals[i].neighbors = weighted_neighbors(&candidates);
     }
     assemble(k, intervals)
 }
@@ -139,15 +132,7 @@ pub fn clip_db(clips: usize, per_clip: usize, k: usize, seed: u64) -> MotionDb {
         candidates.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
         candidates.truncate(k.saturating_sub(1));
         candidates.insert(0, (0.05 + 0.1 * rng.next_f64(), successor));
-        let total: f64 = candidates.iter().map(|c| c.0).sum();
-        intervals[i].neighbors = candidates
-            .iter()
-            .map(|&(cost, id)| Neighbor {
-                id,
-                cost,
-                weight: 1.0 - cost / total,
-            })
-            .collect();
+        intervals[i].neighbors = weighted_neighbors(&candidates);
     }
     assemble(k, intervals)
 }
