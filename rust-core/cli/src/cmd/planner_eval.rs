@@ -47,18 +47,7 @@ pub fn run(args: &[String]) -> CliResult {
                 }),
             );
         } else {
-            crate::out!(
-                "{:<15} reached {}/{} ({:.1}%)  collisions {}  stuck {}  timeouts {}  path ratio {:.3}  mean time {:.1} s",
-                density.name(),
-                s.reached,
-                s.runs,
-                100.0 * s.success_rate(),
-                s.collisions,
-                s.stuck,
-                s.timeouts,
-                s.mean_path_length_ratio,
-                s.mean_time_s
-            );
+            crate::out!("{:<15} {s}", density.name());
             if !s.failures.is_empty() {
                 crate::out!("                failures (seed, outcome): {:?}", s.failures);
             }

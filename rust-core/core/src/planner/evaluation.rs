@@ -29,6 +29,24 @@ impl EvaluationSummary {
     }
 }
 
+/// One line of counts, as `stride planner-eval` prints it (the failures are left out).
+impl std::fmt::Display for EvaluationSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "reached {}/{} ({:.1}%)  collisions {}  stuck {}  timeouts {}  path ratio {:.3}  mean time {:.1} s",
+            self.reached,
+            self.runs,
+            100.0 * self.success_rate(),
+            self.collisions,
+            self.stuck,
+            self.timeouts,
+            self.mean_path_length_ratio,
+            self.mean_time_s
+        )
+    }
+}
+
 /// Runs scenes `generate(density, first_seed + k)` for `k` in `0..runs`, each with `planner`
 /// (reset before each scene).
 pub fn evaluate_density(

@@ -196,18 +196,7 @@ fn many_random_scenes() {
     let mut planner = FuzzyPlanner::default();
     for density in Density::ALL {
         let s = evaluate_density(density, runs, 0, &mut planner, &TrialSettings::default()).unwrap();
-        println!(
-            "{}: reached {}/{} ({:.1}%), collisions {}, stuck {}, timeouts {}, path ratio {:.3}, failures {:?}",
-            density.name(),
-            s.reached,
-            s.runs,
-            100.0 * s.success_rate(),
-            s.collisions,
-            s.stuck,
-            s.timeouts,
-            s.mean_path_length_ratio,
-            s.failures
-        );
+        println!("{}: {s}  failures {:?}", density.name(), s.failures);
         assert!(s.success_rate() >= 0.95, "{}: {s:?}", density.name());
     }
 }
