@@ -211,20 +211,7 @@ impl RawEngine {
             return Err(JsError::new("bench needs at least one row of inputs and one run"));
         }
         let mut checksum = 0.0;
-        let mut pass = |engine: &mut Engine| {
-            for row in inputs.chunks_exact(width) {
-                for (i, v) in row.iter().enumerate() {
-                    engine.set_input(i, *v);
-                }
-                engine.process();
-                for o in 0..engine.output_count() {
-                    let y = engine.output(o);
-                    if y.is_finite() {
-                        checksum += y;
-                    }
-                }
-            }
-        };
+        let mut pass = |engine: &mut Engine| checksum += engine.process_rows(inputs.chunks_exact(width));
         pass(&mut self.0); // warm-up, as natively
         let start = now_ms();
         for _ in 0..runs {

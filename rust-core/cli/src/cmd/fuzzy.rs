@@ -172,21 +172,7 @@ fn bench(args: &[String]) -> CliResult {
         return Err(CliError::Failed(format!("{table}: no input rows")));
     }
     let mut checksum = 0.0;
-    let mut pass = |engine: &mut Engine| {
-        for row in &rows {
-            for (i, v) in row.iter().enumerate() {
-                engine.set_input(i, *v);
-            }
-            engine.process();
-            // Read every output so the evaluation cannot be optimised away.
-            for o in 0..engine.output_count() {
-                let y = engine.output(o);
-                if y.is_finite() {
-                    checksum += y;
-                }
-            }
-        }
-    };
+    let mut pass = |engine: &mut Engine| checksum += engine.process_rows(rows.iter().map(Vec::as_slice));
     pass(&mut engine); // warm-up: caches and branch predictors, as fuzzylite's own first run
     let start = Instant::now();
     for _ in 0..runs {

@@ -484,6 +484,26 @@ impl Engine {
             .map(|a| (a.term, a.degree))
     }
 
+    /// Evaluates each row (one value per input, in order) and returns the sum of the finite
+    /// outputs: the benchmarks' pass (`stride fuzzy bench` and the WebAssembly one), which
+    /// reads every output so that the evaluation cannot be optimised away.
+    pub fn process_rows<'a>(&mut self, rows: impl IntoIterator<Item = &'a [f64]>) -> f64 {
+        let mut checksum = 0.0;
+        for row in rows {
+            for (i, v) in row.iter().enumerate() {
+                self.set_input(i, *v);
+            }
+            self.process();
+            for o in 0..self.output_count() {
+                let y = self.output(o);
+                if y.is_finite() {
+                    checksum += y;
+                }
+            }
+        }
+        checksum
+    }
+
     /// Forgets outputs' previous values (for `lock-previous`) and sets every value to NaN.
     pub fn restart(&mut self) {
         self.input_values.fill(f64::NAN);

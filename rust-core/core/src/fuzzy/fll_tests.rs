@@ -398,3 +398,24 @@ RuleBlock: r
     let e = error_of(&MIXED.replace("activation: General", "activation: Highest two"));
     assert!(e.contains("'two' is not a number of rules"), "{e}");
 }
+
+#[cfg_attr(not(target_family = "wasm"), test)]
+#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+fn process_rows_sums_the_finite_outputs_of_every_row() {
+    let mut engine = Engine::from_fll(MIXED).unwrap();
+    let rows = [[1.0, -30.0], [8.0, 45.0], [f64::NAN, 0.0]];
+    let mut expected = 0.0;
+    for row in &rows {
+        engine.set_input(0, row[0]);
+        engine.set_input(1, row[1]);
+        engine.process();
+        expected += (0..engine.output_count())
+            .map(|o| engine.output(o))
+            .filter(|y| y.is_finite())
+            .sum::<f64>();
+    }
+    assert!(expected != 0.0);
+    engine.restart();
+    let checksum = engine.process_rows(rows.iter().map(|r| r.as_slice()));
+    crate::assert_approx!(checksum, expected, 0.0);
+}
