@@ -9,7 +9,7 @@ use super::analysis::ClipAnalysis;
 use super::clip::Clip;
 use super::footskate::{clip_slides, transition_slide, SkateStats};
 use super::humanoid::HumanoidMap;
-use super::intervals::{detect_cuts, interpolate, is_locomotion, segments, Segment};
+use super::intervals::{detect_cuts, interpolate, is_locomotion, segments};
 use super::knn::{neighbors, Search, SearchStats};
 use super::manifest::{ClipManifest, Manifest};
 use super::root_motion::{apply_speed, infer_from_feet, is_in_place, RootMotionSource};
@@ -404,7 +404,7 @@ impl MotionDb {
         for p in prepared {
             let fps = p.clip.fps;
             let used_duration = p.clip.duration() as f64;
-            let segs: Vec<Segment> = match &p.facts.cuts {
+            let segs: Vec<Interval> = match &p.facts.cuts {
                 Some(cuts) => {
                     if let Some(bad) = cuts.iter().find(|&&t| t > used_duration + 1e-6) {
                         crate::bail!(
@@ -442,13 +442,7 @@ impl MotionDb {
                 intervals.push(Interval {
                     id: intervals.len(),
                     clip: clip_index,
-                    start: s.start,
-                    end: s.end,
-                    contact: s.contact,
-                    speed: s.speed,
-                    turn_rate: s.turn_rate,
-                    heading_change: s.heading_change,
-                    neighbors: Vec::new(),
+                    ..s
                 });
             }
             clips.push(p.clip);

@@ -7,24 +7,13 @@
 //! ([`MIN_SPEED`], [`MIN_TURN_RATE`]) are not locomotion and are dropped.
 
 use super::analysis::{ClipAnalysis, LEFT, RIGHT};
-use super::database::ContactPhase;
+use super::database::{ContactPhase, Interval};
 use crate::geometry::angles::wrap_pi;
 
 pub const MIN_INTERVAL_S: f64 = 0.2;
 /// Below both of these an interval is standing still (m/s, deg/s).
 pub const MIN_SPEED: f64 = 0.1;
 pub const MIN_TURN_RATE: f64 = 15.0;
-
-/// An interval candidate within one clip, before ids and neighbours.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Segment {
-    pub start: f64,
-    pub end: f64,
-    pub contact: ContactPhase,
-    pub speed: f64,
-    pub turn_rate: f64,
-    pub heading_change: f64,
-}
 
 /// Linear interpolation of a per-frame series at time `t`.
 pub fn interpolate(series: &[f64], fps: f32, t: f64) -> f64 {
@@ -48,8 +37,9 @@ pub fn contact_phase(flags: [bool; 2]) -> ContactPhase {
     }
 }
 
-/// Describes the part of a clip between `start` and `end` seconds.
-pub fn describe(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64) -> Segment {
+/// Describes the part of a clip between `start` and `end` seconds: an interval candidate,
+/// whose id, clip and neighbours the database sets when it keeps it (0, 0 and none until then).
+pub fn describe(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64) -> Interval {
     let duration = (end - start).max(1e-9);
     let xs: Vec<f64> = analysis.ground.iter().map(|g| g[0]).collect();
     let zs: Vec<f64> = analysis.ground.iter().map(|g| g[1]).collect();
@@ -58,7 +48,9 @@ pub fn describe(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64) -> Segm
     let heading_change =
         (interpolate(&analysis.heading, fps, end) - interpolate(&analysis.heading, fps, start)).to_degrees();
     let frame = ((start * fps as f64).round() as usize).min(analysis.frames().saturating_sub(1));
-    Segment {
+    Interval {
+        id: 0,
+        clip: 0,
         start,
         end,
         contact: analysis
@@ -68,6 +60,7 @@ pub fn describe(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64) -> Segm
         speed: (dx * dx + dz * dz).sqrt() / duration,
         turn_rate: heading_change / duration,
         heading_change,
+        neighbors: Vec::new(),
     }
 }
 
@@ -110,9 +103,9 @@ pub fn detect_cuts(analysis: &ClipAnalysis, fps: f32, looping: bool) -> Vec<f64>
     kept.into_iter().map(|f| f as f64 / fps as f64).collect()
 }
 
-/// Segments between consecutive cuts. With `period = Some(p)` (unrolled looping clip) only
+/// Interval candidates ([`describe`]) between consecutive cuts. With `period = Some(p)` (unrolled looping clip) only
 /// segments starting before `p` are kept, so each step of the cycle appears once.
-pub fn segments(analysis: &ClipAnalysis, fps: f32, cuts: &[f64], period: Option<f64>) -> Vec<Segment> {
+pub fn segments(analysis: &ClipAnalysis, fps: f32, cuts: &[f64], period: Option<f64>) -> Vec<Interval> {
     cuts.windows(2)
         .filter(|w| match period {
             Some(p) => w[0] < p - 1e-9,
@@ -122,8 +115,8 @@ pub fn segments(analysis: &ClipAnalysis, fps: f32, cuts: &[f64], period: Option<
         .collect()
 }
 
-/// Whether a segment is locomotion (travels or turns).
-pub fn is_locomotion(s: &Segment) -> bool {
+/// Whether an interval is locomotion (travels or turns).
+pub fn is_locomotion(s: &Interval) -> bool {
     s.speed >= MIN_SPEED || s.turn_rate.abs() >= MIN_TURN_RATE
 }
 
