@@ -79,7 +79,7 @@ pub fn evaluate_density(
             Outcome::Timeout => summary.timeouts += 1,
         }
         if result.outcome != Outcome::Reached {
-            summary.failures.push((seed, result.outcome.name()));
+            summary.failures.push((seed, result.outcome.as_str()));
         }
     }
     let n = summary.reached.max(1) as f64;

@@ -234,8 +234,8 @@ fn u_traps_of_several_shapes() {
             wide_ok += usize::from(b.outcome == Outcome::Reached && width > 4.0);
             println!(
                 "U {width} x {depth} m, heading {heading}: plain {} / escape {} in {:.1} s (wall following {:.1} s, ratio {:.2})",
-                a.outcome.name(),
-                b.outcome.name(),
+                a.outcome.as_str(),
+                b.outcome.as_str(),
                 b.time_s,
                 b.wall_following_s,
                 b.path_length_ratio()
@@ -273,7 +273,7 @@ fn dead_ahead_with_and_without_the_tie_break() {
                 let r = run(&s, &mut planner);
                 reached[k] += usize::from(r.outcome == Outcome::Reached);
                 if r.outcome != Outcome::Reached {
-                    println!("offset {offset}, tie break {}: {}", !disable, r.outcome.name());
+                    println!("offset {offset}, tie break {}: {}", !disable, r.outcome.as_str());
                 }
             }
         }

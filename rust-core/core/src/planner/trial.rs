@@ -9,6 +9,7 @@ use crate::geometry::perception::Viewer;
 use crate::geometry::{
     perceive_into, shortest_path_length, Perception, PerceptionSettings, Shape, SpatialGrid,
 };
+pub use crate::sim::outcome::Outcome;
 use crate::sim::scene::Scene;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,25 +34,6 @@ impl Default for TrialSettings {
             stuck_time: 10.0,
             stuck_distance: 0.5,
             perception: PerceptionSettings::default(),
-        }
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Outcome {
-    Reached,
-    Collision,
-    Stuck,
-    Timeout,
-}
-
-impl Outcome {
-    pub fn name(self) -> &'static str {
-        match self {
-            Outcome::Reached => "reached",
-            Outcome::Collision => "collision",
-            Outcome::Stuck => "stuck",
-            Outcome::Timeout => "timeout",
         }
     }
 }

@@ -2,12 +2,15 @@
 
 use serde::Serialize;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// How a walk ended: of the character in the [`super::world::World`], or of the planner's point
+/// agent in a trial ([`crate::planner::trial`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     Reached,
     Collision,
-    /// No progress towards the goal for [`super::world::SimSettings::stuck_after_s`].
+    /// No progress towards the goal for [`super::world::SimSettings::stuck_after_s`] (in a trial,
+    /// [`crate::planner::trial::TrialSettings::stuck_time`]).
     Stuck,
     Timeout,
 }
