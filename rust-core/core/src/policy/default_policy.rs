@@ -37,15 +37,7 @@ mod tests {
             trainer.to_policy().to_json() == policy_text,
             "the default policy is stale; {REGENERATE}"
         );
-        let lookup = PolicyLookup::new(&policy, &db).unwrap();
-        let report = EvalReport::run(&db, &lookup, EvalConfig::default()).unwrap();
-        for (name, m) in &report.rows()[1..] {
-            assert!(
-                report.policy.score < m.score,
-                "policy {:?} does not beat {name} {m:?}",
-                report.policy
-            );
-        }
+        assert_beats_the_baselines(&db, &policy);
     }
 
     #[test]
@@ -64,8 +56,13 @@ mod tests {
         .unwrap();
         let mut trainer = Trainer::new(db.clone(), Hyperparameters::defaults_for_k(db.k)).unwrap();
         trainer.train_all();
-        let lookup = PolicyLookup::new(&trainer.to_policy(), &db).unwrap();
-        let report = EvalReport::run(&db, &lookup, EvalConfig::default()).unwrap();
+        assert_beats_the_baselines(&db, &trainer.to_policy());
+    }
+
+    /// The policy's evaluation score is lower (better) than every baseline controller's.
+    fn assert_beats_the_baselines(db: &MotionDb, policy: &PolicyFile) {
+        let lookup = PolicyLookup::new(policy, db).unwrap();
+        let report = EvalReport::run(db, &lookup, EvalConfig::default()).unwrap();
         for (name, m) in &report.rows()[1..] {
             assert!(
                 report.policy.score < m.score,
