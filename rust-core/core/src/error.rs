@@ -46,10 +46,37 @@ impl From<serde_json::Error> for Error {
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// Refuses a setting that is not a finite number in `[lo, hi]`, naming it: "`owner` `name` =
+/// `value` is outside [`lo`, `hi`]" (e.g. "hyperparameter gamma = 1 is outside [0, 0.999999]").
+pub fn check_within(owner: &str, name: &str, value: f64, lo: f64, hi: f64) -> Result<()> {
+    if !(value.is_finite() && value >= lo && value <= hi) {
+        crate::bail!("{owner} {name} = {value} is outside [{lo}, {hi}]");
+    }
+    Ok(())
+}
+
 /// Early-return with a formatted [`Error`].
 #[macro_export]
 macro_rules! bail {
     ($($arg:tt)*) => {
         return Err($crate::Error::new(format!($($arg)*)))
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn check_within_keeps_the_bounds_and_names_what_is_wrong() {
+        assert!(check_within("config", "alpha", 0.0, 0.0, 1.0).is_ok());
+        assert!(check_within("config", "alpha", 1.0, 0.0, 1.0).is_ok());
+        let e = check_within("hyperparameter", "gamma", 1.0, 0.0, 0.999_999).unwrap_err();
+        assert_eq!(e.message(), "hyperparameter gamma = 1 is outside [0, 0.999999]");
+        assert!(check_within("config", "alpha", f64::NAN, 0.0, 1.0).is_err());
+        assert!(check_within("config", "alpha", f64::INFINITY, 0.0, f64::INFINITY).is_err());
+    }
 }

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::mdp::TaskScales;
+use crate::error::check_within;
 
 /// Which value equation (5) bootstraps from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -101,12 +102,7 @@ impl Hyperparameters {
 
     /// Refuses values that would make training meaningless or unbounded.
     pub fn validate(&self) -> crate::Result<()> {
-        let unit = |name: &str, v: f64, lo: f64, hi: f64| -> crate::Result<()> {
-            if !(v.is_finite() && v >= lo && v <= hi) {
-                crate::bail!("hyperparameter {name} = {v} is outside [{lo}, {hi}]");
-            }
-            Ok(())
-        };
+        let unit = |name, v, lo, hi| check_within("hyperparameter", name, v, lo, hi);
         unit("alpha", self.alpha, 1e-9, 1.0)?;
         unit("gamma", self.gamma, 0.0, 0.999_999)?;
         unit("epsilon_start", self.epsilon_start, 0.0, 1.0)?;

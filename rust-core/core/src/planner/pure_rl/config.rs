@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::check_within;
+
 /// Hyperparameters of the pure-RL planner: the Q-learning machinery (α, γ, ε as in the
 /// animation controller's equation (5)), the reward terms and the episode settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -68,12 +70,7 @@ pub const MAX_TABLE_ENTRIES: u32 = 4_000_000;
 impl PureRlConfig {
     /// Refuses values that make training meaningless or unbounded, naming the field.
     pub fn validate(&self) -> crate::Result<()> {
-        let within = |name: &str, v: f64, lo: f64, hi: f64| -> crate::Result<()> {
-            if !(v.is_finite() && v >= lo && v <= hi) {
-                crate::bail!("pure-RL config {name} = {v} is outside [{lo}, {hi}]");
-            }
-            Ok(())
-        };
+        let within = |name, v, lo, hi| check_within("pure-RL config", name, v, lo, hi);
         within("alpha", self.alpha, 1e-9, 1.0)?;
         within("gamma", self.gamma, 0.0, 0.999_999)?;
         within("epsilon_start", self.epsilon_start, 0.0, 1.0)?;
