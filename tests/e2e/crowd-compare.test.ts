@@ -145,6 +145,8 @@ describe('crowds, compare mode, metrics and overlays', () => {
     await page.locator('#planner-mode').selectOption('compare');
     await expect.poll(async () => page.locator('#metrics .column-name').allTextContents(), { timeout: 20_000 }).toEqual(['fuzzy+RL', 'pure-RL']);
     expect(await page.locator('#planner-note').textContent()).toMatch(/pure-RL trained on sparse layouts/);
+    // The shipped planner (public/planners/, made by scripts/build-planners.sh), not one the page trained.
+    expect(await page.locator('#planner-note').textContent()).not.toMatch(/trained in the page/);
     for (const column of [0, 1]) {
       await expect.poll(async () => metric(page, 'distance_m', column).textContent(), { timeout: 20_000 }).toMatch(/^[1-9]\d*\.\d+ m$/);
       await expect.poll(async () => metric(page, 'transitions', column).textContent(), { timeout: 20_000 }).toMatch(/^[1-9]\d*$/);
@@ -161,6 +163,7 @@ describe('crowds, compare mode, metrics and overlays', () => {
     // A cluttered preset: "auto" takes the planner trained on cluttered layouts.
     await page.locator('#preset').selectOption('cluttered');
     await expect.poll(async () => page.locator('#planner-note').textContent(), { timeout: 20_000 }).toMatch(/pure-RL trained on cluttered layouts/);
+    expect(await page.locator('#planner-note').textContent()).not.toMatch(/trained in the page/);
     expect(await page.locator('#metrics .column-name').allTextContents()).toEqual(['fuzzy+RL', 'pure-RL']);
     // Back to one planner: one column.
     await page.locator('#planner-mode').selectOption('pure-rl');
