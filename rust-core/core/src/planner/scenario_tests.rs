@@ -196,18 +196,7 @@ fn many_random_scenes() {
     let mut planner = FuzzyPlanner::default();
     for density in Density::ALL {
         let s = evaluate_density(density, runs, 0, &mut planner, &TrialSettings::default()).unwrap();
-        println!(
-            "{}: reached {}/{} ({:.1}%), collisions {}, stuck {}, timeouts {}, path ratio {:.3}, failures {:?}",
-            density.name(),
-            s.reached,
-            s.runs,
-            100.0 * s.success_rate(),
-            s.collisions,
-            s.stuck,
-            s.timeouts,
-            s.mean_path_length_ratio,
-            s.failures
-        );
+        println!("{}: {s}  failures {:?}", density.name(), s.failures);
         assert!(s.success_rate() >= 0.95, "{}: {s:?}", density.name());
     }
 }
@@ -245,8 +234,8 @@ fn u_traps_of_several_shapes() {
             wide_ok += usize::from(b.outcome == Outcome::Reached && width > 4.0);
             println!(
                 "U {width} x {depth} m, heading {heading}: plain {} / escape {} in {:.1} s (wall following {:.1} s, ratio {:.2})",
-                a.outcome.name(),
-                b.outcome.name(),
+                a.outcome.as_str(),
+                b.outcome.as_str(),
                 b.time_s,
                 b.wall_following_s,
                 b.path_length_ratio()
@@ -284,7 +273,7 @@ fn dead_ahead_with_and_without_the_tie_break() {
                 let r = run(&s, &mut planner);
                 reached[k] += usize::from(r.outcome == Outcome::Reached);
                 if r.outcome != Outcome::Reached {
-                    println!("offset {offset}, tie break {}: {}", !disable, r.outcome.name());
+                    println!("offset {offset}, tie break {}: {}", !disable, r.outcome.as_str());
                 }
             }
         }
