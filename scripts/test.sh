@@ -5,6 +5,10 @@ shopt -s inherit_errexit 2>/dev/null || true
 cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
 export CHROMEDRIVER=${CHROMEDRIVER:-/usr/bin/chromedriver}
+# How long the wasm-bindgen test runner waits on one WebDriver poll of the page, s (its default
+# is 20). The longest core test runs a few seconds in Chromium; on a loaded 2-core machine one
+# poll behind a busy page took longer than 20 s once and failed a run whose tests all passed.
+export WASM_BINDGEN_TEST_TIMEOUT=${WASM_BINDGEN_TEST_TIMEOUT:-120}
 # Property tests use random seeds while developing; in CI one fixed seed keeps a run repeatable.
 if [ "${CI:-}" = true ]; then export PROPTEST_RNG_SEED=${PROPTEST_RNG_SEED:-20261214}; fi
 
