@@ -12,6 +12,9 @@ struct Header {
 }
 
 /// Checks that `text` is JSON whose `format` is `format` and whose `version` is `version`.
+// Inline so that serde's generic code is compiled in the calling crate (for the page: the
+// binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+#[inline]
 pub fn check_format_and_version(text: &str, format: &str, version: u32) -> crate::Result<()> {
     let header: Header = serde_json::from_str(text).map_err(|e| {
         let hint = if e.is_eof() {

@@ -5,3 +5,5 @@ pub mod document_header;
 pub mod glb_writer;
 pub mod gltf_document;
 pub mod gltf_import;
+pub mod json_path;
+pub mod json_reader;

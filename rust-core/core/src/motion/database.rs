@@ -533,6 +533,9 @@ impl MotionDb {
     }
 
     /// Parses and validates a `stride-motion-db` document (without clip samples).
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+    #[inline]
     pub fn from_json(text: &str) -> crate::Result<MotionDb> {
         let value: serde_json::Value = serde_json::from_str(text)
             .map_err(|e| crate::Error::new(format!("motion database: invalid JSON: {e}")))?;
@@ -554,6 +557,11 @@ impl MotionDb {
         Ok(db)
     }
 
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+
+    #[inline]
     pub fn to_json(&self) -> String {
         // Serializing plain data with string keys cannot fail.
         serde_json::to_string_pretty(self).unwrap_or_default()
@@ -702,6 +710,9 @@ impl MotionDb {
     }
 
     /// Parses a database and attaches its source file in one go.
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+    #[inline]
     pub fn load(json: &str, source_bytes: &[u8]) -> crate::Result<MotionDb> {
         let mut db = MotionDb::from_json(json)?;
         db.attach_source(source_bytes, None)?;

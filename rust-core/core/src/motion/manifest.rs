@@ -50,6 +50,9 @@ pub struct Manifest {
 }
 
 impl Manifest {
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+    #[inline]
     pub fn from_json(text: &str) -> crate::Result<Manifest> {
         let m: Manifest =
             serde_json::from_str(text).map_err(|e| crate::Error::new(format!("manifest: {e}")))?;

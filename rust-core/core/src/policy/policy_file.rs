@@ -59,6 +59,9 @@ pub struct PolicyFile {
 
 impl PolicyFile {
     /// Parses and validates a policy document against the database it is to drive.
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+    #[inline]
     pub fn from_json(text: &str, db: &MotionDb) -> crate::Result<Self> {
         let policy = Self::parse(text).map_err(|e| e.context("policy"))?;
         policy.validate_against(db).map_err(|e| e.context("policy"))?;
@@ -67,6 +70,9 @@ impl PolicyFile {
 
     /// Parses a policy document and checks it on its own (format, version, shapes, numbers),
     /// without a database.
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+    #[inline]
     pub fn parse(text: &str) -> crate::Result<Self> {
         if text.len() > MAX_POLICY_BYTES {
             crate::bail!(
@@ -166,6 +172,11 @@ impl PolicyFile {
         Ok(())
     }
 
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+
+    #[inline]
     pub fn to_json(&self) -> String {
         let mut text = serde_json::to_string(self).unwrap_or_default();
         text.push('\n');

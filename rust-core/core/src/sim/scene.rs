@@ -1,7 +1,11 @@
 //! The scene document shared by the CLI, the experiments and the page's share links
 //! (`docs/schemas/stride-scene.schema.json`). Ground-plane coordinates `[x, y]` in metres.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{elements, variant_index, FromJson, JsonObject};
 
 pub const SCENE_VERSION: u32 = 1;
 /// Most obstacles a scene may hold (the page and the CLI stay responsive below this).
@@ -13,22 +17,19 @@ pub const MAX_POLYGON_POINTS: usize = 64;
 /// Largest coordinate magnitude, m: keeps grids and path searches finite and sane.
 pub const MAX_COORDINATE: f64 = 1.0e5;
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AgentStart {
     pub position: [f64; 2],
-    #[serde(default)]
     pub heading_deg: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "shape", rename_all = "snake_case")]
 pub enum Obstacle {
     Box {
         center: [f64; 2],
         /// Full extents along the box's own x and y axes.
         size: [f64; 2],
-        #[serde(default)]
         rotation_deg: f64,
     },
     Cylinder {
@@ -42,63 +43,52 @@ pub enum Obstacle {
 }
 
 /// One more agent, with its own goal.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AgentSpec {
     pub position: [f64; 2],
-    #[serde(default)]
     pub heading_deg: f64,
     pub goal: [f64; 2],
 }
 
 /// Optional planner settings; absent fields take the planner's defaults.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct PlannerSettings {
     /// Radius of the agents' disks (capsules seen from above), m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub agent_radius: Option<f64>,
     /// Half angle of the forward sector in which obstacles are avoided, degrees.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub sector_half_angle_deg: Option<f64>,
     /// How far obstacles are seen, m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub sensing_range: Option<f64>,
     /// An FLL engine to use instead of the shipped `layered_nav.fll` (the text itself).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub engine_fll: Option<String>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Scene {
     pub version: u32,
-    #[serde(default)]
     pub seed: u64,
     pub agent: AgentStart,
     pub goal: [f64; 2],
-    #[serde(default)]
     pub obstacles: Vec<Obstacle>,
     /// More agents besides `agent` (crowd scenes); each is an obstacle to the others.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub agents: Vec<AgentSpec>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub planner: Option<PlannerSettings>,
 }
 
 impl Scene {
     /// Parses and validates a scene, naming the offending field on error.
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+    #[inline]
     pub fn from_json(text: &str) -> crate::Result<Scene> {
-        let mut value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| crate::Error::new(format!("scene: {e}")))?;
-        // Lists are read element by element so an error names the element
-        // (`scene.obstacles[3]: unknown variant `cone``), which serde alone would not.
-        let obstacles = take_list::<Obstacle>(&mut value, "obstacles", MAX_OBSTACLES)?;
-        let agents = take_list::<AgentSpec>(&mut value, "agents", MAX_AGENTS)?;
-        let mut scene: Scene =
-            serde_json::from_value(value).map_err(|e| crate::Error::new(format!("scene: {e}")))?;
-        scene.obstacles = obstacles;
-        scene.agents = agents;
+        let value = crate::io::json_reader::parse_value(text, "scene")?;
+        let scene = Scene::from_json_value(&value, &JsonPath::root("scene"))?;
         scene.validate()?;
         Ok(scene)
     }
@@ -218,33 +208,126 @@ fn check_optional_positive(v: Option<f64>, place: &str) -> crate::Result<()> {
     }
 }
 
-/// Removes `value[key]` (a JSON array, or absent) and reads each element, naming it on error.
-fn take_list<T: serde::de::DeserializeOwned>(
-    value: &mut serde_json::Value,
-    key: &str,
-    max: usize,
-) -> crate::Result<Vec<T>> {
-    let Some(object) = value.as_object_mut() else {
-        crate::bail!("scene: expected a JSON object");
-    };
-    let items = match object.remove(key) {
-        None | Some(serde_json::Value::Null) => return Ok(Vec::new()),
-        Some(serde_json::Value::Array(items)) => items,
-        Some(other) => crate::bail!("scene.{key}: expected an array, found {other}"),
-    };
-    if items.len() > max {
-        crate::bail!(
-            "scene.{key}: {} entries is more than the maximum {max}",
-            items.len()
-        );
+/// A list member of the scene (absent or `null` for none), read element by element so that an
+/// error names the element (`scene.obstacles[3]: unknown variant `cone``), after checking its
+/// length so that an oversized scene is refused before it is read.
+#[inline]
+fn list<T: FromJson>(scene: &JsonObject, key: &str, max: usize) -> crate::Result<Vec<T>> {
+    match scene.get(key) {
+        None | Some(Value::Null) => Ok(Vec::new()),
+        Some(value) => {
+            let at = scene.path().key(key);
+            let count = elements(value, &at)?.len();
+            if count > max {
+                return Err(at.error(format_args!("{count} entries is more than the maximum {max}")));
+            }
+            Vec::<T>::from_json(value, &at)
+        }
     }
-    items
-        .into_iter()
-        .enumerate()
-        .map(|(i, item)| {
-            serde_json::from_value(item).map_err(|e| crate::Error::new(format!("scene.{key}[{i}]: {e}")))
+}
+
+impl Scene {
+    // Inline: see `crate::io::json_reader`.
+    #[inline]
+    fn from_json_value(value: &Value, at: &JsonPath) -> crate::Result<Scene> {
+        let o = JsonObject::strict(
+            value,
+            at,
+            &[
+                "version",
+                "seed",
+                "agent",
+                "goal",
+                "obstacles",
+                "agents",
+                "planner",
+            ],
+        )?;
+        Ok(Scene {
+            version: o.field("version")?,
+            seed: o.field_or_default("seed")?,
+            agent: o.field("agent")?,
+            goal: o.field("goal")?,
+            obstacles: list(&o, "obstacles", MAX_OBSTACLES)?,
+            agents: list(&o, "agents", MAX_AGENTS)?,
+            planner: o.field_or_default("planner")?,
         })
-        .collect()
+    }
+}
+
+impl FromJson for AgentStart {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(value, at, &["position", "heading_deg"])?;
+        Ok(AgentStart {
+            position: o.field("position")?,
+            heading_deg: o.field_or_default("heading_deg")?,
+        })
+    }
+}
+
+impl FromJson for Obstacle {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let shape = JsonObject::new(value, at)?.field::<Value>("shape")?;
+        match variant_index(&shape, &at.key("shape"), &["box", "cylinder", "polygon"])? {
+            0 => {
+                let o = JsonObject::strict(value, at, &["shape", "center", "size", "rotation_deg"])?;
+                Ok(Obstacle::Box {
+                    center: o.field("center")?,
+                    size: o.field("size")?,
+                    rotation_deg: o.field_or_default("rotation_deg")?,
+                })
+            }
+            1 => {
+                let o = JsonObject::strict(value, at, &["shape", "center", "radius"])?;
+                Ok(Obstacle::Cylinder {
+                    center: o.field("center")?,
+                    radius: o.field("radius")?,
+                })
+            }
+            _ => {
+                let o = JsonObject::strict(value, at, &["shape", "points"])?;
+                Ok(Obstacle::Polygon {
+                    points: o.field("points")?,
+                })
+            }
+        }
+    }
+}
+
+impl FromJson for AgentSpec {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(value, at, &["position", "heading_deg", "goal"])?;
+        Ok(AgentSpec {
+            position: o.field("position")?,
+            heading_deg: o.field_or_default("heading_deg")?,
+            goal: o.field("goal")?,
+        })
+    }
+}
+
+impl FromJson for PlannerSettings {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(
+            value,
+            at,
+            &[
+                "agent_radius",
+                "sector_half_angle_deg",
+                "sensing_range",
+                "engine_fll",
+            ],
+        )?;
+        Ok(PlannerSettings {
+            agent_radius: o.field_or_default("agent_radius")?,
+            sector_half_angle_deg: o.field_or_default("sector_half_angle_deg")?,
+            sensing_range: o.field_or_default("sensing_range")?,
+            engine_fll: o.field_or_default("engine_fll")?,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -316,6 +399,28 @@ mod tests {
         let many = vec![r#"{"shape":"cylinder","center":[1,1],"radius":1}"#; MAX_OBSTACLES + 1].join(",");
         let e = error_of(&base(&many));
         assert!(e.contains("scene.obstacles") && e.contains("maximum"), "{e}");
+        let e = error_of(&base(
+            r#"{"shape":"cylinder","center":[1,1],"radius":1,"height":2}"#,
+        ));
+        assert!(e.starts_with("scene.obstacles[0]: unknown field `height`"), "{e}");
+        let e = error_of(&base(r#"{"center":[1,1],"radius":1}"#));
+        assert_eq!(e, "scene.obstacles[0]: missing field `shape`");
+        let e = error_of(&base(r#"{"shape":"cylinder","center":[1,"1"],"radius":1}"#));
+        assert_eq!(
+            e,
+            "scene.obstacles[0].center[1]: expected a number, found a string"
+        );
+        let e = error_of(r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],"obstacles":{}}"#);
+        assert_eq!(e, "scene.obstacles: expected an array, found an object");
+        let e = error_of(r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],"wind":3}"#);
+        assert!(
+            e.starts_with("scene: unknown field `wind`, expected one of `version`"),
+            "{e}"
+        );
+        assert_eq!(
+            error_of(r#"{"version":1,"goal":[5,0]}"#),
+            "scene: missing field `agent`"
+        );
         assert!(error_of("[1,2]").contains("object"));
         assert!(error_of("{").starts_with("scene:"));
         // Non-finite numbers cannot be written in JSON, but a struct built in code can hold one.

@@ -255,6 +255,11 @@ impl PureRlPlanner {
         self.fallbacks.store(0, Ordering::Relaxed);
     }
 
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+
+    #[inline]
     pub fn to_json(&self) -> String {
         let file = PlannerFile {
             format: PURE_RL_FORMAT.to_string(),
@@ -274,10 +279,18 @@ impl PureRlPlanner {
     /// Reads a planner document and checks it against the database it is to drive; anything
     /// malformed, truncated, oversized or made for another database is refused with a message
     /// saying what is wrong.
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+    #[inline]
     pub fn from_json(text: &str, db: &MotionDb) -> crate::Result<Self> {
         Self::parse(text, db).map_err(|e| e.context("pure-RL planner"))
     }
 
+    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
+
+    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+
+    #[inline]
     fn parse(text: &str, db: &MotionDb) -> crate::Result<Self> {
         if text.len() > MAX_PLANNER_BYTES {
             crate::bail!(
