@@ -3,7 +3,8 @@
 //! (schema: `docs/schemas/stride-motion-db.schema.json`).
 
 use glam::{Quat, Vec3};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
 
 use super::analysis::ClipAnalysis;
 use super::clip::Clip;
@@ -18,6 +19,8 @@ use super::similarity::{
 };
 use super::skeleton::Skeleton;
 use super::source::{import, ImportedMotion, SourceKind, DEFAULT_FPS};
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{variant_index, FromJson, JsonObject};
 
 pub const MOTION_DB_FORMAT: &str = "stride-motion-db";
 pub const MOTION_DB_VERSION: u32 = 1;
@@ -30,7 +33,7 @@ pub const MAX_K: usize = 64;
 pub const MAX_SAMPLES: usize = 64;
 
 /// Which feet are on the ground at the start of an interval.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactPhase {
     LeftStance,
@@ -41,7 +44,7 @@ pub enum ContactPhase {
 
 /// A possible successor of an interval: its id, the equation (2) cost of the switch and the
 /// equation (3) weight `W_n = 1 - cost_n / sum_i cost_i`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Neighbor {
     pub id: usize,
     pub cost: f64,
@@ -49,7 +52,7 @@ pub struct Neighbor {
 }
 
 /// A short segment of a clip between two foot plants.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Interval {
     pub id: usize,
     /// Index into [`MotionDb::clips`].
@@ -77,7 +80,7 @@ impl Interval {
 /// Where the clips of a database come from: they are not stored in the JSON (that would make
 /// it megabytes); the run time re-imports them from this file with the same frame rate and
 /// manifest, which is deterministic.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SourceInfo {
     /// File name only (no directories), e.g. `character.glb`.
     pub file: String,
@@ -87,7 +90,7 @@ pub struct SourceInfo {
 }
 
 /// What the database knows about a clip without its samples.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClipInfo {
     pub name: String,
     /// Index of the clip among the file's clips (after merging per-joint animations).
@@ -106,20 +109,18 @@ pub struct ClipInfo {
 /// The JSON document holds the skeleton, clip metadata (`clips`: [`ClipInfo`]), the
 /// parameters and the intervals with their neighbours. The clip samples (`clips` here, and the
 /// per-frame analysis) are filled by [`MotionDb::attach_source`] from the source file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MotionDb {
     pub format: String,
     pub version: u32,
-    #[serde(default)]
     pub source: SourceInfo,
     /// The manifest the database was built with (needed to rebuild the same clips).
-    #[serde(default)]
     pub manifest: Manifest,
     pub skeleton: Skeleton,
     /// Clip samples, index = [`Interval::clip`]. Not serialized: see [`MotionDb::attach_source`].
     #[serde(skip)]
     pub clips: Vec<Clip>,
-    #[serde(rename = "clips", default)]
+    #[serde(rename = "clips")]
     pub clip_info: Vec<ClipInfo>,
     pub k: usize,
     /// Normalized-time samples per interval used by equation (2).
@@ -127,10 +128,8 @@ pub struct MotionDb {
     /// Crossfade duration between two intervals, seconds.
     pub transition_time: f64,
     /// Equation (1) weight of the root position term, per metre.
-    #[serde(default = "default_root_weight")]
     pub root_weight: f64,
     /// Equation (1) joint weights, one per skeleton joint (empty: not recorded).
-    #[serde(default)]
     pub joint_weights: Vec<f64>,
     pub intervals: Vec<Interval>,
     /// Per-frame analysis of each clip, filled with the clips.
@@ -138,8 +137,104 @@ pub struct MotionDb {
     pub analyses: Vec<ClipAnalysis>,
 }
 
-fn default_root_weight() -> f64 {
-    DEFAULT_ROOT_WEIGHT
+impl FromJson for ContactPhase {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let all = [
+            ContactPhase::LeftStance,
+            ContactPhase::RightStance,
+            ContactPhase::DoubleSupport,
+            ContactPhase::Flight,
+        ];
+        Ok(all[variant_index(
+            value,
+            at,
+            &["left_stance", "right_stance", "double_support", "flight"],
+        )?])
+    }
+}
+
+impl FromJson for Neighbor {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::new(value, at)?;
+        Ok(Neighbor {
+            id: o.field("id")?,
+            cost: o.field("cost")?,
+            weight: o.field("weight")?,
+        })
+    }
+}
+
+impl FromJson for Interval {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::new(value, at)?;
+        Ok(Interval {
+            id: o.field("id")?,
+            clip: o.field("clip")?,
+            start: o.field("start")?,
+            end: o.field("end")?,
+            contact: o.field("contact")?,
+            speed: o.field("speed")?,
+            turn_rate: o.field("turn_rate")?,
+            heading_change: o.field("heading_change")?,
+            neighbors: o.field("neighbors")?,
+        })
+    }
+}
+
+impl FromJson for SourceInfo {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::new(value, at)?;
+        Ok(SourceInfo {
+            file: o.field("file")?,
+            kind: o.field("kind")?,
+            fps: o.field("fps")?,
+        })
+    }
+}
+
+impl FromJson for ClipInfo {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::new(value, at)?;
+        Ok(ClipInfo {
+            name: o.field("name")?,
+            source_index: o.field("source_index")?,
+            fps: o.field("fps")?,
+            frames: o.field("frames")?,
+            duration: o.field("duration")?,
+            looping: o.field("looping")?,
+            root_motion: o.field("root_motion")?,
+        })
+    }
+}
+
+impl FromJson for MotionDb {
+    /// The document's members; unknown ones are ignored, and the clips' samples and analyses
+    /// are not part of it (`MotionDb::attach_source` adds them).
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::new(value, at)?;
+        Ok(MotionDb {
+            format: o.field("format")?,
+            version: o.field("version")?,
+            source: o.field_or_default("source")?,
+            manifest: o.field_or_default("manifest")?,
+            skeleton: o.field("skeleton")?,
+            clips: Vec::new(),
+            clip_info: o.field_or_default("clips")?,
+            k: o.field("k")?,
+            samples: o.field("samples")?,
+            transition_time: o.field("transition_time")?,
+            root_weight: o.field_or("root_weight", DEFAULT_ROOT_WEIGHT)?,
+            joint_weights: o.field_or_default("joint_weights")?,
+            intervals: o.field("intervals")?,
+            analyses: Vec::new(),
+        })
+    }
 }
 
 impl Default for SourceInfo {
@@ -551,8 +646,8 @@ impl MotionDb {
             Some(v) => crate::bail!("motion database: version {v} is not supported (this build reads version {MOTION_DB_VERSION})"),
             None => crate::bail!("motion database: missing a numeric \"version\""),
         }
-        let db: MotionDb =
-            serde_json::from_value(value).map_err(|e| crate::Error::new(format!("motion database: {e}")))?;
+        let db = <MotionDb as FromJson>::from_json(&value, &JsonPath::root(""))
+            .map_err(|e| e.context("motion database"))?;
         db.validate()?;
         Ok(db)
     }
@@ -1054,7 +1149,25 @@ mod tests {
         check(&|v| v["intervals"][0]["clip"] = 77.into(), "clip 77");
         check(
             &|v| v["intervals"][0]["neighbors"][0]["weight"] = "x".into(),
-            "expected f64",
+            "motion database: intervals[0].neighbors[0].weight: expected a number, found a string",
+        );
+        check(
+            &|v| {
+                v["intervals"][0].as_object_mut().unwrap().remove("contact");
+            },
+            "motion database: intervals[0]: missing field `contact`",
+        );
+        check(
+            &|v| v["intervals"][0]["contact"] = "hop".into(),
+            "intervals[0].contact: unknown variant `hop`, expected one of `left_stance`",
+        );
+        check(
+            &|v| v["skeleton"]["joints"][0]["bind_rotation"] = serde_json::json!([0, 0, 1]),
+            "skeleton.joints[0].bind_rotation: expected an array of 4 numbers, found 3 elements",
+        );
+        check(
+            &|v| v["manifest"] = serde_json::json!({"clips": {"walk": {"speed": 1, "pace": 2}}}),
+            "manifest.clips.walk: unknown field `pace`",
         );
         let json = db.to_json();
         for cut in [0, 1, json.len() / 2, json.len() - 2] {

@@ -4,58 +4,105 @@
 
 use std::collections::BTreeMap;
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{FromJson, JsonObject};
 
 /// What is known about one clip. Every field is optional; what is given wins over what the
 /// file says (glTF `extras`) and over what is inferred.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct ClipManifest {
     /// Ground speed, m/s: replaces the root motion with straight motion at this speed.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub speed: Option<f64>,
     /// Turn rate, deg/s, positive = left (used with `speed`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub turn_rate: Option<f64>,
-    #[serde(default, rename = "loop", skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "loop", skip_serializing_if = "Option::is_none")]
     pub looping: Option<bool>,
     /// Interval cut times, seconds, increasing: replaces automatic detection.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub cuts: Option<Vec<f64>>,
     /// Leave the clip out of the database.
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub skip: bool,
 }
 
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Manifest {
-    #[serde(default)]
     pub clips: BTreeMap<String, ClipManifest>,
     /// Use only the clips listed in `clips`.
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub only_listed: bool,
     /// Joint weight overrides for equation (1), by joint name.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub joint_weights: BTreeMap<String, f64>,
     /// Weight of the root position term of equation (1), per metre.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub root_weight: Option<f64>,
     /// Crossfade duration, seconds.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub transition_time: Option<f64>,
     /// Resampling frame rate, frames per second.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub fps: Option<f64>,
 }
 
+impl FromJson for ClipManifest {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(value, at, &["speed", "turn_rate", "loop", "cuts", "skip"])?;
+        Ok(ClipManifest {
+            speed: o.field_or_default("speed")?,
+            turn_rate: o.field_or_default("turn_rate")?,
+            looping: o.field_or_default("loop")?,
+            cuts: o.field_or_default("cuts")?,
+            skip: o.field_or_default("skip")?,
+        })
+    }
+}
+
+impl FromJson for Manifest {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        Manifest::from_json_value(value, at)
+    }
+}
+
 impl Manifest {
+    // Inline: see `crate::io::json_reader`.
+    #[inline]
+    fn from_json_value(value: &Value, at: &JsonPath) -> crate::Result<Manifest> {
+        let o = JsonObject::strict(
+            value,
+            at,
+            &[
+                "clips",
+                "only_listed",
+                "joint_weights",
+                "root_weight",
+                "transition_time",
+                "fps",
+            ],
+        )?;
+        Ok(Manifest {
+            clips: o.field_or_default("clips")?,
+            only_listed: o.field_or_default("only_listed")?,
+            joint_weights: o.field_or_default("joint_weights")?,
+            root_weight: o.field_or_default("root_weight")?,
+            transition_time: o.field_or_default("transition_time")?,
+            fps: o.field_or_default("fps")?,
+        })
+    }
+
     // Inline so that serde's generic code is compiled in the calling crate (for the page: the
     // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
     #[inline]
     pub fn from_json(text: &str) -> crate::Result<Manifest> {
-        let m: Manifest =
-            serde_json::from_str(text).map_err(|e| crate::Error::new(format!("manifest: {e}")))?;
+        let value = crate::io::json_reader::parse_value(text, "manifest")?;
+        let m = Manifest::from_json_value(&value, &JsonPath::root("manifest"))?;
         m.validate()?;
         Ok(m)
     }

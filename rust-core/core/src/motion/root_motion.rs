@@ -6,7 +6,7 @@
 //!   travel at a constant rate.
 
 use glam::{Quat, Vec3};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::clip::Clip;
 use super::humanoid::HumanoidMap;
@@ -14,7 +14,7 @@ use super::kinematics::joint_tracks;
 use super::skeleton::Skeleton;
 
 /// Where a clip's root motion came from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RootMotionSource {
     /// The clip moves its root itself.
@@ -23,6 +23,18 @@ pub enum RootMotionSource {
     Feet,
     /// Given speed / turn rate (manifest or glTF extras).
     Given,
+}
+
+impl crate::io::json_reader::FromJson for RootMotionSource {
+    #[inline]
+    fn from_json(value: &serde_json::Value, at: &crate::io::json_path::JsonPath) -> crate::Result<Self> {
+        let all = [
+            RootMotionSource::Clip,
+            RootMotionSource::Feet,
+            RootMotionSource::Given,
+        ];
+        Ok(all[crate::io::json_reader::variant_index(value, at, &["clip", "feet", "given"])?])
+    }
 }
 
 /// A clip whose root travels less than this (metres) from its first position, and whose root

@@ -2,11 +2,15 @@
 //! synthesiser, the database and the front end (which maps joints to three.js bones by name).
 
 use glam::{Quat, Vec3};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{FromJson, JsonObject};
 
 /// One joint: its name, its parent (an index into [`Skeleton::joints`], always smaller than
 /// the joint's own index) and its local bind transform relative to the parent.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Joint {
     pub name: String,
     pub parent: Option<usize>,
@@ -15,9 +19,31 @@ pub struct Joint {
 }
 
 /// Joints in topological order (parents before children); joint 0 is the root (hips).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Skeleton {
     pub joints: Vec<Joint>,
+}
+
+impl FromJson for Joint {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::new(value, at)?;
+        Ok(Joint {
+            name: o.field("name")?,
+            parent: o.field_or_default("parent")?,
+            bind_translation: o.field("bind_translation")?,
+            bind_rotation: o.field("bind_rotation")?,
+        })
+    }
+}
+
+impl FromJson for Skeleton {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        Ok(Skeleton {
+            joints: JsonObject::new(value, at)?.field("joints")?,
+        })
+    }
 }
 
 impl Skeleton {

@@ -9,12 +9,20 @@ use super::skeleton::Skeleton;
 pub const DEFAULT_FPS: f32 = 30.0;
 
 /// Supported source formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SourceKind {
     Glb,
     Gltf,
     Bvh,
+}
+
+impl crate::io::json_reader::FromJson for SourceKind {
+    #[inline]
+    fn from_json(value: &serde_json::Value, at: &crate::io::json_path::JsonPath) -> crate::Result<Self> {
+        let all = [SourceKind::Glb, SourceKind::Gltf, SourceKind::Bvh];
+        Ok(all[crate::io::json_reader::variant_index(value, at, &["glb", "gltf", "bvh"])?])
+    }
 }
 
 impl SourceKind {

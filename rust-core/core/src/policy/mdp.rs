@@ -129,11 +129,15 @@ mod tests {
 
     fn interval(id: usize, speed: f64, heading_change: f64) -> Interval {
         // Through JSON, so the test only depends on the documented fields.
-        serde_json::from_value(serde_json::json!({
+        let json = serde_json::json!({
             "id": id, "clip": 0, "start": 0.0, "end": 0.5, "duration": 0.5,
             "contact": "left_stance", "speed": speed, "turn_rate": heading_change / 0.5,
             "heading_change": heading_change, "neighbors": []
-        }))
+        });
+        <Interval as crate::io::json_reader::FromJson>::from_json(
+            &json,
+            &crate::io::json_path::JsonPath::root("interval"),
+        )
         .unwrap()
     }
 

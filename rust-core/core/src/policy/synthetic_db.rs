@@ -189,7 +189,11 @@ fn assemble(k: usize, intervals: Vec<Interval>) -> MotionDb {
     });
     // The document is built right here from plain numbers; failing to read it back would be a
     // bug in this function, not bad input.
-    serde_json::from_value(doc).expect("synthetic motion database matches the stride-motion-db format")
+    <MotionDb as crate::io::json_reader::FromJson>::from_json(
+        &doc,
+        &crate::io::json_path::JsonPath::root("synthetic database"),
+    )
+    .expect("synthetic motion database matches the stride-motion-db format")
 }
 
 fn lerp(lo: f64, hi: f64, i: usize, n: usize) -> f64 {
