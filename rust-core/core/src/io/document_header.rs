@@ -1,39 +1,102 @@
 //! The header every versioned JSON document of the project starts with (`"format"`,
 //! `"version"`), checked before the document is read in full so that a wrong or truncated file
-//! gets a message saying what it is instead of a field-by-field complaint.
+//! gets a message saying what it is instead of a field-by-field complaint. The policy and the
+//! pure-RL planner documents are opened through [`open_document`].
 
-use serde::Deserialize;
+use serde_json::Value;
 
-/// Just enough of a document to say what it is.
-#[derive(Deserialize)]
-struct Header {
-    format: Option<serde_json::Value>,
-    version: Option<serde_json::Value>,
+/// Parses `text` as the versioned document `format` v`version` and returns its JSON value for
+/// the document's reader. Refused, in this order: a text over `max_bytes` (before parsing),
+/// one that is not a JSON object, invalid or truncated JSON, and a wrong `format` or `version`.
+/// `what` names the document in the object message (`policy`, `planner`).
+// Inline: see `crate::io::json_reader`.
+#[inline]
+pub fn open_document(
+    text: &str,
+    what: &str,
+    format: &str,
+    version: u32,
+    max_bytes: usize,
+) -> crate::Result<Value> {
+    if text.len() > max_bytes {
+        crate::bail!(
+            "document is {} bytes, more than the {max_bytes} allowed",
+            text.len()
+        );
+    }
+    // (An empty text goes on to the JSON parser, which says it looks truncated.)
+    if !text.trim_start().starts_with('{') && !text.trim().is_empty() {
+        crate::bail!("not valid JSON for a {what}: the document must be a JSON object");
+    }
+    let value = crate::io::json_reader::parse_value(text, "")?;
+    check_format_and_version(&value, format, version)?;
+    Ok(value)
 }
 
-/// Checks that `text` is JSON whose `format` is `format` and whose `version` is `version`.
-// Inline so that serde's generic code is compiled in the calling crate (for the page: the
-// binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
+/// Checks that the document's `format` is `format` and its `version` is `version`.
 #[inline]
-pub fn check_format_and_version(text: &str, format: &str, version: u32) -> crate::Result<()> {
-    let header: Header = serde_json::from_str(text).map_err(|e| {
-        let hint = if e.is_eof() {
-            " (the file looks truncated)"
-        } else {
-            ""
-        };
-        crate::Error::new(format!("not valid JSON{hint}: {e}"))
-    })?;
-    match header.format {
-        Some(serde_json::Value::String(f)) if f == format => {}
+pub fn check_format_and_version(document: &Value, format: &str, version: u32) -> crate::Result<()> {
+    match document.get("format") {
+        Some(Value::String(f)) if f == format => {}
         Some(other) => crate::bail!("format is {other}, expected \"{format}\""),
         None => crate::bail!("no \"format\" field: not a {format} document"),
     }
-    match header.version.as_ref().and_then(|v| v.as_u64()) {
+    let stated = document.get("version");
+    match stated.and_then(Value::as_u64) {
         Some(v) if v == u64::from(version) => Ok(()),
         _ => crate::bail!(
             "version is {}, this program reads version {version}",
-            header.version.map_or("missing".to_string(), |v| v.to_string())
+            stated.map_or("missing".to_string(), Value::to_string)
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn refused(text: &str) -> String {
+        open_document(text, "policy", "stride-policy", 1, 100)
+            .unwrap_err()
+            .message()
+            .to_string()
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn documents_are_refused_with_what_is_wrong() {
+        let good = r#"{"format": "stride-policy", "version": 1, "tables": []}"#;
+        assert_eq!(
+            open_document(good, "policy", "stride-policy", 1, 100).unwrap()["tables"],
+            serde_json::json!([])
+        );
+        assert_eq!(
+            refused(&" ".repeat(101)),
+            "document is 101 bytes, more than the 100 allowed"
+        );
+        assert_eq!(
+            refused("[1]"),
+            "not valid JSON for a policy: the document must be a JSON object"
+        );
+        assert!(refused("").starts_with("not valid JSON (the file looks truncated): "));
+        assert!(refused(r#"{"format": "stride-policy", "#).contains("truncated"));
+        assert_eq!(
+            refused(r#"{"format": "other", "version": 1}"#),
+            "format is \"other\", expected \"stride-policy\""
+        );
+        assert_eq!(
+            refused(r#"{"version": 1}"#),
+            "no \"format\" field: not a stride-policy document"
+        );
+        assert_eq!(
+            refused(r#"{"format": "stride-policy", "version": 2}"#),
+            "version is 2, this program reads version 1"
+        );
+        assert_eq!(
+            refused(r#"{"format": "stride-policy"}"#),
+            "version is missing, this program reads version 1"
+        );
     }
 }

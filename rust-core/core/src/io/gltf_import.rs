@@ -10,6 +10,8 @@ use std::collections::BTreeMap;
 use glam::{Mat4, Quat, Vec3, Vec4};
 
 use crate::io::gltf_document::{ChannelPath as Property, GltfDocument, Interpolation, NodeTransform};
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::JsonObject;
 
 use crate::motion::clip::Clip;
 use crate::motion::manifest::ClipManifest;
@@ -351,23 +353,26 @@ fn uniform(s: [f32; 3]) -> f32 {
 }
 
 fn parse_extras(extras: Option<&serde_json::Value>, place: &str, notes: &mut Vec<String>) -> ClipManifest {
-    #[derive(serde::Deserialize)]
-    struct Stated {
-        speed: Option<f64>,
-        turn_rate: Option<f64>,
-        #[serde(rename = "loop")]
-        looping: Option<bool>,
-    }
     let Some(raw) = extras else {
         return ClipManifest::default();
     };
-    match <Stated as serde::Deserialize>::deserialize(raw) {
-        Ok(s) => {
+    // Other members of `extras` are the file's own business; only these three are read.
+    let stated = || -> crate::Result<(Option<f64>, Option<f64>, Option<bool>)> {
+        let root = JsonPath::root("");
+        let o = JsonObject::new(raw, &root)?;
+        Ok((
+            o.field_or_default("speed")?,
+            o.field_or_default("turn_rate")?,
+            o.field_or_default("loop")?,
+        ))
+    };
+    match stated() {
+        Ok((speed, turn_rate, looping)) => {
             let ok = |v: Option<f64>| v.filter(|x| x.is_finite());
             ClipManifest {
-                speed: ok(s.speed).filter(|x| *x >= 0.0),
-                turn_rate: ok(s.turn_rate),
-                looping: s.looping,
+                speed: ok(speed).filter(|x| *x >= 0.0),
+                turn_rate: ok(turn_rate),
+                looping,
                 ..ClipManifest::default()
             }
         }

@@ -3,12 +3,12 @@
 //! simulation never deal with key formats.
 
 use glam::{Quat, Vec3};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 /// A clip of `frames` poses sampled every `1 / fps` seconds. Joint data is row-major:
 /// frame `f`, joint `j` is at index `f * joint_count + j`. Joint 0's translation carries the
 /// root motion (world-space displacement of the hips), as in glTF.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Clip {
     pub name: String,
     pub fps: f32,

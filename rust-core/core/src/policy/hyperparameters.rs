@@ -1,12 +1,16 @@
 //! Every knob of training, recorded in the policy file so that a policy says how it was made
 //! and `stride train` with the same values reproduces it byte for byte.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{variant_index, FromJson, JsonObject};
 
 use super::mdp::TaskScales;
 
 /// Which value equation (5) bootstraps from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Algorithm {
     /// `Q(s_t, a_t)` with `a_t` the action actually taken next (on-policy SARSA).
@@ -32,8 +36,7 @@ impl Algorithm {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Hyperparameters {
     pub algorithm: Algorithm,
     pub seed: u64,
@@ -62,6 +65,61 @@ pub struct Hyperparameters {
     /// Start each new sampled state's Q values from the one-move model value (reward of the
     /// move plus the discounted value of average weights thereafter) instead of 0.
     pub model_prior: bool,
+}
+
+impl FromJson for Algorithm {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        Ok([Algorithm::Sarsa, Algorithm::Q][variant_index(value, at, &["sarsa", "q"])?])
+    }
+}
+
+impl FromJson for Hyperparameters {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(
+            value,
+            at,
+            &[
+                "algorithm",
+                "seed",
+                "episodes",
+                "steps_per_episode",
+                "hold_min",
+                "hold_max",
+                "alpha",
+                "gamma",
+                "epsilon_start",
+                "epsilon_end",
+                "beta",
+                "delta",
+                "speed_scale_mps",
+                "heading_scale_deg",
+                "state_cell_mps",
+                "state_cell_deg",
+                "model_prior",
+            ],
+        )?;
+        Ok(Hyperparameters {
+            algorithm: o.field("algorithm")?,
+            seed: o.field("seed")?,
+            episodes: o.field("episodes")?,
+            steps_per_episode: o.field("steps_per_episode")?,
+            hold_min: o.field("hold_min")?,
+            hold_max: o.field("hold_max")?,
+            alpha: o.field("alpha")?,
+            gamma: o.field("gamma")?,
+            epsilon_start: o.field("epsilon_start")?,
+            epsilon_end: o.field("epsilon_end")?,
+            beta: o.field("beta")?,
+            delta: o.field("delta")?,
+            speed_scale_mps: o.field("speed_scale_mps")?,
+            heading_scale_deg: o.field("heading_scale_deg")?,
+            state_cell_mps: o.field("state_cell_mps")?,
+            state_cell_deg: o.field("state_cell_deg")?,
+            model_prior: o.field("model_prior")?,
+        })
+    }
 }
 
 impl Hyperparameters {

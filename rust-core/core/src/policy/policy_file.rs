@@ -3,11 +3,14 @@
 //! tables of sampled states and Q values. Reading refuses anything malformed, truncated,
 //! oversized or made for another database with a message saying what is wrong.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
 
 use super::fingerprint::db_fingerprint;
 use super::hyperparameters::Hyperparameters;
 use super::mdp::check_db;
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{FromJson, JsonObject};
 use crate::motion::database::MotionDb;
 
 pub const POLICY_FORMAT: &str = "stride-policy";
@@ -19,8 +22,7 @@ pub const MAX_STATES_PER_TABLE: usize = 100_000;
 pub const MAX_STATES_TOTAL: usize = 4_000_000;
 
 /// Which database a policy belongs to.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct DatabaseRef {
     /// [`db_fingerprint`] of the database.
     pub fingerprint: String,
@@ -29,8 +31,7 @@ pub struct DatabaseRef {
 }
 
 /// How training went (deterministic figures only, so files are byte-identical per seed).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TrainingSummary {
     pub steps: u64,
     pub sampled_states: usize,
@@ -38,16 +39,14 @@ pub struct TrainingSummary {
 
 /// The table of one interval: sampled states `[speed error m/s, heading error deg]` and, for
 /// each, one Q value per neighbour of the interval (in the database's neighbour order).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PolicyTable {
     pub interval: usize,
     pub states: Vec<[f64; 2]>,
     pub q: Vec<Vec<f64>>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PolicyFile {
     pub format: String,
     pub version: u32,
@@ -55,6 +54,67 @@ pub struct PolicyFile {
     pub hyperparameters: Hyperparameters,
     pub training: TrainingSummary,
     pub tables: Vec<PolicyTable>,
+}
+
+impl FromJson for DatabaseRef {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(value, at, &["fingerprint", "intervals", "k"])?;
+        Ok(DatabaseRef {
+            fingerprint: o.field("fingerprint")?,
+            intervals: o.field("intervals")?,
+            k: o.field("k")?,
+        })
+    }
+}
+
+impl FromJson for TrainingSummary {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(value, at, &["steps", "sampled_states"])?;
+        Ok(TrainingSummary {
+            steps: o.field("steps")?,
+            sampled_states: o.field("sampled_states")?,
+        })
+    }
+}
+
+impl FromJson for PolicyTable {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(value, at, &["interval", "states", "q"])?;
+        Ok(PolicyTable {
+            interval: o.field("interval")?,
+            states: o.field("states")?,
+            q: o.field("q")?,
+        })
+    }
+}
+
+impl FromJson for PolicyFile {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(
+            value,
+            at,
+            &[
+                "format",
+                "version",
+                "database",
+                "hyperparameters",
+                "training",
+                "tables",
+            ],
+        )?;
+        Ok(PolicyFile {
+            format: o.field("format")?,
+            version: o.field("version")?,
+            database: o.field("database")?,
+            hyperparameters: o.field("hyperparameters")?,
+            training: o.field("training")?,
+            tables: o.field("tables")?,
+        })
+    }
 }
 
 impl PolicyFile {
@@ -74,18 +134,14 @@ impl PolicyFile {
     // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
     #[inline]
     pub fn parse(text: &str) -> crate::Result<Self> {
-        if text.len() > MAX_POLICY_BYTES {
-            crate::bail!(
-                "document is {} bytes, more than the {} allowed",
-                text.len(),
-                MAX_POLICY_BYTES
-            );
-        }
-        if !text.trim_start().starts_with('{') && !text.trim().is_empty() {
-            crate::bail!("not valid JSON for a policy: the document must be a JSON object");
-        }
-        crate::io::document_header::check_format_and_version(text, POLICY_FORMAT, POLICY_VERSION)?;
-        let policy: PolicyFile = serde_json::from_str(text).map_err(|e| crate::Error::new(e.to_string()))?;
+        let value = crate::io::document_header::open_document(
+            text,
+            "policy",
+            POLICY_FORMAT,
+            POLICY_VERSION,
+            MAX_POLICY_BYTES,
+        )?;
+        let policy = <PolicyFile as FromJson>::from_json(&value, &JsonPath::root(""))?;
         policy.check_shapes()?;
         Ok(policy)
     }
@@ -246,6 +302,32 @@ mod tests {
         assert!(m.contains("missing field `tables`"), "{m}");
         let m = refused(&edited(&text, |v| v["surprise"] = true.into()), &db);
         assert!(m.contains("unknown field `surprise`"), "{m}");
+        let m = refused(
+            &edited(&text, |v| v["tables"][0]["states"][0] = serde_json::json!([1.0])),
+            &db,
+        );
+        assert_eq!(
+            m,
+            "policy: tables[0].states[0]: expected an array of 2 numbers, found 1 elements"
+        );
+        let m = refused(
+            &edited(&text, |v| v["hyperparameters"]["algorithm"] = "td".into()),
+            &db,
+        );
+        assert_eq!(
+            m,
+            "policy: hyperparameters.algorithm: unknown variant `td`, expected one of `sarsa`, `q`"
+        );
+        let m = refused(
+            &edited(&text, |v| v["database"]["k"] = serde_json::Value::Null),
+            &db,
+        );
+        assert_eq!(
+            m,
+            "policy: database.k: expected a non-negative integer, found null"
+        );
+        let m = refused(&edited(&text, |v| v["training"] = 5.into()), &db);
+        assert_eq!(m, "policy: training: expected an object, found a number");
         let m = refused(
             &edited(&text, |v| v["hyperparameters"]["alpha"] = (-1.0).into()),
             &db,

@@ -1,12 +1,15 @@
 //! Every knob of pure-RL training, recorded in the planner file so that training again with the
 //! same values, database, density and seed reproduces the file byte for byte.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{FromJson, JsonObject};
 
 /// Hyperparameters of the pure-RL planner: the Q-learning machinery (α, γ, ε as in the
 /// animation controller's equation (5)), the reward terms and the episode settings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PureRlConfig {
     /// Training episodes (one start-to-goal attempt each).
     pub episodes: u32,
@@ -64,6 +67,50 @@ impl Default for PureRlConfig {
 
 /// Largest table a planner file may hold (keeps documents and memory bounded).
 pub const MAX_TABLE_ENTRIES: u32 = 4_000_000;
+
+impl FromJson for PureRlConfig {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(
+            value,
+            at,
+            &[
+                "episodes",
+                "layouts",
+                "max_steps",
+                "alpha",
+                "gamma",
+                "epsilon_start",
+                "epsilon_end",
+                "beta",
+                "progress_reward",
+                "collision_penalty",
+                "reach_bonus",
+                "goal_radius",
+                "agent_radius",
+                "sensing_range",
+                "max_table_entries",
+            ],
+        )?;
+        Ok(PureRlConfig {
+            episodes: o.field("episodes")?,
+            layouts: o.field("layouts")?,
+            max_steps: o.field("max_steps")?,
+            alpha: o.field("alpha")?,
+            gamma: o.field("gamma")?,
+            epsilon_start: o.field("epsilon_start")?,
+            epsilon_end: o.field("epsilon_end")?,
+            beta: o.field("beta")?,
+            progress_reward: o.field("progress_reward")?,
+            collision_penalty: o.field("collision_penalty")?,
+            reach_bonus: o.field("reach_bonus")?,
+            goal_radius: o.field("goal_radius")?,
+            agent_radius: o.field("agent_radius")?,
+            sensing_range: o.field("sensing_range")?,
+            max_table_entries: o.field("max_table_entries")?,
+        })
+    }
+}
 
 impl PureRlConfig {
     /// Refuses values that make training meaningless or unbounded, naming the field.

@@ -7,7 +7,11 @@
 //! `3 + 4·slots` = interval, goal bearing, goal distance, and per obstacle slot its clearance,
 //! bearing, class and orientation.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{FromJson, JsonObject};
 
 use crate::geometry::{wrap_deg, Perception, Shape};
 
@@ -38,8 +42,7 @@ const ABSENT: u64 = CLEARANCE_VALUES - 1;
 const SLOT_RADIX: u64 = CLEARANCE_VALUES * OBSTACLE_BEARING_BINS * SHAPE_CLASSES * ORIENTATION_BINS;
 
 /// How perceptions become table keys.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StateEncoder {
     /// Obstacle slots (the N nearest obstacles).
     pub slots: usize,
@@ -47,6 +50,18 @@ pub struct StateEncoder {
     pub sensing_range: f64,
     /// Intervals of the database (the radix of the interval variable).
     pub intervals: usize,
+}
+
+impl FromJson for StateEncoder {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(value, at, &["slots", "sensing_range", "intervals"])?;
+        Ok(StateEncoder {
+            slots: o.field("slots")?,
+            sensing_range: o.field("sensing_range")?,
+            intervals: o.field("intervals")?,
+        })
+    }
 }
 
 impl StateEncoder {

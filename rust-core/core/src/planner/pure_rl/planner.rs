@@ -10,7 +10,11 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{FromJson, JsonObject};
 
 use super::config::{PureRlConfig, MAX_TABLE_ENTRIES};
 use super::encoding::StateEncoder;
@@ -30,8 +34,7 @@ pub const PURE_RL_VERSION: u32 = 1;
 pub const MAX_PLANNER_BYTES: usize = 256 * 1024 * 1024;
 
 /// How the table was made (deterministic figures only: files are byte-identical per seed).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct TrainingRecord {
     pub seed: u64,
     pub episodes: u32,
@@ -39,8 +42,7 @@ pub struct TrainingRecord {
     pub steps: u64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 struct PlannerFile {
     format: String,
     version: u32,
@@ -88,6 +90,41 @@ impl Clone for PureRlPlanner {
             decisions: AtomicU64::new(self.decisions.load(Ordering::Relaxed)),
             fallbacks: AtomicU64::new(self.fallbacks.load(Ordering::Relaxed)),
         }
+    }
+}
+
+impl FromJson for TrainingRecord {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(value, at, &["seed", "episodes", "steps"])?;
+        Ok(TrainingRecord {
+            seed: o.field("seed")?,
+            episodes: o.field("episodes")?,
+            steps: o.field("steps")?,
+        })
+    }
+}
+
+impl FromJson for PlannerFile {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(
+            value,
+            at,
+            &[
+                "format", "version", "database", "density", "config", "encoding", "training", "table",
+            ],
+        )?;
+        Ok(PlannerFile {
+            format: o.field("format")?,
+            version: o.field("version")?,
+            database: o.field("database")?,
+            density: o.field("density")?,
+            config: o.field("config")?,
+            encoding: o.field("encoding")?,
+            training: o.field("training")?,
+            table: o.field("table")?,
+        })
     }
 }
 
@@ -258,7 +295,6 @@ impl PureRlPlanner {
     // Inline so that serde's generic code is compiled in the calling crate (for the page: the
 
     // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-
     #[inline]
     pub fn to_json(&self) -> String {
         let file = PlannerFile {
@@ -289,20 +325,16 @@ impl PureRlPlanner {
     // Inline so that serde's generic code is compiled in the calling crate (for the page: the
 
     // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-
     #[inline]
     fn parse(text: &str, db: &MotionDb) -> crate::Result<Self> {
-        if text.len() > MAX_PLANNER_BYTES {
-            crate::bail!(
-                "document is {} bytes, more than the {MAX_PLANNER_BYTES} allowed",
-                text.len()
-            );
-        }
-        if !text.trim_start().starts_with('{') {
-            crate::bail!("not valid JSON for a planner: the document must be a JSON object");
-        }
-        crate::io::document_header::check_format_and_version(text, PURE_RL_FORMAT, PURE_RL_VERSION)?;
-        let file: PlannerFile = serde_json::from_str(text).map_err(|e| crate::Error::new(e.to_string()))?;
+        let value = crate::io::document_header::open_document(
+            text,
+            "planner",
+            PURE_RL_FORMAT,
+            PURE_RL_VERSION,
+            MAX_PLANNER_BYTES,
+        )?;
+        let file = <PlannerFile as FromJson>::from_json(&value, &JsonPath::root(""))?;
         file.config.validate()?;
         file.encoding.validate()?;
         let density = Density::from_name(&file.density).map_err(|e| e.context("density"))?;
@@ -500,6 +532,28 @@ mod tests {
         assert!(m.contains("version is 3"), "{m}");
         let m = refused(&edited(&text, |v| v["surprise"] = 1.into()), &db);
         assert!(m.contains("unknown field `surprise`"), "{m}");
+        let m = refused(&edited(&text, |v| v["table"][0]["q"][0] = "x".into()), &db);
+        assert_eq!(
+            m,
+            "pure-RL planner: table[0].q[0]: expected a number, found a string"
+        );
+        let m = refused(&edited(&text, |v| v["config"]["episodes"] = (-3).into()), &db);
+        assert_eq!(
+            m,
+            "pure-RL planner: config.episodes: expected a non-negative integer, found -3"
+        );
+        let m = refused(
+            &edited(&text, |v| {
+                v["encoding"].as_object_mut().unwrap().remove("slots");
+            }),
+            &db,
+        );
+        assert_eq!(m, "pure-RL planner: encoding: missing field `slots`");
+        let m = refused(&edited(&text, |v| v["training"]["wall_time"] = 1.into()), &db);
+        assert!(
+            m.starts_with("pure-RL planner: training: unknown field `wall_time`"),
+            "{m}"
+        );
         let m = refused(&edited(&text, |v| v["density"] = "dense".into()), &db);
         assert!(m.contains("density") && m.contains("dense"), "{m}");
         let m = refused(&edited(&text, |v| v["config"]["gamma"] = 2.0.into()), &db);

@@ -4,14 +4,28 @@
 
 use std::collections::BTreeMap;
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::io::json_path::JsonPath;
+use crate::io::json_reader::{FromJson, JsonObject};
 
 /// One row as written to the planner file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TableEntry {
     pub key: u64,
     pub q: Vec<f32>,
+}
+
+impl FromJson for TableEntry {
+    #[inline]
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let o = JsonObject::strict(value, at, &["key", "q"])?;
+        Ok(TableEntry {
+            key: o.field("key")?,
+            q: o.field("q")?,
+        })
+    }
 }
 
 #[derive(Debug, Clone, Default, PartialEq)]
