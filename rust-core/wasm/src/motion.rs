@@ -17,8 +17,8 @@ pub struct RawMotionDb(MotionDb);
 
 #[wasm_bindgen]
 impl RawMotionDb {
-    /// Builds from a `.glb` (or `.bvh`, by `file_name`'s extension) with an optional manifest
-    /// JSON; `k` and `samples` of 0 mean the defaults (6 and 8). Single-threaded in wasm.
+    /// Builds from a `.glb` or `.gltf` (by `file_name`'s extension; this build has no BVH
+    /// import) with an optional manifest JSON; `k` and `samples` of 0 mean the defaults (6 and 8). Single-threaded in wasm.
     pub fn build(
         bytes: &[u8],
         file_name: &str,

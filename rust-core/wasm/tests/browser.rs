@@ -2,6 +2,7 @@
 #![cfg(target_family = "wasm")]
 
 use stride_wasm::{RawMotionDb, RawWorld};
+use wasm_bindgen::JsCast;
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -24,6 +25,11 @@ fn bad_scene_is_an_error_not_a_panic() {
 #[wasm_bindgen_test]
 fn bad_motion_files_are_errors_not_panics() {
     assert!(RawMotionDb::build(b"glTF\x02\x00\x00\x00", "x.glb", None, 0, 0).is_err());
-    assert!(RawMotionDb::build(b"HIERARCHY\nROOT", "x.bvh", None, 6, 8).is_err());
+    let e = RawMotionDb::build(b"HIERARCHY\nROOT", "x.bvh", None, 6, 8).unwrap_err();
+    let message = wasm_bindgen::JsValue::from(e)
+        .dyn_into::<js_sys::Error>()
+        .unwrap()
+        .message();
+    assert!(String::from(message).contains("BVH import is not part of this build"));
     assert!(RawMotionDb::from_json("{\"format\":\"other\"}", b"").is_err());
 }

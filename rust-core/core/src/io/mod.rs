@@ -1,5 +1,6 @@
 //! File formats: glTF/GLB and BVH import, glTF export, JSON documents.
 
+#[cfg(feature = "bvh")]
 pub mod bvh;
 pub mod document_header;
 pub mod glb_writer;

@@ -1196,12 +1196,22 @@ mod tests {
         assert!(knight.message().contains("no locomotion"), "{knight}");
         let (cesium, _) = build("khronos-cesiumman/CesiumMan.glb").unwrap().unwrap();
         assert_eq!(cesium.intervals.len(), 2);
-        let (cmu, _) = build("cmu-mocap-131-start-walk-stop/131_01.bvh")
-            .unwrap()
-            .unwrap();
-        assert!(cmu.intervals.len() >= 8, "{} intervals", cmu.intervals.len());
-        assert!(cmu.intervals.iter().all(|i| i.speed < 2.5));
-        assert_eq!(cmu.clip_info[0].root_motion, RootMotionSource::Clip);
+        if cfg!(feature = "bvh") {
+            let (cmu, _) = build("cmu-mocap-131-start-walk-stop/131_01.bvh")
+                .unwrap()
+                .unwrap();
+            assert!(cmu.intervals.len() >= 8, "{} intervals", cmu.intervals.len());
+            assert!(cmu.intervals.iter().all(|i| i.speed < 2.5));
+            assert_eq!(cmu.clip_info[0].root_motion, RootMotionSource::Clip);
+        } else {
+            let e = build("cmu-mocap-131-start-walk-stop/131_01.bvh")
+                .unwrap()
+                .unwrap_err();
+            assert!(
+                e.message().contains("BVH import is not part of this build"),
+                "{e}"
+            );
+        }
         let (robot, _) = build("threejs-robotexpressive/RobotExpressive.glb")
             .unwrap()
             .unwrap();

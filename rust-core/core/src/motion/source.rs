@@ -71,11 +71,14 @@ pub fn import(
     }
     let imported = match kind {
         SourceKind::Glb | SourceKind::Gltf => crate::io::gltf_import::import_gltf(bytes, base_dir, fps)?,
+        #[cfg(feature = "bvh")]
         SourceKind::Bvh => {
             let text = std::str::from_utf8(bytes)
                 .map_err(|e| crate::Error::new(format!("BVH: not UTF-8 text: {e}")))?;
             crate::io::bvh::import_bvh(text, fps)?
         }
+        #[cfg(not(feature = "bvh"))]
+        SourceKind::Bvh => crate::bail!("BVH import is not part of this build (the page reads glTF and GLB)"),
     };
     imported.skeleton.validate()?;
     for c in &imported.clips {
