@@ -1126,6 +1126,53 @@ mod tests {
         }
     }
 
+    /// The reader without the shared files: a database written and read back is the same, and
+    /// a damaged one is refused with the field's path.
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test::wasm_bindgen_test)]
+    fn the_reader_round_trips_and_names_bad_fields() {
+        let db = crate::policy::synthetic_db::synthetic_db(2, 3, 3, 4);
+        let json = db.to_json();
+        let back = MotionDb::from_json(&json).unwrap();
+        assert_eq!(back.to_json(), json);
+        assert_eq!(back.intervals, db.intervals);
+        assert_eq!(back.skeleton, db.skeleton);
+        let good: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let refused = |edit: &dyn Fn(&mut serde_json::Value)| {
+            let mut v = good.clone();
+            edit(&mut v);
+            MotionDb::from_json(&v.to_string())
+                .unwrap_err()
+                .message()
+                .to_string()
+        };
+        assert_eq!(
+            refused(&|v| v["intervals"][1]["speed"] = "x".into()),
+            "motion database: intervals[1].speed: expected a number, found a string"
+        );
+        assert_eq!(
+            refused(&|v| v["k"] = (-1).into()),
+            "motion database: k: expected a non-negative integer, found -1"
+        );
+        assert_eq!(
+            refused(&|v| {
+                v.as_object_mut().unwrap().remove("skeleton");
+            }),
+            "motion database: missing field `skeleton`"
+        );
+        assert_eq!(
+            refused(&|v| v["skeleton"]["joints"][0]["name"] = 3.into()),
+            "motion database: skeleton.joints[0].name: expected a string, found a number"
+        );
+        assert!(refused(&|v| v["source"]["kind"] = "fbx".into()).starts_with(
+            "motion database: source.kind: unknown variant `fbx`, expected one of `glb`, `gltf`, `bvh`"
+        ));
+        // Members it does not know are ignored, as before (the format has no `deny_unknown_fields`).
+        let mut extra = good.clone();
+        extra["comment"] = "made by hand".into();
+        assert!(MotionDb::from_json(&extra.to_string()).is_ok());
+    }
+
     #[test]
     fn loading_rejects_bad_documents() {
         let Some((db, _, _)) = kaykit() else { return };

@@ -150,3 +150,56 @@ impl Manifest {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn error_of(text: &str) -> String {
+        Manifest::from_json(text).unwrap_err().message().to_string()
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn a_manifest_reads_and_round_trips() {
+        let text = r#"{"clips": {"walk": {"speed": 1.2, "loop": true, "cuts": [0.5, 1.0]}, "idle": {"skip": true}},
+            "only_listed": true, "joint_weights": {"hips": 2}, "root_weight": 0.5, "fps": 30}"#;
+        let m = Manifest::from_json(text).unwrap();
+        assert_eq!(m.clips["walk"].speed, Some(1.2));
+        assert_eq!(m.clips["walk"].looping, Some(true));
+        assert_eq!(m.clips["walk"].cuts.as_deref(), Some(&[0.5, 1.0][..]));
+        assert!(m.clips["idle"].skip && m.only_listed);
+        assert_eq!(m.joint_weights["hips"], 2.0);
+        assert_eq!(
+            (m.root_weight, m.transition_time, m.fps),
+            (Some(0.5), None, Some(30.0))
+        );
+        let again = Manifest::from_json(&serde_json::to_string(&m).unwrap()).unwrap();
+        assert_eq!(again, m);
+        assert_eq!(Manifest::from_json("{}").unwrap(), Manifest::default());
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn manifest_errors_name_the_field() {
+        assert!(error_of(r#"{"clips": {"walk": {"pace": 1}}}"#)
+            .starts_with("manifest.clips.walk: unknown field `pace`, expected one of `speed`"));
+        assert_eq!(
+            error_of(r#"{"clips": {"walk": {"speed": "fast"}}}"#),
+            "manifest.clips.walk.speed: expected a number, found a string"
+        );
+        assert_eq!(
+            error_of(r#"{"clips": {"walk": {"cuts": [0.5, null]}}}"#),
+            "manifest.clips.walk.cuts[1]: expected a number, found null"
+        );
+        assert_eq!(
+            error_of(r#"{"only_listed": 1}"#),
+            "manifest.only_listed: expected true or false, found a number"
+        );
+        assert!(error_of(r#"{"fsp": 30}"#).starts_with("manifest: unknown field `fsp`"));
+        assert_eq!(error_of("[]"), "manifest: expected an object, found an array");
+        assert!(error_of(r#"{"clips": "#).starts_with("manifest: not valid JSON (the file looks truncated)"));
+    }
+}
