@@ -16,14 +16,14 @@ profile=wasm-release
 if [ "${1:-}" = "--dev" ]; then profile=release; fi
 out=web/wasm-pkg
 # From rust-core/: cargo reads rust-core/.cargo/config.toml (+simd128) only from there.
-# LLVM's inliner threshold at 50 instead of opt-level 2's 225 (the crates at "z" inline less than
-# either): stride-core is at opt-level 2 for the fuzzy engine's vectorised loops, and inlining
-# there had grown its cold code (readers, importers, training) by 11 KB gzipped; neither the
-# engine nor the crowd got measurably slower (docs/benchmarks.md). `--config` adds this to the
-# rustflags of config.toml rather than replacing them.
+# LLVM's inliner thresholds at 50 instead of opt-level 2's 225 (and 325 for `#[inline]`
+# functions; the crates at "z" inline less than either): stride-core is at opt-level 2 for the
+# fuzzy engine's vectorised loops, and inlining there had grown its cold code (readers,
+# importers, training) by 16 KB gzipped; neither the engine nor the crowd got measurably slower
+# (docs/benchmarks.md). `--config` adds these to the rustflags of config.toml, not replacing them.
 flags=()
 if [ "$profile" = wasm-release ]; then
-  flags=(--config 'target.wasm32-unknown-unknown.rustflags = ["-C", "llvm-args=-inline-threshold=50"]')
+  flags=(--config 'target.wasm32-unknown-unknown.rustflags = ["-C", "llvm-args=-inline-threshold=50", "-C", "llvm-args=-inlinehint-threshold=50"]')
 fi
 (cd rust-core && cargo build --lib --profile "$profile" --target wasm32-unknown-unknown -p stride-wasm "${flags[@]}" >&2)
 # wasm-bindgen directly rather than wasm-pack build: wasm-pack cannot pass --remove-name-section.
