@@ -44,3 +44,10 @@ macro_rules! assert_approx {
         );
     }};
 }
+
+/// `text` (a JSON document) with its value edited by `edit`: for tests of what a reader refuses.
+pub fn edited_json(text: &str, edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+    edit(&mut v);
+    v.to_string()
+}

@@ -245,6 +245,7 @@ mod tests {
     use super::*;
     use crate::policy::synthetic_db::synthetic_db;
     use crate::policy::trainer::Trainer;
+    use crate::test_support::edited_json as edited;
     #[cfg(target_family = "wasm")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -262,13 +263,6 @@ mod tests {
             Ok(_) => panic!("accepted: {}", &text[..text.len().min(200)]),
             Err(e) => e.message().to_string(),
         }
-    }
-
-    /// `text` with its JSON value edited by `edit`.
-    fn edited(text: &str, edit: impl FnOnce(&mut serde_json::Value)) -> String {
-        let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
-        edit(&mut v);
-        v.to_string()
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]

@@ -453,6 +453,7 @@ pub fn fallback_neighbor(
 mod tests {
     use super::*;
     use crate::policy::synthetic_db::synthetic_db;
+    use crate::test_support::edited_json as edited;
     #[cfg(target_family = "wasm")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -476,12 +477,6 @@ mod tests {
             Ok(_) => panic!("accepted: {}", &text[..text.len().min(200)]),
             Err(e) => e.message().to_string(),
         }
-    }
-
-    fn edited(text: &str, edit: impl FnOnce(&mut serde_json::Value)) -> String {
-        let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
-        edit(&mut v);
-        v.to_string()
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
