@@ -9,12 +9,20 @@ use super::skeleton::Skeleton;
 pub const DEFAULT_FPS: f32 = 30.0;
 
 /// Supported source formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SourceKind {
     Glb,
     Gltf,
     Bvh,
+}
+
+impl crate::io::json_reader::FromJson for SourceKind {
+    #[inline]
+    fn from_json(value: &serde_json::Value, at: &crate::io::json_path::JsonPath) -> crate::Result<Self> {
+        let all = [SourceKind::Glb, SourceKind::Gltf, SourceKind::Bvh];
+        Ok(all[crate::io::json_reader::variant_index(value, at, &["glb", "gltf", "bvh"])?])
+    }
 }
 
 impl SourceKind {
@@ -63,11 +71,14 @@ pub fn import(
     }
     let imported = match kind {
         SourceKind::Glb | SourceKind::Gltf => crate::io::gltf_import::import_gltf(bytes, base_dir, fps)?,
+        #[cfg(feature = "bvh")]
         SourceKind::Bvh => {
             let text = std::str::from_utf8(bytes)
                 .map_err(|e| crate::Error::new(format!("BVH: not UTF-8 text: {e}")))?;
             crate::io::bvh::import_bvh(text, fps)?
         }
+        #[cfg(not(feature = "bvh"))]
+        SourceKind::Bvh => crate::bail!("BVH import is not part of this build (the page reads glTF and GLB)"),
     };
     imported.skeleton.validate()?;
     for c in &imported.clips {
