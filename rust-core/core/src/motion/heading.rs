@@ -9,15 +9,20 @@ use crate::geometry::angles::wrap_pi;
 /// Yaw of a rotation: the angle of its forward (+Z) axis projected on the ground plane.
 /// When the forward axis is (nearly) vertical the up axis tilts the other way, so the
 /// projected -Y (forward-leaning) or +Y axis is used instead to stay defined.
+///
+/// `libm::atan2f`, not `f32::atan2`: natively the standard library calls the system's C
+/// library, in WebAssembly a port of musl's; they differ in the last bit for some angles, and
+/// every clip's root heading goes through here when a database is loaded, so a crowd of a
+/// thousand walked apart natively and in WebAssembly from its first step.
 pub fn yaw_of(rotation: Quat) -> f32 {
     let forward = rotation * Vec3::Z;
     let horizontal = forward.x * forward.x + forward.z * forward.z;
     if horizontal > 1e-6 {
-        return forward.x.atan2(forward.z);
+        return libm::atan2f(forward.x, forward.z);
     }
     let up = rotation * Vec3::Y;
     let dir = if forward.y > 0.0 { -up } else { up };
-    dir.x.atan2(dir.z)
+    libm::atan2f(dir.x, dir.z)
 }
 
 /// Removes 2*pi jumps so that consecutive angles differ by less than pi.
