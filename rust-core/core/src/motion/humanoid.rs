@@ -99,7 +99,8 @@ impl HumanoidMap {
                 }
             }
             if fwd.x * fwd.x + fwd.z * fwd.z > 1e-8 {
-                fwd.x.atan2(fwd.z)
+                // libm, as in `heading::yaw_of`: the same bits natively and in WebAssembly.
+                libm::atan2f(fwd.x, fwd.z)
             } else {
                 0.0
             }
@@ -138,9 +139,9 @@ impl HumanoidMap {
                 facing = facing_of(a, b);
                 // Left of a character facing yaw f is the direction yaw f + 90 degrees.
                 let left_dir = glam::Vec3::new(
-                    (facing + std::f32::consts::FRAC_PI_2).sin(),
+                    libm::sinf(facing + std::f32::consts::FRAC_PI_2),
                     0.0,
-                    (facing + std::f32::consts::FRAC_PI_2).cos(),
+                    libm::cosf(facing + std::f32::consts::FRAC_PI_2),
                 );
                 let a_is_left = (world[a].1 - world[b].1).dot(left_dir) > 0.0;
                 let (l, r) = if a_is_left { (a, b) } else { (b, a) };

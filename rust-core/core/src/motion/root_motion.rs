@@ -116,7 +116,8 @@ pub fn apply_speed(clip: &Clip, heading0: f32, speed: f64, turn_rate_deg: f64) -
         out.rotations[i] = (turn * clip.rotations[i]).normalize();
         // Midpoint heading over the next frame keeps circles closed to second order.
         let mid = heading0 as f64 + turn_rate_deg.to_radians() * (t + 0.5 * dt);
-        pos += Vec3::new(mid.sin() as f32, 0.0, mid.cos() as f32) * (speed * dt) as f32;
+        let (sin, cos) = libm::sincos(mid);
+        pos += Vec3::new(sin as f32, 0.0, cos as f32) * (speed * dt) as f32;
     }
     out
 }
