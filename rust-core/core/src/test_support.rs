@@ -51,3 +51,17 @@ pub fn edited_json(text: &str, edit: impl FnOnce(&mut serde_json::Value)) -> Str
     edit(&mut v);
     v.to_string()
 }
+
+/// A goal at (10, 0) walled in on all four sides by boxes (a route or field finds no way in).
+#[allow(dead_code)]
+pub fn walled_in_goal() -> (Vec<crate::geometry::Shape>, glam::DVec2) {
+    use glam::DVec2;
+    let ring = (0..4)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::FRAC_PI_2;
+            let c = DVec2::new(10.0 + libm::cos(a), libm::sin(a));
+            crate::geometry::Shape::oriented_box(c, DVec2::new(0.4, 2.4), k as f64 * 90.0)
+        })
+        .collect();
+    (ring, DVec2::new(10.0, 0.0))
+}

@@ -117,14 +117,7 @@ mod tests {
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn a_goal_walled_in_or_a_bad_point_falls_back_to_the_goal() {
-        let ring: Vec<Shape> = (0..4)
-            .map(|k| {
-                let a = k as f64 * std::f64::consts::FRAC_PI_2;
-                let c = DVec2::new(10.0 + 1.0 * a.cos(), 1.0 * a.sin());
-                Shape::oriented_box(c, DVec2::new(0.4, 2.4), k as f64 * 90.0)
-            })
-            .collect();
-        let goal = DVec2::new(10.0, 0.0);
+        let (ring, goal) = crate::test_support::walled_in_goal();
         let mut route = Route::plan(DVec2::ZERO, goal, &ring, 0.3);
         assert_eq!(route.corners(), &[goal]);
         assert_eq!(route.target(DVec2::ZERO, goal, &ring, 0.3), goal);

@@ -1217,6 +1217,26 @@ mod tests {
         assert!(agent.metrics.min_clearance_m < 2.0);
     }
 
+    /// How agent 0 of `scene` ends with `settings` (no trajectory, no feet: only the outcome).
+    fn outcome_of(scene: &Scene, character: &Arc<Character>, settings: SimSettings) -> Option<Outcome> {
+        let settings = SimSettings {
+            trajectory_every: 0,
+            measure_feet: false,
+            ..settings
+        };
+        let mut world = World::new(
+            scene.clone(),
+            Arc::clone(character),
+            &FuzzyPlanner::default(),
+            settings,
+        )
+        .unwrap();
+        while !world.finished() {
+            world.step();
+        }
+        world.agents()[0].outcome()
+    }
+
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn the_look_ahead_turns_a_collision_into_a_walk_to_the_goal() {
@@ -1224,24 +1244,12 @@ mod tests {
         // the same planner and policy reach the goal.
         let character = default_character();
         let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Sparse, 7);
-        let run = |depth: u32| {
+        let run = |lookahead_depth: u32| {
             let settings = SimSettings {
-                lookahead_depth: depth,
-                trajectory_every: 0,
-                measure_feet: false,
+                lookahead_depth,
                 ..SimSettings::default()
             };
-            let mut world = World::new(
-                scene.clone(),
-                Arc::clone(&character),
-                &FuzzyPlanner::default(),
-                settings,
-            )
-            .unwrap();
-            while !world.finished() {
-                world.step();
-            }
-            world.agents()[0].outcome()
+            outcome_of(&scene, &character, settings)
         };
         assert_eq!(run(0), Some(Outcome::Collision));
         assert_eq!(run(3), Some(Outcome::Reached));
@@ -1254,25 +1262,13 @@ mod tests {
         // into a pocket and it is stuck; aiming down the field it reaches the goal.
         let character = default_character();
         let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Cluttered, 13);
-        let run = |guidance: Guidance, scale: f64| {
+        let run = |guidance: Guidance, obstacle_distance_scale: f64| {
             let settings = SimSettings {
                 guidance,
-                obstacle_distance_scale: scale,
-                trajectory_every: 0,
-                measure_feet: false,
+                obstacle_distance_scale,
                 ..SimSettings::default()
             };
-            let mut world = World::new(
-                scene.clone(),
-                Arc::clone(&character),
-                &FuzzyPlanner::default(),
-                settings,
-            )
-            .unwrap();
-            while !world.finished() {
-                world.step();
-            }
-            world.agents()[0].outcome()
+            outcome_of(&scene, &character, settings)
         };
         assert_eq!(run(Guidance::Direct, 3.0), Some(Outcome::Stuck));
         assert_eq!(run(Guidance::Field, 2.0), Some(Outcome::Reached));
