@@ -6,6 +6,7 @@ pub mod character;
 pub mod clip_track;
 pub mod crowd_bench;
 pub mod experiment;
+pub mod field_aim;
 pub mod lookahead;
 pub mod outcome;
 pub mod point_agent_world;
@@ -13,6 +14,7 @@ pub mod rng;
 pub mod route;
 pub mod scene;
 pub mod scene_gen;
+pub mod speed_limits;
 pub mod world;
 
 #[cfg(test)]

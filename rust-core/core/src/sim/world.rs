@@ -654,7 +654,7 @@ impl World {
             }
             let agent = &mut self.agents[i];
             agent.command = agent.planner.plan(&agent.perception);
-            agent.command.speed_mps = reachable_speed(
+            agent.command.speed_mps = super::speed_limits::reachable_speed(
                 agent.command.speed_mps,
                 agent.perception.goal_distance,
                 agent.perception.goal_angle_deg,
@@ -665,9 +665,10 @@ impl World {
             let to_goal = agent.goal - agent.position;
             let goal_bearing =
                 crate::geometry::angles::bearing_deg(agent.position, agent.heading.to_degrees(), agent.goal);
-            agent.command.speed_mps = arrival_speed(agent.command.speed_mps, to_goal.length());
+            agent.command.speed_mps =
+                super::speed_limits::arrival_speed(agent.command.speed_mps, to_goal.length());
             if settings.guidance != Guidance::Direct {
-                agent.command.speed_mps = reachable_speed(
+                agent.command.speed_mps = super::speed_limits::reachable_speed(
                     agent.command.speed_mps,
                     to_goal.length(),
                     goal_bearing,
@@ -971,7 +972,15 @@ impl World {
                 Guidance::Route => a.route.target(a.position, a.goal, &self.obstacles, radius),
                 Guidance::Field => field
                     .as_deref()
-                    .and_then(|f| field_aim(f, a.position, &self.obstacles, radius, &mut self.path_buffer))
+                    .and_then(|f| {
+                        super::field_aim::field_aim(
+                            f,
+                            a.position,
+                            &self.obstacles,
+                            radius,
+                            &mut self.path_buffer,
+                        )
+                    })
                     .unwrap_or(a.goal),
                 Guidance::Direct => a.goal,
             };
@@ -1064,92 +1073,9 @@ fn agent_reach(sensing_range: f64) -> f64 {
     }
 }
 
-/// How far down the navigation field the goal-seeking layer looks, m (`Guidance::Field`).
-const FIELD_AIM_AHEAD_M: f64 = 8.0;
-/// Room the straight line to the aim keeps from the obstacles beyond the agent's radius, m.
-const FIELD_AIM_MARGIN_M: f64 = 0.15;
-/// The aim is never nearer than this along the field's path, m, even when a corner hides
-/// what lies beyond (so the agent does not circle a point it has just overshot).
-const FIELD_AIM_MIN_M: f64 = 1.5;
-
-/// Where the goal-seeking layer aims with `Guidance::Field`: the farthest point of the
-/// field's downhill path within [`FIELD_AIM_AHEAD_M`] that the agent's disk can walk to in a
-/// straight line (the path's corners pulled tight), at least [`FIELD_AIM_MIN_M`] along it.
-fn field_aim(
-    field: &NavField,
-    from: DVec2,
-    obstacles: &[Shape],
-    radius: f64,
-    path: &mut Vec<DVec2>,
-) -> Option<DVec2> {
-    field.downhill_path(from, FIELD_AIM_AHEAD_M, path);
-    if path.is_empty() {
-        return None;
-    }
-    // The index of the first point at least FIELD_AIM_MIN_M along (the last if none is).
-    let mut walked = 0.0;
-    let mut previous = from;
-    let mut nearest = path.len() - 1;
-    for (k, &p) in path.iter().enumerate() {
-        walked += (p - previous).length();
-        previous = p;
-        if walked >= FIELD_AIM_MIN_M {
-            nearest = k;
-            break;
-        }
-    }
-    // From the far end back, every few cells: the first point in plain sight.
-    let mut k = path.len() - 1;
-    while k > nearest {
-        if super::route::in_sight(from, path[k], obstacles, radius + FIELD_AIM_MARGIN_M) {
-            return Some(path[k]);
-        }
-        k = k.saturating_sub(3).max(nearest);
-    }
-    Some(path[nearest])
-}
-
 /// The look-ahead aims to bring the root this far inside the goal radius (the cross-fade
 /// bends the real path by a few centimetres).
 const GOAL_APPROACH_FRACTION: f64 = 0.8;
-
-/// Time to the goal under which the character slows down, s: an interval is decided for
-/// about half a second, and a run's clip cannot turn back onto a goal it has overshot.
-const ARRIVAL_TIME_S: f64 = 1.5;
-
-/// Caps the speed so the character arrives rather than runs past: at most the goal's
-/// (true, not the aim point's) distance over [`ARRIVAL_TIME_S`], never under a slow walk.
-fn arrival_speed(speed: f64, goal_distance: f64) -> f64 {
-    if !(speed.is_finite() && goal_distance.is_finite()) {
-        return speed;
-    }
-    speed.min((goal_distance / ARRIVAL_TIME_S).max(MIN_COMMAND_SPEED_MPS))
-}
-
-/// The slowest speed the planner may ask for, m/s (a slow walk).
-const MIN_COMMAND_SPEED_MPS: f64 = 0.8;
-
-/// Caps the planner's speed so that the goal can be reached at all with the character's
-/// turning. The planner's sets were tuned on a point agent that turns at 180 deg/s; the clips
-/// turn at about 60 deg/s, and at run speed with the goal well to one side the character would
-/// circle the goal for ever. The circle through the agent, tangent to its heading, through the
-/// goal has radius `d / (2 sin|angle|)`; walking it needs `speed <= max turn rate * radius`.
-fn reachable_speed(speed: f64, goal_distance: f64, goal_angle_deg: f64, max_turn_rate: f64) -> f64 {
-    if !(speed.is_finite() && max_turn_rate > 0.0) {
-        return speed;
-    }
-    // Behind: the circle through it grows without bound as it comes to lie straight behind,
-    // but the way there is a U-turn, made tightest at a slow walk.
-    if goal_angle_deg.abs() > 90.0 {
-        return speed.min(MIN_COMMAND_SPEED_MPS);
-    }
-    let sin = libm::sin(goal_angle_deg.to_radians()).abs();
-    if sin < 1e-6 {
-        return speed;
-    }
-    let radius = goal_distance / (2.0 * sin);
-    speed.min((max_turn_rate * radius).max(MIN_COMMAND_SPEED_MPS))
-}
 
 #[cfg(test)]
 mod tests {
