@@ -138,6 +138,19 @@ impl Lookahead {
         (least, from.moved(path[PATH_SAMPLES - 1]))
     }
 
+    /// Whether `interval` ends standing, and the clearance its path must keep for that.
+    fn margin_of(&self, interval: usize, margin: Margins) -> (bool, f64) {
+        let resting = self.resting.get(interval).copied().unwrap_or(false);
+        (
+            resting,
+            if resting {
+                margin.resting_m
+            } else {
+                margin.moving_m
+            },
+        )
+    }
+
     /// Whether `interval`, played from `from`, keeps its margin of clearance and either ends
     /// standing or is followed, within `depth` intervals in all, by a sequence that does.
     pub fn keeps_clear(
@@ -149,12 +162,7 @@ impl Lookahead {
         clearance: &impl Fn(DVec2) -> f64,
     ) -> bool {
         let (least, end) = self.walk(interval, from, clearance);
-        let resting = self.resting.get(interval).copied().unwrap_or(false);
-        let needed = if resting {
-            margin.resting_m
-        } else {
-            margin.moving_m
-        };
+        let (resting, needed) = self.margin_of(interval, margin);
         if least.is_nan() || least < needed {
             return false;
         }
@@ -179,12 +187,7 @@ impl Lookahead {
         clearance: &impl Fn(DVec2) -> f64,
     ) -> Option<u32> {
         let path = self.paths.get(interval)?;
-        let resting = self.resting.get(interval).copied().unwrap_or(false);
-        let needed = if resting {
-            margin.resting_m
-        } else {
-            margin.moving_m
-        };
+        let (_, needed) = self.margin_of(interval, margin);
         for d in path {
             let p = from.moved(*d).position;
             let c = clearance(p);
