@@ -7,6 +7,10 @@
 //! ground-plane coordinates `[x, y]`; angles positive to the left (counter-clockwise seen from
 //! above); characters are glTF-style, +Y up and +Z forward.
 
+// Tests may use std's float functions (expected values, test fixtures); the library itself calls
+// `libm` (rust-core/clippy.toml says why).
+#![cfg_attr(test, allow(clippy::disallowed_methods))]
+
 pub mod error;
 pub mod fuzzy;
 pub mod geometry;

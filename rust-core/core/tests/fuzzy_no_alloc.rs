@@ -65,7 +65,7 @@ fn process_allocates_nothing() {
     let mut inputs = Vec::with_capacity(2000);
     for i in 0..1000 {
         let t = i as f64 / 999.0;
-        inputs.push([-1.0 + 12.0 * t, (7.0 * t).sin()]);
+        inputs.push([-1.0 + 12.0 * t, libm::sin(7.0 * t)]);
     }
     inputs.push([f64::NAN, 0.3]);
     inputs.push([f64::NAN, f64::NAN]);

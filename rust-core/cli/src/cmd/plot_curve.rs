@@ -156,6 +156,8 @@ fn range_of(values: &[f64]) -> (f64, f64) {
 }
 
 /// About five round tick values inside `range` (steps of 1, 2 or 5 times a power of ten).
+// A picture's axis, never a walk: std's `powf` is fine here.
+#[allow(clippy::disallowed_methods)]
 fn ticks(range: (f64, f64)) -> Vec<f64> {
     let span = range.1 - range.0;
     let raw = span / 5.0;

@@ -64,7 +64,7 @@ impl ConvexPolygon {
         for i in 0..m {
             let a = kept[(i + 1) % m] - kept[i];
             let b = kept[(i + 2) % m] - kept[(i + 1) % m];
-            turning += a.perp_dot(b).atan2(a.dot(b));
+            turning += libm::atan2(a.perp_dot(b), a.dot(b));
         }
         if (turning - std::f64::consts::TAU).abs() > 1e-6 {
             crate::bail!("polygon is not simple (its edges wind more than once)");

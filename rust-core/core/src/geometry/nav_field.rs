@@ -182,7 +182,8 @@ impl NavField {
             if comfort <= 0.0 {
                 return 1.0;
             }
-            let t = (1.0 - (c / comfort).clamp(0.0, 1.0)).powi(2);
+            let near = 1.0 - (c / comfort).clamp(0.0, 1.0);
+            let t = near * near;
             1.0 + crowding * t
         };
         let mut heap = BinaryHeap::new();

@@ -136,7 +136,7 @@ impl Shape {
             Shape::Circle { center, radius } => (0..16)
                 .map(|k| {
                     let a = std::f64::consts::TAU * k as f64 / 16.0;
-                    *center + DVec2::new(a.cos(), a.sin()) * *radius
+                    *center + DVec2::new(libm::cos(a), libm::sin(a)) * *radius
                 })
                 .collect(),
             Shape::Box(b) => b.corners().to_vec(),

@@ -31,12 +31,12 @@ fn inflated_outline_with(shape: &Shape, radius: f64, segments: usize) -> Vec<DVe
     let segments = segments.max(3);
     let radius = radius.max(0.0);
     // A regular n-gon of circumradius r / cos(pi / n) has inradius r: it contains the circle.
-    let circumscribe = 1.0 / (std::f64::consts::PI / segments as f64).cos();
+    let circumscribe = 1.0 / libm::cos(std::f64::consts::PI / segments as f64);
     let ring = |center: DVec2, r: f64| -> Vec<DVec2> {
         (0..segments)
             .map(|k| {
                 let a = std::f64::consts::TAU * k as f64 / segments as f64;
-                center + DVec2::new(a.cos(), a.sin()) * (r * circumscribe)
+                center + DVec2::new(libm::cos(a), libm::sin(a)) * (r * circumscribe)
             })
             .collect()
     };

@@ -365,7 +365,7 @@ fn looks_looping(clip: &Clip) -> bool {
     let last = clip.frames - 1;
     let angle_ok = (1..clip.joint_count).all(|j| {
         let dot = clip.rotation(0, j).dot(clip.rotation(last, j)).abs().min(1.0);
-        2.0 * dot.acos() < 10f32.to_radians()
+        2.0 * libm::acosf(dot) < 10f32.to_radians()
     });
     angle_ok && (clip.translation(0, 0).y - clip.translation(last, 0).y).abs() < 0.02
 }

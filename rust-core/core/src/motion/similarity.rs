@@ -176,7 +176,7 @@ fn pose_cost(a: &[f64], b: &[f64], w: &CostWeights) -> f64 {
         let k = 3 + 4 * j;
         let dot = a[k] * b[k] + a[k + 1] * b[k + 1] + a[k + 2] * b[k + 2] + a[k + 3] * b[k + 3];
         // |dot| handles q ~ -q; clamping keeps acos defined when rounding pushes |dot| past 1.
-        cost += wj * 2.0 * dot.abs().min(1.0).acos();
+        cost += wj * 2.0 * libm::acos(dot.abs().min(1.0));
     }
     cost
 }

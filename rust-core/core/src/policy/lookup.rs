@@ -174,7 +174,7 @@ impl PolicyLookup {
         let mut best = (f64::INFINITY, usize::MAX);
         let consider = |i: usize, best: &mut (f64, usize)| {
             let p = self.states[i];
-            let d = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
+            let d = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
             if d < best.0 || (d == best.0 && i < best.1) {
                 *best = (d, i);
             }

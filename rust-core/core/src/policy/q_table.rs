@@ -117,7 +117,7 @@ impl QTables {
     /// The tables as stored in a policy file: states at their cell centres, sorted by cell so
     /// the file does not depend on visiting order; Q rounded to `decimals` places.
     pub fn to_policy_tables(&self, decimals: i32) -> Vec<PolicyTable> {
-        let scale = 10f64.powi(decimals);
+        let scale = libm::pow(10.0, f64::from(decimals));
         self.tables
             .iter()
             .enumerate()

@@ -399,7 +399,7 @@ fn draw_goal(rng: &mut Rng, shapes: &[Shape], side: f64, from: DVec2) -> DVec2 {
     let min_walk = MIN_WALK_M.min(max_walk / 2.0);
     let mut goal = DVec2::ZERO;
     for _ in 0..PLACEMENT_TRIES {
-        let (sin, cos) = rng.range(-std::f64::consts::PI, std::f64::consts::PI).sin_cos();
+        let (sin, cos) = libm::sincos(rng.range(-std::f64::consts::PI, std::f64::consts::PI));
         let walk = rng.range(min_walk, max_walk);
         goal = (from + DVec2::new(cos, sin) * walk).clamp(DVec2::splat(-half), DVec2::splat(half));
         if goal.distance(from) >= min_walk

@@ -33,7 +33,7 @@ pub struct GroundPose {
 impl GroundPose {
     /// This pose moved by a root delta given in its own heading frame.
     fn moved(self, d: RootDelta) -> GroundPose {
-        let (sin, cos) = self.heading.sin_cos();
+        let (sin, cos) = libm::sincos(self.heading);
         let forward = DVec2::new(cos, sin);
         let left = DVec2::new(-sin, cos);
         GroundPose {
@@ -96,7 +96,7 @@ impl Lookahead {
             .collect();
         let step_reach_m = paths
             .iter()
-            .flat_map(|p| p.iter().map(|d| d.forward.hypot(d.left)))
+            .flat_map(|p| p.iter().map(|d| libm::hypot(d.forward, d.left)))
             .fold(0.0, f64::max);
         Lookahead {
             paths,

@@ -55,11 +55,11 @@ impl PointAgentWorld {
             self.reached = true;
             return;
         }
-        let desired = to_goal.y.atan2(to_goal.x);
+        let desired = libm::atan2(to_goal.y, to_goal.x);
         let error = wrap_angle(desired - self.heading_rad);
         let max_turn = MAX_TURN_RATE_DEG.to_radians() * dt;
         self.heading_rad = wrap_angle(self.heading_rad + error.clamp(-max_turn, max_turn));
-        let forward = DVec2::new(self.heading_rad.cos(), self.heading_rad.sin());
+        let forward = DVec2::new(libm::cos(self.heading_rad), libm::sin(self.heading_rad));
         self.position += forward * (WALK_SPEED * dt).min(to_goal.length());
         self.time += dt;
     }

@@ -138,7 +138,7 @@ impl<S: BitSource> Seeded<S> {
     pub fn normal(&mut self) -> f64 {
         let u = 1.0 - self.next_f64();
         let v = self.next_f64();
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        (-2.0 * libm::log(u)).sqrt() * libm::cos(std::f64::consts::TAU * v)
     }
 }
 

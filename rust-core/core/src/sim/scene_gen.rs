@@ -106,7 +106,7 @@ pub fn generate(density: Density, seed: u64) -> Scene {
 fn attempt(density: Density, seed: u64, rng: &mut Rng) -> Option<Scene> {
     let start = DVec2::new(-HALF_AREA + 1.0, round_to(rng.range(-7.0, 7.0), 1e-3));
     let goal = DVec2::new(HALF_AREA - 1.0, round_to(rng.range(-7.0, 7.0), 1e-3));
-    let to_goal = (goal - start).y.atan2((goal - start).x).to_degrees();
+    let to_goal = libm::atan2((goal - start).y, (goal - start).x).to_degrees();
     let heading_deg = round_to(to_goal + rng.range(-45.0, 45.0), 1e-3);
     let mut shapes: Vec<Shape> = Vec::new();
     let mut obstacles: Vec<Obstacle> = Vec::new();

@@ -1,7 +1,9 @@
 //! Native and WebAssembly walk the same: fixed scenes are simulated and their trajectories
 //! compared, within 1e-6 m, with one committed reference (`golden/trajectories.json`), by the
 //! same test body natively and in headless Chromium (`wasm-pack test`), so both targets are
-//! checked against one set of numbers.
+//! checked against one set of numbers. A larger crowd, where a walk that differs in its last bit
+//! soon branches elsewhere, is compared to the bit: the state hash of its agents after a while
+//! must equal the reference's on both targets.
 //!
 //! The reference changes whenever the walk does (a new motion database, policy or planner):
 //! regenerate it natively with
@@ -29,11 +31,17 @@ const BLESS: &str =
     "STRIDE_BLESS=1 cargo test --manifest-path rust-core/Cargo.toml -p stride-core --lib trajectory_golden";
 /// The agreement asked between targets and with the reference, m.
 const TOLERANCE: f64 = 1e-6;
-/// The same for headings, degrees. The motion database's clip headings come from `f32`
-/// `atan2` (`motion::heading::yaw_of`), which is the C library's natively and Rust's `libm` in
-/// WebAssembly: they can differ in the last bit, which shows as about 1e-6 deg of heading
-/// after a few seconds' walk (and far less than 1e-6 m of position).
+/// The same for headings, degrees.
 const HEADING_TOLERANCE_DEG: f64 = 1e-4;
+/// The crowd compared to the bit: enough agents among enough obstacles that they meet, turn
+/// aside and reach goals within the steps run.
+const HASHED_CROWD: CrowdBenchConfig = CrowdBenchConfig {
+    agents: 120,
+    obstacles: 30,
+    seed: 5,
+    measure_feet: true,
+};
+const HASHED_CROWD_STEPS: u32 = 240;
 
 /// `[step, agent, x, y, heading_deg]` rows of each fixed scene.
 fn simulate() -> Vec<(String, Vec<[f64; 5]>)> {
@@ -97,10 +105,20 @@ fn simulate() -> Vec<(String, Vec<[f64; 5]>)> {
     out
 }
 
+/// [`CrowdBench::state_hash`] of [`HASHED_CROWD`] after [`HASHED_CROWD_STEPS`] steps.
+fn hashed_crowd_state() -> u64 {
+    let mut bench =
+        CrowdBench::new(default_character(), &FuzzyPlanner::default(), HASHED_CROWD).expect("crowd");
+    for _ in 0..HASHED_CROWD_STEPS {
+        bench.step();
+    }
+    bench.state_hash()
+}
+
 /// The reference file: JSON with one sample row per line, so that a regenerated file reads as
 /// a diff of the samples that moved.
 #[cfg(not(target_family = "wasm"))]
-fn to_json(scenes: &[(String, Vec<[f64; 5]>)]) -> String {
+fn to_json(scenes: &[(String, Vec<[f64; 5]>)], crowd_hash: u64) -> String {
     let json = |v: &dyn erased::Json| v.text();
     let mut out = String::from("{\n");
     out += &format!("  \"about\": {},\n", json(&"[step, agent, x m, y m, heading deg] of fixed scenes with the default character (sim/trajectory_golden_tests.rs)"));
@@ -119,7 +137,11 @@ fn to_json(scenes: &[(String, Vec<[f64; 5]>)]) -> String {
             "\n    ]}\n"
         };
     }
-    out += "  ]\n}\n";
+    out += "  ],\n";
+    out += &format!(
+        "  \"crowd_state_hash\": {}\n}}\n",
+        json(&format!("{crowd_hash:016x}"))
+    );
     out
 }
 
@@ -143,7 +165,8 @@ fn trajectory_golden_native_and_wasm_walk_as_the_reference() {
     #[cfg(not(target_family = "wasm"))]
     if std::env::var("STRIDE_BLESS").is_ok_and(|v| v == "1") {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(GOLDEN_PATH);
-        std::fs::write(&path, to_json(&scenes)).expect("write the golden trajectories");
+        let text = to_json(&scenes, hashed_crowd_state());
+        std::fs::write(&path, text).expect("write the golden trajectories");
         eprintln!("blessed {}", path.display());
         return;
     }
@@ -189,4 +212,27 @@ fn trajectory_golden_native_and_wasm_walk_as_the_reference() {
             );
         }
     }
+}
+
+/// Bit-identical walks natively and in WebAssembly, not only within a tolerance. What it takes
+/// (rust-core/clippy.toml, the workspace Cargo.toml): the core's float functions from `libm` on
+/// both targets, and glam's scalar code, since its SSE2 and simd128 paths round differently.
+#[cfg_attr(not(target_family = "wasm"), test)]
+#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+fn trajectory_golden_crowd_walks_to_the_bit() {
+    #[cfg(not(target_family = "wasm"))]
+    if std::env::var("STRIDE_BLESS").is_ok_and(|v| v == "1") {
+        return; // written with the trajectories
+    }
+    let golden: serde_json::Value = serde_json::from_str(GOLDEN).expect("golden file is JSON");
+    let want = golden["crowd_state_hash"]
+        .as_str()
+        .expect("golden crowd_state_hash");
+    let got = format!("{:016x}", hashed_crowd_state());
+    assert_eq!(
+        got, want,
+        "{} agents, {} obstacles, seed {}: state hash after {HASHED_CROWD_STEPS} steps. If the walk \
+         was meant to change, regenerate: {BLESS}",
+        HASHED_CROWD.agents, HASHED_CROWD.obstacles, HASHED_CROWD.seed
+    );
 }

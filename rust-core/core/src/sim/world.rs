@@ -1166,10 +1166,10 @@ mod tests {
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn the_look_ahead_turns_a_collision_into_a_walk_to_the_goal() {
-        // Sparse layout 7: without looking ahead the character walks into an obstacle; with it,
+        // Sparse layout 3: without looking ahead the character walks into an obstacle; with it,
         // the same planner and policy reach the goal.
         let character = default_character();
-        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Sparse, 7);
+        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Sparse, 3);
         let run = |lookahead_depth: u32| {
             let settings = SimSettings {
                 lookahead_depth,
