@@ -79,14 +79,20 @@ impl Character {
             .fold(0.0, f64::max);
         let can_return = returning_intervals(&db, &successors, start_interval);
         let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
-        let lookahead = Lookahead::new(&db, &tracks, |id| {
-            db.intervals[id]
-                .neighbors
-                .iter()
-                .map(|n| continuation(n.id))
-                .filter(|&next| can_return.get(next).copied().unwrap_or(false))
-                .collect()
-        });
+        let lookahead = Lookahead::new(
+            &db,
+            &tracks,
+            |id| {
+                db.intervals[id]
+                    .neighbors
+                    .iter()
+                    .map(|n| continuation(n.id))
+                    .filter(|&next| can_return.get(next).copied().unwrap_or(false))
+                    .collect()
+            },
+            db.transition_time,
+            super::world::STEP_S,
+        );
         Ok(Character {
             db,
             tracks,

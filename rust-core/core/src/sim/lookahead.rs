@@ -10,11 +10,16 @@
 //! depth) stays clear; when it does not, the most valuable choice that does is played instead.
 //! Intervals that end standing (a stop, a turn on the spot) end a sequence safely.
 //!
-//! The paths are the clips' own root motion, sampled a few times per interval; the cross-fade
-//! that starts each interval bends the real path a little, which the margin covers.
+//! The paths are the root motion the simulation itself will play, sampled a few times per
+//! interval: each interval of a sequence starts with the paper's cross-fade out of the one
+//! before it, which bends its path (a stop out of a walk slides on by a good part of a step), so
+//! a path is prepared for every pair of an interval and what may follow it, by playing the pair
+//! with the simulation's own [`AnimationPlayer`] and time step. The margin covers what is not
+//! predicted: the path between samples and the other agents' moves.
 
 use glam::DVec2;
 
+use super::animation_player::AnimationPlayer;
 use super::clip_track::{ClipTrack, RootDelta};
 use crate::motion::database::MotionDb;
 
@@ -68,22 +73,36 @@ impl Margins {
     }
 }
 
+type Path = [RootDelta; PATH_SAMPLES];
+
 #[derive(Debug, Clone)]
 pub struct Lookahead {
-    /// Per interval: the root pose at each sample, relative to the interval's start.
-    paths: Vec<[RootDelta; PATH_SAMPLES]>,
+    /// Per interval: the root pose at each sample, relative to the interval's start, played
+    /// on its own (no cross-fade): for a pair that was not prepared.
+    paths: Vec<Path>,
     /// Per interval: what can play after it (the continuations of its neighbours that keep
     /// the way back open), in the database's nearest-first order.
     options: Vec<Vec<usize>>,
+    /// Per interval `a`, in the order of `options[a]`: the path of each option started as `a`
+    /// ends, cross-fading out of it, relative to the pose where `a` ended.
+    after: Vec<Vec<Path>>,
     resting: Vec<bool>,
     /// The farthest any interval's root gets from where it started, m.
     step_reach_m: f64,
 }
 
 impl Lookahead {
-    /// `options(id)` lists what the simulation may play when interval `id` ends.
-    pub fn new(db: &MotionDb, tracks: &[ClipTrack], options: impl Fn(usize) -> Vec<usize>) -> Lookahead {
-        let paths: Vec<[RootDelta; PATH_SAMPLES]> = db
+    /// `options(id)` lists what the simulation may play when interval `id` ends; the pairs are
+    /// played as the simulation plays them, with cross-fades of `fade_duration` s and steps of
+    /// `dt` s.
+    pub fn new(
+        db: &MotionDb,
+        tracks: &[ClipTrack],
+        options: impl Fn(usize) -> Vec<usize>,
+        fade_duration: f64,
+        dt: f64,
+    ) -> Lookahead {
+        let paths: Vec<Path> = db
             .intervals
             .iter()
             .map(|it| {
@@ -94,13 +113,20 @@ impl Lookahead {
                 })
             })
             .collect();
+        let options: Vec<Vec<usize>> = (0..db.intervals.len()).map(options).collect();
+        let after = options
+            .iter()
+            .enumerate()
+            .map(|(a, next)| played_after(db, tracks, a, next, fade_duration, dt).unwrap_or_default())
+            .collect();
         let step_reach_m = paths
             .iter()
             .flat_map(|p| p.iter().map(|d| libm::hypot(d.forward, d.left)))
             .fold(0.0, f64::max);
         Lookahead {
             paths,
-            options: (0..db.intervals.len()).map(options).collect(),
+            options,
+            after,
             resting: db
                 .intervals
                 .iter()
@@ -116,14 +142,26 @@ impl Lookahead {
         self.step_reach_m * f64::from(depth)
     }
 
-    /// The smallest clearance along `interval` played from `from`, and where it ends.
+    /// The path of `interval` started as `previous` ends: the cross-faded one when `interval`
+    /// is among `previous`'s options, else its own.
+    fn path(&self, previous: usize, interval: usize) -> Option<&Path> {
+        let prepared = self.options.get(previous).and_then(|options| {
+            let k = options.iter().position(|&o| o == interval)?;
+            self.after[previous].get(k)
+        });
+        prepared.or_else(|| self.paths.get(interval))
+    }
+
+    /// The smallest clearance along `interval` played from `from` as `previous` ends, and
+    /// where it ends.
     pub fn walk(
         &self,
+        previous: usize,
         interval: usize,
         from: GroundPose,
         clearance: &impl Fn(DVec2) -> f64,
     ) -> (f64, GroundPose) {
-        let Some(path) = self.paths.get(interval) else {
+        let Some(path) = self.path(previous, interval) else {
             return (f64::NEG_INFINITY, from);
         };
         let mut least = f64::INFINITY;
@@ -151,17 +189,19 @@ impl Lookahead {
         )
     }
 
-    /// Whether `interval`, played from `from`, keeps its margin of clearance and either ends
-    /// standing or is followed, within `depth` intervals in all, by a sequence that does.
+    /// Whether `interval`, played from `from` as `previous` ends, keeps its margin of
+    /// clearance and either ends standing or is followed, within `depth` intervals in all, by a
+    /// sequence that does.
     pub fn keeps_clear(
         &self,
+        previous: usize,
         interval: usize,
         from: GroundPose,
         depth: u32,
         margin: Margins,
         clearance: &impl Fn(DVec2) -> f64,
     ) -> bool {
-        let (least, end) = self.walk(interval, from, clearance);
+        let (least, end) = self.walk(previous, interval, from, clearance);
         let (resting, needed) = self.margin_of(interval, margin);
         if least.is_nan() || least < needed {
             return false;
@@ -171,14 +211,52 @@ impl Lookahead {
         }
         self.options[interval]
             .iter()
-            .any(|&next| self.keeps_clear(next, end, depth - 1, margin, clearance))
+            .any(|&next| self.keeps_clear(interval, next, end, depth - 1, margin, clearance))
     }
 
-    /// How many intervals, `interval` first and at most `depth` in all, it takes a clear
-    /// sequence played from `from` to bring the root into `goal` (the first sample inside
+    /// The least `score` of where a sequence that [`Self::keeps_clear`] ends (`interval`
+    /// first, played from `from` as `previous` ends, at most `depth` intervals), or `None`
+    /// when no sequence keeps clear. What the controller falls back on to make progress: the
+    /// score is the navigation field's cost to the goal.
+    #[allow(clippy::too_many_arguments)] // the search's state: what ended, what plays, from where, how deep, what to keep clear of
+    pub fn best_end(
+        &self,
+        previous: usize,
+        interval: usize,
+        from: GroundPose,
+        depth: u32,
+        margin: Margins,
+        clearance: &impl Fn(DVec2) -> f64,
+        score: &impl Fn(GroundPose) -> f64,
+    ) -> Option<f64> {
+        let (least, end) = self.walk(previous, interval, from, clearance);
+        let (resting, needed) = self.margin_of(interval, margin);
+        if least.is_nan() || least < needed {
+            return None;
+        }
+        let here = score(end);
+        if depth <= 1 {
+            return Some(here);
+        }
+        let onward = self.options[interval]
+            .iter()
+            .filter_map(|&next| self.best_end(interval, next, end, depth - 1, margin, clearance, score))
+            .fold(None, |best: Option<f64>, s| Some(best.map_or(s, |b| b.min(s))));
+        match (onward, resting) {
+            (Some(s), true) => Some(s.min(here)),
+            (Some(s), false) => Some(s),
+            (None, true) => Some(here),
+            (None, false) => None,
+        }
+    }
+
+    /// How many intervals, `interval` first (played as `previous` ends) and at most `depth` in
+    /// all, it takes a clear sequence played from `from` to bring the root into `goal` (the first sample inside
     /// counts: the walk ends there), or `None` if none does.
+    #[allow(clippy::too_many_arguments)] // the search's state, as in best_end
     pub fn intervals_to_reach(
         &self,
+        previous: usize,
         interval: usize,
         from: GroundPose,
         depth: u32,
@@ -186,7 +264,7 @@ impl Lookahead {
         margin: Margins,
         clearance: &impl Fn(DVec2) -> f64,
     ) -> Option<u32> {
-        let path = self.paths.get(interval)?;
+        let path = self.path(previous, interval)?;
         let (_, needed) = self.margin_of(interval, margin);
         for d in path {
             let p = from.moved(*d).position;
@@ -204,10 +282,57 @@ impl Lookahead {
         let end = from.moved(path[PATH_SAMPLES - 1]);
         self.options[interval]
             .iter()
-            .filter_map(|&next| self.intervals_to_reach(next, end, depth - 1, goal, margin, clearance))
+            .filter_map(|&next| {
+                self.intervals_to_reach(interval, next, end, depth - 1, goal, margin, clearance)
+            })
             .min()
             .map(|n| n + 1)
     }
+}
+
+/// The paths of `next[k]` each started as interval `a` ends, relative to the root pose where
+/// `a` ended: the simulation's own player plays `a` from its start to its end, then each of
+/// them, and the root is integrated step by step as [`super::world::World`] does. `None` when
+/// an interval does not exist or never ends (a non-positive step).
+fn played_after(
+    db: &MotionDb,
+    tracks: &[ClipTrack],
+    a: usize,
+    next: &[usize],
+    fade_duration: f64,
+    dt: f64,
+) -> Option<Vec<Path>> {
+    if dt.is_nan() || dt <= 0.0 || a >= db.intervals.len() || next.iter().any(|&n| n >= db.intervals.len()) {
+        return None;
+    }
+    let mut ended = AnimationPlayer::new(a, fade_duration);
+    while !ended.step(db, tracks, dt).interval_ended {}
+    next.iter()
+        .map(|&n| {
+            let mut player = ended.clone();
+            player.start(n);
+            let mut samples = Vec::new();
+            let (mut position, mut heading) = (DVec2::ZERO, 0.0f64);
+            loop {
+                let step = player.step(db, tracks, dt);
+                let (sin, cos) = libm::sincos(heading);
+                position += DVec2::new(cos, sin) * step.root.forward + DVec2::new(-sin, cos) * step.root.left;
+                heading += step.root.yaw;
+                samples.push(RootDelta {
+                    forward: position.x,
+                    left: position.y,
+                    yaw: heading,
+                });
+                if step.interval_ended {
+                    break;
+                }
+            }
+            let steps = samples.len();
+            Some(std::array::from_fn(|k| {
+                samples[((k + 1) * steps).div_ceil(PATH_SAMPLES) - 1]
+            }))
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -232,12 +357,12 @@ mod tests {
             moving_m: 0.05,
             resting_m: 0.02,
         };
-        assert!(look.keeps_clear(start, at, 3, m, &open));
+        assert!(look.keeps_clear(start, start, at, 3, m, &open));
         // A wall 0.3 m ahead across the whole way: the first step already runs into it.
         let wall = |p: DVec2| 0.3 - p.x;
-        assert!(!look.keeps_clear(start, at, 3, m, &wall));
+        assert!(!look.keeps_clear(start, start, at, 3, m, &wall));
         // The walk's step goes forward as far as the interval's speed says.
-        let (_, end) = look.walk(start, at, &open);
+        let (_, end) = look.walk(start, start, at, &open);
         let it = &c.db.intervals[start];
         let expected = it.speed * it.duration();
         assert!(
@@ -248,11 +373,11 @@ mod tests {
         assert!(look.reach_m(2) > 2.0 * 0.5 && look.reach_m(2).is_finite());
         // Depth 1 only checks the interval itself; a wall 4 m ahead does not stop it.
         let far_wall = |p: DVec2| 4.0 - p.x;
-        assert!(look.keeps_clear(start, at, 1, m, &far_wall));
+        assert!(look.keeps_clear(start, start, at, 1, m, &far_wall));
         // Bad input never panics: an unknown interval is simply not clear.
-        assert!(!look.keeps_clear(usize::MAX, at, 3, m, &open));
+        assert!(!look.keeps_clear(start, usize::MAX, at, 3, m, &open));
         let nan = |_: DVec2| f64::NAN;
-        assert!(!look.keeps_clear(start, at, 3, m, &nan));
+        assert!(!look.keeps_clear(start, start, at, 3, m, &nan));
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
@@ -270,10 +395,11 @@ mod tests {
             resting_m: 0.0,
         };
         let open = |_: DVec2| f64::INFINITY;
-        let step = look.walk(start, at, &open).1.position.length();
+        let step = look.walk(start, start, at, &open).1.position.length();
         // A goal at the end of the first step is reached by it; one three steps out takes more.
         assert_eq!(
             look.intervals_to_reach(
+                start,
                 start,
                 at,
                 3,
@@ -288,6 +414,7 @@ mod tests {
         );
         let far = look.intervals_to_reach(
             start,
+            start,
             at,
             3,
             GoalDisk {
@@ -301,6 +428,7 @@ mod tests {
         // Out of reach, or behind a wall across the way: none.
         assert_eq!(
             look.intervals_to_reach(
+                start,
                 start,
                 at,
                 3,
@@ -317,6 +445,7 @@ mod tests {
         assert_eq!(
             look.intervals_to_reach(
                 start,
+                start,
                 at,
                 3,
                 GoalDisk {
@@ -330,6 +459,7 @@ mod tests {
         );
         assert_eq!(
             look.intervals_to_reach(
+                start,
                 usize::MAX,
                 at,
                 3,
@@ -342,5 +472,57 @@ mod tests {
             ),
             None
         );
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_best_end_is_the_clear_one_furthest_along_and_a_stop_leaves_room_to_turn() {
+        let c = default_character();
+        let look = c.lookahead();
+        let start = c.start_interval();
+        let at = GroundPose {
+            position: DVec2::ZERO,
+            heading: 0.0,
+        };
+        let m = Margins {
+            moving_m: 0.05,
+            resting_m: 0.2,
+        };
+        let open = |_: DVec2| f64::INFINITY;
+        let east = |p: GroundPose| -p.position.x;
+        // In the open the best end of three walking intervals is further east than one step.
+        let one = look
+            .best_end(start, start, at, 1, m, &open, &east)
+            .expect("clear");
+        let three = look
+            .best_end(start, start, at, 3, m, &open, &east)
+            .expect("clear");
+        assert!(three < one && one < 0.0, "{three} < {one} < 0");
+        // A wall across the way close ahead: no sequence keeps clear.
+        let wall = |p: DVec2| 0.3 - p.x;
+        assert_eq!(look.best_end(start, start, at, 3, m, &wall, &east), None);
+        // A stop must leave its resting margin: one that would end 0.1 m from a wall is not
+        // a safe end, one ending 0.3 m from it is.
+        let stops: Vec<usize> = look.options[start]
+            .iter()
+            .copied()
+            .filter(|&n| look.resting[n])
+            .collect();
+        assert!(!stops.is_empty(), "a stop follows the start interval");
+        for stop in stops {
+            let (_, end) = look.walk(start, stop, at, &open);
+            let wall_at = |gap: f64| move |p: DVec2| end.position.x + gap - p.x;
+            assert!(!look.keeps_clear(start, stop, at, 1, m, &wall_at(0.1)));
+            assert!(look.keeps_clear(start, stop, at, 1, m, &wall_at(0.3)));
+        }
+        // The cross-fade matters: a stop out of a walk slides further than the stop alone.
+        let stop = look.options[start]
+            .iter()
+            .copied()
+            .find(|&n| look.resting[n])
+            .unwrap();
+        let faded = look.walk(start, stop, at, &open).1.position.x;
+        let alone = look.walk(usize::MAX, stop, at, &open).1.position.x;
+        assert!(faded > alone + 0.05, "faded {faded} m, alone {alone} m");
     }
 }

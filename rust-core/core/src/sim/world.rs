@@ -14,6 +14,7 @@ use glam::{DVec2, Quat, Vec3};
 use super::agent_grid::AgentGrid;
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
+use super::lookahead::{GroundPose, Margins};
 use super::outcome::{AgentMetrics, Outcome};
 use super::route::Route;
 use super::scene::Scene;
@@ -25,6 +26,10 @@ use crate::geometry::spatial_grid::SpatialGrid;
 use crate::planner::fuzzy_planner::{Command, FuzzyPlanner};
 use crate::planner::pure_rl::planner::PureRlPlanner;
 use crate::policy::mdp::TaskState;
+
+/// The simulation's default time step, s; the look-ahead's cross-faded paths are played with
+/// it (`Character` prepares them once for every world).
+pub const STEP_S: f64 = 1.0 / 60.0;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimSettings {
@@ -62,14 +67,21 @@ pub struct SimSettings {
     /// How many intervals the animation controller looks ahead before it commits to the
     /// policy's choice (0: never, the paper's controller as it is; see [`super::lookahead`]).
     pub lookahead_depth: u32,
-    /// The clearance the look-ahead keeps along the predicted root path, m.
+    /// The clearance the look-ahead keeps along the predicted root path, m: while moving, and
+    /// where a sequence ends standing (enough to turn on the spot from there: the in-place
+    /// turns' root sways by a few millimetres, and a character stopped against an obstacle,
+    /// facing it, could not turn away).
     pub lookahead_margins: super::lookahead::Margins,
+    /// After this long without progress (the stuck monitor's measure), the animation
+    /// controller plays the neighbour whose clear sequence leads furthest down the navigation
+    /// field instead of the policy's choice, until progress resumes, s.
+    pub progress_after_s: f64,
 }
 
 impl Default for SimSettings {
     fn default() -> Self {
         SimSettings {
-            dt: 1.0 / 60.0,
+            dt: STEP_S,
             goal_radius_m: 0.5,
             agent_radius_m: 0.3,
             time_limit_s: 120.0,
@@ -89,8 +101,9 @@ impl Default for SimSettings {
             lookahead_depth: 3,
             lookahead_margins: super::lookahead::Margins {
                 moving_m: 0.15,
-                resting_m: 0.0,
+                resting_m: 0.2,
             },
+            progress_after_s: 3.0,
         }
     }
 }
@@ -796,9 +809,11 @@ impl World {
     }
 
     /// The policy's choice `preferred` among the neighbours of `ended` if the look-ahead finds
-    /// that it keeps agent `i` clear; else the neighbour that does and comes nearest to the
-    /// command (`state`); else, with every way blocked, the one whose own step keeps the most
-    /// clearance.
+    /// that it keeps agent `i` clear. Else, or when the agent has made no progress for
+    /// [`SimSettings::progress_after_s`], the neighbour whose clear sequence ends nearest the
+    /// goal along its navigation field (without a field: the clear neighbour nearest the
+    /// command, `state`), asking less clearance ([`RELAXED_MARGINS_M`]) before giving up;
+    /// else, with every way blocked, the one whose own step keeps the most clearance.
     fn keep_clear(&mut self, i: usize, ended: usize, preferred: usize, state: TaskState) -> usize {
         let character = Arc::clone(&self.character);
         let look = character.lookahead();
@@ -806,7 +821,7 @@ impl World {
         let depth = settings.lookahead_depth;
         let radius = self.perception_settings.agent_radius;
         let agent = &self.agents[i];
-        let from = super::lookahead::GroundPose {
+        let from = GroundPose {
             position: agent.position,
             heading: agent.heading,
         };
@@ -840,7 +855,8 @@ impl World {
         let margin = settings
             .lookahead_margins
             .at_most((clearance(from.position) - 0.01).max(0.0));
-        let keeps = |id: usize| look.keeps_clear(character.continuation(id), from, depth, margin, &clearance);
+        let keeps =
+            |id: usize| look.keeps_clear(ended, character.continuation(id), from, depth, margin, &clearance);
         // The goal within a few steps: the way that reaches it soonest (the policy's if it is
         // among the soonest). Without this a character circles a goal it passes within a
         // metre of, its slow turns being too wide and a stop not among their neighbours.
@@ -849,6 +865,7 @@ impl World {
         let arrival = if from.position.distance(goal) <= reach + goal_radius {
             let soonest = |id: usize| {
                 look.intervals_to_reach(
+                    ended,
                     character.continuation(id),
                     from,
                     depth,
@@ -875,37 +892,85 @@ impl World {
         } else {
             None
         };
+        let field = self.agents[i].field.clone();
+        let dithering =
+            field.is_some() && self.time - self.agents[i].last_progress_time > settings.progress_after_s;
+        let open = near.is_empty() && others.is_empty();
         let choice = if let Some(id) = arrival {
             id
-        } else if near.is_empty() && others.is_empty() || keeps(preferred) {
+        } else if !dithering && (open || keeps(preferred)) {
             preferred
         } else {
-            // Not the policy's Q-values: near its best action they rank the others poorly
-            // (turning on the spot to the left, then to the right, for ever). The task error
-            // after the step says which alternative follows the command best.
             let db = &character.db;
+            // The neighbours that keep the way back open, the policy's choice first, then
+            // nearest the command. (Not by the policy's Q-values: near its best action they
+            // rank the others poorly, turning on the spot to the left, then to the right, for
+            // ever. The task error after the step says which follows the command best.)
             let scales = character.policy.task_scales();
             let error = |id: usize| {
                 let next = &db.intervals[character.continuation(id)];
                 state.after(&db.intervals[ended], next).task_error(scales)
             };
-            let mut ranked: Vec<(usize, usize)> = db.intervals[ended]
+            let mut candidates: Vec<(usize, usize)> = db.intervals[ended]
                 .neighbors
                 .iter()
                 .enumerate()
                 .filter(|(_, n)| n.id != preferred && character.can_return(character.continuation(n.id)))
                 .map(|(k, n)| (k, n.id))
                 .collect();
-            // Nearest the command first; the database's nearest-first order breaks ties.
-            ranked.sort_by(|a, b| error(a.1).total_cmp(&error(b.1)).then(a.0.cmp(&b.0)));
-            ranked
-                .iter()
-                .map(|&(_, id)| id)
-                .find(|&id| keeps(id))
+            // The database's nearest-first order breaks ties.
+            candidates.sort_by(|a, b| error(a.1).total_cmp(&error(b.1)).then(a.0.cmp(&b.0)));
+            let candidates: Vec<usize> = std::iter::once(preferred)
+                .chain(candidates.into_iter().map(|(_, id)| id))
+                .collect();
+            let choose = |margin: Margins| -> Option<usize> {
+                match &field {
+                    // Progress: where each clear sequence ends, scored by the field's walking
+                    // distance from a point just ahead of the end pose, so that of two ends
+                    // side by side the one facing the way on is better (a turn on the spot
+                    // towards the way out is progress; a creep towards a wall is not).
+                    Some(f) => {
+                        let ahead = |p: GroundPose| {
+                            let (sin, cos) = libm::sincos(p.heading);
+                            f.walking_distance(p.position + DVec2::new(cos, sin) * PROGRESS_NOSE_M)
+                        };
+                        candidates
+                            .iter()
+                            .filter_map(|&id| {
+                                look.best_end(
+                                    ended,
+                                    character.continuation(id),
+                                    from,
+                                    depth,
+                                    margin,
+                                    &clearance,
+                                    &ahead,
+                                )
+                                .map(|s| (s, id))
+                            })
+                            .fold(None, |best: Option<(f64, usize)>, c| match best {
+                                Some(b) if b.0 <= c.0 => Some(b),
+                                _ => Some(c),
+                            })
+                            .map(|(_, id)| id)
+                    }
+                    None => candidates[1..].iter().copied().find(|&id| {
+                        look.keeps_clear(ended, character.continuation(id), from, depth, margin, &clearance)
+                    }),
+                }
+            };
+            std::iter::once(margin)
+                .chain(RELAXED_MARGINS_M.iter().map(|&m| margin.at_most(m)))
+                .find_map(choose)
                 .unwrap_or_else(|| {
-                    std::iter::once(preferred)
-                        .chain(ranked.iter().map(|&(_, id)| id))
-                        .map(|id| (look.walk(character.continuation(id), from, &clearance).0, id))
+                    candidates
+                        .iter()
+                        .map(|&id| {
+                            (
+                                look.walk(ended, character.continuation(id), from, &clearance).0,
+                                id,
+                            )
+                        })
                         .fold((f64::NEG_INFINITY, preferred), |best, c| {
                             if c.0 > best.0 {
                                 c
@@ -1076,6 +1141,11 @@ fn agent_reach(sensing_range: f64) -> f64 {
 /// The look-ahead aims to bring the root this far inside the goal radius (the cross-fade
 /// bends the real path by a few centimetres).
 const GOAL_APPROACH_FRACTION: f64 = 0.8;
+/// The lesser margins the look-ahead asks, in turn, when no neighbour keeps the full ones: a
+/// way out a few centimetres closer to an obstacle beats walking into it, m.
+const RELAXED_MARGINS_M: [f64; 2] = [0.05, 0.0];
+/// How far ahead of a sequence's end pose its progress is read from the field, m.
+const PROGRESS_NOSE_M: f64 = 0.3;
 
 #[cfg(test)]
 mod tests {
@@ -1340,5 +1410,73 @@ mod tests {
             .filter(|&i| !closed.can_return(i))
             .collect();
         assert_eq!(dead, sprints);
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn after_a_while_without_progress_the_controller_walks_down_the_field() {
+        // Cluttered layout 16: following the command alone, the character ends facing a
+        // cylinder it cannot get round and is stuck; choosing by the field once it has made
+        // no progress for 3 s, it gets out and reaches the goal.
+        let character = default_character();
+        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Cluttered, 16);
+        let run = |progress_after_s: f64| {
+            let settings = SimSettings {
+                progress_after_s,
+                ..SimSettings::default()
+            };
+            outcome_of(&scene, &character, settings)
+        };
+        assert_eq!(run(f64::INFINITY), Some(Outcome::Stuck));
+        assert_eq!(run(3.0), Some(Outcome::Reached));
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_look_ahead_predicts_the_walk_through_its_cross_fades() {
+        // In the open, every interval the world plays ends where the look-ahead said it
+        // would when it was chosen: the prepared paths are the simulation's own cross-faded
+        // root motion, not the clips' alone.
+        let character = default_character();
+        let scene = Scene::from_json(
+            r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[-6,9],"obstacles":[]}"#,
+        )
+        .unwrap();
+        let mut world = World::new(
+            scene,
+            Arc::clone(&character),
+            &FuzzyPlanner::default(),
+            SimSettings::default(),
+        )
+        .unwrap();
+        let look = character.lookahead();
+        let open = |_: DVec2| f64::INFINITY;
+        let mut predicted: Option<GroundPose> = None;
+        let mut checked = 0;
+        let mut last = None;
+        while !world.finished() && world.time() < 12.0 {
+            world.step();
+            let a = &world.agents()[0];
+            let decision = a.last_decision();
+            if decision != last {
+                if let Some(p) = predicted {
+                    let off = (a.position - p.position).length();
+                    let turn = wrap_pi(a.heading - p.heading).abs();
+                    assert!(
+                        off < 1e-9 && turn < 1e-9,
+                        "{off} m, {turn} rad off the prediction"
+                    );
+                    checked += 1;
+                }
+                let d = decision.expect("a decision");
+                let from = GroundPose {
+                    position: a.position,
+                    heading: a.heading,
+                };
+                predicted = Some(look.walk(d.from, character.continuation(d.chosen), from, &open).1);
+                last = decision;
+            }
+        }
+        assert!(checked >= 8, "{checked} intervals checked");
     }
 }
