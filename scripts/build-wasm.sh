@@ -3,7 +3,7 @@
 # `--dev` (`npm start`) builds with the ordinary release profile instead: quicker to rebuild, larger.
 #
 # Size (issue #7, figures in docs/benchmarks.md): the `wasm-release` profile of rust-core/Cargo.toml
-# (opt-level "z" for the dependencies, fat LTO, one codegen unit) and wasm-bindgen's
+# (opt-level "z" for all but the fuzzy engine, fat LTO, one codegen unit) and wasm-bindgen's
 # --remove-name-section (the function names were a third of the file). wasm-opt is not run: with
 # binaryen 132 -Oz the file gets 13% smaller but 7% larger gzipped, and Debian 12's binaryen 108
 # turns the externref table that wasm-bindgen sets up into a funcref table, so the module fails
@@ -16,14 +16,14 @@ profile=wasm-release
 if [ "${1:-}" = "--dev" ]; then profile=release; fi
 out=web/wasm-pkg
 # From rust-core/: cargo reads rust-core/.cargo/config.toml (+simd128) only from there.
-# LLVM's inliner thresholds at 50 instead of opt-level 2's 225 (and 325 for `#[inline]`
-# functions; the crates at "z" inline less than either): stride-core is at opt-level 2 for the
-# fuzzy engine's vectorised loops, and inlining there had grown its cold code (readers,
-# importers, training) by 16 KB gzipped; neither the engine nor the crowd got measurably slower
-# (docs/benchmarks.md). `--config` adds these to the rustflags of config.toml, not replacing them.
+# The crates are at opt-level "z" except the fuzzy engine (stride-fuzzy, at 2 for its vectorised
+# loops). `-inlinedefault-threshold=50` lowers the inliner's threshold at opt-level 2 only (225 by
+# default), where inlining grew the engine's cold code (the FLL reader); `-inline-threshold`
+# would also raise "z"'s 25 to 50 in every other crate (12 KB gzipped larger, docs/benchmarks.md).
+# `--config` adds these to the rustflags of config.toml, not replacing them.
 flags=()
 if [ "$profile" = wasm-release ]; then
-  flags=(--config 'target.wasm32-unknown-unknown.rustflags = ["-C", "llvm-args=-inline-threshold=50", "-C", "llvm-args=-inlinehint-threshold=50"]')
+  flags=(--config 'target.wasm32-unknown-unknown.rustflags = ["-C", "llvm-args=-inlinedefault-threshold=50"]')
 fi
 (cd rust-core && cargo build --lib --profile "$profile" --target wasm32-unknown-unknown -p stride-wasm "${flags[@]}" >&2)
 # wasm-bindgen directly rather than wasm-pack build: wasm-pack cannot pass --remove-name-section.

@@ -36,7 +36,7 @@ keep cargo-soak cargo test --manifest-path rust-core/Cargo.toml --release -p str
 
 step "wasm-pack test --headless --chrome (the core's tests as WebAssembly in Chromium)"
 # webdriver.json passes --no-sandbox etc. to Chromium (root in CI has no sandbox).
-for crate in core wasm; do
+for crate in core fuzzy error wasm; do
   keep "wasm-$crate" bash -c "cd rust-core/$crate && wasm-pack test --headless --chrome"
 done
 

@@ -11,8 +11,10 @@
 // `libm` (rust-core/clippy.toml says why).
 #![cfg_attr(test, allow(clippy::disallowed_methods))]
 
-pub mod error;
-pub mod fuzzy;
+// The error type and the fuzzy engine are crates of their own (rust-core/error, rust-core/fuzzy:
+// the engine is compiled for speed in the page's size-optimised build); their paths stay the same.
+pub use stride_error as error;
+pub use stride_fuzzy as fuzzy;
 pub mod geometry;
 pub mod io;
 pub mod motion;
@@ -23,7 +25,7 @@ pub mod sim;
 #[cfg(test)]
 pub(crate) mod test_support;
 
-pub use error::{Error, Result};
+pub use error::{bail, Error, Result};
 
 #[cfg(all(test, target_family = "wasm"))]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);

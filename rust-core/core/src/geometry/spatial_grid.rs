@@ -129,17 +129,29 @@ impl SpatialGrid {
             return;
         }
         let (x0, x1, y0, y1) = self.cell_range(lo, hi);
-        for y in y0..=y1 {
-            for x in x0..=x1 {
+        // Slices and `while` loops rather than `Vec` indexing and inclusive ranges: in the page's
+        // WebAssembly build (opt-level "z", docs/benchmarks.md) those are calls, and every
+        // agent's contact check runs this every step.
+        let (cell_start, items, first_cell) = (
+            self.cell_start.as_slice(),
+            self.items.as_slice(),
+            self.first_cell.as_slice(),
+        );
+        let mut y = y0;
+        while y <= y1 {
+            let mut x = x0;
+            while x <= x1 {
                 let c = y * self.nx + x;
-                for &i in &self.items[self.cell_start[c] as usize..self.cell_start[c + 1] as usize] {
-                    let (fx, fy) = self.first_cell[i as usize];
+                for &i in &items[cell_start[c] as usize..cell_start[c + 1] as usize] {
+                    let (fx, fy) = first_cell[i as usize];
                     // Report a shape only in the first cell shared by the query and the shape.
                     if x == (fx as usize).max(x0) && y == (fy as usize).max(y0) {
                         out.push(i as usize);
                     }
                 }
+                x += 1;
             }
+            y += 1;
         }
     }
 

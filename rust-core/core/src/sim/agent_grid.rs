@@ -73,13 +73,25 @@ impl AgentGrid {
         let span = (radius / self.cell).ceil() as isize;
         let c = self.cell_index(p);
         let (cx, cy) = ((c % self.cols) as isize, (c / self.cols) as isize);
-        for y in (cy - span).max(0)..=(cy + span).min(self.rows as isize - 1) {
-            for x in (cx - span).max(0)..=(cx + span).min(self.cols as isize - 1) {
+        // Slices and `while` loops rather than `Vec` indexing and inclusive ranges: in the page's
+        // WebAssembly build (opt-level "z", docs/benchmarks.md) those are calls, and this runs
+        // for every agent every step (the crowd was 1.3-1.7x slower with them).
+        let (starts, items) = (self.starts.as_slice(), self.items.as_slice());
+        let (x_last, y_last) = (
+            (cx + span).min(self.cols as isize - 1),
+            (cy + span).min(self.rows as isize - 1),
+        );
+        let mut y = (cy - span).max(0);
+        while y <= y_last {
+            let mut x = (cx - span).max(0);
+            while x <= x_last {
                 let cell = y as usize * self.cols + x as usize;
-                for &i in &self.items[self.starts[cell]..self.starts[cell + 1]] {
+                for &i in &items[starts[cell]..starts[cell + 1]] {
                     f(i);
                 }
+                x += 1;
             }
+            y += 1;
         }
     }
 }

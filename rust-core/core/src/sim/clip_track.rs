@@ -224,7 +224,9 @@ fn acos_approx(x: f32) -> f32 {
 }
 
 /// `sin(x)` for `x` in [0, pi/2]: the Taylor series to x^11 (truncation error below 6e-8 there,
-/// under an `f32`'s rounding), evaluated in x^2 by Horner's rule.
+/// under an `f32`'s rounding), evaluated in x^2 by Horner's rule. Always inlined: at the page's
+/// opt-level "z" it was a call, three per joint and step (docs/benchmarks.md).
+#[inline(always)]
 fn sin_approx(x: f32) -> f32 {
     const C3: f32 = -1.0 / 6.0;
     const C5: f32 = 1.0 / 120.0;

@@ -1,5 +1,6 @@
-//! One error type for the whole core: every failure a person can cause (a malformed file, a
-//! value out of range) becomes a message that says what is wrong and where, never a panic.
+//! One error type for the whole of Stride's core (stride-core and the crates it re-exports):
+//! every failure a person can cause (a malformed file, a value out of range) becomes a message that
+//! says what is wrong and where, never a panic.
 
 use std::fmt;
 
