@@ -32,6 +32,7 @@ pub enum Defuzzifier {
 
 impl Defuzzifier {
     /// Reads `Centroid 1000`, `WeightedAverage TakagiSugeno`, ...; `none` gives `None`.
+    #[inline]
     pub fn parse_optional(text: &str) -> Result<Option<Defuzzifier>> {
         let mut words = text.split_whitespace();
         let Some(name) = words.next() else {
@@ -79,6 +80,7 @@ impl Defuzzifier {
     }
 
     /// The FLL text of this defuzzifier (`Centroid 1000`).
+    #[inline]
     pub fn to_fll(self) -> String {
         let weighted = |t: WeightedType| match t {
             WeightedType::Automatic => "Automatic",

@@ -85,6 +85,7 @@ pub struct Engine {
 
 impl Engine {
     /// Validates the parts and allocates every buffer an evaluation needs.
+    #[inline]
     pub fn new(
         name: &str,
         description: &str,
@@ -97,6 +98,7 @@ impl Engine {
     }
 
     /// Checks what evaluation relies on, naming the offending part.
+    #[inline]
     pub(crate) fn validate(
         inputs: &[InputVariable],
         outputs: &[OutputVariable],
@@ -239,6 +241,7 @@ impl Engine {
     }
 
     /// Allocates the evaluation buffers of validated parts.
+    #[inline]
     pub(crate) fn build(
         name: &str,
         description: &str,
@@ -294,11 +297,13 @@ impl Engine {
     }
 
     /// Reads an engine written in the FuzzyLite Language; errors name the line.
+    #[inline]
     pub fn from_fll(text: &str) -> Result<Engine> {
         super::fll_parser::parse(text)
     }
 
     /// Writes the engine in the FuzzyLite Language; `from_fll` reads it back to the same engine.
+    #[inline]
     pub fn to_fll(&self) -> String {
         super::fll_writer::write(self)
     }
@@ -383,6 +388,7 @@ impl Engine {
     }
 
     /// Every rule's FLL text, in the order of `rule_activations`.
+    #[inline]
     pub fn rule_texts(&self) -> Vec<String> {
         self.blocks
             .iter()
@@ -711,6 +717,7 @@ impl Engine {
     }
 }
 
+#[inline]
 fn check_terms<'a>(variable: &str, names: impl Iterator<Item = &'a str>) -> Result<()> {
     let mut seen: Vec<&str> = Vec::new();
     for n in names {
@@ -723,6 +730,7 @@ fn check_terms<'a>(variable: &str, names: impl Iterator<Item = &'a str>) -> Resu
 }
 
 /// Samples every static term of an integral output at the defuzzifier's midpoints.
+#[inline]
 fn sample_output(v: &OutputVariable) -> Option<Sampling> {
     let n = v.defuzzifier?.resolution()?;
     let dx = (v.maximum - v.minimum) / n as f64;

@@ -31,10 +31,12 @@ struct Lines {
     rules: Vec<(usize, usize, String)>,
 }
 
+#[inline]
 fn at(line: usize, message: impl std::fmt::Display) -> Error {
     Error::new(format!("line {line}: {message}"))
 }
 
+#[inline]
 fn parse_bool(value: &str, key: &str, line: usize) -> Result<bool> {
     match value {
         "true" => Ok(true),
@@ -43,11 +45,13 @@ fn parse_bool(value: &str, key: &str, line: usize) -> Result<bool> {
     }
 }
 
+#[inline]
 fn parse_number(word: &str, what: &str, line: usize) -> Result<f64> {
     word.parse::<f64>()
         .map_err(|_| at(line, format!("{what}: '{word}' is not a number")))
 }
 
+#[inline]
 fn parse_range(value: &str, line: usize) -> Result<(f64, f64)> {
     let words: Vec<&str> = value.split_whitespace().collect();
     let [min, max] = words.as_slice() else {
@@ -62,6 +66,7 @@ fn parse_range(value: &str, line: usize) -> Result<(f64, f64)> {
     ))
 }
 
+#[inline]
 fn parse_term(value: &str, line: usize) -> Result<Term> {
     let mut words = value.split_whitespace();
     let (Some(name), Some(kind)) = (words.next(), words.next()) else {
@@ -74,6 +79,7 @@ fn parse_term(value: &str, line: usize) -> Result<Term> {
     Term::new(name, kind, parameters).map_err(|e| at(line, e))
 }
 
+#[inline]
 fn check_name(name: &str, what: &str, line: usize) -> Result<()> {
     if name.is_empty() {
         return Err(at(line, format!("{what} needs a name")));
@@ -90,6 +96,7 @@ fn check_name(name: &str, what: &str, line: usize) -> Result<()> {
     Ok(())
 }
 
+#[inline]
 fn check_new_variable(
     name: &str,
     inputs: &[InputVariable],
@@ -117,6 +124,7 @@ fn check_new_variable(
     }
 }
 
+#[inline]
 fn push_term(terms: &mut Vec<Term>, term: Term, variable: &str, line: usize) -> Result<()> {
     if terms.iter().any(|t| t.name == term.name) {
         return Err(at(
@@ -161,6 +169,7 @@ macro_rules! set_variable_key {
     };
 }
 
+#[inline]
 pub fn parse(text: &str) -> Result<Engine> {
     // Editors on Windows may start the file with a byte-order mark.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);

@@ -7,6 +7,7 @@ use super::engine::Engine;
 use super::term::Term;
 
 /// `nan`, `inf`, `-inf` as fuzzylite spells them; otherwise Rust's shortest round-trip form.
+#[inline]
 pub fn format_number(x: f64) -> String {
     if x.is_nan() {
         "nan".into()
@@ -19,6 +20,7 @@ pub fn format_number(x: f64) -> String {
     }
 }
 
+#[inline]
 fn term_line(out: &mut String, t: &Term) {
     let _ = write!(out, "  term: {} {}", t.name, t.kind.name());
     for p in &t.parameters {
@@ -30,6 +32,7 @@ fn term_line(out: &mut String, t: &Term) {
     out.push('\n');
 }
 
+#[inline]
 fn optional(name: Option<&'static str>) -> &'static str {
     name.unwrap_or("none")
 }
@@ -53,6 +56,7 @@ macro_rules! write_variable_head {
     };
 }
 
+#[inline]
 pub fn write(engine: &Engine) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "Engine: {}", engine.name());

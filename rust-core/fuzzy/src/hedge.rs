@@ -15,6 +15,7 @@ pub enum Hedge {
 }
 
 impl Hedge {
+    #[inline]
     pub fn parse(word: &str) -> Option<Hedge> {
         Some(match word {
             "not" => Hedge::Not,

@@ -2,6 +2,13 @@
 //!
 //! A crate of its own (re-exported by stride-core as `stride_core::fuzzy`) so that the page's
 //! WebAssembly build compiles the engine for speed and the rest of the core for size.
+//!
+//! Only evaluation (`Engine::process` and what it calls) is hot. Reading, checking and writing
+//! engines (the FLL reader and writer, rule parsing, `Engine::new`) is `#[inline]`: an
+//! `#[inline]` function is compiled in the crate that calls it, at that crate's opt-level, so in
+//! the page's build this cold code is compiled for size (at opt-level 2 it was 14 KB more). Each
+//! crate that calls it gets its own copy, so callers outside stride-core go through
+//! `stride_core::io::fll` (docs/benchmarks.md, "Step 4").
 
 // Tests may use std's float functions (expected values, test fixtures); the library itself calls
 // `libm` (rust-core/clippy.toml says why).

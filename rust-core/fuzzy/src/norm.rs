@@ -56,6 +56,7 @@ const SNORMS: [(SNorm, &str); 9] = [
 ];
 
 /// Reads an optional norm: `none` or an empty value means "no operator".
+#[inline]
 fn parse_optional<T: Copy>(text: &str, table: &[(T, &str)], what: &str) -> Result<Option<T>> {
     let text = text.trim();
     if text.is_empty() || text == "none" {
@@ -74,6 +75,7 @@ fn parse_optional<T: Copy>(text: &str, table: &[(T, &str)], what: &str) -> Resul
 }
 
 impl TNorm {
+    #[inline]
     pub fn parse_optional(text: &str) -> Result<Option<TNorm>> {
         parse_optional(text, &TNORMS, "T-norm")
     }
@@ -115,6 +117,7 @@ impl TNorm {
 }
 
 impl SNorm {
+    #[inline]
     pub fn parse_optional(text: &str) -> Result<Option<SNorm>> {
         parse_optional(text, &SNORMS, "S-norm")
     }

@@ -88,6 +88,7 @@ impl Comparison {
         }
     }
 
+    #[inline]
     fn symbol(self) -> &'static str {
         COMPARISONS
             .iter()
@@ -99,6 +100,7 @@ impl Comparison {
 impl Activation {
     /// Reads `General`, `First 2 0.1`, `Highest 3`, `Threshold >= 0.5`, ... (fuzzylite's
     /// defaults for omitted parameters: 1 rule, threshold 0, `>=`).
+    #[inline]
     pub fn parse(text: &str) -> Result<Activation> {
         let words: Vec<&str> = text.split_whitespace().collect();
         let Some((&name, params)) = words.split_first() else {
@@ -176,6 +178,7 @@ impl Activation {
         })
     }
 
+    #[inline]
     pub fn to_fll(self) -> String {
         use super::fll_writer::format_number as n;
         match self {
@@ -206,6 +209,7 @@ pub struct RuleBlock {
 
 impl Rule {
     /// Parses a rule's text against the engine's variables.
+    #[inline]
     pub fn parse(text: &str, inputs: &[InputVariable], outputs: &[OutputVariable]) -> Result<Rule> {
         let spaced = text.replace('(', " ( ").replace(')', " ) ");
         let tokens: Vec<&str> = spaced.split_whitespace().collect();
@@ -272,6 +276,7 @@ impl Rule {
     }
 
     /// The rule in FLL, with parentheses only where grouping differs from left to right.
+    #[inline]
     pub fn to_text(&self, inputs: &[InputVariable], outputs: &[OutputVariable]) -> String {
         // Rebuild infix from postfix: each stack entry is (text, is_compound).
         let mut stack: Vec<(String, bool)> = Vec::new();
@@ -336,10 +341,12 @@ struct AntecedentParser<'a> {
 }
 
 impl<'a> AntecedentParser<'a> {
+    #[inline]
     fn peek(&self) -> Option<&'a str> {
         self.tokens.get(self.at).copied()
     }
 
+    #[inline]
     fn next(&mut self, expected: &str) -> Result<&'a str> {
         match self.tokens.get(self.at) {
             Some(&t) => {
@@ -351,6 +358,7 @@ impl<'a> AntecedentParser<'a> {
     }
 
     /// expression := primary (("and" | "or") primary)*
+    #[inline]
     fn expression(&mut self) -> Result<()> {
         self.primary()?;
         while let Some(word) = self.peek() {
@@ -367,6 +375,7 @@ impl<'a> AntecedentParser<'a> {
     }
 
     /// primary := "(" expression ")" | VARIABLE "is" hedge* (TERM | "any")
+    #[inline]
     fn primary(&mut self) -> Result<()> {
         let token = self.next("a variable or '('")?;
         if token == "(" {
@@ -419,6 +428,7 @@ impl<'a> AntecedentParser<'a> {
 }
 
 /// consequent := VARIABLE "is" hedge* TERM ("and" VARIABLE "is" hedge* TERM)*
+#[inline]
 fn parse_consequent(tokens: &[&str], outputs: &[OutputVariable]) -> Result<Vec<Conclusion>> {
     if tokens.is_empty() {
         crate::bail!("rule has nothing after 'then'");

@@ -40,6 +40,7 @@ const KINDS: [(TermKind, &str, usize); 13] = [
 ];
 
 impl TermKind {
+    #[inline]
     pub fn parse(name: &str) -> Result<TermKind> {
         match KINDS.iter().find(|(_, n, _)| *n == name) {
             Some((k, _, _)) => Ok(*k),
@@ -88,6 +89,7 @@ pub struct Term {
 
 impl Term {
     /// Builds a term from FLL parameters, checking their count (one extra is the height).
+    #[inline]
     pub fn new(name: &str, kind: TermKind, mut parameters: Vec<f64>) -> Result<Term> {
         let needed = kind.parameter_count();
         let mut height = 1.0;

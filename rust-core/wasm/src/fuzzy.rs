@@ -29,12 +29,14 @@ impl RawEngine {
     /// Reads FLL text; a malformed file throws an `Error` naming the line.
     #[wasm_bindgen(constructor)]
     pub fn new(fll: &str) -> Result<RawEngine, JsError> {
-        Engine::from_fll(fll).map(RawEngine).map_err(js_error)
+        stride_core::io::fll::read_engine(fll)
+            .map(RawEngine)
+            .map_err(js_error)
     }
 
     #[wasm_bindgen(js_name = toFll)]
     pub fn to_fll(&self) -> String {
-        self.0.to_fll()
+        stride_core::io::fll::write_engine(&self.0)
     }
 
     pub fn name(&self) -> String {

@@ -3,6 +3,7 @@
 #[cfg(feature = "bvh")]
 pub mod bvh;
 pub mod document_header;
+pub mod fll;
 pub mod glb_writer;
 pub mod gltf_document;
 pub mod gltf_import;
