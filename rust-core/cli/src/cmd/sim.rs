@@ -3,6 +3,7 @@
 use glam::DVec2;
 use stride_core::geometry::visibility::shortest_path_length;
 use stride_core::planner::fuzzy_planner::FuzzyPlanner;
+use stride_core::sim::lookahead::Margins;
 use stride_core::sim::scene::Scene;
 use stride_core::sim::world::{Guidance, SimSettings, World};
 
@@ -14,6 +15,7 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
                   [--db DB.json --source FILE --policy POLICY.json]
                   [--pure-rl PLANNER.json | --train-density sparse|semi-cluttered|cluttered]
                   [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance field|direct|route]
+                  [--stop-margin M] [--progress-after S]
   --planner pure-rl       the paper's baseline: a planner from `stride train-pure-rl` (--pure-rl),
                           or one trained now on --train-density (default sparse, a few seconds)
   --lookahead N           intervals the animation controller looks ahead (0: the paper's as is; 3)
@@ -21,7 +23,10 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
   --planning-margin M     metres added to the agent's radius in what the planner perceives (0)
   --guidance G            the goal-seeking layer aims down the navigation field of the goal (field,
                           the default), at the goal itself (direct, the paper) or at the next
-                          corner of the shortest route to it (route)";
+                          corner of the shortest route to it (route)
+  --stop-margin M         clearance a look-ahead sequence that ends standing must keep, m (0.2)
+  --progress-after S      seconds without progress after which the animation controller chooses
+                          by the navigation field instead of the policy (3; `inf`: never)";
 
 pub fn run(args: &[String]) -> CliResult {
     let mut value_flags = vec!["--planner", "--pure-rl", "--train-density"];
@@ -137,6 +142,11 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
         lookahead_depth: args.parsed("--lookahead", defaults.lookahead_depth)?,
         obstacle_distance_scale: args.parsed("--distance-scale", defaults.obstacle_distance_scale)?,
         planning_margin_m: args.parsed("--planning-margin", defaults.planning_margin_m)?,
+        lookahead_margins: Margins {
+            resting_m: args.parsed("--stop-margin", defaults.lookahead_margins.resting_m)?,
+            ..defaults.lookahead_margins
+        },
+        progress_after_s: args.parsed("--progress-after", defaults.progress_after_s)?,
         guidance: match args.value("--guidance") {
             Some(name) => {
                 Guidance::from_name(name).map_err(|e| CliError::Usage(format!("--guidance: {e}")))?
@@ -166,14 +176,57 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
             "--planning-margin must be between 0 and 5 m".into(),
         ));
     }
+    let stop = settings.lookahead_margins.resting_m;
+    if !(stop.is_finite() && (0.0..=2.0).contains(&stop)) {
+        return Err(CliError::Usage("--stop-margin must be between 0 and 2 m".into()));
+    }
+    if settings.progress_after_s.is_nan() || settings.progress_after_s < 0.0 {
+        return Err(CliError::Usage(
+            "--progress-after must be a non-negative number of seconds (or inf)".into(),
+        ));
+    }
     Ok(settings)
 }
 
 /// Value flags read by [`sim_settings`].
-pub const WALK_FLAGS: [&str; 5] = [
+pub const WALK_FLAGS: [&str; 7] = [
     "--time-limit",
     "--lookahead",
     "--distance-scale",
     "--planning-margin",
     "--guidance",
+    "--stop-margin",
+    "--progress-after",
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings(flags: &[&str]) -> CliResult<SimSettings> {
+        let flags: Vec<String> = flags.iter().map(|s| s.to_string()).collect();
+        sim_settings(&Args::parse(&flags, &WALK_FLAGS, &[])?)
+    }
+
+    #[test]
+    fn walk_flags_set_the_settings_and_bad_values_are_usage_errors() {
+        let s = settings(&["--stop-margin", "0.1", "--progress-after", "inf"]).unwrap();
+        assert_eq!(s.lookahead_margins.resting_m, 0.1);
+        assert_eq!(
+            s.lookahead_margins.moving_m,
+            SimSettings::default().lookahead_margins.moving_m
+        );
+        assert!(s.progress_after_s.is_infinite());
+        assert_eq!(settings(&[]).unwrap(), SimSettings::default());
+        for bad in [
+            &["--stop-margin", "-1"][..],
+            &["--stop-margin", "nan"],
+            &["--progress-after", "-2"],
+            &["--progress-after", "soon"],
+            &["--lookahead", "9"],
+        ] {
+            let e = settings(bad).expect_err("refused");
+            assert!(matches!(e, CliError::Usage(_)), "{bad:?}: {e:?}");
+        }
+    }
+}

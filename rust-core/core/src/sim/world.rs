@@ -1412,8 +1412,11 @@ mod tests {
         assert_eq!(dead, sprints);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    // Native only: two long walks through a cluttered layout take more than the browser test
+    // runner's 30 s per test in a debug WebAssembly build (the golden tests hold the two
+    // targets to the same walk).
+    #[cfg(not(target_family = "wasm"))]
+    #[test]
     fn after_a_while_without_progress_the_controller_walks_down_the_field() {
         // Cluttered layout 16: following the command alone, the character ends facing a
         // cylinder it cannot get round and is stuck; choosing by the field once it has made
