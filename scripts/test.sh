@@ -36,7 +36,14 @@ keep cargo-soak cargo test --manifest-path rust-core/Cargo.toml --release -p str
 
 step "wasm-pack test --headless --chrome (the core's tests as WebAssembly in Chromium)"
 # webdriver.json passes --no-sandbox etc. to Chromium (root in CI has no sandbox).
-for crate in core fuzzy error wasm; do
+# The core's library tests run in three pages: one page runs its tests back to back without
+# giving the renderer a break, and Chromium's driver gives up on a renderer busy for 30 s; the
+# whole debug suite takes about 20 s alone and twice that on a loaded 2-core machine. (Its
+# integration tests are native only.)
+keep "wasm-core-motion" bash -c "cd rust-core/core && wasm-pack test --headless --chrome -- --lib -- motion::"
+keep "wasm-core-sim" bash -c "cd rust-core/core && wasm-pack test --headless --chrome -- --lib -- sim::"
+keep "wasm-core-rest" bash -c "cd rust-core/core && wasm-pack test --headless --chrome -- --lib -- --skip motion:: --skip sim::"
+for crate in fuzzy error wasm; do
   keep "wasm-$crate" bash -c "cd rust-core/$crate && wasm-pack test --headless --chrome"
 done
 
