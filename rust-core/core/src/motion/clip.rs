@@ -68,7 +68,9 @@ impl Clip {
             return (0, 0, 0.0);
         }
         let x = (t * self.fps as f64).clamp(0.0, (self.frames - 1) as f64);
-        let f0 = (x.floor() as usize).min(self.frames - 2);
+        // `x` is finite and not negative, so the cast's truncation is its floor (without
+        // SSE4.1, `f64::floor` is a library call; the simulation samples clips every step).
+        let f0 = (x as usize).min(self.frames - 2);
         (f0, f0 + 1, (x - f0 as f64) as f32)
     }
 

@@ -5,7 +5,8 @@
 
 use glam::{Quat, Vec3};
 
-use super::clip_track::{nlerp, sample_rotation, ClipTrack, RootDelta};
+use super::clip_track::{nlerp, slerp, ClipTrack, RootDelta};
+use crate::motion::clip::Clip;
 use crate::motion::database::MotionDb;
 
 /// One interval being played: which, and how far into it (seconds since its start).
@@ -15,7 +16,7 @@ pub struct Playback {
     pub time: f64,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AnimationPlayer {
     current: Playback,
     /// The interval fading out, if a cross-fade is under way.
@@ -123,28 +124,29 @@ impl AnimationPlayer {
         db: &MotionDb,
         tracks: &[ClipTrack],
         rotations: &mut [Quat],
-        joints: impl Iterator<Item = usize> + Clone,
+        joints: impl Iterator<Item = usize>,
     ) -> Vec3 {
-        let (offset, hips) = sample_pose(db, tracks, self.current, rotations, joints.clone());
-        let Some(out) = self.fading else {
-            if let Some(r) = rotations.first_mut() {
-                *r = hips;
-            }
-            return offset;
-        };
-        let w = self.current_weight() as f32;
-        let it = &db.intervals[out.interval];
-        let clip = &db.clips[it.clip];
-        let t = clip_time(it.start, out.time, f64::from(clip.duration()));
+        let sample = self.sample(db, tracks);
         let count = rotations.len();
         for j in joints.take_while(|&j| j < count).filter(|&j| j >= 1) {
-            rotations[j] = nlerp(sample_rotation(clip, t, j), rotations[j], w);
+            rotations[j] = sample.rotation(j, rotations[j]);
         }
-        let (old_offset, old_hips) = tracks[it.clip].hips_at(t);
+        let (offset, hips) = sample.hips();
         if let Some(r) = rotations.first_mut() {
-            *r = nlerp(old_hips, hips, w);
+            *r = hips;
         }
-        old_offset.lerp(offset, w)
+        offset
+    }
+
+    /// The blend at this moment, to be read joint by joint ([`PoseSample`]).
+    pub fn sample<'a>(&self, db: &'a MotionDb, tracks: &'a [ClipTrack]) -> PoseSample<'a> {
+        let fading = self
+            .fading
+            .map(|out| (FrameSample::new(db, tracks, out), self.current_weight() as f32));
+        PoseSample {
+            current: FrameSample::new(db, tracks, self.current),
+            fading,
+        }
     }
 
     /// Planted feet of the dominant interval of the blend.
@@ -170,21 +172,78 @@ fn advance(db: &MotionDb, tracks: &[ClipTrack], p: &mut Playback, dt: f64) -> Ro
     tracks[it.clip].delta(t0, t0 + dt)
 }
 
-fn sample_pose(
-    db: &MotionDb,
-    tracks: &[ClipTrack],
-    p: Playback,
-    rotations: &mut [Quat],
-    joints: impl Iterator<Item = usize>,
-) -> (Vec3, Quat) {
-    let it = &db.intervals[p.interval];
-    let clip = &db.clips[it.clip];
-    let t = clip_time(it.start, p.time, f64::from(clip.duration()));
-    let count = rotations.len().min(clip.joint_count);
-    for j in joints.take_while(|&j| j < count).filter(|&j| j >= 1) {
-        rotations[j] = sample_rotation(clip, t, j);
+/// One playing interval at one moment: its clip, the clip time, and the frame pair and blend
+/// factor there, found once for all the joints read from it.
+#[derive(Debug, Clone, Copy)]
+struct FrameSample<'a> {
+    clip: &'a Clip,
+    track: &'a ClipTrack,
+    from: usize,
+    to: usize,
+    s: f32,
+}
+
+impl<'a> FrameSample<'a> {
+    fn new(db: &'a MotionDb, tracks: &'a [ClipTrack], p: Playback) -> FrameSample<'a> {
+        let it = &db.intervals[p.interval];
+        let clip = &db.clips[it.clip];
+        let t = clip_time(it.start, p.time, f64::from(clip.duration()));
+        let (from, to, s) = clip.frame_at(t);
+        FrameSample {
+            clip,
+            track: &tracks[it.clip],
+            from,
+            to,
+            s,
+        }
     }
-    tracks[it.clip].hips_at(t)
+
+    /// Joint `j`'s local rotation, if the clip has that joint.
+    fn rotation(&self, j: usize) -> Option<Quat> {
+        (j < self.clip.joint_count).then(|| {
+            slerp(
+                self.clip.rotation(self.from, j),
+                self.clip.rotation(self.to, j),
+                self.s,
+            )
+        })
+    }
+}
+
+/// An [`AnimationPlayer`]'s blend at one moment, read one joint at a time: what
+/// [`AnimationPlayer::pose`] writes for a joint, computed for only the joints asked for (the
+/// feet's forward kinematics needs a few of the skeleton's joints, and only while a foot is
+/// planted). Every value is bit for bit the full pose's: the same operations in the same order.
+#[derive(Debug, Clone, Copy)]
+pub struct PoseSample<'a> {
+    current: FrameSample<'a>,
+    /// The interval fading out and the current interval's weight in the blend.
+    fading: Option<(FrameSample<'a>, f32)>,
+}
+
+impl PoseSample<'_> {
+    /// Hips offset and rotation in the root frame (x left, y up, z forward).
+    pub fn hips(&self) -> (Vec3, Quat) {
+        let c = &self.current;
+        let (offset, rotation) = c.track.hips_between(c.from, c.to, c.s);
+        match &self.fading {
+            None => (offset, rotation),
+            Some((out, w)) => {
+                let (old_offset, old_rotation) = out.track.hips_between(out.from, out.to, out.s);
+                (old_offset.lerp(offset, *w), nlerp(old_rotation, rotation, *w))
+            }
+        }
+    }
+
+    /// Joint `j`'s local rotation (`j` at least 1); `otherwise` where a clip lacks the joint
+    /// (the value the pose buffer held, as [`AnimationPlayer::pose`] leaves it).
+    pub fn rotation(&self, j: usize, otherwise: Quat) -> Quat {
+        let current = self.current.rotation(j).unwrap_or(otherwise);
+        match &self.fading {
+            None => current,
+            Some((out, w)) => out.rotation(j).map_or(current, |old| nlerp(old, current, *w)),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 
 use glam::{Quat, Vec3};
 
+use super::animation_player::PoseSample;
 use super::clip_track::ClipTrack;
 use super::lookahead::Lookahead;
 use crate::motion::database::MotionDb;
@@ -22,8 +23,6 @@ pub struct Character {
     pub policy: PolicyLookup,
     /// Joint chains from the hips (exclusive) down to each foot (inclusive): `[left, right]`.
     foot_chains: [Vec<usize>; 2],
-    /// Both chains' joints, ascending, each once: the joints foot-skate needs posed.
-    foot_joints: Vec<usize>,
     /// The interval that follows each one in its own clip.
     successors: Vec<Option<usize>>,
     start_interval: usize,
@@ -61,9 +60,6 @@ impl Character {
             chain
         };
         let foot_chains = [chain(map.left_foot), chain(map.right_foot)];
-        let mut foot_joints: Vec<usize> = foot_chains.concat();
-        foot_joints.sort_unstable();
-        foot_joints.dedup();
         let start_interval = db
             .intervals
             .iter()
@@ -92,7 +88,6 @@ impl Character {
             tracks,
             policy,
             foot_chains,
-            foot_joints,
             successors,
             start_interval,
             max_turn_rate,
@@ -133,11 +128,6 @@ impl Character {
         self.db.skeleton.len()
     }
 
-    /// The joints [`Self::feet_in_root_frame`] reads besides the hips (slot 0), ascending.
-    pub fn foot_joints(&self) -> &[usize] {
-        &self.foot_joints
-    }
-
     /// Positions of the two feet in the character's root frame (x left, y up, z forward) for a
     /// pose given as hips offset plus local rotations (slot 0 = hips relative to the root).
     pub fn feet_in_root_frame(&self, hips_offset: Vec3, rotations: &[Quat]) -> [Vec3; 2] {
@@ -151,6 +141,23 @@ impl Character {
             }
             position
         })
+    }
+
+    /// Position of foot `side` (0 left, 1 right) in the root frame, from a pose `sample` and
+    /// its `hips` ([`PoseSample::hips`]): bit for bit [`Self::feet_in_root_frame`] of the full
+    /// pose, sampling only the chain's joints above the foot (the foot's own rotation turns
+    /// what lies below the ankle, not the ankle).
+    pub fn foot_in_root_frame(&self, hips: (Vec3, Quat), sample: &PoseSample<'_>, side: usize) -> Vec3 {
+        let joints = &self.db.skeleton.joints;
+        let chain = self.foot_chains.get(side).map_or(&[][..], |c| &c[..]);
+        let (mut position, mut rotation) = hips;
+        for (k, &j) in chain.iter().enumerate() {
+            position += rotation * joints[j].bind_translation;
+            if k + 1 < chain.len() {
+                rotation *= sample.rotation(j, Quat::IDENTITY);
+            }
+        }
+        position
     }
 }
 

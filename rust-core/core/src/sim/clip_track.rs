@@ -92,7 +92,9 @@ impl ClipTrack {
             return (0, 0, 0.0);
         }
         let x = (t * self.fps).clamp(0.0, (self.frames - 1) as f64);
-        let f0 = (x.floor() as usize).min(self.frames - 2);
+        // `x` is finite and not negative, so the cast's truncation is its floor (without
+        // SSE4.1, `f64::floor` is a library call, and this runs several times per agent-step).
+        let f0 = (x as usize).min(self.frames - 2);
         (f0, f0 + 1, x - f0 as f64)
     }
 
@@ -135,9 +137,15 @@ impl ClipTrack {
     /// Hips offset and rotation relative to the root frame at clip time `t`.
     pub fn hips_at(&self, t: f64) -> (Vec3, Quat) {
         let (a, b, s) = self.frame_at(t);
-        let s32 = s as f32;
-        let offset = self.hips_offset[a].lerp(self.hips_offset[b], s32);
-        (offset, nlerp(self.hips_rotation[a], self.hips_rotation[b], s32))
+        self.hips_between(a, b, s as f32)
+    }
+
+    /// Hips offset and rotation relative to the root frame between frames `a` and `b` (blend
+    /// factor `s`), as [`crate::motion::clip::Clip::frame_at`] gives them for the same clip.
+    pub fn hips_between(&self, a: usize, b: usize, s: f32) -> (Vec3, Quat) {
+        let (a, b) = (a.min(self.frames - 1), b.min(self.frames - 1));
+        let offset = self.hips_offset[a].lerp(self.hips_offset[b], s);
+        (offset, nlerp(self.hips_rotation[a], self.hips_rotation[b], s))
     }
 
     /// Planted feet at clip time `t` (nearest frame).
@@ -159,14 +167,6 @@ pub fn nlerp(a: Quat, b: Quat, t: f32) -> Quat {
     } else {
         a
     }
-}
-
-/// A clip's local rotation of `joint` at clip time `t`: [`Clip::sample_rotation`]'s frames and
-/// blend factor, interpolated with [`slerp`] (the simulation's poses, for drawing and for the
-/// feet's forward kinematics).
-pub fn sample_rotation(clip: &crate::motion::clip::Clip, t: f64, joint: usize) -> Quat {
-    let (a, b, s) = clip.frame_at(t);
-    slerp(clip.rotation(a, joint), clip.rotation(b, joint), s)
 }
 
 /// Spherical linear interpolation along the shorter arc, normalized, in plain scalar `f32`

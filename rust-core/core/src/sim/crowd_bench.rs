@@ -470,7 +470,7 @@ mod tests {
         };
         let mut bench = CrowdBench::new(Arc::clone(&character), &FuzzyPlanner::default(), config).unwrap();
         let n = character.joint_count();
-        let (mut full, mut legs) = (vec![glam::Quat::IDENTITY; n], vec![glam::Quat::IDENTITY; n]);
+        let mut full = vec![glam::Quat::IDENTITY; n];
         let mut fading_seen = 0;
         for _ in 0..25 {
             bench.run(7, &mut || 0.0);
@@ -478,29 +478,19 @@ mod tests {
                 let player = a.player();
                 fading_seen += usize::from(player.fading().is_some());
                 let offset = player.pose(&character.db, &character.tracks, &mut full);
-                let partial = player.pose_joints(
-                    &character.db,
-                    &character.tracks,
-                    character.foot_joints(),
-                    &mut legs,
-                );
-                assert_eq!(offset, partial);
-                assert_eq!(full[0], legs[0]);
-                for &j in character.foot_joints() {
-                    assert_eq!(full[j], legs[j], "joint {j}");
+                let sample = player.sample(&character.db, &character.tracks);
+                let hips = sample.hips();
+                assert_eq!(hips, (offset, full[0]));
+                for (j, rotation) in full.iter().enumerate().skip(1) {
+                    assert_eq!(sample.rotation(j, glam::Quat::NAN), *rotation, "joint {j}");
                 }
-                assert_eq!(
-                    character.feet_in_root_frame(offset, &full),
-                    character.feet_in_root_frame(partial, &legs)
-                );
+                let feet = character.feet_in_root_frame(offset, &full);
+                for (side, foot) in feet.iter().enumerate() {
+                    assert_eq!(character.foot_in_root_frame(hips, &sample, side), *foot);
+                }
             }
         }
         assert!(fading_seen > 10, "cross-fades covered: {fading_seen}");
-        assert!(
-            character.foot_joints().len() < n / 2,
-            "{:?}",
-            character.foot_joints()
-        );
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]

@@ -7,6 +7,7 @@ pub mod clip_track;
 pub mod crowd_bench;
 pub mod experiment;
 pub mod field_aim;
+pub mod foot_skate;
 pub mod lookahead;
 pub mod outcome;
 pub mod point_agent_world;

@@ -14,6 +14,7 @@ use glam::{DVec2, Quat, Vec3};
 use super::agent_grid::AgentGrid;
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
+use super::foot_skate::FootSkate;
 use super::outcome::{AgentMetrics, Outcome};
 use super::route::Route;
 use super::scene::Scene;
@@ -149,7 +150,7 @@ pub struct Agent {
     pub metrics: AgentMetrics,
     best_goal_distance: f64,
     last_progress_time: f64,
-    feet: Option<[DVec2; 2]>,
+    feet: FootSkate,
     pub trajectory: Vec<[f64; 4]>,
     /// Every decision `[t, x, y, heading_deg, command turn_deg, command speed_mps, chosen
     /// interval, its speed m/s, its turn rate deg/s]`, kept while trajectories are recorded.
@@ -215,7 +216,6 @@ pub struct World {
     crowd_view: Vec<(DVec2, bool)>,
     time: f64,
     steps: u64,
-    pose_buffer: Vec<Quat>,
     near_buffer: Vec<usize>,
     path_buffer: Vec<DVec2>,
     /// When set, the paper's baseline chooses the intervals instead of planner + policy.
@@ -300,14 +300,13 @@ impl World {
                     metrics: AgentMetrics::new(),
                     best_goal_distance: f64::INFINITY,
                     last_progress_time: 0.0,
-                    feet: None,
+                    feet: FootSkate::default(),
                     trajectory: Vec::new(),
                     decisions: Vec::new(),
                     last_decision: None,
                 }
             })
             .collect();
-        let pose_buffer = vec![Quat::IDENTITY; character.joint_count()];
         let mut world = World {
             scene,
             character,
@@ -321,7 +320,6 @@ impl World {
             crowd_view: Vec::new(),
             time: 0.0,
             steps: 0,
-            pose_buffer,
             near_buffer: Vec::new(),
             path_buffer: Vec::new(),
             pure_rl: None,
@@ -404,7 +402,7 @@ impl World {
         a.player = AnimationPlayer::new(self.character.start_interval(), self.character.db.transition_time);
         a.planner.reset();
         a.outcome = None;
-        a.feet = None;
+        a.feet = FootSkate::default();
         a.last_decision = None;
         a.command = Command::default();
         self.set_goal(i, goal);
@@ -738,34 +736,18 @@ impl World {
     /// Steps 4 and 5 of [`Self::step_agent`]: foot-skate and the outcome.
     fn finish_step(&mut self, i: usize, dt: f64) {
         let character = Arc::clone(&self.character);
-        let db = &character.db;
         let settings = self.settings;
         let agent = &mut self.agents[i];
 
         // 4. Feet: how far a planted foot slid this step.
         if settings.measure_feet {
-            // Only the leg chains are posed: the feet need nothing else (same rotations as a
-            // full pose, a third of the joints).
-            let offset = agent.player.pose_joints(
-                db,
-                &character.tracks,
-                character.foot_joints(),
-                &mut self.pose_buffer,
+            agent.feet.step(
+                &character,
+                &agent.player,
+                agent.position,
+                agent.heading,
+                &mut agent.metrics,
             );
-            let feet_local = character.feet_in_root_frame(offset, &self.pose_buffer);
-            let (sin, cos) = libm::sincos(agent.heading);
-            let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
-            let feet = feet_local.map(|f| agent.position + forward * f64::from(f.z) + left * f64::from(f.x));
-            let contacts = agent.player.contacts(db, &character.tracks);
-            if let Some(previous) = agent.feet {
-                for side in 0..2 {
-                    if contacts[side] {
-                        agent.metrics.skate_sum_m += (feet[side] - previous[side]).length();
-                        agent.metrics.skate_samples += 1;
-                    }
-                }
-            }
-            agent.feet = Some(feet);
         }
 
         // 5. Outcome.
