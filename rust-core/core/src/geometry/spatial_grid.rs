@@ -101,15 +101,17 @@ impl SpatialGrid {
     fn cell_of(&self, p: DVec2) -> (usize, usize) {
         let q = (p - self.origin) / self.cell_size;
         // Points outside the grid clamp to its border cells, which hold everything out there.
+        // Clamped first, the cast's truncation is the floor (below 0 both give cell 0), without
+        // `f64::floor`, a library call on x86-64 without SSE4.1 (twice per query, every step).
         let x = if q.x.is_nan() {
             0.0
         } else {
-            q.x.floor().clamp(0.0, (self.nx - 1) as f64)
+            q.x.clamp(0.0, (self.nx - 1) as f64)
         };
         let y = if q.y.is_nan() {
             0.0
         } else {
-            q.y.floor().clamp(0.0, (self.ny - 1) as f64)
+            q.y.clamp(0.0, (self.ny - 1) as f64)
         };
         (x as usize, y as usize)
     }

@@ -20,8 +20,8 @@ use super::outcome::AgentMetrics;
 struct Moment {
     player: AnimationPlayer,
     position: DVec2,
-    /// Radians from +x, positive = left.
-    heading: f64,
+    /// Sine and cosine of the heading (radians from +x, positive = left).
+    heading_sincos: (f64, f64),
 }
 
 impl Moment {
@@ -32,7 +32,7 @@ impl Moment {
         }
         let sample = self.player.sample(&character.db, &character.tracks);
         let hips = sample.hips();
-        let (sin, cos) = libm::sincos(self.heading);
+        let (sin, cos) = self.heading_sincos;
         let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
         [0, 1].map(|side| {
             sides[side].then(|| {
@@ -53,21 +53,21 @@ pub struct FootSkate {
 }
 
 impl FootSkate {
-    /// Measures the step just taken: the agent stands at `position` facing `heading` with
-    /// `player` in its new state. Adds the slide of every foot planted now to `metrics` (left,
+    /// Measures the step just taken: the agent stands at `position` facing the heading whose
+    /// sine and cosine are `heading_sincos`, with `player` in its new state. Adds the slide of every foot planted now to `metrics` (left,
     /// then right); nothing at the first step.
     pub fn step(
         &mut self,
         character: &Character,
         player: &AnimationPlayer,
         position: DVec2,
-        heading: f64,
+        heading_sincos: (f64, f64),
         metrics: &mut AgentMetrics,
     ) {
         let now = Moment {
             player: *player,
             position,
-            heading,
+            heading_sincos,
         };
         let mut feet_now = [None; 2];
         if let Some(previous) = &self.previous {
@@ -127,7 +127,7 @@ mod tests {
                 player.start(character.continuation(next));
                 decisions += 1;
             }
-            lazy.step(&character, &player, position, heading, &mut metrics);
+            lazy.step(&character, &player, position, libm::sincos(heading), &mut metrics);
 
             let offset = player.pose(db, tracks, &mut rotations);
             let (sin, cos) = libm::sincos(heading);

@@ -132,6 +132,8 @@ pub struct Agent {
     pub position: DVec2,
     /// Radians from +x, positive = left.
     pub heading: f64,
+    /// `(heading, sin, cos)` for the heading last asked ([`Agent::heading_sincos`]).
+    heading_trig: (f64, f64, f64),
     pub goal: DVec2,
     route: Route,
     field: Option<Arc<NavField>>,
@@ -195,6 +197,18 @@ impl Agent {
 
     pub fn last_decision(&self) -> Option<Decision> {
         self.last_decision
+    }
+
+    /// Sine and cosine of the heading, computed once per heading: the feet at the end of a
+    /// step and the root motion of the next both need the same ones (and `libm::sincos` was a
+    /// few percent of a step). Checked against the heading's bits, so a heading set anywhere
+    /// else is never paired with a stale value.
+    fn heading_sincos(&mut self) -> (f64, f64) {
+        if self.heading_trig.0.to_bits() != self.heading.to_bits() {
+            let (sin, cos) = libm::sincos(self.heading);
+            self.heading_trig = (self.heading, sin, cos);
+        }
+        (self.heading_trig.1, self.heading_trig.2)
     }
 }
 
@@ -287,6 +301,7 @@ impl World {
                 Agent {
                     position,
                     heading: heading_deg.to_radians(),
+                    heading_trig: (f64::NAN, f64::NAN, f64::NAN),
                     goal,
                     route: Route::default(),
                     field: None,
@@ -617,7 +632,7 @@ impl World {
         // 1. Play: root motion from the blended intervals.
         let agent = &mut self.agents[i];
         let played = agent.player.step(db, &character.tracks, dt);
-        let (sin, cos) = libm::sincos(agent.heading);
+        let (sin, cos) = agent.heading_sincos();
         let forward = DVec2::new(cos, sin);
         let left = DVec2::new(-sin, cos);
         let moved = forward * played.root.forward + left * played.root.left;
@@ -741,11 +756,12 @@ impl World {
 
         // 4. Feet: how far a planted foot slid this step.
         if settings.measure_feet {
+            let heading_sincos = agent.heading_sincos();
             agent.feet.step(
                 &character,
                 &agent.player,
                 agent.position,
-                agent.heading,
+                heading_sincos,
                 &mut agent.metrics,
             );
         }
@@ -916,13 +932,17 @@ impl World {
         self.near_buffer = near;
         if self.agents.len() > 1 {
             let crowd = &self.crowd_view;
+            let mut nearest_squared = f64::INFINITY;
             self.agent_grid
                 .for_each_near(p, CLEARANCE_RANGE_M + 2.0 * radius, |j| {
                     let (position, reached) = crowd[j];
                     if j != i && !reached {
-                        best = best.min((position - p).length() - 2.0 * radius);
+                        nearest_squared = nearest_squared.min((position - p).length_squared());
                     }
                 });
+            // One square root instead of one per neighbour: sqrt and the subtraction are
+            // monotonic (correctly rounded), so this is the least `length() - 2r` to the bit.
+            best = best.min(nearest_squared.sqrt() - 2.0 * radius);
         }
         best
     }
