@@ -82,4 +82,118 @@ impl AgentGrid {
             }
         }
     }
+
+    /// The least squared distance from `p` to the agents [`Self::for_each_near`] lists for
+    /// `radius` (at the positions `position_of` gives, `None` for an agent not to count;
+    /// infinite when none counts): the same value to the bit, but a cell is skipped when even
+    /// its nearest point is farther than the nearest agent found so far. `p`'s own cell goes
+    /// first, to find a near agent early. `drift` bounds how far any agent has moved since
+    /// [`Self::rebuild`] binned it (m; a cell's agents may have walked out of it by that much).
+    pub fn nearest_squared(
+        &self,
+        p: DVec2,
+        radius: f64,
+        drift: f64,
+        mut position_of: impl FnMut(usize) -> Option<DVec2>,
+    ) -> f64 {
+        let mut nearest = f64::INFINITY;
+        if self.cols == 0 {
+            return nearest;
+        }
+        let mut visit = |cell: usize, nearest: &mut f64| {
+            for &i in &self.items[self.starts[cell]..self.starts[cell + 1]] {
+                if let Some(q) = position_of(i) {
+                    let d = (q - p).length_squared();
+                    // `<`, not `f64::min`: the same for every number (NaN never wins either
+                    // way) without min's NaN handling on the loop's critical path.
+                    if d < *nearest {
+                        *nearest = d;
+                    }
+                }
+            }
+        };
+        let own = self.cell_index(p);
+        visit(own, &mut nearest);
+        let span = (radius / self.cell).ceil() as isize;
+        let (cx, cy) = ((own % self.cols) as isize, (own / self.cols) as isize);
+        for y in (cy - span).max(0)..=(cy + span).min(self.rows as isize - 1) {
+            for x in (cx - span).max(0)..=(cx + span).min(self.cols as isize - 1) {
+                let cell = y as usize * self.cols + x as usize;
+                if cell == own {
+                    continue;
+                }
+                // Nearest point of the cell, less the drift and a micrometre for the rounding
+                // of these bounds; skipped only if every agent in it must be farther (with a
+                // relative margin for the rounding of the squares).
+                let (x0, y0) = (
+                    self.origin.x + x as f64 * self.cell,
+                    self.origin.y + y as f64 * self.cell,
+                );
+                let gap_x = (x0 - p.x).max(p.x - (x0 + self.cell)).max(0.0);
+                let gap_y = (y0 - p.y).max(p.y - (y0 + self.cell)).max(0.0);
+                let bound = (gap_x * gap_x + gap_y * gap_y).sqrt() - drift - 1e-6;
+                if bound > 0.0 && bound * bound > nearest * (1.0 + 1e-9) {
+                    continue;
+                }
+                visit(cell, &mut nearest);
+            }
+        }
+        nearest
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::rng::Rng;
+    #[cfg(target_family = "wasm")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_nearest_is_the_least_over_every_listed_agent_to_the_bit() {
+        let mut rng = Rng::new(11);
+        let mut grid = AgentGrid::default();
+        let mut checked_near = 0;
+        for round in 0..60 {
+            let n = 1 + round * 7;
+            let side = 5.0 + round as f64;
+            let binned: Vec<DVec2> = (0..n)
+                .map(|_| DVec2::new(rng.range(-side, side), rng.range(-side, side)))
+                .collect();
+            grid.rebuild(&binned, 6.0);
+            // Agents walk on after the rebuild, up to `drift` each; some are left out.
+            let drift = rng.range(0.0, 0.3);
+            let moved: Vec<DVec2> = binned
+                .iter()
+                .map(|b| *b + DVec2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).clamp_length_max(drift))
+                .collect();
+            let counted: Vec<bool> = (0..n).map(|_| rng.next_f64() > 0.2).collect();
+            for _ in 0..40 {
+                let p = DVec2::new(
+                    rng.range(-side - 3.0, side + 3.0),
+                    rng.range(-side - 3.0, side + 3.0),
+                );
+                let radius = rng.range(0.5, 9.0);
+                let mut brute = f64::INFINITY;
+                grid.for_each_near(p, radius, |j| {
+                    if counted[j] {
+                        brute = brute.min((moved[j] - p).length_squared());
+                    }
+                });
+                let fast = grid.nearest_squared(p, radius, drift, |j| counted[j].then_some(moved[j]));
+                assert_eq!(
+                    fast.to_bits(),
+                    brute.to_bits(),
+                    "p {p} radius {radius}: {fast} vs {brute}"
+                );
+                checked_near += usize::from(brute < 4.0);
+            }
+        }
+        assert!(checked_near > 300, "{checked_near}");
+        assert_eq!(
+            AgentGrid::default().nearest_squared(DVec2::ZERO, 3.0, 0.0, |_| None),
+            f64::INFINITY
+        );
+    }
 }

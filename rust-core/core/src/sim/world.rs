@@ -228,6 +228,9 @@ pub struct World {
     /// a crowd read these 24 bytes per agent instead of touching each large `Agent`, which
     /// made them cache-bound with a thousand agents.
     crowd_view: Vec<(DVec2, bool)>,
+    /// The longest move of an agent in the step under way, m: how far an agent may be from
+    /// where `agent_grid` binned it (for [`AgentGrid::nearest_squared`]'s cell bounds).
+    step_drift_m: f64,
     time: f64,
     steps: u64,
     near_buffer: Vec<usize>,
@@ -333,6 +336,7 @@ impl World {
             agent_grid: AgentGrid::default(),
             positions: Vec::new(),
             crowd_view: Vec::new(),
+            step_drift_m: 0.0,
             time: 0.0,
             steps: 0,
             near_buffer: Vec::new(),
@@ -591,6 +595,7 @@ impl World {
             &self.positions,
             2.0 * agent_reach(self.perception_settings.sensing_range),
         );
+        self.step_drift_m = 0.0;
         for i in 0..self.agents.len() {
             self.step_agent(i, dt);
             self.crowd_view[i] = self.crowd_entry(i);
@@ -622,8 +627,6 @@ impl World {
     }
 
     fn step_agent(&mut self, i: usize, dt: f64) {
-        let character = Arc::clone(&self.character);
-        let db = &character.db;
         let settings = self.settings;
         if self.agents[i].outcome.is_some() {
             return;
@@ -631,14 +634,16 @@ impl World {
 
         // 1. Play: root motion from the blended intervals.
         let agent = &mut self.agents[i];
-        let played = agent.player.step(db, &character.tracks, dt);
+        let played = agent.player.step(&self.character.db, &self.character.tracks, dt);
         let (sin, cos) = agent.heading_sincos();
         let forward = DVec2::new(cos, sin);
         let left = DVec2::new(-sin, cos);
         let moved = forward * played.root.forward + left * played.root.left;
         agent.position += moved;
         agent.heading = wrap_pi(agent.heading + played.root.yaw);
-        agent.metrics.path_length_m += moved.length();
+        let moved_m = moved.length();
+        agent.metrics.path_length_m += moved_m;
+        self.step_drift_m = self.step_drift_m.max(moved_m);
 
         // 2. Contact: the gap to the nearest obstacle or agent nearby (cheap: a small grid
         //    query every step; the full perception runs only when the planner decides).
@@ -653,6 +658,10 @@ impl World {
         // 3. At the end of the interval: perceive and plan, then let the policy choose what
         //    plays next among the interval's K neighbours.
         if played.interval_ended && agent.outcome.is_none() {
+            // Cloned only here (an atomic count, twice per agent-step if done every step): the
+            // decision calls `&mut self` methods while it reads the character.
+            let character = Arc::clone(&self.character);
+            let db = &character.db;
             self.perceive(i);
             if let Some(pure) = self.pure_rl.clone() {
                 let agent = &mut self.agents[i];
@@ -750,15 +759,15 @@ impl World {
 
     /// Steps 4 and 5 of [`Self::step_agent`]: foot-skate and the outcome.
     fn finish_step(&mut self, i: usize, dt: f64) {
-        let character = Arc::clone(&self.character);
         let settings = self.settings;
+        let character = &*self.character;
         let agent = &mut self.agents[i];
 
         // 4. Feet: how far a planted foot slid this step.
         if settings.measure_feet {
             let heading_sincos = agent.heading_sincos();
             agent.feet.step(
-                &character,
+                character,
                 &agent.player,
                 agent.position,
                 heading_sincos,
@@ -932,14 +941,15 @@ impl World {
         self.near_buffer = near;
         if self.agents.len() > 1 {
             let crowd = &self.crowd_view;
-            let mut nearest_squared = f64::INFINITY;
-            self.agent_grid
-                .for_each_near(p, CLEARANCE_RANGE_M + 2.0 * radius, |j| {
+            let nearest_squared = self.agent_grid.nearest_squared(
+                p,
+                CLEARANCE_RANGE_M + 2.0 * radius,
+                self.step_drift_m,
+                |j| {
                     let (position, reached) = crowd[j];
-                    if j != i && !reached {
-                        nearest_squared = nearest_squared.min((position - p).length_squared());
-                    }
-                });
+                    (j != i && !reached).then_some(position)
+                },
+            );
             // One square root instead of one per neighbour: sqrt and the subtraction are
             // monotonic (correctly rounded), so this is the least `length() - 2r` to the bit.
             best = best.min(nearest_squared.sqrt() - 2.0 * radius);
