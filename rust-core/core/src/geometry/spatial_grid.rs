@@ -132,8 +132,14 @@ impl SpatialGrid {
         }
         let (x0, x1, y0, y1) = self.cell_range(lo, hi);
         for y in y0..=y1 {
+            // A row's cells are contiguous in `items`: most rows of a sparse scene hold nothing
+            // in the query's span, which two reads tell (instead of two per cell).
+            let row = y * self.nx;
+            if self.cell_start[row + x0] == self.cell_start[row + x1 + 1] {
+                continue;
+            }
             for x in x0..=x1 {
-                let c = y * self.nx + x;
+                let c = row + x;
                 for &i in &self.items[self.cell_start[c] as usize..self.cell_start[c + 1] as usize] {
                     let (fx, fy) = self.first_cell[i as usize];
                     // Report a shape only in the first cell shared by the query and the shape.

@@ -13,6 +13,12 @@ pub struct AgentGrid {
     /// `starts[c]..starts[c + 1]` indexes `items` for cell `c`.
     starts: Vec<usize>,
     items: Vec<usize>,
+    /// Each agent's entry (position now, left out of [`Self::nearest_squared`]) in the order
+    /// of `items`, so that a cell's agents are read from one run of memory; kept current by
+    /// [`Self::update`] while the agents move.
+    slots: Vec<(DVec2, bool)>,
+    /// Where each agent's entry is in `slots`.
+    slot_of: Vec<usize>,
     cell_of: Vec<usize>,
     fill: Vec<usize>,
 }
@@ -21,13 +27,15 @@ pub struct AgentGrid {
 const MAX_CELLS_PER_AXIS: usize = 512;
 
 impl AgentGrid {
-    pub fn rebuild(&mut self, positions: &[DVec2], cell: f64) {
+    /// Bins the agents by position into cells of `cell` metres at least; each entry is an
+    /// agent's position and whether [`Self::nearest_squared`] leaves it out.
+    pub fn rebuild(&mut self, entries: &[(DVec2, bool)], cell: f64) {
         let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-        for p in positions {
+        for (p, _) in entries {
             lo = lo.min(*p);
             hi = hi.max(*p);
         }
-        if positions.is_empty() || !lo.is_finite() || !hi.is_finite() {
+        if entries.is_empty() || !lo.is_finite() || !hi.is_finite() {
             lo = DVec2::ZERO;
             hi = DVec2::ZERO;
         }
@@ -40,7 +48,7 @@ impl AgentGrid {
         self.starts.clear();
         self.starts.resize(cells + 1, 0);
         self.cell_of.clear();
-        for p in positions {
+        for (p, _) in entries {
             let c = self.cell_index(*p);
             self.cell_of.push(c);
             self.starts[c + 1] += 1;
@@ -49,12 +57,27 @@ impl AgentGrid {
             self.starts[c + 1] += self.starts[c];
         }
         self.items.clear();
-        self.items.resize(positions.len(), 0);
+        self.items.resize(entries.len(), 0);
+        self.slots.clear();
+        self.slots.resize(entries.len(), (DVec2::ZERO, true));
+        self.slot_of.clear();
+        self.slot_of.resize(entries.len(), 0);
         self.fill.clear();
         self.fill.extend_from_slice(&self.starts);
         for (i, &c) in self.cell_of.iter().enumerate() {
-            self.items[self.fill[c]] = i;
+            let slot = self.fill[c];
+            self.items[slot] = i;
+            self.slots[slot] = entries[i];
+            self.slot_of[i] = slot;
             self.fill[c] += 1;
+        }
+    }
+
+    /// Agent `i` has moved (or reached its goal) since the rebuild: its entry now. It stays in
+    /// the cell it was binned in (pass [`Self::nearest_squared`] how far agents have moved).
+    pub fn update(&mut self, i: usize, entry: (DVec2, bool)) {
+        if let Some(&slot) = self.slot_of.get(i) {
+            self.slots[slot] = entry;
         }
     }
 
@@ -84,58 +107,52 @@ impl AgentGrid {
     }
 
     /// The least squared distance from `p` to the agents [`Self::for_each_near`] lists for
-    /// `radius` (at the positions `position_of` gives, `None` for an agent not to count;
-    /// infinite when none counts): the same value to the bit, but a cell is skipped when even
-    /// its nearest point is farther than the nearest agent found so far. `p`'s own cell goes
-    /// first, to find a near agent early. `drift` bounds how far any agent has moved since
-    /// [`Self::rebuild`] binned it (m; a cell's agents may have walked out of it by that much).
-    pub fn nearest_squared(
-        &self,
-        p: DVec2,
-        radius: f64,
-        drift: f64,
-        mut position_of: impl FnMut(usize) -> Option<DVec2>,
-    ) -> f64 {
+    /// `radius`, at their entries' positions, except agent `skip` and those whose entry says
+    /// to leave them out (infinite when none is left): the same value to the bit as the least
+    /// over that list, but a cell is skipped when even its nearest point is farther than the
+    /// nearest agent found so far. `p`'s own cell goes first, to find a near agent early.
+    /// `drift` bounds how far any agent has moved since [`Self::rebuild`] binned it (m; a
+    /// cell's agents may have walked out of it by that much).
+    pub fn nearest_squared(&self, p: DVec2, radius: f64, drift: f64, skip: usize) -> f64 {
         let mut nearest = f64::INFINITY;
         if self.cols == 0 {
             return nearest;
         }
-        let mut visit = |cell: usize, nearest: &mut f64| {
-            for &i in &self.items[self.starts[cell]..self.starts[cell + 1]] {
-                if let Some(q) = position_of(i) {
-                    let d = (q - p).length_squared();
-                    // `<`, not `f64::min`: the same for every number (NaN never wins either
-                    // way) without min's NaN handling on the loop's critical path.
-                    if d < *nearest {
-                        *nearest = d;
-                    }
+        let visit = |cell: usize, nearest: &mut f64| {
+            let run = self.starts[cell]..self.starts[cell + 1];
+            for (&(q, left_out), &i) in self.slots[run.clone()].iter().zip(&self.items[run]) {
+                let d = (q - p).length_squared();
+                // `<`, not `f64::min`: the same for every number (NaN never wins either way)
+                // without min's NaN handling on the loop's critical path.
+                if !left_out && i != skip && d < *nearest {
+                    *nearest = d;
                 }
             }
         };
+        // A cell can hold a nearer agent only if its nearest point is within this squared
+        // distance of `p`: the nearest so far, widened by the drift, by a micrometre for the
+        // rounding of the cell bounds and by a relative 1e-9 for that of the squares.
+        let limit = |nearest: f64| {
+            let reach = nearest.sqrt() + drift + 1e-6;
+            reach * reach * (1.0 + 1e-9)
+        };
         let own = self.cell_index(p);
         visit(own, &mut nearest);
+        let mut within = limit(nearest);
         let span = (radius / self.cell).ceil() as isize;
         let (cx, cy) = ((own % self.cols) as isize, (own / self.cols) as isize);
         for y in (cy - span).max(0)..=(cy + span).min(self.rows as isize - 1) {
+            let y0 = self.origin.y + y as f64 * self.cell;
+            let gap_y = (y0 - p.y).max(p.y - (y0 + self.cell)).max(0.0);
             for x in (cx - span).max(0)..=(cx + span).min(self.cols as isize - 1) {
                 let cell = y as usize * self.cols + x as usize;
-                if cell == own {
-                    continue;
-                }
-                // Nearest point of the cell, less the drift and a micrometre for the rounding
-                // of these bounds; skipped only if every agent in it must be farther (with a
-                // relative margin for the rounding of the squares).
-                let (x0, y0) = (
-                    self.origin.x + x as f64 * self.cell,
-                    self.origin.y + y as f64 * self.cell,
-                );
+                let x0 = self.origin.x + x as f64 * self.cell;
                 let gap_x = (x0 - p.x).max(p.x - (x0 + self.cell)).max(0.0);
-                let gap_y = (y0 - p.y).max(p.y - (y0 + self.cell)).max(0.0);
-                let bound = (gap_x * gap_x + gap_y * gap_y).sqrt() - drift - 1e-6;
-                if bound > 0.0 && bound * bound > nearest * (1.0 + 1e-9) {
+                if cell == own || gap_x * gap_x + gap_y * gap_y > within {
                     continue;
                 }
                 visit(cell, &mut nearest);
+                within = limit(nearest);
             }
         }
         nearest
@@ -158,17 +175,21 @@ mod tests {
         for round in 0..60 {
             let n = 1 + round * 7;
             let side = 5.0 + round as f64;
-            let binned: Vec<DVec2> = (0..n)
-                .map(|_| DVec2::new(rng.range(-side, side), rng.range(-side, side)))
+            let binned: Vec<(DVec2, bool)> = (0..n)
+                .map(|_| (DVec2::new(rng.range(-side, side), rng.range(-side, side)), false))
                 .collect();
             grid.rebuild(&binned, 6.0);
             // Agents walk on after the rebuild, up to `drift` each; some are left out.
             let drift = rng.range(0.0, 0.3);
             let moved: Vec<DVec2> = binned
                 .iter()
-                .map(|b| *b + DVec2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).clamp_length_max(drift))
+                .map(|b| b.0 + DVec2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).clamp_length_max(drift))
                 .collect();
             let counted: Vec<bool> = (0..n).map(|_| rng.next_f64() > 0.2).collect();
+            for j in 0..n {
+                grid.update(j, (moved[j], !counted[j]));
+            }
+            let skip = n / 2;
             for _ in 0..40 {
                 let p = DVec2::new(
                     rng.range(-side - 3.0, side + 3.0),
@@ -177,11 +198,11 @@ mod tests {
                 let radius = rng.range(0.5, 9.0);
                 let mut brute = f64::INFINITY;
                 grid.for_each_near(p, radius, |j| {
-                    if counted[j] {
+                    if counted[j] && j != skip {
                         brute = brute.min((moved[j] - p).length_squared());
                     }
                 });
-                let fast = grid.nearest_squared(p, radius, drift, |j| counted[j].then_some(moved[j]));
+                let fast = grid.nearest_squared(p, radius, drift, skip);
                 assert_eq!(
                     fast.to_bits(),
                     brute.to_bits(),
@@ -192,7 +213,7 @@ mod tests {
         }
         assert!(checked_near > 300, "{checked_near}");
         assert_eq!(
-            AgentGrid::default().nearest_squared(DVec2::ZERO, 3.0, 0.0, |_| None),
+            AgentGrid::default().nearest_squared(DVec2::ZERO, 3.0, 0.0, 0),
             f64::INFINITY
         );
     }

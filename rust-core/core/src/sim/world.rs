@@ -222,7 +222,6 @@ pub struct World {
     grid: SpatialGrid,
     agents: Vec<Agent>,
     agent_grid: AgentGrid,
-    positions: Vec<DVec2>,
     /// Every agent's position and whether it has reached its goal, kept equal to `agents`
     /// (refreshed after each agent's step and on every goal change): the neighbour queries of
     /// a crowd read these 24 bytes per agent instead of touching each large `Agent`, which
@@ -334,7 +333,6 @@ impl World {
             grid,
             agents,
             agent_grid: AgentGrid::default(),
-            positions: Vec::new(),
             crowd_view: Vec::new(),
             step_drift_m: 0.0,
             time: 0.0,
@@ -589,16 +587,16 @@ impl World {
     /// One fixed step of every agent.
     pub fn step(&mut self) {
         let dt = self.settings.dt;
-        self.positions.clear();
-        self.positions.extend(self.agents.iter().map(|a| a.position));
         self.agent_grid.rebuild(
-            &self.positions,
+            &self.crowd_view,
             2.0 * agent_reach(self.perception_settings.sensing_range),
         );
         self.step_drift_m = 0.0;
         for i in 0..self.agents.len() {
             self.step_agent(i, dt);
-            self.crowd_view[i] = self.crowd_entry(i);
+            let entry = self.crowd_entry(i);
+            self.crowd_view[i] = entry;
+            self.agent_grid.update(i, entry);
         }
         self.time += dt;
         self.steps += 1;
@@ -940,16 +938,9 @@ impl World {
         }
         self.near_buffer = near;
         if self.agents.len() > 1 {
-            let crowd = &self.crowd_view;
-            let nearest_squared = self.agent_grid.nearest_squared(
-                p,
-                CLEARANCE_RANGE_M + 2.0 * radius,
-                self.step_drift_m,
-                |j| {
-                    let (position, reached) = crowd[j];
-                    (j != i && !reached).then_some(position)
-                },
-            );
+            let nearest_squared =
+                self.agent_grid
+                    .nearest_squared(p, CLEARANCE_RANGE_M + 2.0 * radius, self.step_drift_m, i);
             // One square root instead of one per neighbour: sqrt and the subtraction are
             // monotonic (correctly rounded), so this is the least `length() - 2r` to the bit.
             best = best.min(nearest_squared.sqrt() - 2.0 * radius);
