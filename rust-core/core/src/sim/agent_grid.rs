@@ -16,11 +16,28 @@ pub struct AgentGrid {
     /// Each agent's entry (position now, left out of [`Self::nearest_squared`]) in the order
     /// of `items`, so that a cell's agents are read from one run of memory; kept current by
     /// [`Self::update`] while the agents move.
-    slots: Vec<(DVec2, bool)>,
+    slots: Vec<Slot>,
     /// Where each agent's entry is in `slots`.
     slot_of: Vec<usize>,
     cell_of: Vec<usize>,
     fill: Vec<usize>,
+}
+
+/// An agent's entry in a cell: its position now, and its index, or none when left out of
+/// [`AgentGrid::nearest_squared`] (so a query reads one array, 24 bytes per agent).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Slot {
+    position: DVec2,
+    agent: Option<u32>,
+}
+
+impl Slot {
+    fn new(i: usize, (position, left_out): (DVec2, bool)) -> Slot {
+        Slot {
+            position,
+            agent: u32::try_from(i).ok().filter(|_| !left_out),
+        }
+    }
 }
 
 /// Cells along one axis at most; a crowd spread wider gets larger cells instead.
@@ -59,7 +76,13 @@ impl AgentGrid {
         self.items.clear();
         self.items.resize(entries.len(), 0);
         self.slots.clear();
-        self.slots.resize(entries.len(), (DVec2::ZERO, true));
+        self.slots.resize(
+            entries.len(),
+            Slot {
+                position: DVec2::ZERO,
+                agent: None,
+            },
+        );
         self.slot_of.clear();
         self.slot_of.resize(entries.len(), 0);
         self.fill.clear();
@@ -67,7 +90,7 @@ impl AgentGrid {
         for (i, &c) in self.cell_of.iter().enumerate() {
             let slot = self.fill[c];
             self.items[slot] = i;
-            self.slots[slot] = entries[i];
+            self.slots[slot] = Slot::new(i, entries[i]);
             self.slot_of[i] = slot;
             self.fill[c] += 1;
         }
@@ -77,7 +100,7 @@ impl AgentGrid {
     /// the cell it was binned in (pass [`Self::nearest_squared`] how far agents have moved).
     pub fn update(&mut self, i: usize, entry: (DVec2, bool)) {
         if let Some(&slot) = self.slot_of.get(i) {
-            self.slots[slot] = entry;
+            self.slots[slot] = Slot::new(i, entry);
         }
     }
 
@@ -120,13 +143,16 @@ impl AgentGrid {
         }
         let visit = |cell: usize, nearest: &mut f64| {
             let run = self.starts[cell]..self.starts[cell + 1];
-            for (&(q, left_out), &i) in self.slots[run.clone()].iter().zip(&self.items[run]) {
-                let d = (q - p).length_squared();
-                // `<`, not `f64::min`: the same for every number (NaN never wins either way)
-                // without min's NaN handling on the loop's critical path.
-                if !left_out && i != skip && d < *nearest {
-                    *nearest = d;
-                }
+            for slot in &self.slots[run] {
+                let counted = slot.agent.is_some_and(|i| i as usize != skip);
+                let d = if counted {
+                    (slot.position - p).length_squared()
+                } else {
+                    f64::INFINITY
+                };
+                // A select, not `f64::min` or a branch: the same for every number (NaN never
+                // wins either way), one `minsd`, and no misprediction on which agent is nearer.
+                *nearest = if d < *nearest { d } else { *nearest };
             }
         };
         // A cell can hold a nearer agent only if its nearest point is within this squared
@@ -141,18 +167,30 @@ impl AgentGrid {
         let mut within = limit(nearest);
         let span = (radius / self.cell).ceil() as isize;
         let (cx, cy) = ((own % self.cols) as isize, (own / self.cols) as isize);
+        // How far `p` is outside the span `lo..lo + cell` (0 inside, and for a NaN `p`:
+        // never skips); comparisons rather than `f64::max`, whose NaN rules cost more here.
+        let gap = |v: f64, lo: f64| {
+            if v < lo {
+                lo - v
+            } else if v > lo + self.cell {
+                v - (lo + self.cell)
+            } else {
+                0.0
+            }
+        };
         for y in (cy - span).max(0)..=(cy + span).min(self.rows as isize - 1) {
-            let y0 = self.origin.y + y as f64 * self.cell;
-            let gap_y = (y0 - p.y).max(p.y - (y0 + self.cell)).max(0.0);
+            let gap_y = gap(p.y, self.origin.y + y as f64 * self.cell);
             for x in (cx - span).max(0)..=(cx + span).min(self.cols as isize - 1) {
                 let cell = y as usize * self.cols + x as usize;
-                let x0 = self.origin.x + x as f64 * self.cell;
-                let gap_x = (x0 - p.x).max(p.x - (x0 + self.cell)).max(0.0);
+                let gap_x = gap(p.x, self.origin.x + x as f64 * self.cell);
                 if cell == own || gap_x * gap_x + gap_y * gap_y > within {
                     continue;
                 }
+                let before = nearest;
                 visit(cell, &mut nearest);
-                within = limit(nearest);
+                if nearest < before {
+                    within = limit(nearest);
+                }
             }
         }
         nearest
