@@ -835,10 +835,14 @@ impl World {
             for &k in near.iter() {
                 best = best.min(obstacles[k].signed_distance(p) - radius);
             }
+            // The least squared distance, then one square root: the same value to the bit
+            // (sqrt and the subtraction are monotonic), without a root per agent per sample.
+            let mut nearest_squared = f64::INFINITY;
             for o in &others {
-                best = best.min((*o - p).length() - 2.0 * radius);
+                let d = (*o - p).length_squared();
+                nearest_squared = if d < nearest_squared { d } else { nearest_squared };
             }
-            best
+            best.min(nearest_squared.sqrt() - 2.0 * radius)
         };
         // Already closer than the margin (the cross-fade bends the path a little): ask only
         // that it gets no closer, else every way out looks blocked.
