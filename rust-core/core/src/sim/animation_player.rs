@@ -172,8 +172,8 @@ fn advance(db: &MotionDb, tracks: &[ClipTrack], p: &mut Playback, dt: f64) -> Ro
     tracks[it.clip].delta(t0, t0 + dt)
 }
 
-/// One playing interval at one moment: its clip, the clip time, and the frame pair and blend
-/// factor there, found once for all the joints read from it.
+/// One playing interval at one moment: its clip and track, and the frame pair and blend factor
+/// at its clip time, found once for all the joints read from it.
 #[derive(Debug, Clone, Copy)]
 struct FrameSample<'a> {
     clip: &'a Clip,
