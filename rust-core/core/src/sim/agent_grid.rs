@@ -141,59 +141,78 @@ impl AgentGrid {
         if self.cols == 0 {
             return nearest;
         }
-        let visit = |cell: usize, nearest: &mut f64| {
-            let run = self.starts[cell]..self.starts[cell + 1];
-            for slot in &self.slots[run] {
-                let counted = slot.agent.is_some_and(|i| i as usize != skip);
-                let d = if counted {
-                    (slot.position - p).length_squared()
-                } else {
-                    f64::INFINITY
-                };
-                // A select, not `f64::min` or a branch: the same for every number (NaN never
-                // wins either way), one `minsd`, and no misprediction on which agent is nearer.
-                *nearest = if d < *nearest { d } else { *nearest };
-            }
-        };
-        // A cell can hold a nearer agent only if its nearest point is within this squared
-        // distance of `p`: the nearest so far, widened by the drift, by a micrometre for the
-        // rounding of the cell bounds and by a relative 1e-9 for that of the squares.
-        let limit = |nearest: f64| {
-            let reach = nearest.sqrt() + drift + 1e-6;
-            reach * reach * (1.0 + 1e-9)
-        };
+        // Slices, `while` loops and plain functions rather than `Vec` indexing, inclusive ranges
+        // and closures: at the page's WebAssembly opt-level "z" those can stay calls, and this
+        // runs for every agent every step.
+        let (starts, slots) = (self.starts.as_slice(), self.slots.as_slice());
         let own = self.cell_index(p);
-        visit(own, &mut nearest);
-        let mut within = limit(nearest);
+        nearest = nearest_in(&slots[starts[own]..starts[own + 1]], p, skip, nearest);
+        let mut within = reach_squared(nearest, drift);
         let span = (radius / self.cell).ceil() as isize;
         let (cx, cy) = ((own % self.cols) as isize, (own / self.cols) as isize);
-        // How far `p` is outside the span `lo..lo + cell` (0 inside, and for a NaN `p`:
-        // never skips); comparisons rather than `f64::max`, whose NaN rules cost more here.
-        let gap = |v: f64, lo: f64| {
-            if v < lo {
-                lo - v
-            } else if v > lo + self.cell {
-                v - (lo + self.cell)
-            } else {
-                0.0
-            }
-        };
-        for y in (cy - span).max(0)..=(cy + span).min(self.rows as isize - 1) {
-            let gap_y = gap(p.y, self.origin.y + y as f64 * self.cell);
-            for x in (cx - span).max(0)..=(cx + span).min(self.cols as isize - 1) {
+        let (x_last, y_last) = (
+            (cx + span).min(self.cols as isize - 1),
+            (cy + span).min(self.rows as isize - 1),
+        );
+        let mut y = (cy - span).max(0);
+        while y <= y_last {
+            let gap_y = gap(p.y, self.origin.y + y as f64 * self.cell, self.cell);
+            let mut x = (cx - span).max(0);
+            while x <= x_last {
                 let cell = y as usize * self.cols + x as usize;
-                let gap_x = gap(p.x, self.origin.x + x as f64 * self.cell);
-                if cell == own || gap_x * gap_x + gap_y * gap_y > within {
-                    continue;
+                let gap_x = gap(p.x, self.origin.x + x as f64 * self.cell, self.cell);
+                if cell != own && gap_x * gap_x + gap_y * gap_y <= within {
+                    let before = nearest;
+                    nearest = nearest_in(&slots[starts[cell]..starts[cell + 1]], p, skip, nearest);
+                    if nearest < before {
+                        within = reach_squared(nearest, drift);
+                    }
                 }
-                let before = nearest;
-                visit(cell, &mut nearest);
-                if nearest < before {
-                    within = limit(nearest);
-                }
+                x += 1;
             }
+            y += 1;
         }
         nearest
+    }
+}
+
+/// The least of `nearest` and the squared distances from `p` to the counted agents of `slots`
+/// (every one but `skip` and those left out).
+#[inline(always)]
+fn nearest_in(slots: &[Slot], p: DVec2, skip: usize, mut nearest: f64) -> f64 {
+    for slot in slots {
+        let counted = slot.agent.is_some_and(|i| i as usize != skip);
+        let d = if counted {
+            (slot.position - p).length_squared()
+        } else {
+            f64::INFINITY
+        };
+        // A select, not `f64::min` or a branch: the same for every number (NaN never wins
+        // either way), one `minsd`, and no misprediction on which agent is nearer.
+        nearest = if d < nearest { d } else { nearest };
+    }
+    nearest
+}
+
+/// A cell can hold an agent nearer than `nearest` (squared) only if its nearest point is within
+/// this squared distance: the nearest so far, widened by the `drift`, by a micrometre for the
+/// rounding of the cell bounds and by a relative 1e-9 for that of the squares.
+#[inline(always)]
+fn reach_squared(nearest: f64, drift: f64) -> f64 {
+    let reach = nearest.sqrt() + drift + 1e-6;
+    reach * reach * (1.0 + 1e-9)
+}
+
+/// How far `v` lies outside `lo..lo + cell` (0 inside; 0 for NaN too, which never skips a
+/// cell); comparisons rather than `f64::max`, whose NaN rules cost more here.
+#[inline(always)]
+fn gap(v: f64, lo: f64, cell: f64) -> f64 {
+    if v < lo {
+        lo - v
+    } else if v > lo + cell {
+        v - (lo + cell)
+    } else {
+        0.0
     }
 }
 
