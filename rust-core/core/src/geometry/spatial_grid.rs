@@ -101,15 +101,17 @@ impl SpatialGrid {
     fn cell_of(&self, p: DVec2) -> (usize, usize) {
         let q = (p - self.origin) / self.cell_size;
         // Points outside the grid clamp to its border cells, which hold everything out there.
+        // Clamped first, the cast's truncation is the floor (below 0 both give cell 0), without
+        // `f64::floor`, a library call on x86-64 without SSE4.1 (twice per query, every step).
         let x = if q.x.is_nan() {
             0.0
         } else {
-            q.x.floor().clamp(0.0, (self.nx - 1) as f64)
+            q.x.clamp(0.0, (self.nx - 1) as f64)
         };
         let y = if q.y.is_nan() {
             0.0
         } else {
-            q.y.floor().clamp(0.0, (self.ny - 1) as f64)
+            q.y.clamp(0.0, (self.ny - 1) as f64)
         };
         (x as usize, y as usize)
     }
@@ -139,9 +141,16 @@ impl SpatialGrid {
         );
         let mut y = y0;
         while y <= y1 {
+            // A row's cells are contiguous in `items`: most rows of a sparse scene hold nothing
+            // in the query's span, which two reads tell (instead of two per cell).
+            let row = y * self.nx;
+            if cell_start[row + x0] == cell_start[row + x1 + 1] {
+                y += 1;
+                continue;
+            }
             let mut x = x0;
             while x <= x1 {
-                let c = y * self.nx + x;
+                let c = row + x;
                 for &i in &items[cell_start[c] as usize..cell_start[c + 1] as usize] {
                     let (fx, fy) = first_cell[i as usize];
                     // Report a shape only in the first cell shared by the query and the shape.

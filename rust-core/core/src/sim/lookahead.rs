@@ -309,7 +309,7 @@ fn played_after(
     while !ended.step(db, tracks, dt).interval_ended {}
     next.iter()
         .map(|&n| {
-            let mut player = ended.clone();
+            let mut player = ended;
             player.start(n);
             let mut samples = Vec::new();
             let (mut position, mut heading) = (DVec2::ZERO, 0.0f64);

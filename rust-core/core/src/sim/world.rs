@@ -14,6 +14,7 @@ use glam::{DVec2, Quat, Vec3};
 use super::agent_grid::AgentGrid;
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
+use super::foot_skate::FootSkate;
 use super::lookahead::{GroundPose, Margins};
 use super::outcome::{AgentMetrics, Outcome};
 use super::route::Route;
@@ -144,6 +145,8 @@ pub struct Agent {
     pub position: DVec2,
     /// Radians from +x, positive = left.
     pub heading: f64,
+    /// `(heading, sin, cos)` for the heading last asked ([`Agent::heading_sincos`]).
+    heading_trig: (f64, f64, f64),
     pub goal: DVec2,
     route: Route,
     field: Option<Arc<NavField>>,
@@ -162,7 +165,7 @@ pub struct Agent {
     pub metrics: AgentMetrics,
     best_goal_distance: f64,
     last_progress_time: f64,
-    feet: Option<[DVec2; 2]>,
+    feet: FootSkate,
     pub trajectory: Vec<[f64; 4]>,
     /// Every decision `[t, x, y, heading_deg, command turn_deg, command speed_mps, chosen
     /// interval, its speed m/s, its turn rate deg/s]`, kept while trajectories are recorded.
@@ -208,6 +211,18 @@ impl Agent {
     pub fn last_decision(&self) -> Option<Decision> {
         self.last_decision
     }
+
+    /// Sine and cosine of the heading, computed once per heading: the feet at the end of a
+    /// step and the root motion of the next both need the same ones (and `libm::sincos` was a
+    /// few percent of a step). Checked against the heading's bits, so a heading set anywhere
+    /// else is never paired with a stale value.
+    fn heading_sincos(&mut self) -> (f64, f64) {
+        if self.heading_trig.0.to_bits() != self.heading.to_bits() {
+            let (sin, cos) = libm::sincos(self.heading);
+            self.heading_trig = (self.heading, sin, cos);
+        }
+        (self.heading_trig.1, self.heading_trig.2)
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -220,15 +235,16 @@ pub struct World {
     grid: SpatialGrid,
     agents: Vec<Agent>,
     agent_grid: AgentGrid,
-    positions: Vec<DVec2>,
     /// Every agent's position and whether it has reached its goal, kept equal to `agents`
     /// (refreshed after each agent's step and on every goal change): the neighbour queries of
     /// a crowd read these 24 bytes per agent instead of touching each large `Agent`, which
     /// made them cache-bound with a thousand agents.
     crowd_view: Vec<(DVec2, bool)>,
+    /// The longest move of an agent in the step under way, m: how far an agent may be from
+    /// where `agent_grid` binned it (for [`AgentGrid::nearest_squared`]'s cell bounds).
+    step_drift_m: f64,
     time: f64,
     steps: u64,
-    pose_buffer: Vec<Quat>,
     near_buffer: Vec<usize>,
     path_buffer: Vec<DVec2>,
     /// When set, the paper's baseline chooses the intervals instead of planner + policy.
@@ -300,6 +316,7 @@ impl World {
                 Agent {
                     position,
                     heading: heading_deg.to_radians(),
+                    heading_trig: (f64::NAN, f64::NAN, f64::NAN),
                     goal,
                     route: Route::default(),
                     field: None,
@@ -313,14 +330,13 @@ impl World {
                     metrics: AgentMetrics::new(),
                     best_goal_distance: f64::INFINITY,
                     last_progress_time: 0.0,
-                    feet: None,
+                    feet: FootSkate::default(),
                     trajectory: Vec::new(),
                     decisions: Vec::new(),
                     last_decision: None,
                 }
             })
             .collect();
-        let pose_buffer = vec![Quat::IDENTITY; character.joint_count()];
         let mut world = World {
             scene,
             character,
@@ -330,11 +346,10 @@ impl World {
             grid,
             agents,
             agent_grid: AgentGrid::default(),
-            positions: Vec::new(),
             crowd_view: Vec::new(),
+            step_drift_m: 0.0,
             time: 0.0,
             steps: 0,
-            pose_buffer,
             near_buffer: Vec::new(),
             path_buffer: Vec::new(),
             pure_rl: None,
@@ -417,7 +432,7 @@ impl World {
         a.player = AnimationPlayer::new(self.character.start_interval(), self.character.db.transition_time);
         a.planner.reset();
         a.outcome = None;
-        a.feet = None;
+        a.feet = FootSkate::default();
         a.last_decision = None;
         a.command = Command::default();
         self.set_goal(i, goal);
@@ -585,15 +600,16 @@ impl World {
     /// One fixed step of every agent.
     pub fn step(&mut self) {
         let dt = self.settings.dt;
-        self.positions.clear();
-        self.positions.extend(self.agents.iter().map(|a| a.position));
         self.agent_grid.rebuild(
-            &self.positions,
+            &self.crowd_view,
             2.0 * agent_reach(self.perception_settings.sensing_range),
         );
+        self.step_drift_m = 0.0;
         for i in 0..self.agents.len() {
             self.step_agent(i, dt);
-            self.crowd_view[i] = self.crowd_entry(i);
+            let entry = self.crowd_entry(i);
+            self.crowd_view[i] = entry;
+            self.agent_grid.update(i, entry);
         }
         self.time += dt;
         self.steps += 1;
@@ -622,8 +638,6 @@ impl World {
     }
 
     fn step_agent(&mut self, i: usize, dt: f64) {
-        let character = Arc::clone(&self.character);
-        let db = &character.db;
         let settings = self.settings;
         if self.agents[i].outcome.is_some() {
             return;
@@ -631,14 +645,16 @@ impl World {
 
         // 1. Play: root motion from the blended intervals.
         let agent = &mut self.agents[i];
-        let played = agent.player.step(db, &character.tracks, dt);
-        let (sin, cos) = libm::sincos(agent.heading);
+        let played = agent.player.step(&self.character.db, &self.character.tracks, dt);
+        let (sin, cos) = agent.heading_sincos();
         let forward = DVec2::new(cos, sin);
         let left = DVec2::new(-sin, cos);
         let moved = forward * played.root.forward + left * played.root.left;
         agent.position += moved;
         agent.heading = wrap_pi(agent.heading + played.root.yaw);
-        agent.metrics.path_length_m += moved.length();
+        let moved_m = moved.length();
+        agent.metrics.path_length_m += moved_m;
+        self.step_drift_m = self.step_drift_m.max(moved_m);
 
         // 2. Contact: the gap to the nearest obstacle or agent nearby (cheap: a small grid
         //    query every step; the full perception runs only when the planner decides).
@@ -653,6 +669,10 @@ impl World {
         // 3. At the end of the interval: perceive and plan, then let the policy choose what
         //    plays next among the interval's K neighbours.
         if played.interval_ended && agent.outcome.is_none() {
+            // Cloned only here (an atomic count, twice per agent-step if done every step): the
+            // decision calls `&mut self` methods while it reads the character.
+            let character = Arc::clone(&self.character);
+            let db = &character.db;
             self.perceive(i);
             if let Some(pure) = self.pure_rl.clone() {
                 let agent = &mut self.agents[i];
@@ -750,35 +770,20 @@ impl World {
 
     /// Steps 4 and 5 of [`Self::step_agent`]: foot-skate and the outcome.
     fn finish_step(&mut self, i: usize, dt: f64) {
-        let character = Arc::clone(&self.character);
-        let db = &character.db;
         let settings = self.settings;
+        let character = &*self.character;
         let agent = &mut self.agents[i];
 
         // 4. Feet: how far a planted foot slid this step.
         if settings.measure_feet {
-            // Only the leg chains are posed: the feet need nothing else (same rotations as a
-            // full pose, a third of the joints).
-            let offset = agent.player.pose_joints(
-                db,
-                &character.tracks,
-                character.foot_joints(),
-                &mut self.pose_buffer,
+            let heading_sincos = agent.heading_sincos();
+            agent.feet.step(
+                character,
+                &agent.player,
+                agent.position,
+                heading_sincos,
+                &mut agent.metrics,
             );
-            let feet_local = character.feet_in_root_frame(offset, &self.pose_buffer);
-            let (sin, cos) = libm::sincos(agent.heading);
-            let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
-            let feet = feet_local.map(|f| agent.position + forward * f64::from(f.z) + left * f64::from(f.x));
-            let contacts = agent.player.contacts(db, &character.tracks);
-            if let Some(previous) = agent.feet {
-                for side in 0..2 {
-                    if contacts[side] {
-                        agent.metrics.skate_sum_m += (feet[side] - previous[side]).length();
-                        agent.metrics.skate_samples += 1;
-                    }
-                }
-            }
-            agent.feet = Some(feet);
         }
 
         // 5. Outcome.
@@ -845,10 +850,14 @@ impl World {
             for &k in near.iter() {
                 best = best.min(obstacles[k].signed_distance(p) - radius);
             }
+            // The least squared distance, then one square root: the same value to the bit
+            // (sqrt and the subtraction are monotonic), without a root per agent per sample.
+            let mut nearest_squared = f64::INFINITY;
             for o in &others {
-                best = best.min((*o - p).length() - 2.0 * radius);
+                let d = (*o - p).length_squared();
+                nearest_squared = if d < nearest_squared { d } else { nearest_squared };
             }
-            best
+            best.min(nearest_squared.sqrt() - 2.0 * radius)
         };
         // Already closer than the margin (the cross-fade bends the path a little): ask only
         // that it gets no closer, else every way out looks blocked.
@@ -998,14 +1007,12 @@ impl World {
         }
         self.near_buffer = near;
         if self.agents.len() > 1 {
-            let crowd = &self.crowd_view;
-            self.agent_grid
-                .for_each_near(p, CLEARANCE_RANGE_M + 2.0 * radius, |j| {
-                    let (position, reached) = crowd[j];
-                    if j != i && !reached {
-                        best = best.min((position - p).length() - 2.0 * radius);
-                    }
-                });
+            let nearest_squared =
+                self.agent_grid
+                    .nearest_squared(p, CLEARANCE_RANGE_M + 2.0 * radius, self.step_drift_m, i);
+            // One square root instead of one per neighbour: sqrt and the subtraction are
+            // monotonic (correctly rounded), so this is the least `length() - 2r` to the bit.
+            best = best.min(nearest_squared.sqrt() - 2.0 * radius);
         }
         best
     }
