@@ -77,6 +77,10 @@ pub struct SimSettings {
     /// controller plays the neighbour whose clear sequence leads furthest down the navigation
     /// field instead of the policy's choice, until progress resumes, s.
     pub progress_after_s: f64,
+    /// How many intervals that progress choice looks ahead (more than the look-ahead's own
+    /// check: a way out of a pocket often starts with turns on the spot that lead nowhere
+    /// within three intervals, and a shallow search turned left, then right, for ever).
+    pub progress_depth: u32,
 }
 
 impl Default for SimSettings {
@@ -105,6 +109,7 @@ impl Default for SimSettings {
                 resting_m: 0.2,
             },
             progress_after_s: 3.0,
+            progress_depth: 5,
         }
     }
 }
@@ -950,7 +955,11 @@ impl World {
                                     ended,
                                     character.continuation(id),
                                     from,
-                                    depth,
+                                    if dithering {
+                                        settings.progress_depth.max(depth)
+                                    } else {
+                                        depth
+                                    },
                                     margin,
                                     &clearance,
                                     &ahead,
