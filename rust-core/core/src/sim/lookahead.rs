@@ -307,7 +307,8 @@ fn played_after(
     }
     let mut ended = AnimationPlayer::new(a, fade_duration);
     while !ended.step(db, tracks, dt).interval_ended {}
-    next.iter()
+    let paths = next
+        .iter()
         .map(|&n| {
             let mut player = ended;
             player.start(n);
@@ -328,11 +329,10 @@ fn played_after(
                 }
             }
             let steps = samples.len();
-            Some(std::array::from_fn(|k| {
-                samples[((k + 1) * steps).div_ceil(PATH_SAMPLES) - 1]
-            }))
+            std::array::from_fn(|k| samples[((k + 1) * steps).div_ceil(PATH_SAMPLES) - 1])
         })
-        .collect()
+        .collect();
+    Some(paths)
 }
 
 #[cfg(test)]
@@ -342,16 +342,19 @@ mod tests {
     #[cfg(target_family = "wasm")]
     use wasm_bindgen_test::wasm_bindgen_test;
 
+    /// Where the tests start: the origin, facing +x.
+    const ORIGIN: GroundPose = GroundPose {
+        position: DVec2::ZERO,
+        heading: 0.0,
+    };
+
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn a_wall_close_ahead_is_seen_and_open_ground_is_clear() {
         let c = default_character();
         let look = c.lookahead();
         let start = c.start_interval();
-        let at = GroundPose {
-            position: DVec2::ZERO,
-            heading: 0.0,
-        };
+        let at = ORIGIN;
         let open = |_: DVec2| f64::INFINITY;
         let m = Margins {
             moving_m: 0.05,
@@ -386,10 +389,7 @@ mod tests {
         let c = default_character();
         let look = c.lookahead();
         let start = c.start_interval();
-        let at = GroundPose {
-            position: DVec2::ZERO,
-            heading: 0.0,
-        };
+        let at = ORIGIN;
         let m = Margins {
             moving_m: 0.05,
             resting_m: 0.0,
@@ -480,10 +480,7 @@ mod tests {
         let c = default_character();
         let look = c.lookahead();
         let start = c.start_interval();
-        let at = GroundPose {
-            position: DVec2::ZERO,
-            heading: 0.0,
-        };
+        let at = ORIGIN;
         let m = Margins {
             moving_m: 0.05,
             resting_m: 0.2,
