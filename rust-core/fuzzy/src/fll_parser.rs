@@ -47,8 +47,7 @@ fn parse_bool(value: &str, key: &str, line: usize) -> Result<bool> {
 
 #[inline]
 fn parse_number(word: &str, what: &str, line: usize) -> Result<f64> {
-    word.parse::<f64>()
-        .map_err(|_| at(line, format!("{what}: '{word}' is not a number")))
+    crate::number::parse_f64(word).ok_or_else(|| at(line, format!("{what}: '{word}' is not a number")))
 }
 
 #[inline]

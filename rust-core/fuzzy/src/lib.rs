@@ -20,6 +20,7 @@ pub mod fll_parser;
 pub mod fll_writer;
 pub mod hedge;
 pub mod norm;
+pub mod number;
 pub mod rule;
 pub mod term;
 pub mod variable;

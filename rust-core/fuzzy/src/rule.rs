@@ -117,8 +117,8 @@ impl Activation {
         let number = |i: usize| -> Result<f64> {
             match params.get(i) {
                 None => Ok(0.0),
-                Some(p) => match p.parse::<f64>() {
-                    Ok(v) if !v.is_nan() => Ok(v),
+                Some(p) => match crate::number::parse_f64(p) {
+                    Some(v) if !v.is_nan() => Ok(v),
                     _ => crate::bail!("activation {name}: '{p}' is not a threshold"),
                 },
             }
@@ -227,8 +227,8 @@ impl Rule {
         let weight = match with_at {
             None => 1.0,
             Some(at) => match &tokens[at + 1..] {
-                [w] => match w.parse::<f64>() {
-                    Ok(w) if w.is_finite() => w,
+                [w] => match crate::number::parse_f64(w) {
+                    Some(w) if w.is_finite() => w,
                     _ => crate::bail!("rule weight '{w}' is not a finite number"),
                 },
                 [] => crate::bail!("rule ends after 'with': expected a weight"),

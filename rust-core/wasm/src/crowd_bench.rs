@@ -41,7 +41,7 @@ impl RawCrowdBench {
     /// counts, `state_hash`), the same fields `stride bench sim --json` gives per round.
     pub fn run(&mut self, steps: u32) -> String {
         let mut clock = || now_ms() / 1000.0;
-        self.0.run(u64::from(steps), &mut clock).to_json().to_string()
+        self.0.run(u64::from(steps), &mut clock).to_json()
     }
 
     /// The hash of every agent's state (hex), to check that the browser walked as natively.

@@ -1,4 +1,5 @@
 use stride_core::fuzzy::Engine;
+use stride_core::io::json_writer::JsonWriter;
 use wasm_bindgen::prelude::*;
 
 use crate::js_error;
@@ -121,15 +122,38 @@ impl RawEngine {
     /// rules: [...]}`.
     pub fn describe(&self) -> String {
         let e = &self.0;
-        let variable = |name: &str, (min, max): (f64, f64), terms: Vec<&str>| serde_json::json!({ "name": name, "min": finite_or_null(min), "max": finite_or_null(max), "terms": terms });
-        let inputs: Vec<_> = (0..e.input_count())
-            .map(|i| variable(e.input_name(i), e.input_range(i), e.input_term_names(i)))
-            .collect();
-        let outputs: Vec<_> = (0..e.output_count())
-            .map(|o| variable(e.output_name(o), e.output_range(o), e.output_term_names(o)))
-            .collect();
-        serde_json::json!({ "name": e.name(), "inputs": inputs, "outputs": outputs, "rules": e.rule_texts() })
-            .to_string()
+        // An unbounded range end is written as null (JSON has no infinity).
+        let variable = |w: &mut JsonWriter, name: &str, (min, max): (f64, f64), terms: Vec<&str>| {
+            w.begin_object();
+            w.field("name", name);
+            w.field("min", &min);
+            w.field("max", &max);
+            w.field("terms", &terms);
+            w.end_object();
+        };
+        let mut w = JsonWriter::compact();
+        w.begin_object();
+        w.field("name", e.name());
+        w.key("inputs");
+        w.begin_array();
+        for i in 0..e.input_count() {
+            variable(&mut w, e.input_name(i), e.input_range(i), e.input_term_names(i));
+        }
+        w.end_array();
+        w.key("outputs");
+        w.begin_array();
+        for o in 0..e.output_count() {
+            variable(
+                &mut w,
+                e.output_name(o),
+                e.output_range(o),
+                e.output_term_names(o),
+            );
+        }
+        w.end_array();
+        w.field("rules", &e.rule_texts());
+        w.end_object();
+        w.finish()
     }
 
     /// Sets one input (NaN allowed; clamped under `lock-range`).
@@ -222,14 +246,6 @@ impl RawEngine {
         let elapsed_ms = now_ms() - start;
         std::hint::black_box(checksum);
         Ok(elapsed_ms * 1e6 / (rows as f64 * runs as f64))
-    }
-}
-
-fn finite_or_null(x: f64) -> serde_json::Value {
-    if x.is_finite() {
-        serde_json::json!(x)
-    } else {
-        serde_json::Value::Null
     }
 }
 

@@ -2,6 +2,7 @@
 //! next interval ([`RawPolicy`]), or train one in slices from a Web Worker with a progress bar
 //! ([`RawTrainer`]); the same seed gives the same policy as `stride train`.
 
+use stride_core::io::json_writer::JsonWriter;
 use stride_core::motion::database::MotionDb;
 use stride_core::policy::evaluation::{EvalConfig, EvalReport};
 use stride_core::policy::hyperparameters::{Algorithm, Hyperparameters};
@@ -63,12 +64,7 @@ impl RawPolicy {
             ..EvalConfig::default()
         };
         let report = EvalReport::run(&self.db, &self.lookup, config).map_err(js_error)?;
-        let fields: Vec<String> = report
-            .rows()
-            .iter()
-            .map(|(name, m)| format!("\"{name}\":{}", serde_json::to_string(m).unwrap_or_default()))
-            .collect();
-        Ok(format!("{{{}}}", fields.join(",")))
+        Ok(JsonWriter::to_string(&report))
     }
 
     pub fn intervals(&self) -> usize {

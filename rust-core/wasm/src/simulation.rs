@@ -244,9 +244,7 @@ impl RawSimulation {
 
     /// `{time_s, distance_m, transitions, foot_skate_mm_per_frame, …}` of agent `i` as JSON.
     pub fn metrics(&self, agent: usize) -> String {
-        self.world
-            .report(agent)
-            .map_or_else(|| "null".to_string(), |r| r.to_string())
+        self.world.report(agent).unwrap_or_else(|| "null".to_string())
     }
 
     /// The pose of agent `i`: each joint's local rotation `[x, y, z, w]` (joint 0: the hips

@@ -5,6 +5,8 @@
 
 use serde_json::Value;
 
+use crate::io::json_reader::shown;
+
 /// Parses `text` as the versioned document `format` v`version` and returns its JSON value for
 /// the document's reader. Refused, in this order: a text over `max_bytes` (before parsing),
 /// one that is not a JSON object, invalid or truncated JSON, and a wrong `format` or `version`.
@@ -38,7 +40,7 @@ pub fn open_document(
 pub fn check_format_and_version(document: &Value, format: &str, version: u32) -> crate::Result<()> {
     match document.get("format") {
         Some(Value::String(f)) if f == format => {}
-        Some(other) => crate::bail!("format is {other}, expected \"{format}\""),
+        Some(other) => crate::bail!("format is {}, expected \"{format}\"", shown(other)),
         None => crate::bail!("no \"format\" field: not a {format} document"),
     }
     let stated = document.get("version");
@@ -46,7 +48,7 @@ pub fn check_format_and_version(document: &Value, format: &str, version: u32) ->
         Some(v) if v == u64::from(version) => Ok(()),
         _ => crate::bail!(
             "version is {}, this program reads version {version}",
-            stated.map_or("missing".to_string(), Value::to_string)
+            stated.map_or("missing".to_string(), shown)
         ),
     }
 }
@@ -93,6 +95,18 @@ mod tests {
         assert_eq!(
             refused(r#"{"format": "stride-policy", "version": 2}"#),
             "version is 2, this program reads version 1"
+        );
+        assert_eq!(
+            refused(r#"{"format": ["stride-policy"], "version": 1}"#),
+            "format is an array, expected \"stride-policy\""
+        );
+        assert_eq!(
+            refused(r#"{"format": "stride-policy", "version": 1.5}"#),
+            "version is 1.5, this program reads version 1"
+        );
+        assert_eq!(
+            refused(r#"{"format": "stride-policy", "version": -3}"#),
+            "version is -3, this program reads version 1"
         );
         assert_eq!(
             refused(r#"{"format": "stride-policy"}"#),

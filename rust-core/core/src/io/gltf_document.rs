@@ -504,7 +504,10 @@ fn indices(object: &Map<String, Value>, key: &str, len: usize) -> crate::Result<
         .iter()
         .map(|v| match v.as_u64() {
             Some(i) if (i as usize) < len && i <= usize::MAX as u64 => Ok(i as usize),
-            _ => crate::bail!("{key}: {v} is not an index below {len}"),
+            _ => crate::bail!(
+                "{key}: {} is not an index below {len}",
+                crate::io::json_reader::shown(v)
+            ),
         })
         .collect()
 }

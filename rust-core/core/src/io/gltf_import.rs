@@ -413,7 +413,7 @@ fn sample_track(track: &Track, t: f32) -> Vec4 {
             if rotation {
                 let a = Quat::from_vec4(value(k0)).normalize();
                 let b = Quat::from_vec4(value(k1)).normalize();
-                Vec4::from(a.slerp(b, s))
+                Vec4::from(crate::motion::rotation::slerp(a, b, s))
             } else {
                 value(k0).lerp(value(k1), s)
             }

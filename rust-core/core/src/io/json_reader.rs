@@ -21,6 +21,7 @@ use glam::{Quat, Vec3};
 use serde_json::{Map, Value};
 
 use crate::io::json_path::JsonPath;
+use crate::io::json_writer::JsonWriter;
 use crate::Result;
 
 /// A type read from a JSON value.
@@ -57,6 +58,25 @@ pub fn kind(value: &Value) -> &'static str {
         Value::Array(_) => "an array",
         Value::Object(_) => "an object",
     }
+}
+
+/// A found value for a message: a scalar as its JSON text (`"other"`, `2`), a container by its
+/// kind (`an array`). Not `Value`'s `Display`, which would bring serde_json's whole printer
+/// into the page's module for a few messages.
+pub fn shown(value: &Value) -> String {
+    let mut w = JsonWriter::compact();
+    match value {
+        Value::String(s) => w.str(s),
+        Value::Bool(b) => w.bool(*b),
+        Value::Null => w.null(),
+        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) => w.u64(u),
+            (None, Some(i)) => w.i64(i),
+            _ => w.f64(n.as_f64().unwrap_or(f64::NAN)),
+        },
+        Value::Array(_) | Value::Object(_) => return kind(value).to_string(),
+    }
+    w.finish()
 }
 
 /// The error for a value of the wrong kind: `expected a number, found a string`.
@@ -172,9 +192,10 @@ impl FromJson for u64 {
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         match value.as_u64() {
             Some(n) => Ok(n),
-            None if value.is_number() => {
-                Err(at.error(format_args!("expected a non-negative integer, found {value}")))
-            }
+            None if value.is_number() => Err(at.error(format_args!(
+                "expected a non-negative integer, found {}",
+                shown(value)
+            ))),
             None => Err(expected(value, at, "a non-negative integer")),
         }
     }

@@ -9,3 +9,6 @@ pub mod gltf_document;
 pub mod gltf_import;
 pub mod json_path;
 pub mod json_reader;
+pub mod json_writer;
+#[cfg(test)]
+mod json_writer_tests;

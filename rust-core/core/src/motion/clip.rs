@@ -77,9 +77,7 @@ impl Clip {
     /// Local rotation of `joint` at time `t` (seconds), interpolated along the shortest arc.
     pub fn sample_rotation(&self, t: f64, joint: usize) -> Quat {
         let (a, b, s) = self.frame_at(t);
-        self.rotation(a, joint)
-            .slerp(self.rotation(b, joint), s)
-            .normalize()
+        crate::motion::rotation::slerp(self.rotation(a, joint), self.rotation(b, joint), s).normalize()
     }
 
     /// Local translation of `joint` at time `t` (seconds), linearly interpolated.
@@ -104,7 +102,7 @@ impl Clip {
         let r0 = self.rotation(0, 0);
         let r1 = self.rotation(last, 0);
         let yaw = crate::motion::heading::yaw_of(r1 * r0.inverse());
-        let c_rot = Quat::from_rotation_y(yaw);
+        let c_rot = crate::motion::rotation::yaw(yaw);
         let t0 = self.translation(0, 0);
         let t1 = self.translation(last, 0);
         let mut rotations = Vec::with_capacity((2 * last + 1) * j);

@@ -21,6 +21,7 @@ use super::skeleton::Skeleton;
 use super::source::{import, ImportedMotion, SourceKind, DEFAULT_FPS};
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{variant_index, FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 
 pub const MOTION_DB_FORMAT: &str = "stride-motion-db";
 pub const MOTION_DB_VERSION: u32 = 1;
@@ -622,9 +623,6 @@ impl MotionDb {
     }
 
     /// Parses and validates a `stride-motion-db` document (without clip samples).
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
     pub fn from_json(text: &str) -> crate::Result<MotionDb> {
         let value: serde_json::Value = serde_json::from_str(text)
             .map_err(|e| crate::Error::new(format!("motion database: invalid JSON: {e}")))?;
@@ -646,14 +644,9 @@ impl MotionDb {
         Ok(db)
     }
 
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-
-    #[inline]
+    /// The database document, pretty-printed (`docs/schemas/stride-motion-db.schema.json`).
     pub fn to_json(&self) -> String {
-        // Serializing plain data with string keys cannot fail.
-        serde_json::to_string_pretty(self).unwrap_or_default()
+        JsonWriter::to_string_pretty(self)
     }
 
     /// Checks every index and number a consumer relies on.
@@ -799,9 +792,6 @@ impl MotionDb {
     }
 
     /// Parses a database and attaches its source file in one go.
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
     pub fn load(json: &str, source_bytes: &[u8]) -> crate::Result<MotionDb> {
         let mut db = MotionDb::from_json(json)?;
         db.attach_source(source_bytes, None)?;
@@ -1294,5 +1284,86 @@ mod tests {
         let bad = Manifest::from_json(r#"{"clips": {"x": {"cuts": [0.5, 0.2]}}}"#).unwrap_err();
         assert!(bad.message().contains("increasing"));
         assert!(Manifest::from_json(r#"{"clipz": {}}"#).is_err());
+    }
+}
+
+impl ToJson for ContactPhase {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.str(match self {
+            ContactPhase::LeftStance => "left_stance",
+            ContactPhase::RightStance => "right_stance",
+            ContactPhase::DoubleSupport => "double_support",
+            ContactPhase::Flight => "flight",
+        });
+    }
+}
+
+impl ToJson for Neighbor {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("id", &self.id);
+        w.field("cost", &self.cost);
+        w.field("weight", &self.weight);
+        w.end_object();
+    }
+}
+
+impl ToJson for Interval {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("id", &self.id);
+        w.field("clip", &self.clip);
+        w.field("start", &self.start);
+        w.field("end", &self.end);
+        w.field("contact", &self.contact);
+        w.field("speed", &self.speed);
+        w.field("turn_rate", &self.turn_rate);
+        w.field("heading_change", &self.heading_change);
+        w.field("neighbors", &self.neighbors);
+        w.end_object();
+    }
+}
+
+impl ToJson for SourceInfo {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("file", &self.file);
+        w.field("kind", &self.kind);
+        w.field("fps", &self.fps);
+        w.end_object();
+    }
+}
+
+impl ToJson for ClipInfo {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("name", &self.name);
+        w.field("source_index", &self.source_index);
+        w.field("fps", &self.fps);
+        w.field("frames", &self.frames);
+        w.field("duration", &self.duration);
+        w.field("looping", &self.looping);
+        w.field("root_motion", &self.root_motion);
+        w.end_object();
+    }
+}
+
+/// The document: everything but the clip samples and analyses, which live in the source file.
+impl ToJson for MotionDb {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("format", &self.format);
+        w.field("version", &self.version);
+        w.field("source", &self.source);
+        w.field("manifest", &self.manifest);
+        w.field("skeleton", &self.skeleton);
+        w.field("clips", &self.clip_info);
+        w.field("k", &self.k);
+        w.field("samples", &self.samples);
+        w.field("transition_time", &self.transition_time);
+        w.field("root_weight", &self.root_weight);
+        w.field("joint_weights", &self.joint_weights);
+        w.field("intervals", &self.intervals);
+        w.end_object();
     }
 }

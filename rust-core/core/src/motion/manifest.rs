@@ -9,6 +9,7 @@ use serde_json::Value;
 
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 
 /// What is known about one clip. Every field is optional; what is given wins over what the
 /// file says (glTF `extras`) and over what is inferred.
@@ -97,9 +98,6 @@ impl Manifest {
         })
     }
 
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
     pub fn from_json(text: &str) -> crate::Result<Manifest> {
         let value = crate::io::json_reader::parse_value(text, "manifest")?;
         let m = Manifest::from_json_value(&value, &JsonPath::root("manifest"))?;
@@ -148,6 +146,37 @@ impl Manifest {
             }
         }
         Ok(())
+    }
+}
+
+impl ToJson for ClipManifest {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field_if_some("speed", &self.speed);
+        w.field_if_some("turn_rate", &self.turn_rate);
+        w.field_if_some("loop", &self.looping);
+        w.field_if_some("cuts", &self.cuts);
+        if self.skip {
+            w.field("skip", &self.skip);
+        }
+        w.end_object();
+    }
+}
+
+impl ToJson for Manifest {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("clips", &self.clips);
+        if self.only_listed {
+            w.field("only_listed", &self.only_listed);
+        }
+        if !self.joint_weights.is_empty() {
+            w.field("joint_weights", &self.joint_weights);
+        }
+        w.field_if_some("root_weight", &self.root_weight);
+        w.field_if_some("transition_time", &self.transition_time);
+        w.field_if_some("fps", &self.fps);
+        w.end_object();
     }
 }
 

@@ -12,6 +12,7 @@ pub mod knn;
 pub mod knn_bench;
 pub mod manifest;
 pub mod root_motion;
+pub mod rotation;
 pub mod similarity;
 pub mod skeleton;
 pub mod source;

@@ -5,7 +5,7 @@
 //! - from a given speed and turn rate (manifest or glTF `extras`): straight or circular
 //!   travel at a constant rate.
 
-use glam::{Quat, Vec3};
+use glam::Vec3;
 use serde::Serialize;
 
 use super::clip::Clip;
@@ -107,7 +107,7 @@ pub fn apply_speed(clip: &Clip, heading0: f32, speed: f64, turn_rate_deg: f64) -
     for f in 0..clip.frames {
         let t = f as f64 * dt;
         let yaw = (turn_rate_deg.to_radians() * t) as f32;
-        let turn = Quat::from_rotation_y(yaw);
+        let turn = crate::motion::rotation::yaw(yaw);
         let i = f * clip.joint_count;
         let local = clip.translations[i] - Vec3::new(p0.x, 0.0, p0.z);
         // The in-place sway (around the start point) turns with the character.
@@ -120,4 +120,14 @@ pub fn apply_speed(clip: &Clip, heading0: f32, speed: f64, turn_rate_deg: f64) -
         pos += Vec3::new(sin as f32, 0.0, cos as f32) * (speed * dt) as f32;
     }
     out
+}
+
+impl crate::io::json_writer::ToJson for RootMotionSource {
+    fn write_json(&self, w: &mut crate::io::json_writer::JsonWriter) {
+        w.str(match self {
+            RootMotionSource::Clip => "clip",
+            RootMotionSource::Feet => "feet",
+            RootMotionSource::Given => "given",
+        });
+    }
 }

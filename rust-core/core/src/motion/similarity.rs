@@ -140,7 +140,7 @@ impl StartFrame {
                 0.0,
                 interpolate(&zs, fps, t) as f32,
             ),
-            inverse_yaw: Quat::from_rotation_y(-heading as f32),
+            inverse_yaw: crate::motion::rotation::yaw(-heading as f32),
             heading,
         }
     }

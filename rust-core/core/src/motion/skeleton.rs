@@ -7,6 +7,7 @@ use serde_json::Value;
 
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 
 /// One joint: its name, its parent (an index into [`Skeleton::joints`], always smaller than
 /// the joint's own index) and its local bind transform relative to the parent.
@@ -135,5 +136,24 @@ impl Skeleton {
             }
         }
         Ok(())
+    }
+}
+
+impl ToJson for Joint {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("name", &self.name);
+        w.field("parent", &self.parent);
+        w.field("bind_translation", &self.bind_translation);
+        w.field("bind_rotation", &self.bind_rotation);
+        w.end_object();
+    }
+}
+
+impl ToJson for Skeleton {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("joints", &self.joints);
+        w.end_object();
     }
 }

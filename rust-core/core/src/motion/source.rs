@@ -86,3 +86,13 @@ pub fn import(
     }
     Ok(imported)
 }
+
+impl crate::io::json_writer::ToJson for SourceKind {
+    fn write_json(&self, w: &mut crate::io::json_writer::JsonWriter) {
+        w.str(match self {
+            SourceKind::Glb => "glb",
+            SourceKind::Gltf => "gltf",
+            SourceKind::Bvh => "bvh",
+        });
+    }
+}

@@ -14,6 +14,7 @@ use super::command::CommandSampler;
 use super::environment::TaskEnv;
 use super::lookup::PolicyLookup;
 use super::mdp::{check_db, mean_neighbor_cost, TaskState};
+use crate::io::json_writer::{JsonWriter, ToJson};
 use crate::motion::database::MotionDb;
 use crate::sim::rng::PolicyRng;
 
@@ -161,6 +162,29 @@ fn best_one_step(db: &MotionDb, interval: usize, state: TaskState) -> usize {
     (0..from.neighbors.len())
         .min_by(|&a, &b| error(a).total_cmp(&error(b)))
         .unwrap_or(0)
+}
+
+impl ToJson for Metrics {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("score", &self.score);
+        w.field("heading_error_deg", &self.heading_error_deg);
+        w.field("speed_error_mps", &self.speed_error_mps);
+        w.field("transition_cost", &self.transition_cost);
+        w.field("decisions", &self.decisions);
+        w.end_object();
+    }
+}
+
+impl ToJson for EvalReport {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("policy", &self.policy);
+        w.field("random", &self.random);
+        w.field("greedy_similarity", &self.greedy_similarity);
+        w.field("greedy_task", &self.greedy_task);
+        w.end_object();
+    }
 }
 
 #[cfg(test)]

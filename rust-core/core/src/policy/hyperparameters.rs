@@ -6,6 +6,7 @@ use serde_json::Value;
 
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{variant_index, FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 
 use super::mdp::TaskScales;
 use crate::error::check_within;
@@ -185,5 +186,38 @@ impl Hyperparameters {
             );
         }
         Ok(())
+    }
+}
+
+impl ToJson for Algorithm {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.str(match self {
+            Algorithm::Sarsa => "sarsa",
+            Algorithm::Q => "q",
+        });
+    }
+}
+
+impl ToJson for Hyperparameters {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("algorithm", &self.algorithm);
+        w.field("seed", &self.seed);
+        w.field("episodes", &self.episodes);
+        w.field("steps_per_episode", &self.steps_per_episode);
+        w.field("hold_min", &self.hold_min);
+        w.field("hold_max", &self.hold_max);
+        w.field("alpha", &self.alpha);
+        w.field("gamma", &self.gamma);
+        w.field("epsilon_start", &self.epsilon_start);
+        w.field("epsilon_end", &self.epsilon_end);
+        w.field("beta", &self.beta);
+        w.field("delta", &self.delta);
+        w.field("speed_scale_mps", &self.speed_scale_mps);
+        w.field("heading_scale_deg", &self.heading_scale_deg);
+        w.field("state_cell_mps", &self.state_cell_mps);
+        w.field("state_cell_deg", &self.state_cell_deg);
+        w.field("model_prior", &self.model_prior);
+        w.end_object();
     }
 }

@@ -93,9 +93,6 @@ impl PolicyLookup {
     }
 
     /// Parses, validates and indexes a policy document in one go.
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
     pub fn from_json(text: &str, db: &MotionDb) -> crate::Result<Self> {
         Self::new(&PolicyFile::from_json(text, db)?, db)
     }

@@ -11,6 +11,7 @@ use super::hyperparameters::Hyperparameters;
 use super::mdp::check_db;
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 use crate::motion::database::MotionDb;
 
 pub const POLICY_FORMAT: &str = "stride-policy";
@@ -119,9 +120,6 @@ impl FromJson for PolicyFile {
 
 impl PolicyFile {
     /// Parses and validates a policy document against the database it is to drive.
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
     pub fn from_json(text: &str, db: &MotionDb) -> crate::Result<Self> {
         let policy = Self::parse(text).map_err(|e| e.context("policy"))?;
         policy.validate_against(db).map_err(|e| e.context("policy"))?;
@@ -130,9 +128,6 @@ impl PolicyFile {
 
     /// Parses a policy document and checks it on its own (format, version, shapes, numbers),
     /// without a database.
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
     pub fn parse(text: &str) -> crate::Result<Self> {
         let value = crate::io::document_header::open_document(
             text,
@@ -228,15 +223,53 @@ impl PolicyFile {
         Ok(())
     }
 
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-
-    #[inline]
+    /// The policy document, compact, with a final newline.
     pub fn to_json(&self) -> String {
-        let mut text = serde_json::to_string(self).unwrap_or_default();
+        let mut text = JsonWriter::to_string(self);
         text.push('\n');
         text
+    }
+}
+
+impl ToJson for DatabaseRef {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("fingerprint", &self.fingerprint);
+        w.field("intervals", &self.intervals);
+        w.field("k", &self.k);
+        w.end_object();
+    }
+}
+
+impl ToJson for TrainingSummary {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("steps", &self.steps);
+        w.field("sampled_states", &self.sampled_states);
+        w.end_object();
+    }
+}
+
+impl ToJson for PolicyTable {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("interval", &self.interval);
+        w.field("states", &self.states);
+        w.field("q", &self.q);
+        w.end_object();
+    }
+}
+
+impl ToJson for PolicyFile {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("format", &self.format);
+        w.field("version", &self.version);
+        w.field("database", &self.database);
+        w.field("hyperparameters", &self.hyperparameters);
+        w.field("training", &self.training);
+        w.field("tables", &self.tables);
+        w.end_object();
     }
 }
 

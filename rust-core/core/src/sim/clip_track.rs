@@ -5,6 +5,7 @@
 use glam::{Quat, Vec3};
 
 use crate::motion::database::MotionDb;
+use crate::motion::rotation::{acos_approx, yaw};
 
 /// Root motion over one simulation step, in the heading frame at the step's start.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -65,7 +66,7 @@ impl ClipTrack {
         let mut hips_rotation = Vec::with_capacity(c.frames);
         for f in 0..c.frames {
             let (g, h) = (analysis.ground[f], analysis.heading[f]);
-            let to_local = Quat::from_rotation_y(-h as f32);
+            let to_local = yaw(-h as f32);
             let hips = c.translation(f, 0);
             let rel = Vec3::new(hips.x - g[0] as f32, hips.y, hips.z - g[1] as f32);
             hips_offset.push(to_local * rel);
@@ -204,23 +205,6 @@ pub fn slerp(a: Quat, b: Quat, s: f32) -> Quat {
     } else {
         a
     }
-}
-
-/// `acos(x)` for `x` in [0, 1] (DirectXMath's `XMScalarAcos` 7th-degree minimax polynomial,
-/// as glam uses; absolute error below 1e-6 rad).
-fn acos_approx(x: f32) -> f32 {
-    let x = x.clamp(0.0, 1.0);
-    let root = (1.0 - x).sqrt();
-    #[allow(clippy::approx_constant)]
-    let p = ((((((-0.001_262_491_1 * x + 0.006_670_09) * x - 0.017_088_126) * x + 0.030_891_88) * x
-        - 0.050_174_303)
-        * x
-        + 0.088_978_99)
-        * x
-        - 0.214_598_8)
-        * x
-        + 1.570_796_3;
-    p * root
 }
 
 /// `sin(x)` for `x` in [0, pi/2]: the Taylor series to x^11 (truncation error below 6e-8 there,

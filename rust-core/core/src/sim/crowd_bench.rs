@@ -20,6 +20,7 @@ use super::scene::{AgentSpec, AgentStart, Obstacle, Scene, MAX_AGENTS, MAX_OBSTA
 use super::scene_gen::{paper_obstacle, MIN_GAP};
 use super::world::{SimSettings, World};
 use crate::geometry::Shape;
+use crate::io::json_writer::JsonWriter;
 use crate::planner::fuzzy_planner::FuzzyPlanner;
 
 /// Ground each agent gets on average, m² (a 3 m x 3 m square: a busy but walkable crowd).
@@ -87,23 +88,26 @@ pub struct CrowdBenchReport {
 }
 
 impl CrowdBenchReport {
-    pub fn to_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "agents": self.agents,
-            "obstacles": self.obstacles,
-            "steps": self.steps,
-            "measure_feet": self.measure_feet,
-            "side_m": self.side_m,
-            "wall_s": self.wall_s,
-            "ns_per_agent_step": self.ns_per_agent_step,
-            "walking_agent_steps": self.walking_agent_steps,
-            "ns_per_walking_agent_step": self.ns_per_walking_agent_step,
-            "decisions": self.decisions,
-            "goals_reached": self.goals_reached,
-            "stuck": self.stuck,
-            "collisions": self.collisions,
-            "state_hash": format!("{:016x}", self.state_hash),
-        })
+    pub fn to_json(&self) -> String {
+        let mut w = JsonWriter::compact();
+        w.begin_object();
+        w.field("agents", &self.agents);
+        w.field("obstacles", &self.obstacles);
+        w.field("steps", &self.steps);
+        w.field("measure_feet", &self.measure_feet);
+        w.field("side_m", &self.side_m);
+        w.field("wall_s", &self.wall_s);
+        w.field("ns_per_agent_step", &self.ns_per_agent_step);
+        w.field("walking_agent_steps", &self.walking_agent_steps);
+        w.field("ns_per_walking_agent_step", &self.ns_per_walking_agent_step);
+        w.field("decisions", &self.decisions);
+        w.field("goals_reached", &self.goals_reached);
+        w.field("stuck", &self.stuck);
+        w.field("collisions", &self.collisions);
+        // Hex text: a u64 does not survive JavaScript's numbers.
+        w.field("state_hash", &format!("{:016x}", self.state_hash));
+        w.end_object();
+        w.finish()
     }
 }
 

@@ -6,6 +6,7 @@ use serde_json::Value;
 
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{elements, variant_index, FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 
 pub const SCENE_VERSION: u32 = 1;
 /// Most obstacles a scene may hold (the page and the CLI stay responsive below this).
@@ -83,9 +84,6 @@ pub struct Scene {
 
 impl Scene {
     /// Parses and validates a scene, naming the offending field on error.
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
     pub fn from_json(text: &str) -> crate::Result<Scene> {
         let value = crate::io::json_reader::parse_value(text, "scene")?;
         let scene = Scene::from_json_value(&value, &JsonPath::root("scene"))?;
@@ -94,12 +92,12 @@ impl Scene {
     }
 
     pub fn to_json(&self) -> String {
-        serde_json::to_string(self).unwrap_or_default()
+        JsonWriter::to_string(self)
     }
 
     /// Pretty-printed JSON (the preset scene files).
     pub fn to_json_pretty(&self) -> String {
-        serde_json::to_string_pretty(self).unwrap_or_default()
+        JsonWriter::to_string_pretty(self)
     }
 
     pub fn validate(&self) -> crate::Result<()> {
@@ -327,6 +325,81 @@ impl FromJson for PlannerSettings {
             sensing_range: o.field_or_default("sensing_range")?,
             engine_fll: o.field_or_default("engine_fll")?,
         })
+    }
+}
+
+impl ToJson for AgentStart {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("position", &self.position);
+        w.field("heading_deg", &self.heading_deg);
+        w.end_object();
+    }
+}
+
+/// Tagged by `shape`, the tag first (as serde's internally tagged enums).
+impl ToJson for Obstacle {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        match self {
+            Obstacle::Box {
+                center,
+                size,
+                rotation_deg,
+            } => {
+                w.field("shape", "box");
+                w.field("center", center);
+                w.field("size", size);
+                w.field("rotation_deg", rotation_deg);
+            }
+            Obstacle::Cylinder { center, radius } => {
+                w.field("shape", "cylinder");
+                w.field("center", center);
+                w.field("radius", radius);
+            }
+            Obstacle::Polygon { points } => {
+                w.field("shape", "polygon");
+                w.field("points", points);
+            }
+        }
+        w.end_object();
+    }
+}
+
+impl ToJson for AgentSpec {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("position", &self.position);
+        w.field("heading_deg", &self.heading_deg);
+        w.field("goal", &self.goal);
+        w.end_object();
+    }
+}
+
+impl ToJson for PlannerSettings {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field_if_some("agent_radius", &self.agent_radius);
+        w.field_if_some("sector_half_angle_deg", &self.sector_half_angle_deg);
+        w.field_if_some("sensing_range", &self.sensing_range);
+        w.field_if_some("engine_fll", &self.engine_fll);
+        w.end_object();
+    }
+}
+
+impl ToJson for Scene {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("version", &self.version);
+        w.field("seed", &self.seed);
+        w.field("agent", &self.agent);
+        w.field("goal", &self.goal);
+        w.field("obstacles", &self.obstacles);
+        if !self.agents.is_empty() {
+            w.field("agents", &self.agents);
+        }
+        w.field_if_some("planner", &self.planner);
+        w.end_object();
     }
 }
 

@@ -6,6 +6,7 @@ use serde_json::Value;
 
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 
 use crate::error::check_within;
 
@@ -145,6 +146,28 @@ impl PureRlConfig {
             );
         }
         Ok(())
+    }
+}
+
+impl ToJson for PureRlConfig {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("episodes", &self.episodes);
+        w.field("layouts", &self.layouts);
+        w.field("max_steps", &self.max_steps);
+        w.field("alpha", &self.alpha);
+        w.field("gamma", &self.gamma);
+        w.field("epsilon_start", &self.epsilon_start);
+        w.field("epsilon_end", &self.epsilon_end);
+        w.field("beta", &self.beta);
+        w.field("progress_reward", &self.progress_reward);
+        w.field("collision_penalty", &self.collision_penalty);
+        w.field("reach_bonus", &self.reach_bonus);
+        w.field("goal_radius", &self.goal_radius);
+        w.field("agent_radius", &self.agent_radius);
+        w.field("sensing_range", &self.sensing_range);
+        w.field("max_table_entries", &self.max_table_entries);
+        w.end_object();
     }
 }
 

@@ -12,6 +12,7 @@ use serde_json::Value;
 
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 
 use crate::geometry::{wrap_deg, Perception, Shape};
 
@@ -224,6 +225,16 @@ pub fn orientation_bin(shape: &Shape, heading_deg: f64) -> u64 {
     let width = 180.0 / ORIENTATION_BINS as f64;
     let a = (relative + width / 2.0).rem_euclid(180.0);
     ((a / width) as u64) % ORIENTATION_BINS
+}
+
+impl ToJson for StateEncoder {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("slots", &self.slots);
+        w.field("sensing_range", &self.sensing_range);
+        w.field("intervals", &self.intervals);
+        w.end_object();
+    }
 }
 
 #[cfg(test)]

@@ -15,6 +15,7 @@ use serde_json::Value;
 
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 
 use super::config::{PureRlConfig, MAX_TABLE_ENTRIES};
 use super::encoding::StateEncoder;
@@ -292,12 +293,15 @@ impl PureRlPlanner {
         self.fallbacks.store(0, Ordering::Relaxed);
     }
 
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
+    /// The planner document, compact, with a final newline.
     pub fn to_json(&self) -> String {
-        let file = PlannerFile {
+        let mut text = JsonWriter::to_string(&self.document());
+        text.push('\n');
+        text
+    }
+
+    fn document(&self) -> PlannerFile {
+        PlannerFile {
             format: PURE_RL_FORMAT.to_string(),
             version: PURE_RL_VERSION,
             database: self.database.clone(),
@@ -306,26 +310,16 @@ impl PureRlPlanner {
             encoding: self.encoder,
             training: self.training,
             table: self.table.entries(),
-        };
-        let mut text = serde_json::to_string(&file).unwrap_or_default();
-        text.push('\n');
-        text
+        }
     }
 
     /// Reads a planner document and checks it against the database it is to drive; anything
     /// malformed, truncated, oversized or made for another database is refused with a message
     /// saying what is wrong.
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
     pub fn from_json(text: &str, db: &MotionDb) -> crate::Result<Self> {
         Self::parse(text, db).map_err(|e| e.context("pure-RL planner"))
     }
 
-    // Inline so that serde's generic code is compiled in the calling crate (for the page: the
-
-    // binding, at opt-level "z"), not in this one at 2 (docs/benchmarks.md, WebAssembly size).
-    #[inline]
     fn parse(text: &str, db: &MotionDb) -> crate::Result<Self> {
         let value = crate::io::document_header::open_document(
             text,
@@ -449,6 +443,31 @@ pub fn fallback_neighbor(
     best.0
 }
 
+impl ToJson for TrainingRecord {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("seed", &self.seed);
+        w.field("episodes", &self.episodes);
+        w.field("steps", &self.steps);
+        w.end_object();
+    }
+}
+
+impl ToJson for PlannerFile {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("format", &self.format);
+        w.field("version", &self.version);
+        w.field("database", &self.database);
+        w.field("density", &self.density);
+        w.field("config", &self.config);
+        w.field("encoding", &self.encoding);
+        w.field("training", &self.training);
+        w.field("table", &self.table);
+        w.end_object();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -477,6 +496,14 @@ mod tests {
             Ok(_) => panic!("accepted: {}", &text[..text.len().min(200)]),
             Err(e) => e.message().to_string(),
         }
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn the_written_document_is_serdes_byte_for_byte() {
+        let (_, planner) = trained();
+        let serde_text = serde_json::to_string(&planner.document()).unwrap() + "\n";
+        assert_eq!(planner.to_json(), serde_text);
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]

@@ -9,6 +9,7 @@ use serde_json::Value;
 
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
+use crate::io::json_writer::{JsonWriter, ToJson};
 
 /// One row as written to the planner file.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -110,6 +111,15 @@ pub fn argmax(q: &[f32]) -> usize {
         }
     }
     best
+}
+
+impl ToJson for TableEntry {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.begin_object();
+        w.field("key", &self.key);
+        w.field("q", &self.q);
+        w.end_object();
+    }
 }
 
 #[cfg(test)]
