@@ -11,8 +11,6 @@ use crate::io::json_reader::shown;
 /// the document's reader. Refused, in this order: a text over `max_bytes` (before parsing),
 /// one that is not a JSON object, invalid or truncated JSON, and a wrong `format` or `version`.
 /// `what` names the document in the object message (`policy`, `planner`).
-// Inline: see `crate::io::json_reader`.
-#[inline]
 pub fn open_document(
     text: &str,
     what: &str,
@@ -36,7 +34,6 @@ pub fn open_document(
 }
 
 /// Checks that the document's `format` is `format` and its `version` is `version`.
-#[inline]
 pub fn check_format_and_version(document: &Value, format: &str, version: u32) -> crate::Result<()> {
     match document.get("format") {
         Some(Value::String(f)) if f == format => {}

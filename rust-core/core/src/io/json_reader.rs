@@ -8,10 +8,6 @@
 //! shared set of helpers, and their messages name the field's full path
 //! (`scene.obstacles[3].center: expected an array of 2 numbers, found a string`).
 //!
-//! The readers are `#[inline]` for the same size reason: then they are compiled in the crate
-//! that calls the document's `from_json` (for the page, the binding, at opt-level "z") rather
-//! than in this one, which is at opt-level 2 for the fuzzy engine's loops.
-//!
 //! Messages keep serde's wording where tests and users rely on it: ``missing field `k` ``,
 //! ``unknown field `x`, expected one of ...``, ``unknown variant `cone`, expected one of ...``.
 
@@ -31,7 +27,6 @@ pub trait FromJson: Sized {
 }
 
 /// Parses `text` as JSON; `what` names the document in the message (`motion database`).
-#[inline]
 pub fn parse_value(text: &str, what: &str) -> Result<Value> {
     serde_json::from_str(text).map_err(|e| {
         let hint = if e.is_eof() {
@@ -48,7 +43,6 @@ pub fn parse_value(text: &str, what: &str) -> Result<Value> {
 }
 
 /// What a JSON value is, for messages (`found a string`).
-#[inline]
 pub fn kind(value: &Value) -> &'static str {
     match value {
         Value::Null => "null",
@@ -80,7 +74,6 @@ pub fn shown(value: &Value) -> String {
 }
 
 /// The error for a value of the wrong kind: `expected a number, found a string`.
-#[inline]
 pub fn expected(value: &Value, at: &JsonPath, what: &str) -> crate::Error {
     at.error(format_args!("expected {what}, found {}", kind(value)))
 }
@@ -94,7 +87,6 @@ pub struct JsonObject<'a> {
 
 impl<'a> JsonObject<'a> {
     /// `value` as an object whose members may be any (unknown ones are ignored).
-    #[inline]
     pub fn new(value: &'a Value, at: &'a JsonPath<'a>) -> Result<Self> {
         match value {
             Value::Object(map) => Ok(JsonObject { map, at }),
@@ -103,7 +95,6 @@ impl<'a> JsonObject<'a> {
     }
 
     /// `value` as an object with no members but `known` (serde's `deny_unknown_fields`).
-    #[inline]
     pub fn strict(value: &'a Value, at: &'a JsonPath<'a>, known: &[&str]) -> Result<Self> {
         let object = JsonObject::new(value, at)?;
         if let Some(key) = object.map.keys().find(|k| !known.contains(&k.as_str())) {
@@ -123,13 +114,11 @@ impl<'a> JsonObject<'a> {
     }
 
     /// The raw member `key`, if present.
-    #[inline]
     pub fn get(&self, key: &str) -> Option<&'a Value> {
         self.map.get(key)
     }
 
     /// The member `key`, which must be present.
-    #[inline]
     pub fn field<T: FromJson>(&self, key: &str) -> Result<T> {
         match self.map.get(key) {
             Some(value) => T::from_json(value, &self.at.key(key)),
@@ -138,7 +127,6 @@ impl<'a> JsonObject<'a> {
     }
 
     /// The member `key`, or `T::default()` when absent (serde's `#[serde(default)]`).
-    #[inline]
     pub fn field_or_default<T: FromJson + Default>(&self, key: &str) -> Result<T> {
         match self.map.get(key) {
             Some(value) => T::from_json(value, &self.at.key(key)),
@@ -147,7 +135,6 @@ impl<'a> JsonObject<'a> {
     }
 
     /// The member `key`, or `default` when absent.
-    #[inline]
     pub fn field_or<T: FromJson>(&self, key: &str, default: T) -> Result<T> {
         match self.map.get(key) {
             Some(value) => T::from_json(value, &self.at.key(key)),
@@ -157,7 +144,6 @@ impl<'a> JsonObject<'a> {
 }
 
 /// The variant of a unit enum written as one of `names` (snake_case); returns its index.
-#[inline]
 pub fn variant_index(value: &Value, at: &JsonPath, names: &[&str]) -> Result<usize> {
     let Value::String(text) = value else {
         return Err(expected(value, at, "a string"));
@@ -173,7 +159,6 @@ pub fn variant_index(value: &Value, at: &JsonPath, names: &[&str]) -> Result<usi
 }
 
 impl FromJson for f64 {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         value.as_f64().ok_or_else(|| expected(value, at, "a number"))
     }
@@ -181,14 +166,12 @@ impl FromJson for f64 {
 
 impl FromJson for f32 {
     // As serde reads an `f32`: the number as `f64`, then rounded to `f32`.
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         Ok(f64::from_json(value, at)? as f32)
     }
 }
 
 impl FromJson for u64 {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         match value.as_u64() {
             Some(n) => Ok(n),
@@ -202,7 +185,6 @@ impl FromJson for u64 {
 }
 
 impl FromJson for u32 {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         let n = u64::from_json(value, at)?;
         u32::try_from(n).map_err(|_| at.error(format_args!("{n} is larger than {}", u32::MAX)))
@@ -210,7 +192,6 @@ impl FromJson for u32 {
 }
 
 impl FromJson for usize {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         let n = u64::from_json(value, at)?;
         usize::try_from(n).map_err(|_| at.error(format_args!("{n} is larger than {}", usize::MAX)))
@@ -218,7 +199,6 @@ impl FromJson for usize {
 }
 
 impl FromJson for bool {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         value
             .as_bool()
@@ -227,7 +207,6 @@ impl FromJson for bool {
 }
 
 impl FromJson for String {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         match value {
             Value::String(s) => Ok(s.clone()),
@@ -237,7 +216,6 @@ impl FromJson for String {
 }
 
 impl FromJson for Value {
-    #[inline]
     fn from_json(value: &Value, _at: &JsonPath) -> Result<Self> {
         Ok(value.clone())
     }
@@ -245,7 +223,6 @@ impl FromJson for Value {
 
 /// `null` reads as `None` (as serde reads an `Option`).
 impl<T: FromJson> FromJson for Option<T> {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         match value {
             Value::Null => Ok(None),
@@ -255,7 +232,6 @@ impl<T: FromJson> FromJson for Option<T> {
 }
 
 /// The elements of `value`, which must be an array.
-#[inline]
 pub fn elements<'a>(value: &'a Value, at: &JsonPath) -> Result<&'a [Value]> {
     match value {
         Value::Array(items) => Ok(items),
@@ -264,7 +240,6 @@ pub fn elements<'a>(value: &'a Value, at: &JsonPath) -> Result<&'a [Value]> {
 }
 
 impl<T: FromJson> FromJson for Vec<T> {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         let items = elements(value, at)?;
         let mut out = Vec::with_capacity(items.len());
@@ -276,7 +251,6 @@ impl<T: FromJson> FromJson for Vec<T> {
 }
 
 /// A fixed-size array of numbers, e.g. a point `[x, y]`.
-#[inline]
 fn numbers<const N: usize>(value: &Value, at: &JsonPath) -> Result<[f64; N]> {
     let items = elements(value, at)?;
     if items.len() != N {
@@ -293,7 +267,6 @@ fn numbers<const N: usize>(value: &Value, at: &JsonPath) -> Result<[f64; N]> {
 }
 
 impl<const N: usize> FromJson for [f64; N] {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         numbers(value, at)
     }
@@ -301,7 +274,6 @@ impl<const N: usize> FromJson for [f64; N] {
 
 impl FromJson for Vec3 {
     // glam writes a `Vec3` as `[x, y, z]`.
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         let [x, y, z] = numbers::<3>(value, at)?;
         Ok(Vec3::new(x as f32, y as f32, z as f32))
@@ -310,7 +282,6 @@ impl FromJson for Vec3 {
 
 impl FromJson for Quat {
     // glam writes a `Quat` as `[x, y, z, w]`; read back as it was written (not normalised).
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         let [x, y, z, w] = numbers::<4>(value, at)?;
         Ok(Quat::from_xyzw(x as f32, y as f32, z as f32, w as f32))
@@ -318,7 +289,6 @@ impl FromJson for Quat {
 }
 
 impl<T: FromJson> FromJson for BTreeMap<String, T> {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> Result<Self> {
         let Value::Object(map) = value else {
             return Err(expected(value, at, "an object"));

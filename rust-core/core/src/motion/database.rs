@@ -139,7 +139,6 @@ pub struct MotionDb {
 }
 
 impl FromJson for ContactPhase {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let all = [
             ContactPhase::LeftStance,
@@ -156,7 +155,6 @@ impl FromJson for ContactPhase {
 }
 
 impl FromJson for Neighbor {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::new(value, at)?;
         Ok(Neighbor {
@@ -168,7 +166,6 @@ impl FromJson for Neighbor {
 }
 
 impl FromJson for Interval {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::new(value, at)?;
         Ok(Interval {
@@ -186,7 +183,6 @@ impl FromJson for Interval {
 }
 
 impl FromJson for SourceInfo {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::new(value, at)?;
         Ok(SourceInfo {
@@ -198,7 +194,6 @@ impl FromJson for SourceInfo {
 }
 
 impl FromJson for ClipInfo {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::new(value, at)?;
         Ok(ClipInfo {
@@ -216,7 +211,6 @@ impl FromJson for ClipInfo {
 impl FromJson for MotionDb {
     /// The document's members; unknown ones are ignored, and the clips' samples and analyses
     /// are not part of it (`MotionDb::attach_source` adds them).
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::new(value, at)?;
         Ok(MotionDb {

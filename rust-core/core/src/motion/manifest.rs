@@ -52,7 +52,6 @@ pub struct Manifest {
 }
 
 impl FromJson for ClipManifest {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(value, at, &["speed", "turn_rate", "loop", "cuts", "skip"])?;
         Ok(ClipManifest {
@@ -66,15 +65,12 @@ impl FromJson for ClipManifest {
 }
 
 impl FromJson for Manifest {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         Manifest::from_json_value(value, at)
     }
 }
 
 impl Manifest {
-    // Inline: see `crate::io::json_reader`.
-    #[inline]
     fn from_json_value(value: &Value, at: &JsonPath) -> crate::Result<Manifest> {
         let o = JsonObject::strict(
             value,

@@ -26,7 +26,6 @@ pub enum RootMotionSource {
 }
 
 impl crate::io::json_reader::FromJson for RootMotionSource {
-    #[inline]
     fn from_json(value: &serde_json::Value, at: &crate::io::json_path::JsonPath) -> crate::Result<Self> {
         let all = [
             RootMotionSource::Clip,

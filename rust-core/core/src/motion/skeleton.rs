@@ -26,7 +26,6 @@ pub struct Skeleton {
 }
 
 impl FromJson for Joint {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::new(value, at)?;
         Ok(Joint {
@@ -39,7 +38,6 @@ impl FromJson for Joint {
 }
 
 impl FromJson for Skeleton {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         Ok(Skeleton {
             joints: JsonObject::new(value, at)?.field("joints")?,

@@ -18,7 +18,6 @@ pub enum SourceKind {
 }
 
 impl crate::io::json_reader::FromJson for SourceKind {
-    #[inline]
     fn from_json(value: &serde_json::Value, at: &crate::io::json_path::JsonPath) -> crate::Result<Self> {
         let all = [SourceKind::Glb, SourceKind::Gltf, SourceKind::Bvh];
         Ok(all[crate::io::json_reader::variant_index(value, at, &["glb", "gltf", "bvh"])?])

@@ -70,14 +70,12 @@ pub struct Hyperparameters {
 }
 
 impl FromJson for Algorithm {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         Ok([Algorithm::Sarsa, Algorithm::Q][variant_index(value, at, &["sarsa", "q"])?])
     }
 }
 
 impl FromJson for Hyperparameters {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(
             value,

@@ -58,7 +58,6 @@ pub struct PolicyFile {
 }
 
 impl FromJson for DatabaseRef {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(value, at, &["fingerprint", "intervals", "k"])?;
         Ok(DatabaseRef {
@@ -70,7 +69,6 @@ impl FromJson for DatabaseRef {
 }
 
 impl FromJson for TrainingSummary {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(value, at, &["steps", "sampled_states"])?;
         Ok(TrainingSummary {
@@ -81,7 +79,6 @@ impl FromJson for TrainingSummary {
 }
 
 impl FromJson for PolicyTable {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(value, at, &["interval", "states", "q"])?;
         Ok(PolicyTable {
@@ -93,7 +90,6 @@ impl FromJson for PolicyTable {
 }
 
 impl FromJson for PolicyFile {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(
             value,

@@ -209,7 +209,6 @@ fn check_optional_positive(v: Option<f64>, place: &str) -> crate::Result<()> {
 /// A list member of the scene (absent or `null` for none), read element by element so that an
 /// error names the element (`scene.obstacles[3]: unknown variant `cone``), after checking its
 /// length so that an oversized scene is refused before it is read.
-#[inline]
 fn list<T: FromJson>(scene: &JsonObject, key: &str, max: usize) -> crate::Result<Vec<T>> {
     match scene.get(key) {
         None | Some(Value::Null) => Ok(Vec::new()),
@@ -225,8 +224,6 @@ fn list<T: FromJson>(scene: &JsonObject, key: &str, max: usize) -> crate::Result
 }
 
 impl Scene {
-    // Inline: see `crate::io::json_reader`.
-    #[inline]
     fn from_json_value(value: &Value, at: &JsonPath) -> crate::Result<Scene> {
         let o = JsonObject::strict(
             value,
@@ -254,7 +251,6 @@ impl Scene {
 }
 
 impl FromJson for AgentStart {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(value, at, &["position", "heading_deg"])?;
         Ok(AgentStart {
@@ -265,7 +261,6 @@ impl FromJson for AgentStart {
 }
 
 impl FromJson for Obstacle {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let shape = JsonObject::new(value, at)?.field::<Value>("shape")?;
         match variant_index(&shape, &at.key("shape"), &["box", "cylinder", "polygon"])? {
@@ -295,7 +290,6 @@ impl FromJson for Obstacle {
 }
 
 impl FromJson for AgentSpec {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(value, at, &["position", "heading_deg", "goal"])?;
         Ok(AgentSpec {
@@ -307,7 +301,6 @@ impl FromJson for AgentSpec {
 }
 
 impl FromJson for PlannerSettings {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(
             value,

@@ -72,7 +72,6 @@ impl Default for PureRlConfig {
 pub const MAX_TABLE_ENTRIES: u32 = 4_000_000;
 
 impl FromJson for PureRlConfig {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(
             value,

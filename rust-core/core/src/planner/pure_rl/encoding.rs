@@ -54,7 +54,6 @@ pub struct StateEncoder {
 }
 
 impl FromJson for StateEncoder {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(value, at, &["slots", "sensing_range", "intervals"])?;
         Ok(StateEncoder {

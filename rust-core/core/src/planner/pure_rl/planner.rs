@@ -95,7 +95,6 @@ impl Clone for PureRlPlanner {
 }
 
 impl FromJson for TrainingRecord {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(value, at, &["seed", "episodes", "steps"])?;
         Ok(TrainingRecord {
@@ -107,7 +106,6 @@ impl FromJson for TrainingRecord {
 }
 
 impl FromJson for PlannerFile {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(
             value,

@@ -19,7 +19,6 @@ pub struct TableEntry {
 }
 
 impl FromJson for TableEntry {
-    #[inline]
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
         let o = JsonObject::strict(value, at, &["key", "q"])?;
         Ok(TableEntry {
