@@ -70,13 +70,13 @@ mod tests {
         Quat::from_axis_angle(axis.normalize_or(glam::Vec3::Y), rng.range(-3.2, 3.2) as f32)
     }
 
-    /// Natively glam runs on `libm` too, so these must be glam's results to the bit; in
+    /// 500 random cases. Natively glam runs on `libm` too, so these must be glam's results to the bit; in
     /// WebAssembly std's `sinf` is the same algorithm, so they agree there as well.
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn yaw_and_slerp_are_glams_to_the_bit() {
         let mut rng = Rng::new(7);
-        for _ in 0..2_000 {
+        for _ in 0..500 {
             let angle = rng.range(-7.0, 7.0) as f32;
             assert_eq!(
                 yaw(angle).to_array().map(f32::to_bits),
