@@ -99,6 +99,7 @@ pub fn run(args: &[String]) -> CliResult {
             "transition_cost": m.mean_transition_cost(),
             "trajectory": agent.trajectory,
             "decisions": agent.decisions,
+            "crowd": crowd_summary(&world),
         });
         crate::out!("{out}");
     } else {
@@ -109,8 +110,35 @@ pub fn run(args: &[String]) -> CliResult {
             m.mean_transition_cost(),
             m.min_clearance_m,
             m.foot_skate_mm_per_frame());
+        if world.agents().len() > 1 {
+            let c = crowd_summary(&world);
+            crate::out!(
+                "crowd of {}: {} reached, {} collisions ({} with another agent), {} stuck, {} timeouts",
+                c["agents"], c["reached"], c["collision"], c["agent_collisions"], c["stuck"], c["timeout"]
+            );
+        }
     }
     Ok(())
+}
+
+/// Every agent's outcome, counted (agent 0 included): what a crowd scene did as a whole. A
+/// collision is counted as with another agent when the nearest other agent was closer than the
+/// nearest obstacle at the end.
+fn crowd_summary(world: &World) -> serde_json::Value {
+    use stride_core::sim::outcome::Outcome;
+    let agents = world.agents();
+    let count = |o: Option<Outcome>| agents.iter().filter(|a| a.outcome() == o).count();
+    let agent_collisions = (0..agents.len())
+        .filter(|&i| agents[i].outcome() == Some(Outcome::Collision) && world.nearest_is_agent(i))
+        .count();
+    serde_json::json!({
+        "agents": agents.len(),
+        "reached": count(Some(Outcome::Reached)),
+        "collision": count(Some(Outcome::Collision)),
+        "agent_collisions": agent_collisions,
+        "stuck": count(Some(Outcome::Stuck)),
+        "timeout": agents.len() - count(Some(Outcome::Reached)) - count(Some(Outcome::Collision)) - count(Some(Outcome::Stuck)),
+    })
 }
 
 /// The pure-RL baseline: read from `--pure-rl`, or trained now on `--train-density`.

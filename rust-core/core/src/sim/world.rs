@@ -392,6 +392,25 @@ impl World {
         self.time
     }
 
+    /// Whether the nearest thing to agent `i` is another agent rather than an obstacle: what a
+    /// collision was with, for reports (all pairs: not for every step).
+    pub fn nearest_is_agent(&self, i: usize) -> bool {
+        let Some(a) = self.agents.get(i) else {
+            return false;
+        };
+        let r = self.perception_settings.agent_radius;
+        let to_obstacle = self
+            .obstacles
+            .iter()
+            .map(|o| o.signed_distance(a.position) - r)
+            .fold(f64::INFINITY, f64::min);
+        let to_agent = (self.agents.iter().enumerate())
+            .filter(|&(k, _)| k != i)
+            .map(|(_, b)| (b.position - a.position).length() - 2.0 * r)
+            .fold(f64::INFINITY, f64::min);
+        to_agent < to_obstacle
+    }
+
     /// Whether every agent has an outcome.
     pub fn finished(&self) -> bool {
         self.agents.iter().all(|a| a.outcome.is_some())
