@@ -114,7 +114,12 @@ pub fn run(args: &[String]) -> CliResult {
             let c = crowd_summary(&world);
             crate::out!(
                 "crowd of {}: {} reached, {} collisions ({} with another agent), {} stuck, {} timeouts",
-                c["agents"], c["reached"], c["collision"], c["agent_collisions"], c["stuck"], c["timeout"]
+                c["agents"],
+                c["reached"],
+                c["collision"],
+                c["agent_collisions"],
+                c["stuck"],
+                c["timeout"]
             );
         }
     }

@@ -87,8 +87,12 @@ pub struct Lookahead {
     /// ends, cross-fading out of it, relative to the pose where `a` ended.
     after: Vec<Vec<Path>>,
     resting: Vec<bool>,
+    /// Per interval: how long it plays, s (when each sample is reached, for moving obstacles).
+    durations: Vec<f64>,
     /// The farthest any interval's root gets from where it started, m.
     step_reach_m: f64,
+    /// The fastest interval's speed, m/s.
+    top_speed_mps: f64,
 }
 
 impl Lookahead {
@@ -132,7 +136,9 @@ impl Lookahead {
                 .iter()
                 .map(|it| it.speed < RESTING_SPEED_MPS)
                 .collect(),
+            durations: db.intervals.iter().map(|it| it.duration()).collect(),
             step_reach_m,
+            top_speed_mps: db.intervals.iter().map(|it| it.speed).fold(0.0, f64::max),
         }
     }
 
@@ -140,6 +146,11 @@ impl Lookahead {
     /// this no obstacle matters to [`Self::keeps_clear`].
     pub fn reach_m(&self, depth: u32) -> f64 {
         self.step_reach_m * f64::from(depth)
+    }
+
+    /// The fastest any interval walks, m/s: how far another agent can come in a given time.
+    pub fn top_speed_mps(&self) -> f64 {
+        self.top_speed_mps
     }
 
     /// The path of `interval` started as `previous` ends: the cross-faded one when `interval`
@@ -152,21 +163,24 @@ impl Lookahead {
         prepared.or_else(|| self.paths.get(interval))
     }
 
-    /// The smallest clearance along `interval` played from `from` as `previous` ends, and
-    /// where it ends.
+    /// The smallest clearance along `interval` played from `from` as `previous` ends, `from_s`
+    /// seconds from now, and where it ends. `clearance(point, t)` is the clearance at `point`
+    /// `t` seconds from now (other agents move).
     pub fn walk(
         &self,
         previous: usize,
         interval: usize,
         from: GroundPose,
-        clearance: &impl Fn(DVec2) -> f64,
+        from_s: f64,
+        clearance: &impl Fn(DVec2, f64) -> f64,
     ) -> (f64, GroundPose) {
         let Some(path) = self.path(previous, interval) else {
             return (f64::NEG_INFINITY, from);
         };
+        let duration = self.duration(interval);
         let mut least = f64::INFINITY;
-        for d in path {
-            let c = clearance(from.moved(*d).position);
+        for (k, d) in path.iter().enumerate() {
+            let c = clearance(from.moved(*d).position, from_s + sample_time(duration, k));
             if c.is_nan() {
                 // `min` would skip a NaN: an unknown clearance is no clearance.
                 return (f64::NAN, from);
@@ -174,6 +188,11 @@ impl Lookahead {
             least = least.min(c);
         }
         (least, from.moved(path[PATH_SAMPLES - 1]))
+    }
+
+    /// How long `interval` plays, s (0 for one that does not exist).
+    fn duration(&self, interval: usize) -> f64 {
+        self.durations.get(interval).copied().unwrap_or(0.0)
     }
 
     /// Whether `interval` ends standing, and the clearance its path must keep for that.
@@ -189,19 +208,21 @@ impl Lookahead {
         )
     }
 
-    /// Whether `interval`, played from `from` as `previous` ends, keeps its margin of
-    /// clearance and either ends standing or is followed, within `depth` intervals in all, by a
-    /// sequence that does.
+    /// Whether `interval`, played from `from` as `previous` ends (`from_s` seconds from now),
+    /// keeps its margin of clearance and either ends standing or is followed, within `depth`
+    /// intervals in all, by a sequence that does.
+    #[allow(clippy::too_many_arguments)] // the search's state, as in best_end
     pub fn keeps_clear(
         &self,
         previous: usize,
         interval: usize,
         from: GroundPose,
+        from_s: f64,
         depth: u32,
         margin: Margins,
-        clearance: &impl Fn(DVec2) -> f64,
+        clearance: &impl Fn(DVec2, f64) -> f64,
     ) -> bool {
-        let (least, end) = self.walk(previous, interval, from, clearance);
+        let (least, end) = self.walk(previous, interval, from, from_s, clearance);
         let (resting, needed) = self.margin_of(interval, margin);
         if least.is_nan() || least < needed {
             return false;
@@ -209,9 +230,10 @@ impl Lookahead {
         if depth <= 1 || resting {
             return true;
         }
-        self.options[interval]
-            .iter()
-            .any(|&next| self.keeps_clear(interval, next, end, depth - 1, margin, clearance))
+        self.options[interval].iter().any(|&next| {
+            let end_s = from_s + self.duration(interval);
+            self.keeps_clear(interval, next, end, end_s, depth - 1, margin, clearance)
+        })
     }
 
     /// The least `score` of where a sequence that [`Self::keeps_clear`] ends (`interval`
@@ -224,12 +246,13 @@ impl Lookahead {
         previous: usize,
         interval: usize,
         from: GroundPose,
+        from_s: f64,
         depth: u32,
         margin: Margins,
-        clearance: &impl Fn(DVec2) -> f64,
+        clearance: &impl Fn(DVec2, f64) -> f64,
         score: &impl Fn(GroundPose) -> f64,
     ) -> Option<f64> {
-        let (least, end) = self.walk(previous, interval, from, clearance);
+        let (least, end) = self.walk(previous, interval, from, from_s, clearance);
         let (resting, needed) = self.margin_of(interval, margin);
         if least.is_nan() || least < needed {
             return None;
@@ -240,7 +263,10 @@ impl Lookahead {
         }
         let onward = self.options[interval]
             .iter()
-            .filter_map(|&next| self.best_end(interval, next, end, depth - 1, margin, clearance, score))
+            .filter_map(|&next| {
+                let end_s = from_s + self.duration(interval);
+                self.best_end(interval, next, end, end_s, depth - 1, margin, clearance, score)
+            })
             .fold(None, |best: Option<f64>, s| Some(best.map_or(s, |b| b.min(s))));
         match (onward, resting) {
             (Some(s), true) => Some(s.min(here)),
@@ -259,16 +285,18 @@ impl Lookahead {
         previous: usize,
         interval: usize,
         from: GroundPose,
+        from_s: f64,
         depth: u32,
         goal: GoalDisk,
         margin: Margins,
-        clearance: &impl Fn(DVec2) -> f64,
+        clearance: &impl Fn(DVec2, f64) -> f64,
     ) -> Option<u32> {
         let path = self.path(previous, interval)?;
         let (_, needed) = self.margin_of(interval, margin);
-        for d in path {
+        let duration = self.duration(interval);
+        for (k, d) in path.iter().enumerate() {
             let p = from.moved(*d).position;
-            let c = clearance(p);
+            let c = clearance(p, from_s + sample_time(duration, k));
             if c.is_nan() || c < needed {
                 return None;
             }
@@ -283,11 +311,18 @@ impl Lookahead {
         self.options[interval]
             .iter()
             .filter_map(|&next| {
-                self.intervals_to_reach(interval, next, end, depth - 1, goal, margin, clearance)
+                let end_s = from_s + duration;
+                self.intervals_to_reach(interval, next, end, end_s, depth - 1, goal, margin, clearance)
             })
             .min()
             .map(|n| n + 1)
     }
+}
+
+/// When sample `k` of an interval playing `duration` s is reached, s after its start (the
+/// samples are at 1/n, 2/n, ... n/n of it).
+fn sample_time(duration: f64, k: usize) -> f64 {
+    duration * (k + 1) as f64 / PATH_SAMPLES as f64
 }
 
 /// The paths of `next[k]` each started as interval `a` ends, relative to the root pose where
@@ -348,6 +383,32 @@ mod tests {
         heading: 0.0,
     };
 
+    /// Another agent is asked about where it will be when each sample is reached: one
+    /// standing 5 m ahead leaves the way clear; the same agent walking this way at 1.5 m/s
+    /// comes nearer along the interval, and nearer still when the interval starts later.
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn a_walker_coming_the_other_way_is_seen_where_it_will_be() {
+        let c = default_character();
+        let look = c.lookahead();
+        let start = c.start_interval();
+        let at = ORIGIN;
+        let m = Margins {
+            moving_m: 0.15,
+            resting_m: 0.1,
+        };
+        let standing = |p: DVec2, _: f64| (p - DVec2::new(5.0, 0.0)).length() - 0.6;
+        let coming = |p: DVec2, t: f64| (p - DVec2::new(5.0 - 1.5 * t, 0.0)).length() - 0.6;
+        assert!(look.keeps_clear(start, start, at, 0.0, 1, m, &standing));
+        let (still, _) = look.walk(start, start, at, 0.0, &standing);
+        let (now, _) = look.walk(start, start, at, 0.0, &coming);
+        let (later, _) = look.walk(start, start, at, 2.0, &coming);
+        assert!(now < still - 0.3, "the walker comes nearer: {now} against {still}");
+        assert!(later < now - 1.0, "2 s later it is nearer still: {later} against {now}");
+        // Three seconds on, it stands where the character is.
+        assert!(!look.keeps_clear(start, start, at, 3.0, 1, m, &coming));
+    }
+
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
     fn a_wall_close_ahead_is_seen_and_open_ground_is_clear() {
@@ -355,17 +416,17 @@ mod tests {
         let look = c.lookahead();
         let start = c.start_interval();
         let at = ORIGIN;
-        let open = |_: DVec2| f64::INFINITY;
+        let open = |_: DVec2, _: f64| f64::INFINITY;
         let m = Margins {
             moving_m: 0.05,
             resting_m: 0.02,
         };
-        assert!(look.keeps_clear(start, start, at, 3, m, &open));
+        assert!(look.keeps_clear(start, start, at, 0.0, 3, m, &open));
         // A wall 0.3 m ahead across the whole way: the first step already runs into it.
-        let wall = |p: DVec2| 0.3 - p.x;
-        assert!(!look.keeps_clear(start, start, at, 3, m, &wall));
+        let wall = |p: DVec2, _: f64| 0.3 - p.x;
+        assert!(!look.keeps_clear(start, start, at, 0.0, 3, m, &wall));
         // The walk's step goes forward as far as the interval's speed says.
-        let (_, end) = look.walk(start, start, at, &open);
+        let (_, end) = look.walk(start, start, at, 0.0, &open);
         let it = &c.db.intervals[start];
         let expected = it.speed * it.duration();
         assert!(
@@ -375,12 +436,12 @@ mod tests {
         );
         assert!(look.reach_m(2) > 2.0 * 0.5 && look.reach_m(2).is_finite());
         // Depth 1 only checks the interval itself; a wall 4 m ahead does not stop it.
-        let far_wall = |p: DVec2| 4.0 - p.x;
-        assert!(look.keeps_clear(start, start, at, 1, m, &far_wall));
+        let far_wall = |p: DVec2, _: f64| 4.0 - p.x;
+        assert!(look.keeps_clear(start, start, at, 0.0, 1, m, &far_wall));
         // Bad input never panics: an unknown interval is simply not clear.
-        assert!(!look.keeps_clear(start, usize::MAX, at, 3, m, &open));
-        let nan = |_: DVec2| f64::NAN;
-        assert!(!look.keeps_clear(start, start, at, 3, m, &nan));
+        assert!(!look.keeps_clear(start, usize::MAX, at, 0.0, 3, m, &open));
+        let nan = |_: DVec2, _: f64| f64::NAN;
+        assert!(!look.keeps_clear(start, start, at, 0.0, 3, m, &nan));
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
@@ -394,14 +455,15 @@ mod tests {
             moving_m: 0.05,
             resting_m: 0.0,
         };
-        let open = |_: DVec2| f64::INFINITY;
-        let step = look.walk(start, start, at, &open).1.position.length();
+        let open = |_: DVec2, _: f64| f64::INFINITY;
+        let step = look.walk(start, start, at, 0.0, &open).1.position.length();
         // A goal at the end of the first step is reached by it; one three steps out takes more.
         assert_eq!(
             look.intervals_to_reach(
                 start,
                 start,
                 at,
+                0.0,
                 3,
                 GoalDisk {
                     center: DVec2::new(step, 0.0),
@@ -416,6 +478,7 @@ mod tests {
             start,
             start,
             at,
+            0.0,
             3,
             GoalDisk {
                 center: DVec2::new(2.5 * step, 0.0),
@@ -431,6 +494,7 @@ mod tests {
                 start,
                 start,
                 at,
+                0.0,
                 3,
                 GoalDisk {
                     center: DVec2::new(100.0, 0.0),
@@ -441,12 +505,13 @@ mod tests {
             ),
             None
         );
-        let wall = |p: DVec2| (0.5 * step - p.x).abs() - 0.1;
+        let wall = |p: DVec2, _: f64| (0.5 * step - p.x).abs() - 0.1;
         assert_eq!(
             look.intervals_to_reach(
                 start,
                 start,
                 at,
+                0.0,
                 3,
                 GoalDisk {
                     center: DVec2::new(step, 0.0),
@@ -462,6 +527,7 @@ mod tests {
                 start,
                 usize::MAX,
                 at,
+                0.0,
                 3,
                 GoalDisk {
                     center: DVec2::ZERO,
@@ -485,19 +551,19 @@ mod tests {
             moving_m: 0.05,
             resting_m: 0.2,
         };
-        let open = |_: DVec2| f64::INFINITY;
+        let open = |_: DVec2, _: f64| f64::INFINITY;
         let east = |p: GroundPose| -p.position.x;
         // In the open the best end of three walking intervals is further east than one step.
         let one = look
-            .best_end(start, start, at, 1, m, &open, &east)
+            .best_end(start, start, at, 0.0, 1, m, &open, &east)
             .expect("clear");
         let three = look
-            .best_end(start, start, at, 3, m, &open, &east)
+            .best_end(start, start, at, 0.0, 3, m, &open, &east)
             .expect("clear");
         assert!(three < one && one < 0.0, "{three} < {one} < 0");
         // A wall across the way close ahead: no sequence keeps clear.
-        let wall = |p: DVec2| 0.3 - p.x;
-        assert_eq!(look.best_end(start, start, at, 3, m, &wall, &east), None);
+        let wall = |p: DVec2, _: f64| 0.3 - p.x;
+        assert_eq!(look.best_end(start, start, at, 0.0, 3, m, &wall, &east), None);
         // A stop must leave its resting margin: one that would end 0.1 m from a wall is not
         // a safe end, one ending 0.3 m from it is.
         let stops: Vec<usize> = look.options[start]
@@ -507,10 +573,10 @@ mod tests {
             .collect();
         assert!(!stops.is_empty(), "a stop follows the start interval");
         for stop in stops {
-            let (_, end) = look.walk(start, stop, at, &open);
-            let wall_at = |gap: f64| move |p: DVec2| end.position.x + gap - p.x;
-            assert!(!look.keeps_clear(start, stop, at, 1, m, &wall_at(0.1)));
-            assert!(look.keeps_clear(start, stop, at, 1, m, &wall_at(0.3)));
+            let (_, end) = look.walk(start, stop, at, 0.0, &open);
+            let wall_at = |gap: f64| move |p: DVec2, _: f64| end.position.x + gap - p.x;
+            assert!(!look.keeps_clear(start, stop, at, 0.0, 1, m, &wall_at(0.1)));
+            assert!(look.keeps_clear(start, stop, at, 0.0, 1, m, &wall_at(0.3)));
         }
         // The cross-fade matters: a stop out of a walk slides further than the stop alone.
         let stop = look.options[start]
@@ -518,8 +584,8 @@ mod tests {
             .copied()
             .find(|&n| look.resting[n])
             .unwrap();
-        let faded = look.walk(start, stop, at, &open).1.position.x;
-        let alone = look.walk(usize::MAX, stop, at, &open).1.position.x;
+        let faded = look.walk(start, stop, at, 0.0, &open).1.position.x;
+        let alone = look.walk(usize::MAX, stop, at, 0.0, &open).1.position.x;
         assert!(faded > alone + 0.05, "faded {faded} m, alone {alone} m");
     }
 }

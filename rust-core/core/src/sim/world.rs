@@ -229,6 +229,17 @@ impl Agent {
         }
         (self.heading_trig.1, self.heading_trig.2)
     }
+
+    /// The unit vector of the heading, from the cache when it is fresh (the same bits either
+    /// way), for readers that cannot update it.
+    fn facing(&self) -> DVec2 {
+        let (sin, cos) = if self.heading_trig.0.to_bits() == self.heading.to_bits() {
+            (self.heading_trig.1, self.heading_trig.2)
+        } else {
+            libm::sincos(self.heading)
+        };
+        DVec2::new(cos, sin)
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -893,41 +904,67 @@ impl World {
             heading: agent.heading,
         };
         let reach = look.reach_m(depth) + settings.lookahead_margins.moving_m;
-        // Everything the sequences could touch, gathered once: a few obstacles and agents.
+        // Everything the sequences could touch, gathered once: a few obstacles and agents. An
+        // agent coming the other way covers as much ground as this one, so agents are
+        // gathered from twice as far.
         let mut near = std::mem::take(&mut self.near_buffer);
         self.grid.query_circle(from.position, reach + radius, &mut near);
-        let mut others: Vec<DVec2> = Vec::new();
+        let mut others: Vec<(DVec2, DVec2)> = Vec::new();
         if self.agents.len() > 1 {
             let agents = &self.agents;
-            self.agent_grid
-                .for_each_near(from.position, reach + 2.0 * radius, |j| {
-                    if j != i && agents[j].outcome != Some(Outcome::Reached) {
-                        others.push(agents[j].position);
-                    }
-                });
+            let db = &character.db;
+            // Within reach of the sequences, with room for the agent's own size and margin: an
+            // agent whose predicted track never comes that near cannot touch them.
+            let touch = reach + 2.0 * radius + AGENT_MARGIN_M;
+            let gather = touch + look.top_speed_mps() * AGENT_PREDICTION_S;
+            self.agent_grid.for_each_near(from.position, gather, |j| {
+                let other = &agents[j];
+                if j == i || other.outcome == Some(Outcome::Reached) {
+                    return;
+                }
+                let velocity = predicted_velocity(other, db);
+                let track_end = other.position + velocity * AGENT_PREDICTION_S;
+                if distance_to_segment(from.position, other.position, track_end) <= touch {
+                    others.push((other.position, velocity));
+                }
+            });
         }
         let obstacles = &self.obstacles;
-        let clearance = |p: DVec2| {
+        // Other agents where they will be `t` s from now if they keep walking as they walk
+        // now (at most [`AGENT_PREDICTION_S`] ahead): two agents walking into each other's
+        // path then both see it coming, where agents seen standing still walked into each
+        // other (docs/walk.md, section 8).
+        let clearance = |p: DVec2, t: f64| {
             let mut best = f64::INFINITY;
             for &k in near.iter() {
                 best = best.min(obstacles[k].signed_distance(p) - radius);
             }
+            let ahead = t.min(AGENT_PREDICTION_S);
             // The least squared distance, then one square root: the same value to the bit
             // (sqrt and the subtraction are monotonic), without a root per agent per sample.
             let mut nearest_squared = f64::INFINITY;
-            for o in &others {
-                let d = (*o - p).length_squared();
+            for (o, v) in &others {
+                let d = (*o + *v * ahead - p).length_squared();
                 nearest_squared = if d < nearest_squared { d } else { nearest_squared };
             }
-            best.min(nearest_squared.sqrt() - 2.0 * radius)
+            best.min(nearest_squared.sqrt() - 2.0 * radius - AGENT_MARGIN_M)
         };
         // Already closer than the margin (the cross-fade bends the path a little): ask only
         // that it gets no closer, else every way out looks blocked.
         let margin = settings
             .lookahead_margins
-            .at_most((clearance(from.position) - 0.01).max(0.0));
-        let keeps =
-            |id: usize| look.keeps_clear(ended, character.continuation(id), from, depth, margin, &clearance);
+            .at_most((clearance(from.position, 0.0) - 0.01).max(0.0));
+        let keeps = |id: usize| {
+            look.keeps_clear(
+                ended,
+                character.continuation(id),
+                from,
+                0.0,
+                depth,
+                margin,
+                &clearance,
+            )
+        };
         // The goal within a few steps: the way that reaches it soonest (the policy's if it is
         // among the soonest). Without this a character circles a goal it passes within a
         // metre of, its slow turns being too wide and a stop not among their neighbours.
@@ -939,6 +976,7 @@ impl World {
                     ended,
                     character.continuation(id),
                     from,
+                    0.0,
                     depth,
                     super::lookahead::GoalDisk {
                         center: goal,
@@ -1012,6 +1050,7 @@ impl World {
                                     ended,
                                     character.continuation(id),
                                     from,
+                                    0.0,
                                     if dithering {
                                         settings.progress_depth.max(depth)
                                     } else {
@@ -1030,7 +1069,15 @@ impl World {
                             .map(|(_, id)| id)
                     }
                     None => candidates[1..].iter().copied().find(|&id| {
-                        look.keeps_clear(ended, character.continuation(id), from, depth, margin, &clearance)
+                        look.keeps_clear(
+                            ended,
+                            character.continuation(id),
+                            from,
+                            0.0,
+                            depth,
+                            margin,
+                            &clearance,
+                        )
                     }),
                 }
             };
@@ -1042,7 +1089,8 @@ impl World {
                         .iter()
                         .map(|&id| {
                             (
-                                look.walk(ended, character.continuation(id), from, &clearance).0,
+                                look.walk(ended, character.continuation(id), from, 0.0, &clearance)
+                                    .0,
                                 id,
                             )
                         })
@@ -1199,6 +1247,39 @@ impl World {
             .pose(&self.character.db, &self.character.tracks, rotations);
         true
     }
+}
+
+/// How far ahead the look-ahead extrapolates another agent's walk, s: about two steps (beyond
+/// that it will have chosen again, and a straight line is a guess).
+const AGENT_PREDICTION_S: f64 = 1.0;
+
+/// Room the look-ahead keeps from other agents beyond its margins, m: their predicted place
+/// is a guess (they choose again at every foot plant).
+const AGENT_MARGIN_M: f64 = 0.1;
+
+/// Where agent `a` is heading and how fast, m/s: its playing interval's speed along its
+/// heading (nothing when it has stopped for good).
+fn predicted_velocity(a: &Agent, db: &crate::motion::database::MotionDb) -> DVec2 {
+    if a.outcome.is_some() {
+        return DVec2::ZERO;
+    }
+    let speed = db
+        .intervals
+        .get(a.player.current().interval)
+        .map_or(0.0, |it| it.speed);
+    a.facing() * speed
+}
+
+/// The distance from `p` to the segment from `a` to `b`.
+fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let length_squared = ab.length_squared();
+    let s = if length_squared > 0.0 {
+        ((p - a).dot(ab) / length_squared).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (a + ab * s - p).length()
 }
 
 /// How far an agent looks for other agents, m: its sensing range, but at most 3 m (others
@@ -1526,7 +1607,7 @@ mod tests {
         )
         .unwrap();
         let look = character.lookahead();
-        let open = |_: DVec2| f64::INFINITY;
+        let open = |_: DVec2, _: f64| f64::INFINITY;
         let mut predicted: Option<GroundPose> = None;
         let mut checked = 0;
         let mut last = None;
@@ -1549,7 +1630,10 @@ mod tests {
                     position: a.position,
                     heading: a.heading,
                 };
-                predicted = Some(look.walk(d.from, character.continuation(d.chosen), from, &open).1);
+                predicted = Some(
+                    look.walk(d.from, character.continuation(d.chosen), from, 0.0, &open)
+                        .1,
+                );
                 last = decision;
             }
         }
