@@ -141,15 +141,22 @@ export class App {
 
   /**
    * Where a marker is on screen, in client pixels (for the console and the end-to-end tests);
-   * `agent-goal` is the goal marker of crowd agent `index` (`agents[index]`).
+   * `agent-goal` is the goal marker of crowd agent `index` (`agents[index]`), `obstacle` the middle
+   * of the top of obstacle `index` as drawn.
    */
-  screenOf(what: 'goal' | 'start' | 'agent' | 'agent-goal', index = 0): [number, number] {
+  screenOf(what: 'goal' | 'start' | 'agent' | 'agent-goal' | 'obstacle', index = 0): [number, number] {
     const object = what === 'goal' ? this.stage.goal : what === 'start' ? this.stage.start : this.stage.agentRoot;
-    const at = what === 'agent-goal' ? this.crowd.goalMarker(index) : object.getWorldPosition(new Vector3());
+    const at =
+      what === 'agent-goal' ? this.crowd.goalMarker(index) : what === 'obstacle' ? this.#obstacleTop(index) : object.getWorldPosition(new Vector3());
     if (!at) return [NaN, NaN];
     const p = at.project(this.stage.camera);
     const r = this.stage.renderer.domElement.getBoundingClientRect();
     return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height];
+  }
+
+  #obstacleTop(index: number): Vector3 | undefined {
+    const box = this.stage.obstacleBounds(index);
+    return box && box.getCenter(new Vector3()).setY(box.max.y);
   }
 
   /**

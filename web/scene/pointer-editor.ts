@@ -3,10 +3,11 @@
  * with a raycast, then follow the pointer on the ground plane. While a drag is on, the orbit
  * controls are off; a press on nothing leaves the orbit controls to it.
  */
-import { Box3, type Camera, type Object3D, Plane, Raycaster, Vector2, Vector3 } from 'three';
+import { type Camera, type Object3D, Plane, Raycaster, Vector2, Vector3 } from 'three';
 import type { Point } from '../share/scene-doc';
 import type { Handle } from './scene-edits';
 import { threeToGround } from './ground-plane';
+import { boundsOf } from './obstacle-instances';
 
 export interface PointerEditorEvents {
   /** The pointer pressed on a handle (selection). */
@@ -21,10 +22,13 @@ const GROUND = new Plane(new Vector3(0, 1, 0), 0);
 
 /**
  * The handle a ray hit: the nearest object (or ancestor) carrying `userData.handle`; for an
- * instanced mesh of markers, `userData.instanceHandle` names the kind and the instance is the index.
+ * instanced mesh of markers, `userData.instanceHandle` names the kind and the instance is the index;
+ * for instanced obstacles, `userData.instanceHandles` holds each instance's handle.
  */
 export function handleOf(object: Object3D | null, instanceId?: number): Handle | undefined {
   if (object?.userData.instanceHandle === 'agent-goal' && instanceId !== undefined) return { kind: 'agent-goal', index: instanceId };
+  const handles = object?.userData.instanceHandles as readonly Handle[] | undefined;
+  if (handles && instanceId !== undefined) return handles[instanceId];
   for (let o: Object3D | null = object; o; o = o.parent) {
     if (o.userData.handle) return o.userData.handle as Handle;
   }
@@ -76,15 +80,16 @@ export class PointerEditor {
     this.events.onPick(handle);
     if (!handle) return;
     const at = this.groundPoint(e.clientX, e.clientY);
-    const anchor = hits[0]!.object;
+    const { object: anchor, instanceId } = hits[0]!;
     let offset: Point = [0, 0];
     // An instanced marker is small: its centre may snap to the pointer.
     if (at && handle.kind !== 'agent-goal') {
       // Keep the grab point under the pointer instead of snapping the centre to it.
       let root: Object3D = anchor;
-      while (root.parent && !root.userData.handle) root = root.parent;
-      // The box centre, since a polygon's mesh sits at the origin with its vertices in place.
-      const [cx, cy] = threeToGround(new Box3().setFromObject(root).getCenter(new Vector3()));
+      while (instanceId === undefined && root.parent && !root.userData.handle) root = root.parent;
+      // The box centre, since a polygon's mesh sits at the origin with its vertices in place; of
+      // the one instance hit, for an instanced obstacle.
+      const [cx, cy] = threeToGround(boundsOf(root, instanceId).getCenter(new Vector3()));
       offset = [cx - at[0], cy - at[1]];
     }
     this.#drag = { handle, pointerId: e.pointerId, offset };

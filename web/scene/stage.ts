@@ -18,6 +18,7 @@ import {
   LineSegments,
   Group,
   HemisphereLight,
+  type InstancedMesh,
   type Material,
   Mesh,
   MeshBasicMaterial,
@@ -39,10 +40,16 @@ import type { Handle } from './scene-edits';
 import { groundToThree, headingToYaw } from './ground-plane';
 import { Trail } from './trail';
 import type { QualityLevel } from './quality';
+import { boundsOf, type InstancePlacement, ObstacleInstances, obstacleMatrix } from './obstacle-instances';
 
 export const OBSTACLE_HEIGHT = 1.2;
-type Surface = 'ground' | 'obstacle' | 'selected' | 'goal' | 'start' | 'agent';
+/** `tinted` is white, for instanced obstacles whose colour is per instance. */
+type Surface = 'ground' | 'obstacle' | 'selected' | 'tinted' | 'goal' | 'start' | 'agent';
+const OBSTACLE_COLOR = 0xc98b4f;
+const SELECTED_COLOR = 0xf2b36b;
 const GROUND_SIZE = 80;
+/** What draws one obstacle of the document: a polygon's own mesh, or an instance of its shape's mesh. */
+type DrawnObstacle = { mesh: Mesh } | { instances: ObstacleInstances; instance: number };
 
 /** A pair of materials per surface, so the quality level can swap PBR for Lambert in place. */
 class SurfaceMaterial {
@@ -70,14 +77,22 @@ export class Stage {
   readonly goal = new Group();
   readonly start = new Group();
   #placeholder: Group;
+  /** Polygon obstacles, one mesh each (each has a geometry of its own). */
   #obstacles = new Group();
+  /** Boxes and cylinders: one instanced mesh per shape, unit-sized. */
+  #boxes: ObstacleInstances;
+  #cylinders: ObstacleInstances;
+  /** What draws obstacle `i` of the document: a polygon's mesh or an instance. */
+  #drawn: DrawnObstacle[] = [];
   #boundingBoxes = new Group();
   #selection: Box3Helper;
   #sun: DirectionalLight;
   #materials: Record<Surface, SurfaceMaterial> = {
     ground: new SurfaceMaterial(0x3a4150, 0.95, 0x000000, true),
-    obstacle: new SurfaceMaterial(0xc98b4f, 0.7),
-    selected: new SurfaceMaterial(0xf2b36b, 0.6, 0x331a00),
+    obstacle: new SurfaceMaterial(OBSTACLE_COLOR, 0.7),
+    selected: new SurfaceMaterial(SELECTED_COLOR, 0.6, 0x331a00),
+    // Its own material: one shared with plain meshes would be rebuilt for each kind in turn.
+    tinted: new SurfaceMaterial(0xffffff, 0.7),
     goal: new SurfaceMaterial(0x3ddc84, 0.5, 0x0b3d20),
     start: new SurfaceMaterial(0x8fa3c0, 0.6),
     agent: new SurfaceMaterial(0x4fb3ff, 0.6),
@@ -115,6 +130,9 @@ export class Stage {
     fine.position.y = 0.005;
     const coarse = groundGrid(GROUND_SIZE, 5, 0x7d8ba3);
     coarse.position.y = 0.01;
+    this.#boxes = this.#instances(new BoxGeometry(1, OBSTACLE_HEIGHT, 1));
+    this.#cylinders = this.#instances(new CylinderGeometry(1, 1, OBSTACLE_HEIGHT, 32));
+    this.#obstacles.add(this.#boxes.mesh, this.#cylinders.mesh);
     this.scene.add(fine, coarse, this.#obstacles, this.#boundingBoxes, this.trail.line);
 
     const ring = this.#mesh(new TorusGeometry(0.35, 0.06, 8, 32), 'goal');
@@ -150,6 +168,14 @@ export class Stage {
     this.resize(container.clientWidth, container.clientHeight);
   }
 
+  #instances(geometry: BufferGeometry): ObstacleInstances {
+    const replace = (old: InstancedMesh, next: InstancedMesh): void => {
+      this.#obstacles.remove(old);
+      this.#obstacles.add(next);
+    };
+    return new ObstacleInstances(geometry, this.#materials.tinted.pick(this.#quality), 'tinted', replace);
+  }
+
   #mesh(geometry: BufferGeometry, surface: Surface): Mesh {
     const mesh = new Mesh(geometry, this.#materials[surface].pick(this.#quality));
     mesh.castShadow = true;
@@ -165,29 +191,65 @@ export class Stage {
   }
 
   showScene(doc: SceneDoc): void {
-    for (const child of this.#obstacles.children) (child as Mesh).geometry.dispose();
-    this.#obstacles.clear();
-    (doc.obstacles ?? []).forEach((o, index) => {
-      const mesh = this.#obstacleMesh(o);
-      mesh.userData.handle = { kind: 'obstacle', index } satisfies Handle;
-      this.#obstacles.add(mesh);
+    for (const drawn of this.#drawn) {
+      if ('mesh' in drawn) {
+        drawn.mesh.geometry.dispose();
+        this.#obstacles.remove(drawn.mesh);
+      }
+    }
+    const boxes: InstancePlacement[] = [];
+    const cylinders: InstancePlacement[] = [];
+    this.#drawn = (doc.obstacles ?? []).map((o, index) => {
+      const handle = { kind: 'obstacle', index } satisfies Handle;
+      if (o.shape === 'polygon') {
+        const mesh = this.#polygonMesh(o);
+        mesh.userData.handle = handle;
+        this.#obstacles.add(mesh);
+        return { mesh };
+      }
+      const [instances, list] = o.shape === 'box' ? [this.#boxes, boxes] : [this.#cylinders, cylinders];
+      list.push({ matrix: obstacleMatrix(o, OBSTACLE_HEIGHT), handle });
+      return { instances, instance: list.length - 1 };
     });
+    this.#boxes.show(boxes);
+    this.#cylinders.show(cylinders);
     groundToThree(doc.goal[0], doc.goal[1], 0, this.goal.position);
     groundToThree(doc.agent.position[0], doc.agent.position[1], 0, this.start.position);
     this.start.rotation.y = headingToYaw(doc.agent.heading_deg ?? 0);
-    this.select(this.#selected !== undefined && this.#selected < this.#obstacles.children.length ? this.#selected : undefined);
+    this.select(this.#selected !== undefined && this.#selected < this.#drawn.length ? this.#selected : undefined);
     this.#updateBoundingBoxes();
   }
 
   /** Marks one obstacle as selected (or none). */
   select(index: number | undefined): void {
     this.#selected = index;
-    this.#obstacles.children.forEach((child, i) => {
-      (child as Mesh).material = this.#materials[i === index ? 'selected' : 'obstacle'].pick(this.#quality);
+    this.#drawn.forEach((drawn, i) => {
+      const surface = i === index ? 'selected' : 'obstacle';
+      if ('mesh' in drawn) drawn.mesh.material = this.#materials[surface].pick(this.#quality);
+      else drawn.instances.setColor(drawn.instance, i === index ? SELECTED_COLOR : OBSTACLE_COLOR);
     });
-    const mesh = index === undefined ? undefined : this.#obstacles.children[index];
-    this.#selection.visible = mesh !== undefined;
-    if (mesh) this.#selection.box.setFromObject(mesh).expandByScalar(0.05);
+    const drawn = index === undefined ? undefined : this.#drawn[index];
+    this.#selection.visible = drawn !== undefined;
+    if (drawn) this.#boundsOf(drawn, this.#selection.box).expandByScalar(0.05);
+  }
+
+  #boundsOf(drawn: DrawnObstacle, target = new Box3()): Box3 {
+    return 'mesh' in drawn ? boundsOf(drawn.mesh, undefined, target) : boundsOf(drawn.instances.mesh, drawn.instance, target);
+  }
+
+  /** The colour obstacle `index` is drawn with (material times instance colour), as 0xrrggbb. */
+  obstacleColor(index: number): number | undefined {
+    const drawn = this.#drawn[index];
+    if (!drawn) return undefined;
+    if ('mesh' in drawn) return (drawn.mesh.material as MeshLambertMaterial | MeshStandardMaterial).color.getHex();
+    const tint = (drawn.instances.mesh.material as MeshLambertMaterial | MeshStandardMaterial).color;
+    return new Color(drawn.instances.colorOf(drawn.instance)).multiply(tint).getHex();
+  }
+
+  /** World bounds of obstacle `index` as drawn (for tests and the console). */
+  obstacleBounds(index: number): Box3 | undefined {
+    const drawn = this.#drawn[index];
+    return drawn && this.#boundsOf(drawn);
   }
 
   get selected(): number | undefined {
@@ -198,9 +260,7 @@ export class Stage {
     this.#boundingBoxes.clear();
     this.#boundingBoxes.visible = this.showBoundingBoxes;
     if (!this.showBoundingBoxes) return;
-    for (const child of this.#obstacles.children) {
-      this.#boundingBoxes.add(new Box3Helper(new Box3().setFromObject(child), 0x9ad0ff));
-    }
+    for (const drawn of this.#drawn) this.#boundingBoxes.add(new Box3Helper(this.#boundsOf(drawn), 0x9ad0ff));
   }
 
   setBoundingBoxesVisible(visible: boolean): void {
@@ -208,9 +268,12 @@ export class Stage {
     this.#updateBoundingBoxes();
   }
 
-  /** The objects a pointer may pick, each carrying `userData.handle` on itself or an ancestor. */
+  /**
+   * The objects a pointer may pick, each carrying `userData.handle` on itself or an ancestor, or
+   * (instanced obstacles) `userData.instanceHandles`.
+   */
   pickables(): Object3D[] {
-    return [this.goal, this.start, ...this.#obstacles.children];
+    return [this.goal, this.start, ...this.#obstacles.children.filter((o) => (o as InstancedMesh).count !== 0)];
   }
 
   placeAgent(x: number, y: number, headingDeg: number): void {
@@ -253,25 +316,12 @@ export class Stage {
     this.renderer.render(this.scene, this.camera);
   }
 
-  #obstacleMesh(o: ObstacleDoc): Mesh {
-    if (o.shape === 'cylinder') {
-      const mesh = this.#mesh(new CylinderGeometry(o.radius, o.radius, OBSTACLE_HEIGHT, 32), 'obstacle');
-      groundToThree(o.center[0], o.center[1], OBSTACLE_HEIGHT / 2, mesh.position);
-      return mesh;
-    }
-    if (o.shape === 'polygon') {
-      // Extruded along +z in shape space (x, y = ground x, y), then stood up: rotating -90 deg
-      // about x maps shape (x, y, z) to three (x, z, -y), which is groundToThree with height z.
-      const shape = new Shape(o.points.map(([x, y]) => new Vector2(x, y)));
-      const mesh = this.#mesh(new ExtrudeGeometry(shape, { depth: OBSTACLE_HEIGHT, bevelEnabled: false }), 'obstacle');
-      mesh.rotation.x = -Math.PI / 2;
-      return mesh;
-    }
-    const mesh = this.#mesh(new BoxGeometry(o.size[0], OBSTACLE_HEIGHT, o.size[1]), 'obstacle');
-    groundToThree(o.center[0], o.center[1], OBSTACLE_HEIGHT / 2, mesh.position);
-    // Ground rotation is counter-clockwise seen from above, which is +y in three.js (y up), and
-    // the box's own x/y extents are along three x/-z, so the same angle applies directly.
-    mesh.rotation.y = ((o.rotation_deg ?? 0) * Math.PI) / 180;
+  #polygonMesh(o: Extract<ObstacleDoc, { shape: 'polygon' }>): Mesh {
+    // Extruded along +z in shape space (x, y = ground x, y), then stood up: rotating -90 deg
+    // about x maps shape (x, y, z) to three (x, z, -y), which is groundToThree with height z.
+    const shape = new Shape(o.points.map(([x, y]) => new Vector2(x, y)));
+    const mesh = this.#mesh(new ExtrudeGeometry(shape, { depth: OBSTACLE_HEIGHT, bevelEnabled: false }), 'obstacle');
+    mesh.rotation.x = -Math.PI / 2;
     return mesh;
   }
 }
