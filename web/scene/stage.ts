@@ -25,7 +25,7 @@ import {
   MeshLambertMaterial,
   MeshStandardMaterial,
   type Object3D,
-  PCFSoftShadowMap,
+  PCFShadowMap,
   PerspectiveCamera,
   PlaneGeometry,
   Scene,
@@ -103,7 +103,8 @@ export class Stage {
 
   constructor(container: HTMLElement) {
     this.renderer = new WebGLRenderer({ antialias: false, preserveDrawingBuffer: true, powerPreference: 'high-performance' });
-    this.renderer.shadowMap.type = PCFSoftShadowMap;
+    // three 0.187 removed PCFSoftShadowMap (it warned and used PCFShadowMap): say what is drawn.
+    this.renderer.shadowMap.type = PCFShadowMap;
     container.appendChild(this.renderer.domElement);
     this.camera = new PerspectiveCamera(50, 1, 0.1, 500);
     this.camera.position.set(2, 16, 16);
