@@ -403,8 +403,14 @@ mod tests {
         let (still, _) = look.walk(start, start, at, 0.0, &standing);
         let (now, _) = look.walk(start, start, at, 0.0, &coming);
         let (later, _) = look.walk(start, start, at, 2.0, &coming);
-        assert!(now < still - 0.3, "the walker comes nearer: {now} against {still}");
-        assert!(later < now - 1.0, "2 s later it is nearer still: {later} against {now}");
+        assert!(
+            now < still - 0.3,
+            "the walker comes nearer: {now} against {still}"
+        );
+        assert!(
+            later < now - 1.0,
+            "2 s later it is nearer still: {later} against {now}"
+        );
         // Three seconds on, it stands where the character is.
         assert!(!look.keeps_clear(start, start, at, 3.0, 1, m, &coming));
     }
