@@ -2,7 +2,7 @@
 //! any time without allocating: the ground track and heading of the root, the hips offset and
 //! rotation relative to that heading frame, and which feet are planted.
 
-use glam::{Quat, Vec3};
+use glam::{DVec2, Quat, Vec3};
 
 use crate::motion::database::MotionDb;
 use crate::motion::rotation::{acos_approx, yaw};
@@ -19,6 +19,14 @@ pub struct RootDelta {
 }
 
 impl RootDelta {
+    /// The ground displacement of this step for a root heading whose sine and cosine are
+    /// `sin` and `cos`: what the simulation adds to an agent's position, and what the
+    /// look-ahead adds along a predicted path (one expression, so both round alike).
+    #[inline]
+    pub fn on_ground(self, sin: f64, cos: f64) -> DVec2 {
+        DVec2::new(cos, sin) * self.forward + DVec2::new(-sin, cos) * self.left
+    }
+
     /// `self * (1 - w) + other * w`.
     pub fn blend(self, other: RootDelta, w: f64) -> RootDelta {
         RootDelta {

@@ -352,7 +352,7 @@ fn played_after(
             loop {
                 let step = player.step(db, tracks, dt);
                 let (sin, cos) = libm::sincos(heading);
-                position += DVec2::new(cos, sin) * step.root.forward + DVec2::new(-sin, cos) * step.root.left;
+                position += step.root.on_ground(sin, cos);
                 heading += step.root.yaw;
                 samples.push(RootDelta {
                     forward: position.x,

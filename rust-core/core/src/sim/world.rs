@@ -720,9 +720,7 @@ impl World {
         let agent = &mut self.agents[i];
         let played = agent.player.step(&self.character.db, &self.character.tracks, dt);
         let (sin, cos) = agent.heading_sincos();
-        let forward = DVec2::new(cos, sin);
-        let left = DVec2::new(-sin, cos);
-        let moved = forward * played.root.forward + left * played.root.left;
+        let moved = played.root.on_ground(sin, cos);
         agent.position += moved;
         agent.heading = wrap_pi(agent.heading + played.root.yaw);
         let moved_m = moved.length();
