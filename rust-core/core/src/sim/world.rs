@@ -902,9 +902,8 @@ impl World {
             heading: agent.heading,
         };
         let reach = look.reach_m(depth) + settings.lookahead_margins.moving_m;
-        // Everything the sequences could touch, gathered once: a few obstacles and agents. An
-        // agent coming the other way covers as much ground as this one, so agents are
-        // gathered from twice as far.
+        // Everything the sequences could touch, gathered once: a few obstacles and agents
+        // (those that can walk into reach within the prediction, below).
         let mut near = std::mem::take(&mut self.near_buffer);
         self.grid.query_circle(from.position, reach + radius, &mut near);
         let mut others: Vec<(DVec2, DVec2)> = Vec::new();
