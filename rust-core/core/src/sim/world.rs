@@ -62,10 +62,14 @@ pub struct SimSettings {
     pub guidance: Guidance,
     /// The navigation field's cells and the room it prefers (`Guidance::Field`).
     pub field: NavFieldSettings,
-    /// With more agents than this, `Guidance::Field` aims at the goal directly: a field per
-    /// agent is built at every goal or obstacle change (a few milliseconds each), which a
-    /// large crowd cannot afford.
+    /// With more agents than this, `Guidance::Field` builds coarser fields (`crowd_field_cell_m`):
+    /// a field per agent is built at every goal or obstacle change (a few milliseconds each).
     pub field_max_agents: usize,
+    /// With more agents than this, `Guidance::Field` aims at the goal directly: even coarse
+    /// fields cost too much for a crowd that large.
+    pub crowd_field_max_agents: usize,
+    /// The cell edge of the fields of a crowd of more than `field_max_agents`, m.
+    pub crowd_field_cell_m: f64,
     /// How many intervals the animation controller looks ahead before it commits to the
     /// policy's choice (0: never, the paper's controller as it is; see [`super::lookahead`]).
     pub lookahead_depth: u32,
@@ -104,6 +108,11 @@ impl Default for SimSettings {
                 ..NavFieldSettings::default()
             },
             field_max_agents: 16,
+            // Measured (docs/walk.md, section 8): in crowds of 31 and 50, 0.3 m cells reach as
+            // many goals as 0.15 m ones (61.9%, against 44.0% aiming directly) at a quarter of
+            // the cost, about 2.5 ms per agent natively; 0.45 m cells no better.
+            crowd_field_max_agents: 64,
+            crowd_field_cell_m: 0.3,
             lookahead_depth: 3,
             lookahead_margins: super::lookahead::Margins {
                 moving_m: 0.15,
@@ -305,8 +314,14 @@ impl World {
         }
         let mut settings = settings;
         settings.agent_radius_m = perception_settings.agent_radius;
-        if settings.guidance == Guidance::Field && 1 + scene.agents.len() > settings.field_max_agents {
-            settings.guidance = Guidance::Direct;
+        let count = 1 + scene.agents.len();
+        if settings.guidance == Guidance::Field && count > settings.field_max_agents {
+            if count <= settings.crowd_field_max_agents {
+                settings.field.cell_m = settings.field.cell_m.max(settings.crowd_field_cell_m);
+                settings.field_max_agents = settings.crowd_field_max_agents;
+            } else {
+                settings.guidance = Guidance::Direct;
+            }
         }
         let mut starts = vec![(
             DVec2::from(scene.agent.position),
@@ -491,8 +506,8 @@ impl World {
 
     /// How far agent `i` still has to walk, for the stuck monitor: along the obstacles (the
     /// walking distance of its progress field, built when first asked after a goal or
-    /// obstacle change) in worlds of at most `field_max_agents` agents, the straight-line
-    /// distance in larger crowds or where the field finds no way.
+    /// obstacle change) in worlds that have fields (at most `crowd_field_max_agents`
+    /// agents), the straight-line distance in larger crowds or where the field finds no way.
     fn distance_to_go(&mut self, i: usize) -> f64 {
         let straight = (self.agents[i].goal - self.agents[i].position).length();
         if self.agents.len() > self.settings.field_max_agents {
@@ -1459,19 +1474,43 @@ mod tests {
 
     #[cfg_attr(not(target_family = "wasm"), test)]
     #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
-    fn a_crowd_larger_than_the_field_limit_aims_at_its_goals_directly() {
+    fn a_crowd_gets_coarser_fields_and_a_large_one_aims_at_its_goals_directly() {
         let character = default_character();
-        let agents: Vec<String> = (0..16)
-            .map(|k| format!(r#"{{"position":[{k},5],"goal":[{k},-5]}}"#))
-            .collect();
-        let scene = format!(
-            r#"{{"version":1,"agent":{{"position":[0,0]}},"goal":[10,0],"agents":[{}]}}"#,
-            agents.join(",")
-        );
-        let scene = Scene::from_json(&scene).unwrap();
-        let world = World::new(scene, character, &FuzzyPlanner::default(), SimSettings::default()).unwrap();
-        assert_eq!(world.agents().len(), 17);
-        assert_eq!(world.settings().guidance, Guidance::Direct);
+        let world_of = |extra: usize| {
+            let agents: Vec<String> = (0..extra)
+                .map(|k| {
+                    format!(
+                        r#"{{"position":[{},{}],"goal":[{},-5]}}"#,
+                        k % 40,
+                        5 + k / 40,
+                        k % 40
+                    )
+                })
+                .collect();
+            let scene = format!(
+                r#"{{"version":1,"agent":{{"position":[0,0]}},"goal":[10,0],"agents":[{}]}}"#,
+                agents.join(",")
+            );
+            let scene = Scene::from_json(&scene).unwrap();
+            World::new(
+                scene,
+                Arc::clone(&character),
+                &FuzzyPlanner::default(),
+                SimSettings::default(),
+            )
+            .unwrap()
+        };
+        let defaults = SimSettings::default();
+        let small = world_of(defaults.field_max_agents - 1);
+        assert_eq!(small.settings().guidance, Guidance::Field);
+        assert_eq!(small.settings().field.cell_m, defaults.field.cell_m);
+        let crowd = world_of(defaults.field_max_agents);
+        assert_eq!(crowd.agents().len(), defaults.field_max_agents + 1);
+        assert_eq!(crowd.settings().guidance, Guidance::Field);
+        assert_eq!(crowd.settings().field.cell_m, defaults.crowd_field_cell_m);
+        let large = world_of(defaults.crowd_field_max_agents);
+        assert_eq!(large.agents().len(), defaults.crowd_field_max_agents + 1);
+        assert_eq!(large.settings().guidance, Guidance::Direct);
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
