@@ -277,9 +277,19 @@ impl RawSimulation {
         self.world
             .set_obstacles(scene.obstacles.clone())
             .map_err(js_error)?;
-        self.world.set_goal(0, scene.goal);
-        for (k, a) in scene.agents.iter().enumerate() {
-            self.world.set_goal(k + 1, a.goal);
+        // Only the goals that moved: a goal set again, even where it was, drops the agent's
+        // navigation fields and restarts its stuck monitor, and the page sends the whole scene
+        // at every move of an obstacle drag (every agent of a crowd then rebuilt its fields).
+        let goals = std::iter::once(scene.goal).chain(scene.agents.iter().map(|a| a.goal));
+        for (k, goal) in goals.enumerate() {
+            let moved = self
+                .world
+                .agents()
+                .get(k)
+                .is_some_and(|a| a.goal.to_array() != goal);
+            if moved {
+                self.world.set_goal(k, goal);
+            }
         }
         Ok(())
     }

@@ -169,6 +169,9 @@ pub struct Agent {
     /// the stuck monitor: progress is measured along it, so a detour round a row of obstacles
     /// is progress and circling in a pocket is not.
     progress_field: Option<Arc<NavField>>,
+    /// The obstacles moved since `field` and `progress_field` were built: they still guide
+    /// until this agent's turn to rebuild comes (`World::next_field_rebuild_s`).
+    fields_stale: bool,
     player: AnimationPlayer,
     planner: FuzzyPlanner,
     perception: Perception,
@@ -271,6 +274,8 @@ pub struct World {
     step_drift_m: f64,
     time: f64,
     steps: u64,
+    /// The earliest time another stale field may be rebuilt (see [`FIELD_REBUILD_INTERVAL_S`]).
+    next_field_rebuild_s: f64,
     near_buffer: Vec<usize>,
     path_buffer: Vec<DVec2>,
     /// When set, the paper's baseline chooses the intervals instead of planner + policy.
@@ -353,6 +358,7 @@ impl World {
                     route: Route::default(),
                     field: None,
                     progress_field: None,
+                    fields_stale: false,
                     player: AnimationPlayer::new(character.start_interval(), character.db.transition_time),
                     planner,
                     perception: Perception::default(),
@@ -382,6 +388,7 @@ impl World {
             step_drift_m: 0.0,
             time: 0.0,
             steps: 0,
+            next_field_rebuild_s: 0.0,
             near_buffer: Vec::new(),
             path_buffer: Vec::new(),
             pure_rl: None,
@@ -489,8 +496,14 @@ impl World {
         self.set_goal(i, goal);
     }
 
-    /// Agent `i`'s route to its goal, planned anew from where it stands.
+    /// Agent `i`'s route to its goal, planned anew from where it stands, after its goal moved.
     fn plan_route(&mut self, i: usize) {
+        self.plan_route_after(i, false);
+    }
+
+    /// As [`Self::plan_route`]; when only the obstacles moved (`obstacles_moved`), the fields
+    /// the agent has are kept as stale ones rather than dropped.
+    fn plan_route_after(&mut self, i: usize, obstacles_moved: bool) {
         let radius = self.perception_settings.agent_radius;
         let a = &mut self.agents[i];
         a.route = match self.settings.guidance {
@@ -499,9 +512,31 @@ impl World {
         };
         // The field is built when the agent next decides, not here: a goal or an obstacle
         // dragged in the page changes many times between two decisions, and a crowd's
-        // fields are then built one agent at a time, as each reaches a foot plant.
-        a.field = None;
-        a.progress_field = None;
+        // fields are then built one agent at a time, as each reaches a foot plant. After an
+        // obstacle moved, the old fields guide on until the agent's turn to rebuild comes:
+        // every agent of a crowd rebuilding at its next decision, for every move of a drag,
+        // tripled the page's frame time (docs/walk.md, section 8). The look-ahead keeps clear
+        // of the obstacles as they are; the field only says which way on.
+        if obstacles_moved && (a.field.is_some() || a.progress_field.is_some()) {
+            a.fields_stale = true;
+        } else {
+            a.field = None;
+            a.progress_field = None;
+            a.fields_stale = false;
+        }
+    }
+
+    /// Drops agent `i`'s stale fields when its turn has come: at most one agent's every
+    /// [`FIELD_REBUILD_INTERVAL_S`], so a drag costs the page a field now and then, whatever
+    /// the crowd.
+    fn refresh_stale_fields(&mut self, i: usize) {
+        if self.agents[i].fields_stale && self.time >= self.next_field_rebuild_s {
+            let a = &mut self.agents[i];
+            a.field = None;
+            a.progress_field = None;
+            a.fields_stale = false;
+            self.next_field_rebuild_s = self.time + FIELD_REBUILD_INTERVAL_S;
+        }
     }
 
     /// How far agent `i` still has to walk, for the stuck monitor: along the obstacles (the
@@ -513,6 +548,7 @@ impl World {
         if self.agents.len() > self.settings.field_max_agents {
             return straight;
         }
+        self.refresh_stale_fields(i);
         let radius = self.perception_settings.agent_radius;
         let a = &mut self.agents[i];
         let field = a.progress_field.get_or_insert_with(|| {
@@ -541,6 +577,7 @@ impl World {
         if self.settings.guidance != Guidance::Field || self.pure_rl.is_some() {
             return None;
         }
+        self.refresh_stale_fields(i);
         let radius = self.perception_settings.agent_radius;
         let a = &mut self.agents[i];
         let field = a.field.get_or_insert_with(|| {
@@ -589,8 +626,17 @@ impl World {
         self.grid = SpatialGrid::new(&shapes, 2.0);
         self.obstacles = shapes;
         self.scene = scene;
+        let time = self.time;
         for i in 0..self.agents.len() {
-            self.plan_route(i);
+            // Another layout is another chance: a stuck agent sets off again, and every agent's
+            // stuck monitor starts afresh (progress is measured along the new obstacles).
+            let a = &mut self.agents[i];
+            if a.outcome == Some(Outcome::Stuck) || a.outcome == Some(Outcome::Timeout) {
+                a.outcome = None;
+            }
+            a.best_goal_distance = f64::INFINITY;
+            a.last_progress_time = time;
+            self.plan_route_after(i, true);
         }
         Ok(())
     }
@@ -1261,6 +1307,10 @@ impl World {
     }
 }
 
+/// After obstacles moved, stale fields are rebuilt one agent at a time, at most one every this
+/// many seconds (every third step).
+const FIELD_REBUILD_INTERVAL_S: f64 = 0.05;
+
 /// How far ahead the look-ahead extrapolates another agent's walk, s: about two steps (beyond
 /// that it will have chosen again, and a straight line is a guess).
 const AGENT_PREDICTION_S: f64 = 1.0;
@@ -1470,6 +1520,51 @@ mod tests {
         assert_eq!(direct, DVec2::new(10.0, 0.0));
         let field = aim_after_first_decision(Guidance::Field);
         assert!(field.y.abs() > 3.0 && field.length() <= 8.5, "aim {field}");
+    }
+
+    #[cfg_attr(not(target_family = "wasm"), test)]
+    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    fn after_an_obstacle_moves_a_crowd_rebuilds_its_fields_one_agent_at_a_time() {
+        let character = default_character();
+        let agents: Vec<String> = (0..5)
+            .map(|k| format!(r#"{{"position":[{},6],"goal":[{},-6]}}"#, 2 * k, 2 * k))
+            .collect();
+        let scene = format!(
+            r#"{{"version":1,"agent":{{"position":[0,0]}},"goal":[10,0],"obstacles":[{{"shape":"box","center":[5,0],"size":[1,1]}}],"agents":[{}]}}"#,
+            agents.join(",")
+        );
+        let scene = Scene::from_json(&scene).unwrap();
+        let mut world =
+            World::new(scene, character, &FuzzyPlanner::default(), SimSettings::default()).unwrap();
+        for _ in 0..90 {
+            world.step();
+        }
+        assert!(
+            world.agents().iter().all(|a| a.field.is_some()),
+            "every agent has its field"
+        );
+        let moved = vec![crate::sim::scene::Obstacle::Box {
+            center: [5.0, 1.0],
+            size: [1.0, 1.0],
+            rotation_deg: 0.0,
+        }];
+        world.set_obstacles(moved).unwrap();
+        let stale = |w: &World| w.agents().iter().filter(|a| a.fields_stale).count();
+        assert_eq!(stale(&world), 6);
+        // One step rebuilds at most one agent's fields; a second, 1/60 s later, none.
+        world.step();
+        assert!(stale(&world) >= 5, "{} stale after one step", stale(&world));
+        world.step();
+        assert!(stale(&world) >= 5, "{} stale after two steps", stale(&world));
+        // Every one is rebuilt in time (at most one every 0.05 s, and only at a decision).
+        for _ in 0..120 {
+            world.step();
+        }
+        assert_eq!(stale(&world), 0);
+        // A stuck agent tries again when the obstacles change.
+        world.agents[3].outcome = Some(Outcome::Stuck);
+        world.set_obstacles(Vec::new()).unwrap();
+        assert_eq!(world.agents()[3].outcome(), None);
     }
 
     #[cfg_attr(not(target_family = "wasm"), test)]
