@@ -20,6 +20,7 @@ use super::outcome::{AgentMetrics, Outcome};
 use super::route::Route;
 use super::scene::Scene;
 use crate::geometry::angles::wrap_pi;
+use crate::geometry::convex_polygon::nearest_on_segment;
 use crate::geometry::nav_field::{NavField, NavFieldSettings};
 use crate::geometry::perception::{perceive_into, Perception, PerceptionSettings, Sighting, Viewer};
 use crate::geometry::shape::Shape;
@@ -982,7 +983,9 @@ impl World {
                 }
                 let velocity = predicted_velocity(other, db);
                 let track_end = other.position + velocity * AGENT_PREDICTION_S;
-                if distance_to_segment(from.position, other.position, track_end) <= touch {
+                if (nearest_on_segment(other.position, track_end, from.position) - from.position).length()
+                    <= touch
+                {
                     others.push((other.position, velocity));
                 }
             });
@@ -1330,18 +1333,6 @@ fn predicted_velocity(a: &Agent, db: &crate::motion::database::MotionDb) -> DVec
         .get(a.player.current().interval)
         .map_or(0.0, |it| it.speed);
     a.facing() * speed
-}
-
-/// The distance from `p` to the segment from `a` to `b`.
-fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let length_squared = ab.length_squared();
-    let s = if length_squared > 0.0 {
-        ((p - a).dot(ab) / length_squared).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a + ab * s - p).length()
 }
 
 /// How far an agent looks for other agents, m: its sensing range, but at most 3 m (others

@@ -8,6 +8,7 @@
 
 use glam::DVec2;
 
+use crate::geometry::convex_polygon::nearest_on_segment;
 use crate::geometry::Shape;
 use crate::motion::database::{Interval, MotionDb};
 
@@ -105,7 +106,7 @@ pub fn play_interval(
                 walked: piece * s as f64,
             };
         }
-        if segment_distance(points[s - 1], points[s], goal) <= goal_radius {
+        if (nearest_on_segment(points[s - 1], points[s], goal) - goal).length() <= goal_radius {
             return Move {
                 pose: Pose {
                     position: points[s],
@@ -131,19 +132,6 @@ pub fn play_interval(
 fn unit(heading_deg: f64) -> DVec2 {
     let r = heading_deg.to_radians();
     DVec2::new(libm::cos(r), libm::sin(r))
-}
-
-/// Distance from `p` to the segment `a`-`b`.
-fn segment_distance(a: DVec2, b: DVec2, p: DVec2) -> f64 {
-    let ab = b - a;
-    let len2 = ab.length_squared();
-    // A zero-length segment is its end point.
-    let t = if len2 > 0.0 {
-        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a + ab * t - p).length()
 }
 
 /// The interval episodes start with: among those with successors, the one nearest to a
