@@ -1015,7 +1015,7 @@ impl World {
         let margin = settings
             .lookahead_margins
             .at_most((clearance(from.position, 0.0) - 0.01).max(0.0));
-        let keeps = |id: usize| {
+        let keeps = |id: usize, margin: Margins| {
             look.keeps_clear(
                 ended,
                 character.continuation(id),
@@ -1068,7 +1068,7 @@ impl World {
         let open = near.is_empty() && others.is_empty();
         let choice = if let Some(id) = arrival {
             id
-        } else if !dithering && (open || keeps(preferred)) {
+        } else if !dithering && (open || keeps(preferred, margin)) {
             preferred
         } else {
             let db = &character.db;
@@ -1129,17 +1129,7 @@ impl World {
                             })
                             .map(|(_, id)| id)
                     }
-                    None => candidates[1..].iter().copied().find(|&id| {
-                        look.keeps_clear(
-                            ended,
-                            character.continuation(id),
-                            from,
-                            0.0,
-                            depth,
-                            margin,
-                            &clearance,
-                        )
-                    }),
+                    None => candidates[1..].iter().copied().find(|&id| keeps(id, margin)),
                 }
             };
             std::iter::once(margin)
