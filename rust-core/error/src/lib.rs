@@ -67,11 +67,9 @@ macro_rules! bail {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn check_within_keeps_the_bounds_and_names_what_is_wrong() {
         assert!(check_within("config", "alpha", 0.0, 0.0, 1.0).is_ok());
         assert!(check_within("config", "alpha", 1.0, 0.0, 1.0).is_ok());

@@ -211,11 +211,9 @@ fn of_maximum(xs: &[f64], ys: &[f64], which: Extremum) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn integral_defuzzifiers_on_a_plateau() {
         // A plateau at 0.8 over samples 2..=5 and a lower bump before it.
         let xs: Vec<f64> = (0..10).map(|i| i as f64 + 0.5).collect();
@@ -259,8 +257,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn parses_and_writes_fll() {
         for text in [
             "Centroid 500",

@@ -2,8 +2,7 @@
 //! engines are in `golden_tests`).
 
 use super::Engine;
-#[cfg(target_family = "wasm")]
-use wasm_bindgen_test::wasm_bindgen_test;
+use stride_test::stride_test;
 
 /// Exercises hedges, parentheses, heights, weights, `any`, two blocks, lock-range, a disabled
 /// block and Takagi-Sugeno next to Mamdani.
@@ -56,8 +55,7 @@ RuleBlock: unused
   rule: if distance is far and bearing is ahead then turn is very l
 ";
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn reads_every_construct() {
     let mut e = Engine::from_fll(MIXED).unwrap();
     assert_eq!(e.name(), "mixed");
@@ -95,8 +93,7 @@ fn reads_every_construct() {
     crate::assert_approx!(e.output(1), 2.5, 1e-12);
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn writes_fll_that_reads_back_identically() {
     let e = Engine::from_fll(MIXED).unwrap();
     let text = e.to_fll();
@@ -146,8 +143,7 @@ fn error_of(text: &str) -> String {
     }
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn malformed_fll_names_the_line() {
     let text = MIXED.replace("then turn is r\n", "then turn is hard_right\n");
     assert_error(
@@ -198,8 +194,7 @@ fn malformed_fll_names_the_line() {
     assert!(e.starts_with("line 2:"), "{e}");
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn truncated_fll_is_an_error_or_a_smaller_engine_never_a_panic() {
     // Cut the file at every character: each prefix must either read (a smaller engine) or
     // give an error that names a line.
@@ -232,8 +227,7 @@ fn truncated_fll_is_an_error_or_a_smaller_engine_never_a_panic() {
     );
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn nan_inputs_follow_fuzzylite() {
     // fuzzylite 6: Minimum ignores a NaN operand, so rules still fire on the defined input;
     // with every input NaN no rule fires and the output takes its default.
@@ -251,8 +245,7 @@ fn nan_inputs_follow_fuzzylite() {
     assert!(e.output_aggregate_samples(99).is_empty());
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn lock_previous_keeps_the_last_value() {
     let text = "\
 Engine: hold
@@ -287,8 +280,7 @@ RuleBlock: r
     assert_eq!(e.membership("x", "nope", 1.0), None);
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn aggregate_samples_match_a_direct_evaluation_after_every_process() {
     use super::norm::{SNorm, TNorm};
     // Max/min (merged path) and AlgebraicSum/min (per-activation path), inputs moving so that
@@ -323,8 +315,7 @@ fn aggregate_samples_match_a_direct_evaluation_after_every_process() {
     }
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn a_term_outside_the_output_range_gives_the_default() {
     let text = "\
 Engine: outside
@@ -348,8 +339,7 @@ RuleBlock: r
     assert_eq!(e.output(0), 0.25);
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn activation_methods_choose_rules_as_fuzzylite() {
     let engine = |activation: &str| {
         let text = format!(
@@ -399,8 +389,7 @@ RuleBlock: r
     assert!(e.contains("'two' is not a number of rules"), "{e}");
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn process_rows_sums_the_finite_outputs_of_every_row() {
     let mut engine = Engine::from_fll(MIXED).unwrap();
     let rows = [[1.0, -30.0], [8.0, 45.0], [f64::NAN, 0.0]];

@@ -74,11 +74,9 @@ pub fn apply_all(hedges: &[Hedge], degree: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn hedges_match_fuzzylite_definitions() {
         crate::assert_approx!(Hedge::Very.apply(0.5), 0.25, 1e-15);
         crate::assert_approx!(Hedge::Somewhat.apply(0.25), 0.5, 1e-15);

@@ -163,11 +163,9 @@ impl SNorm {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn norms_satisfy_their_boundary_conditions() {
         // T(a, 1) = a and S(a, 0) = a for every norm: the aggregation relies on S(a, 0) = a to
         // skip samples outside a term's support.
@@ -191,8 +189,7 @@ mod tests {
             .contains("Maximun"));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn minimum_and_maximum_ignore_nan_like_fuzzylite() {
         assert_eq!(TNorm::Minimum.compute(f64::NAN, 0.7), 0.7);
         assert_eq!(SNorm::Maximum.compute(0.3, f64::NAN), 0.3);

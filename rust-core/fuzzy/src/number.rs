@@ -75,8 +75,7 @@ fn parse_unsigned(text: &str) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn same_as_std(text: &str) {
         let ours = parse_f64(text);
@@ -88,8 +87,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn hand_picked_texts_read_as_std_reads_them() {
         for text in [
             "0",
@@ -171,8 +169,7 @@ mod tests {
 
     /// A million texts: random bits printed shortest and with extra digits, random digit
     /// strings with random exponents (the hard cases of correct rounding are long ones).
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn random_texts_read_as_std_reads_them() {
         let mut state = 0x9e37_79b9_7f4a_7c15_u64;
         let mut next = move || {

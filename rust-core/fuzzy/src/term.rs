@@ -280,15 +280,13 @@ fn z_shape(x: f64, start: f64, end: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn term(kind: &str, p: &[f64]) -> Term {
         Term::new("t", TermKind::parse(kind).unwrap(), p.to_vec()).unwrap()
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn shapes_have_fuzzylite_values() {
         let m = |t: &Term, x: f64| t.membership(x, &[]);
         let tri = term("Triangle", &[0.0, 1.0, 3.0]);
@@ -326,8 +324,7 @@ mod tests {
         crate::assert_approx!(lin.membership(f64::NAN, &[1.0, 10.0]), 33.0, 1e-12);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn wrong_parameter_counts_are_errors() {
         let e = Term::new("near", TermKind::Trapezoid, vec![0.0, 1.0]).unwrap_err();
         assert!(e.message().contains("Trapezoid needs 4"), "{e}");

@@ -158,13 +158,11 @@ impl RawTrainer {
 mod tests {
     use super::*;
     use stride_core::policy::synthetic_db::synthetic_db;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
     #[cfg(target_family = "wasm")]
     wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn train_in_slices_then_drive_with_the_result() {
         let db_json = serde_json::to_string(&synthetic_db(3, 3, 3, 2)).unwrap();
         let mut trainer = RawTrainer::new(&db_json, 5, 120, "q").unwrap();

@@ -48,11 +48,9 @@ pub fn heading_vector(heading_deg: f64) -> DVec2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn wrap_is_half_open() {
         crate::assert_approx!(wrap_deg(180.0), 180.0, 0.0);
         crate::assert_approx!(wrap_deg(-180.0), 180.0, 0.0);
@@ -68,8 +66,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn wrap_pi_is_half_open() {
         use std::f64::consts::PI;
         crate::assert_approx!(wrap_pi(PI), PI, 0.0);
@@ -83,8 +80,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn bearing_is_positive_left() {
         let o = DVec2::ZERO;
         crate::assert_approx!(bearing_deg(o, 0.0, DVec2::new(0.0, 1.0)), 90.0, 1e-12);

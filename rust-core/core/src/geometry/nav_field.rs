@@ -353,11 +353,9 @@ fn centre(origin: DVec2, cell: f64, x: usize, y: usize) -> DVec2 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn open_ground_costs_the_straight_distance_and_points_at_the_goal() {
         let goal = DVec2::new(6.0, 2.0);
         let field = NavField::build(goal, DVec2::ZERO, &[], 0.3, &NavFieldSettings::default());
@@ -382,8 +380,7 @@ mod tests {
         assert!(angle <= 45.0 + 1e-9, "{angle}");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_field_goes_round_a_wall_and_out_of_a_pocket() {
         // A cup open to the left, the agent inside it, the goal to the right behind it:
         // straight at the goal is a dead end, downhill leads out of the open side.
@@ -408,8 +405,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_walled_in_goal_or_bad_input_reaches_nothing() {
         let (ring, goal) = crate::test_support::walled_in_goal();
         let field = NavField::build(goal, DVec2::ZERO, &ring, 0.3, &NavFieldSettings::default());

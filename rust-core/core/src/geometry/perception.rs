@@ -204,11 +204,9 @@ mod tests {
     use super::*;
     use crate::assert_approx;
     use crate::sim::rng::Rng;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn sees_distance_bearing_and_goal() {
         let shapes = vec![
             Shape::circle(DVec2::new(3.0, 0.0), 1.0),
@@ -250,8 +248,7 @@ mod tests {
         assert_approx!(seen.goal_path_free, 10.0, 1e-12);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn goal_path_stops_at_the_first_obstacle() {
         let shapes = vec![Shape::circle(DVec2::new(5.0, 0.0), 1.0)];
         let viewer = Viewer {
@@ -272,8 +269,7 @@ mod tests {
         assert_approx!(seen.goal_path_free, 8.0, 1e-12);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn grid_and_brute_force_agree() {
         let mut rng = Rng::new(11);
         let shapes: Vec<Shape> = (0..50)

@@ -179,8 +179,7 @@ fn edges_cross(a: &[DVec2], b: &[DVec2]) -> bool {
 mod tests {
     use super::*;
     use crate::assert_approx;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn shapes() -> Vec<Shape> {
         vec![
@@ -193,8 +192,7 @@ mod tests {
         ]
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn box_distance_matches_its_polygon() {
         // A rotated box and the polygon of its corners must agree everywhere.
         let b = OrientedBox::new(DVec2::new(0.3, -0.2), DVec2::new(1.5, 0.7), 37.0);
@@ -218,8 +216,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn nearest_point_is_on_surface_at_the_signed_distance() {
         for shape in shapes() {
             for i in 0..100 {
@@ -231,8 +228,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn sweep_matches_marching_the_disk() {
         // The exact swept-disk cast against small steps of the disk along the ray.
         let radius = 0.3;
@@ -260,8 +256,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn distance_between_shapes() {
         let c = Shape::circle(DVec2::ZERO, 1.0);
         let c2 = Shape::circle(DVec2::new(3.0, 0.0), 0.5);
@@ -277,8 +272,7 @@ mod tests {
         assert_eq!(h.distance_to(&v), 0.0);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn collision_and_aabb() {
         let c = Shape::circle(DVec2::ZERO, 1.0);
         assert!(c.collides_with_circle(DVec2::new(1.25, 0.0), 0.3));
@@ -294,8 +288,7 @@ mod tests {
         assert_eq!(c.ray_cast(DVec2::new(-3.0, 0.0), DVec2::X, 1.0), None);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn polygons_validate_and_hull() {
         let square = [
             DVec2::new(0.0, 0.0),

@@ -174,11 +174,9 @@ impl SpatialGrid {
 mod tests {
     use super::*;
     use crate::sim::rng::Rng;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn grid_finds_exactly_what_brute_force_finds() {
         let mut rng = Rng::new(3);
         let shapes: Vec<Shape> = (0..60)
@@ -215,8 +213,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn empty_and_degenerate_grids() {
         let grid = SpatialGrid::new(&[], f64::NAN);
         let mut out = vec![7];

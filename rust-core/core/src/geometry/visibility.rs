@@ -256,18 +256,15 @@ impl PartialOrd for Open {
 mod tests {
     use super::*;
     use crate::assert_approx;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn free_space_is_a_straight_line() {
         let len = shortest_path_length(DVec2::ZERO, DVec2::new(3.0, 4.0), &[], 0.3).unwrap();
         assert_approx!(len, 5.0, 1e-12);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn detour_round_a_circle_is_close_to_the_exact_one() {
         // Exact: tangent, arc, tangent around a circle of radius R = 1 + 0.3 centred between.
         let (r_obs, r_agent, half) = (1.0, 0.3, 5.0);
@@ -282,8 +279,7 @@ mod tests {
         assert!(len <= exact * 1.01, "{len} much longer than exact {exact}");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn path_round_a_wall_and_through_a_gap() {
         // A wall from y=-5 to 5 at x=0, thickness 0.2: around its end.
         let wall = Shape::oriented_box(DVec2::ZERO, DVec2::new(0.2, 10.0), 0.0);
@@ -325,8 +321,7 @@ mod tests {
         assert!(len > 20.0, "{len}");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn no_path_when_enclosed_or_starting_inside() {
         let ring: Vec<Shape> = (0..12)
             .map(|k| {

@@ -294,8 +294,7 @@ fn unit_scale(joints: &[BvhJoint]) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     const TINY: &str = "HIERARCHY
 ROOT Hips
@@ -319,8 +318,7 @@ Frame Time: 0.5
 100 95 0 0 0 0 0 30 0
 ";
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn parses_channels_units_and_order() {
         let m = import_bvh(TINY, 2.0).unwrap();
         assert_eq!(m.skeleton.len(), 2);
@@ -344,8 +342,7 @@ Frame Time: 0.5
         );
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn truncated_or_broken_text_is_an_error() {
         for cut in [0, 5, 40, 120, TINY.len() - 8] {
             assert!(import_bvh(&TINY[..cut], 30.0).is_err(), "cut at {cut}");

@@ -53,8 +53,7 @@ pub fn check_format_and_version(document: &Value, format: &str, version: u32) ->
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn refused(text: &str) -> String {
         open_document(text, "policy", "stride-policy", 1, 100)
@@ -63,8 +62,7 @@ mod tests {
             .to_string()
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn documents_are_refused_with_what_is_wrong() {
         let good = r#"{"format": "stride-policy", "version": 1, "tables": []}"#;
         assert_eq!(

@@ -22,8 +22,7 @@ pub fn write_engine(engine: &Engine) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     const FLL: &str = "\
 Engine: probe
@@ -44,8 +43,7 @@ RuleBlock: rules
   rule: if distance is far then speed is fast
 ";
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn reads_what_it_writes_and_names_the_line_of_an_error() {
         let mut engine = read_engine(FLL).expect("engine");
         let text = write_engine(&engine);

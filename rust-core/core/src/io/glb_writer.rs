@@ -436,8 +436,7 @@ fn animation(b: &mut Builder, skeleton: &Skeleton, glb_clip: &GlbClip) -> Value 
 mod tests {
     use super::*;
     use crate::motion::skeleton::Joint;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn two_joint_character() -> (Skeleton, SkinnedMesh, Vec<GlbClip>) {
         let joint = |name: &str, parent, t: Vec3| Joint {
@@ -495,8 +494,7 @@ mod tests {
         )
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn written_glb_loads_with_the_gltf_crate() {
         let (skeleton, mesh, clips) = two_joint_character();
         let bytes = write_glb(&skeleton, &mesh, &clips).unwrap();
@@ -521,8 +519,7 @@ mod tests {
         assert_eq!(write_glb(&skeleton, &mesh, &clips).unwrap(), bytes);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn inconsistent_input_is_an_error_not_a_panic() {
         let (skeleton, mesh, clips) = two_joint_character();
         let mut bad = mesh.clone();

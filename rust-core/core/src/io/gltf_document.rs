@@ -537,11 +537,9 @@ fn floats<const N: usize>(object: &Map<String, Value>, key: &str) -> crate::Resu
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn base64_round_trips_and_rejects_garbage() {
         assert_eq!(decode_base64("TWFu").unwrap(), b"Man");
         assert_eq!(decode_base64("TWE=").unwrap(), b"Ma");
@@ -551,8 +549,7 @@ mod tests {
         assert!(decode_base64("TWFuT").is_err());
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn out_of_range_indices_and_bad_glb_are_refused() {
         let bad_child = br#"{"nodes":[{"children":[3]}]}"#;
         let e = GltfDocument::parse(bad_child, None).unwrap_err();
@@ -570,8 +567,7 @@ mod tests {
         assert!(e.message().contains("truncated"), "{e}");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn normalized_and_strided_accessors_are_read() {
         // Two VEC4 elements of normalized shorts, 12 bytes apart (4 bytes of padding each).
         let mut bytes = Vec::new();

@@ -491,8 +491,7 @@ fn resample(
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn base64(bytes: &[u8]) -> String {
         const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -549,8 +548,7 @@ mod tests {
         )
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn step_and_cubicspline_are_resampled() {
         let m = import_gltf(tiny_gltf(true).as_bytes(), None, 30.0).unwrap();
         assert_eq!(m.skeleton.len(), 5);
@@ -567,8 +565,7 @@ mod tests {
         crate::assert_approx!(clip.translation(15, 2).y, -0.75, 1e-6);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn skinless_and_malformed_files_are_refused() {
         let e = import_gltf(tiny_gltf(false).as_bytes(), None, 30.0).unwrap_err();
         assert!(e.message().contains("no skin"), "{e}");

@@ -83,11 +83,9 @@ impl fmt::Display for JsonPath<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn paths_read_like_field_accesses() {
         let root = JsonPath::root("scene");
         let list = root.key("obstacles");

@@ -304,8 +304,7 @@ impl<T: FromJson> FromJson for BTreeMap<String, T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn read<T: FromJson>(text: &str) -> Result<T> {
         let value: Value = serde_json::from_str(text).unwrap();
@@ -316,8 +315,7 @@ mod tests {
         read::<T>(text).unwrap_err().message().to_string()
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn numbers_read_as_serde_reads_them() {
         assert_eq!(read::<f64>("3").unwrap(), 3.0);
         assert_eq!(read::<f64>("-0.1").unwrap(), -0.1);
@@ -344,8 +342,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn containers_name_the_element_at_fault() {
         assert_eq!(
             read::<Vec<[f64; 2]>>("[[1, 2], [3, 4]]").unwrap(),
@@ -375,8 +372,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn objects_name_missing_and_unknown_fields() {
         let value: Value = serde_json::from_str(r#"{"a": 1, "b": "x"}"#).unwrap();
         let root = JsonPath::root("doc");
@@ -403,8 +399,7 @@ mod tests {
         assert_eq!(e.message(), "doc: expected an object, found a boolean");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn variants_are_read_by_name() {
         let names = ["left_stance", "flight"];
         let root = JsonPath::root("doc");
@@ -418,8 +413,7 @@ mod tests {
         assert_eq!(e.message(), "doc: expected a string, found a number");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn bad_json_says_whether_it_looks_truncated() {
         let e = parse_value(r#"{"a": [1, 2"#, "policy").unwrap_err();
         assert!(

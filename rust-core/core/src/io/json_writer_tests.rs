@@ -16,8 +16,7 @@ use crate::policy::synthetic_db::synthetic_db;
 use crate::policy::trainer::Trainer;
 use crate::sim::scene::{AgentSpec, PlannerSettings, Scene};
 use crate::sim::scene_gen::{generate, Density};
-#[cfg(target_family = "wasm")]
-use wasm_bindgen_test::wasm_bindgen_test;
+use stride_test::stride_test;
 
 /// Both writers, compact and pretty, must agree; on failure the first difference is shown.
 fn assert_as_serde<T: ToJson + Serialize>(value: &T) {
@@ -87,8 +86,7 @@ impl ToJson for Everything {
     }
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn every_token_is_written_as_serde_json_writes_it() {
     let controls: String = (0u8..0x20).map(char::from).collect();
     let value = Everything {
@@ -127,8 +125,7 @@ fn every_token_is_written_as_serde_json_writes_it() {
     assert_as_serde(&value);
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn scenes_are_written_as_serde_json_writes_them() {
     for density in [Density::Sparse, Density::SemiCluttered, Density::Cluttered] {
         for seed in 1..=10 {
@@ -153,8 +150,7 @@ fn scenes_are_written_as_serde_json_writes_them() {
     assert_as_serde(&scene);
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn databases_and_policies_are_written_as_serde_json_writes_them() {
     let db = synthetic_db(3, 3, 3, 6);
     assert_as_serde(&db);

@@ -928,6 +928,7 @@ impl MotionDb {
 #[cfg(all(test, not(target_family = "wasm")))]
 mod tests {
     use super::*;
+    use stride_test::stride_test;
 
     fn shared_file(rel: &str) -> Option<(Vec<u8>, String)> {
         let dir = crate::test_support::shared_dir()?;
@@ -1106,8 +1107,7 @@ mod tests {
 
     /// The reader without the shared files: a database written and read back is the same, and
     /// a damaged one is refused with the field's path.
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test::wasm_bindgen_test)]
+    #[stride_test]
     fn the_reader_round_trips_and_names_bad_fields() {
         let db = crate::policy::synthetic_db::synthetic_db(2, 3, 3, 4);
         let json = db.to_json();

@@ -54,11 +54,9 @@ pub fn smooth(values: &[f64], half_window: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn yaw_is_positive_to_the_left() {
         let q = Quat::from_rotation_y(0.5);
         crate::assert_approx!(yaw_of(q), 0.5, 1e-6);
@@ -66,8 +64,7 @@ mod tests {
         crate::assert_approx!((q * Vec3::Z).x, 0.5f32.sin(), 1e-6);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn unwrap_removes_jumps_and_smooth_keeps_ramps() {
         let mut a = vec![3.0, -3.0, -2.5];
         unwrap(&mut a);

@@ -227,11 +227,9 @@ impl HumanoidMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn sides_from_common_conventions() {
         assert_eq!(side_of("foot.l"), Some(Side::Left));
         assert_eq!(side_of("RightAnkle"), Some(Side::Right));

@@ -314,8 +314,7 @@ fn parallel_map<T: Send, F: Fn(usize) -> T + Sync>(n: usize, threads: usize, f: 
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     /// Deterministic pseudo-random features: `n` intervals that form clusters (as steps of
     /// similar clips do), so pruning has something to prune and ties are possible.
@@ -363,8 +362,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn pruned_search_equals_brute_force() {
         let f = features(300, 6, 9);
         let w = weights(9);
@@ -393,8 +391,7 @@ mod tests {
         assert!(fast[3][0].cost < 1e-6, "duplicate costs {}", fast[3][0].cost);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn equation_3_weights() {
         let w = super::weights(&[1.0, 2.0, 3.0, 4.0]);
         crate::assert_approx!(w[0], 0.9, 1e-12);
@@ -405,16 +402,14 @@ mod tests {
         assert!(z.iter().all(|x| (*x - 2.0 / 3.0).abs() < 1e-12));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn k_is_limited_by_the_interval_count() {
         let f = features(4, 3, 2);
         let (rows, _) = neighbors(&f, &weights(2), 6, Search::Pruned { threads: 2 }, None);
         assert!(rows.iter().all(|r| r.len() == 3));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn one_neighbour_per_group_in_both_searches() {
         let f = features(300, 6, 9);
         let w = weights(9);

@@ -179,15 +179,13 @@ impl ToJson for Manifest {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn error_of(text: &str) -> String {
         Manifest::from_json(text).unwrap_err().message().to_string()
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_manifest_reads_and_round_trips() {
         let text = r#"{"clips": {"walk": {"speed": 1.2, "loop": true, "cuts": [0.5, 1.0]}, "idle": {"skip": true}},
             "only_listed": true, "joint_weights": {"hips": 2}, "root_weight": 0.5, "fps": 30}"#;
@@ -206,8 +204,7 @@ mod tests {
         assert_eq!(Manifest::from_json("{}").unwrap(), Manifest::default());
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn manifest_errors_name_the_field() {
         assert!(error_of(r#"{"clips": {"walk": {"pace": 1}}}"#)
             .starts_with("manifest.clips.walk: unknown field `pace`, expected one of `speed`"));

@@ -58,8 +58,7 @@ pub fn acos_approx(x: f32) -> f32 {
 mod tests {
     use super::*;
     use crate::sim::rng::Rng;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn random_rotation(rng: &mut Rng) -> Quat {
         let axis = glam::Vec3::new(
@@ -72,8 +71,7 @@ mod tests {
 
     /// 500 random cases. Natively glam runs on `libm` too, so these must be glam's results to the bit; in
     /// WebAssembly std's `sinf` is the same algorithm, so they agree there as well.
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn yaw_and_slerp_are_glams_to_the_bit() {
         let mut rng = Rng::new(7);
         for _ in 0..500 {

@@ -203,8 +203,7 @@ pub fn interval_cost(features: &IntervalFeatures, a: usize, b: usize, w: &CostWe
 mod tests {
     use super::*;
     use crate::motion::skeleton::Joint;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn pose(root: [f64; 3], qs: &[Quat]) -> Vec<f64> {
         let mut v = root.to_vec();
@@ -214,8 +213,7 @@ mod tests {
         v
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn equation_1_terms() {
         let w = CostWeights {
             root: 2.0,
@@ -240,8 +238,7 @@ mod tests {
         assert_eq!(pose_cost(&a, &c, &w), pose_cost(&c, &a, &w));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn joint_weights_follow_depth_and_length() {
         let joint = |name: &str, parent: Option<usize>, y: f32| Joint {
             name: name.into(),

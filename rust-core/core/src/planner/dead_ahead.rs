@@ -81,8 +81,7 @@ impl DeadAheadTieBreak {
 mod tests {
     use super::*;
     use glam::DVec2;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn seen(index: usize, bearing_deg: f64, clearance: f64) -> Sighting {
         Sighting {
@@ -94,8 +93,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn commits_to_the_goal_side_and_holds_through_wobble() {
         let settings = DeadAheadSettings::default();
         let mut tie = DeadAheadTieBreak::default();

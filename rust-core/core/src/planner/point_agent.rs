@@ -90,11 +90,9 @@ impl PointAgent {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn respects_limits() {
         let mut agent = PointAgent::new(DVec2::ZERO, 0.0);
         let sprint = Command {

@@ -8,8 +8,7 @@ use crate::geometry::perception::Viewer;
 use crate::geometry::{perceive, PerceptionSettings, Shape};
 use crate::sim::scene::{AgentStart, Obstacle, Scene, SCENE_VERSION};
 use crate::sim::scene_gen::Density;
-#[cfg(target_family = "wasm")]
-use wasm_bindgen_test::wasm_bindgen_test;
+use stride_test::stride_test;
 
 fn scene(start: [f64; 2], heading_deg: f64, goal: [f64; 2], obstacles: Vec<Obstacle>) -> Scene {
     Scene {
@@ -54,8 +53,7 @@ fn run(scene: &Scene, planner: &mut FuzzyPlanner) -> TrialResult {
     run_trial(scene, planner, &TrialSettings::default(), 0).unwrap()
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn layers_mask_and_speed_respond_to_distance() {
     let mut planner = FuzzyPlanner::default();
     let settings = PerceptionSettings::default();
@@ -114,8 +112,7 @@ fn the_shipped_engine_file_loads() {
     assert!(err.to_string().contains("planner engine"), "{err}");
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn obstacle_dead_ahead() {
     // A cylinder exactly on the straight line, the agent facing it: the avoidance turns cancel
     // unless the tie is broken.
@@ -131,8 +128,7 @@ fn obstacle_dead_ahead() {
     assert_eq!(r.outcome, Outcome::Reached, "{r:?}");
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn between_two_obstacles() {
     let mut planner = FuzzyPlanner::default();
     // A 1.4 m gap (0.8 m to spare for a 0.6 m agent) straddling the straight line.
@@ -155,8 +151,7 @@ fn between_two_obstacles() {
     }
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn u_shaped_trap_needs_the_escape() {
     let s = scene([-4.0, 0.0], 0.0, [5.0, 0.0], u_trap());
     let mut plain = FuzzyPlanner::default();
@@ -174,8 +169,7 @@ fn u_shaped_trap_needs_the_escape() {
     assert!(r.min_clearance_m > 0.0);
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn random_scenes_of_each_density() {
     // A few per density here (fast in debug); `many_random_scenes` runs hundreds.
     let mut planner = FuzzyPlanner::default();
@@ -205,8 +199,7 @@ fn many_random_scenes() {
 /// without the escape; prints the counts (`--nocapture`). The plain layers never get out; with
 /// wall following the 4.6 m and 6 m wide traps are escaped. The 3 m one (2.6 m inside) is a
 /// known weakness: the agent touches the pocket's corner before the escape starts.
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn u_traps_of_several_shapes() {
     let mut cases = 0;
     let (mut plain_ok, mut escape_ok, mut wide_ok) = (0, 0, 0);
@@ -254,8 +247,7 @@ fn u_traps_of_several_shapes() {
 }
 
 /// The dead-ahead and two-obstacle cases with and without the tie break, printed.
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn dead_ahead_with_and_without_the_tie_break() {
     let mut reached = [0, 0];
     let mut cases = 0;

@@ -204,8 +204,7 @@ impl TrapEscape {
 mod tests {
     use super::*;
     use crate::geometry::Sighting;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn perception(position: DVec2, goal_distance: f64, wall_bearing: f64, wall_clearance: f64) -> Perception {
         let wall = Sighting {
@@ -225,8 +224,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn detects_a_trap_follows_and_leaves() {
         let settings = TrapEscapeSettings::default();
         let mut escape = TrapEscape::default();

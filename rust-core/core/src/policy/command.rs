@@ -128,11 +128,9 @@ fn sample_terms(
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn commands_stay_in_the_planner_range_and_are_held() {
         let mut sampler = CommandSampler::new(PolicyRng::new(7), 2, 5);
         let mut run = 0u32;
@@ -154,8 +152,7 @@ mod tests {
         assert!((1100..1800).contains(&changes), "{changes} changes");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn commands_concentrate_on_the_planner_terms() {
         let mut sampler = CommandSampler::new(PolicyRng::new(3), 1, 1);
         let n = 20_000;

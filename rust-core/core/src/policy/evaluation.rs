@@ -193,23 +193,19 @@ mod tests {
     use crate::policy::hyperparameters::Hyperparameters;
     use crate::policy::synthetic_db::{clip_db, synthetic_db};
     use crate::policy::trainer::Trainer;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn trained_policy_beats_every_baseline_on_a_synthetic_db() {
         beats_every_baseline(synthetic_db(5, 5, 4, 11), 10_000);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn trained_policy_beats_every_baseline_on_a_clip_shaped_db() {
         beats_every_baseline(clip_db(12, 6, 5, 11), 10_000);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn every_controller_sees_the_same_sequences() {
         let db = clip_db(4, 3, 3, 1);
         let config = EvalConfig {

@@ -67,19 +67,16 @@ impl Fnv1a {
 mod tests {
     use super::*;
     use crate::policy::synthetic_db::synthetic_db;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn fnv_matches_the_reference_vector() {
         let mut h = Fnv1a::new();
         h.bytes(b"a");
         assert_eq!(h.0, 0xaf63_dc4c_8601_ec8c);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn any_change_to_the_intervals_changes_the_fingerprint() {
         let db = synthetic_db(4, 3, 3, 1);
         let base = db_fingerprint(&db);

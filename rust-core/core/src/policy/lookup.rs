@@ -294,8 +294,7 @@ mod tests {
     };
     use crate::policy::synthetic_db::synthetic_db;
     use crate::sim::rng::PolicyRng;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     /// A policy over `db` whose tables hold random states: some uniform, some clustered,
     /// some on a lattice (exact ties), of sizes from 0 to a few thousand.
@@ -363,8 +362,7 @@ mod tests {
         best.map(|b| b.1)
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn grid_lookup_equals_brute_force_nearest_state() {
         let db = synthetic_db(3, 5, 4, 8);
         let mut rng = PolicyRng::new(99);
@@ -418,8 +416,7 @@ mod tests {
         assert!(gridded >= 10, "only {gridded} tables used the grid");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn unknown_intervals_empty_tables_and_nan_give_none() {
         let db = synthetic_db(2, 3, 3, 8);
         let policy = random_policy(&db, &mut PolicyRng::new(1));

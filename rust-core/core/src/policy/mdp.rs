@@ -118,8 +118,7 @@ pub fn mean_neighbor_cost(db: &MotionDb) -> f64 {
 mod tests {
     use super::*;
     use crate::assert_approx;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn interval(id: usize, speed: f64, heading_change: f64) -> Interval {
         // Through JSON, so the test only depends on the documented fields.
@@ -140,8 +139,7 @@ mod tests {
         heading_deg: 30.0,
     };
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn equation_4_on_a_hand_computed_move() {
         // Walking at 1.2 m/s, the planner asks for 2.0 m/s and a 40 degree left turn.
         let walk = interval(0, 1.2, 0.0);
@@ -163,8 +161,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn overshooting_is_negative_task_success() {
         let walk = interval(0, 1.0, 0.0);
         let sharp_left = interval(1, 1.0, 50.0);

@@ -275,8 +275,7 @@ mod tests {
     use crate::policy::synthetic_db::synthetic_db;
     use crate::policy::trainer::Trainer;
     use crate::test_support::edited_json as edited;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn trained() -> (MotionDb, String) {
         let db = synthetic_db(2, 3, 3, 6);
@@ -294,8 +293,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_written_policy_reads_back_identically() {
         let (db, text) = trained();
         let policy = PolicyFile::from_json(&text, &db).unwrap();
@@ -303,8 +301,7 @@ mod tests {
         assert!(!text.contains("-0.0"));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn malformed_and_truncated_documents_are_refused() {
         let (db, text) = trained();
         let m = refused(&text[..text.len() / 2], &db);
@@ -382,8 +379,7 @@ mod tests {
         assert!(m.starts_with("policy: "), "{m}");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_policy_for_another_database_is_refused() {
         let (db, text) = trained();
         let mut other = db.clone();
@@ -398,8 +394,7 @@ mod tests {
         assert!(refused(&text, &bigger).contains("different motion database"));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn oversized_tables_are_refused() {
         let (db, text) = trained();
         let many = vec![[0.0, 0.0]; MAX_STATES_PER_TABLE + 1];

@@ -348,8 +348,7 @@ mod tests {
     use super::*;
     use crate::assert_approx;
     use crate::policy::synthetic_db::synthetic_db;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn quick(db: &MotionDb, seed: u64, algorithm: Algorithm) -> Hyperparameters {
         let mut hp = Hyperparameters::defaults_for_k(db.k);
@@ -359,8 +358,7 @@ mod tests {
         hp
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn equation_5_on_hand_computed_values() {
         // Q = 2, α = 0.25, γ = 0.9, R = 1.5, Q_next = 4: 0.75·2 + 0.25·(1.5 + 3.6) = 2.775.
         assert_approx!(equation_5(2.0, 0.25, 0.9, 1.5, 4.0), 2.775, 1e-12);
@@ -369,8 +367,7 @@ mod tests {
         assert_approx!(equation_5(3.0, 0.5, 0.0, 1.0, 100.0), 2.0, 1e-12);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn sarsa_bootstraps_from_the_taken_action_and_q_from_the_best() {
         let q = [0.5, 2.0, -1.0];
         assert_approx!(bootstrap_value(Algorithm::Sarsa, &q, 2), -1.0, 0.0);
@@ -382,8 +379,7 @@ mod tests {
         assert_approx!(max, 0.5 + 0.5 * (0.2 + 1.6), 1e-12);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn one_update_by_hand_through_the_trainer() {
         let db = synthetic_db(2, 2, 2, 5);
         let mut hp = quick(&db, 1, Algorithm::Q);
@@ -411,8 +407,7 @@ mod tests {
         assert_approx!(trainer.tables.q(1, sample)[1], 0.0, 0.0);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_model_prior_is_the_one_move_value() {
         let db = synthetic_db(3, 3, 3, 2);
         let hp = quick(&db, 1, Algorithm::Q);
@@ -436,8 +431,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn training_is_deterministic_per_seed_and_independent_of_slicing() {
         let db = synthetic_db(3, 4, 4, 9);
         let hp = quick(&db, 42, Algorithm::Q);
@@ -458,8 +452,7 @@ mod tests {
     }
 
     /// The same bytes natively and as WebAssembly: this hash is checked on both targets.
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn training_output_is_pinned_across_targets() {
         let db = synthetic_db(3, 4, 4, 9);
         for (algorithm, expected) in [
@@ -474,8 +467,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn sarsa_and_q_learn_different_tables() {
         let db = synthetic_db(3, 3, 3, 4);
         let mut q = Trainer::new(db.clone(), quick(&db, 7, Algorithm::Q)).unwrap();
@@ -486,8 +478,7 @@ mod tests {
         assert_eq!(sarsa.to_policy().hyperparameters.algorithm, Algorithm::Sarsa);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_learning_curve_improves() {
         let db = synthetic_db(4, 4, 4, 3);
         let mut hp = quick(&db, 5, Algorithm::Q);
@@ -507,8 +498,7 @@ mod tests {
         assert_eq!(csv.lines().count(), 201);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn bad_hyperparameters_are_refused() {
         let db = synthetic_db(2, 2, 2, 1);
         let mut hp = Hyperparameters::defaults_for_k(db.k);

@@ -232,11 +232,9 @@ fn gap(v: f64, lo: f64, cell: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::sim::rng::Rng;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_nearest_is_the_least_over_every_listed_agent_to_the_bit() {
         let mut rng = Rng::new(11);
         let mut grid = AgentGrid::default();

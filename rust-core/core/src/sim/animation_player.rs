@@ -249,11 +249,9 @@ impl PoseSample<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_cross_fade_rises_smoothly_from_zero_to_one() {
         let mut player = AnimationPlayer::new(0, 0.2);
         assert_eq!(player.current_weight(), 1.0);

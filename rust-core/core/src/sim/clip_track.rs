@@ -233,8 +233,7 @@ fn sin_approx(x: f32) -> f32 {
 mod tests {
     use super::*;
     use crate::sim::rng::Rng;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn random_rotation(rng: &mut Rng) -> Quat {
         let axis = Vec3::new(
@@ -245,8 +244,7 @@ mod tests {
         Quat::from_axis_angle(axis.normalize_or(Vec3::Y), rng.range(-3.2, 3.2) as f32)
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn scalar_slerp_matches_glam_and_keeps_unit_length() {
         let mut rng = Rng::new(17);
         for k in 0..5000 {

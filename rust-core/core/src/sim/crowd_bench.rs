@@ -421,11 +421,9 @@ fn draw_goal(rng: &mut Rng, shapes: &[Shape], side: f64, from: DVec2) -> DVec2 {
 mod tests {
     use super::*;
     use crate::test_support::default_character;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_small_crowd_walks_reaches_goals_and_gets_new_ones() {
         let config = CrowdBenchConfig {
             agents: 8,
@@ -462,8 +460,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn posing_only_the_legs_gives_the_feet_of_the_full_pose_bit_for_bit() {
         let character = default_character();
         let config = CrowdBenchConfig {
@@ -497,8 +494,7 @@ mod tests {
         assert!(fading_seen > 10, "cross-fades covered: {fading_seen}");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn same_seed_same_crowd_and_bad_sizes_are_refused() {
         let character = default_character();
         let config = CrowdBenchConfig {

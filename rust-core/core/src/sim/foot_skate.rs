@@ -93,11 +93,9 @@ impl FootSkate {
 mod tests {
     use super::*;
     use crate::test_support::default_character;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn posing_only_planted_legs_sums_the_slides_of_posing_both_every_step() {
         // A walk through the motion graph (each interval followed by the continuation of one
         // of its neighbours, in turn), measured lazily and, as a reference, by posing the

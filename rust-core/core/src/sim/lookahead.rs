@@ -374,8 +374,7 @@ fn played_after(
 mod tests {
     use super::*;
     use crate::test_support::default_character;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     /// Where the tests start: the origin, facing +x.
     const ORIGIN: GroundPose = GroundPose {
@@ -386,8 +385,7 @@ mod tests {
     /// Another agent is asked about where it will be when each sample is reached: one
     /// standing 5 m ahead leaves the way clear; the same agent walking this way at 1.5 m/s
     /// comes nearer along the interval, and nearer still when the interval starts later.
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_walker_coming_the_other_way_is_seen_where_it_will_be() {
         let c = default_character();
         let look = c.lookahead();
@@ -415,8 +413,7 @@ mod tests {
         assert!(!look.keeps_clear(start, start, at, 3.0, 1, m, &coming));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_wall_close_ahead_is_seen_and_open_ground_is_clear() {
         let c = default_character();
         let look = c.lookahead();
@@ -450,8 +447,7 @@ mod tests {
         assert!(!look.keeps_clear(start, start, at, 0.0, 3, m, &nan));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_goal_within_a_few_steps_is_found_and_one_behind_a_wall_is_not() {
         let c = default_character();
         let look = c.lookahead();
@@ -546,8 +542,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_best_end_is_the_clear_one_furthest_along_and_a_stop_leaves_room_to_turn() {
         let c = default_character();
         let look = c.lookahead();

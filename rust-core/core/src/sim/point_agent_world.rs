@@ -84,15 +84,13 @@ impl PointAgentWorld {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn scene() -> Scene {
         Scene::from_json(r#"{"version":1,"agent":{"position":[0,0],"heading_deg":90},"goal":[6,2]}"#).unwrap()
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn point_agent_reaches_the_goal() {
         let mut world = PointAgentWorld::new(scene());
         for _ in 0..60 * 20 {
@@ -108,8 +106,7 @@ mod tests {
         assert!(((x - 6.0).powi(2) + (y - 2.0).powi(2)).sqrt() <= GOAL_RADIUS + 1e-9);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn wrap_angle_stays_in_range() {
         for k in -20..20 {
             let a = wrap_angle(k as f64 * 1.3);

@@ -145,11 +145,9 @@ impl<S: BitSource> Seeded<S> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn splitmix_matches_reference_values() {
         // Reference outputs of SplitMix64 seeded with 0 (from the published C code).
         let mut rng = PolicyRng::new(0);
@@ -158,8 +156,7 @@ mod tests {
         assert_eq!(rng.next_u64(), 0x06C4_5D18_8009_454F);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn xoshiro_sequence_is_fixed() {
         // xoshiro256++ from the reference C code, its state filled by SplitMix64(0) (whose first
         // output is the published 0xE220A8397B1DCDAF); pinning them keeps every seeded scene in
@@ -172,8 +169,7 @@ mod tests {
         assert_ne!(Rng::new(1).next_u64(), Rng::new(2).next_u64());
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn derived_streams_differ_from_each_other_and_from_the_seed() {
         let a = PolicyRng::derived(5, 1).next_u64();
         let b = PolicyRng::derived(5, 2).next_u64();
@@ -181,8 +177,7 @@ mod tests {
         assert_ne!(a, PolicyRng::new(5).next_u64());
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn uniform_ranges_and_moments() {
         let n = 20_000;
         let mut rng = Rng::new(42);

@@ -86,11 +86,9 @@ pub(crate) fn in_sight(from: DVec2, to: DVec2, obstacles: &[Shape], radius: f64)
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_route_goes_round_a_wall_and_its_corners_are_skipped_once_passed() {
         let wall = [Shape::oriented_box(
             DVec2::new(5.0, 0.0),
@@ -114,8 +112,7 @@ mod tests {
         assert_eq!(open.target(DVec2::ZERO, goal, &[], 0.3), goal);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_goal_walled_in_or_a_bad_point_falls_back_to_the_goal() {
         let (ring, goal) = crate::test_support::walled_in_goal();
         let mut route = Route::plan(DVec2::ZERO, goal, &ring, 0.3);

@@ -399,8 +399,7 @@ impl ToJson for Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     const ISSUE_EXAMPLE: &str = r#"{"version": 1, "seed": 5, "agent": {"position": [0, 0], "heading_deg": 0}, "goal": [12, 3], "obstacles": [{"shape": "cylinder", "center": [5, 0.5], "radius": 0.6}, {"shape": "box", "center": [8.5, 2], "size": [1, 2.5], "rotation_deg": 35}]}"#;
 
@@ -408,8 +407,7 @@ mod tests {
         Scene::from_json(text).unwrap_err().to_string()
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_issue_example_round_trips() {
         let scene = Scene::from_json(ISSUE_EXAMPLE).unwrap();
         assert_eq!(scene.obstacles.len(), 2);
@@ -418,8 +416,7 @@ mod tests {
         assert_eq!(scene, again);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn optional_fields_parse() {
         let text = r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],
             "obstacles":[{"shape":"polygon","points":[[1,1],[2,1],[1.5,2]]}],
@@ -431,8 +428,7 @@ mod tests {
         assert_eq!(Scene::from_json(&scene.to_json()).unwrap(), scene);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn errors_name_the_field() {
         let base = |obstacles: &str| {
             format!(r#"{{"version":1,"agent":{{"position":[0,0]}},"goal":[5,0],"obstacles":[{obstacles}]}}"#)

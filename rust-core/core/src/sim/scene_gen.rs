@@ -161,11 +161,9 @@ fn round_to(v: f64, step: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::geometry::shortest_path_length;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn scenes_are_valid_deterministic_and_passable() {
         for density in Density::ALL {
             for seed in 0..6 {
@@ -214,8 +212,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn density_names() {
         for d in Density::ALL {
             assert_eq!(Density::from_name(d.name()).unwrap(), d);

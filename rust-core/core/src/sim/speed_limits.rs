@@ -43,11 +43,9 @@ pub fn reachable_speed(speed: f64, goal_distance: f64, goal_angle_deg: f64, max_
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_caps_slow_down_near_the_goal_to_the_side_and_behind_but_never_below_a_slow_walk() {
         // Far off: no cap; 3 m away: 2 m/s; on top of it: a slow walk, not a stop.
         assert_eq!(arrival_speed(5.0, 100.0), 5.0);

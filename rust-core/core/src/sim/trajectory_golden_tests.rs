@@ -21,8 +21,7 @@ use super::scene::Scene;
 use super::world::{SimSettings, World};
 use crate::planner::fuzzy_planner::FuzzyPlanner;
 use crate::test_support::default_character;
-#[cfg(target_family = "wasm")]
-use wasm_bindgen_test::wasm_bindgen_test;
+use stride_test::stride_test;
 
 const GOLDEN: &str = include_str!("golden/trajectories.json");
 #[cfg(not(target_family = "wasm"))]
@@ -158,8 +157,7 @@ mod erased {
     }
 }
 
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn trajectory_golden_native_and_wasm_walk_as_the_reference() {
     let scenes = simulate();
     #[cfg(not(target_family = "wasm"))]
@@ -217,8 +215,7 @@ fn trajectory_golden_native_and_wasm_walk_as_the_reference() {
 /// Bit-identical walks natively and in WebAssembly, not only within a tolerance. What it takes
 /// (rust-core/clippy.toml, the workspace Cargo.toml): the core's float functions from `libm` on
 /// both targets, and glam's scalar code, since its SSE2 and simd128 paths round differently.
-#[cfg_attr(not(target_family = "wasm"), test)]
-#[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+#[stride_test]
 fn trajectory_golden_crowd_walks_to_the_bit() {
     #[cfg(not(target_family = "wasm"))]
     if std::env::var("STRIDE_BLESS").is_ok_and(|v| v == "1") {

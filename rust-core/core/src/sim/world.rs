@@ -1348,8 +1348,7 @@ const PROGRESS_NOSE_M: f64 = 0.3;
 mod tests {
     use super::*;
     use crate::test_support::default_character;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn walk(scene: &str, character: &Arc<Character>) -> World {
         let scene = Scene::from_json(scene).unwrap();
@@ -1366,8 +1365,7 @@ mod tests {
         world
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn walks_to_a_goal_in_the_open_and_the_same_scene_gives_the_same_walk() {
         let character = default_character();
         let scene = r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[10,2]}"#;
@@ -1389,8 +1387,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_wall_across_the_way_is_a_collision_or_a_detour_never_a_pass_through() {
         let character = default_character();
         let scene = r#"{"version":1,"agent":{"position":[0,0]},"goal":[8,0],
@@ -1430,8 +1427,7 @@ mod tests {
         world.agents()[0].outcome()
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_look_ahead_turns_a_collision_into_a_walk_to_the_goal() {
         // Sparse layout 3: without looking ahead the character walks into an obstacle; with it,
         // the same planner and policy reach the goal.
@@ -1448,8 +1444,7 @@ mod tests {
         assert_eq!(run(3), Some(Outcome::Reached));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_navigation_field_leads_out_of_the_pocket_the_direct_goal_angle_gets_stuck_in() {
         // Cluttered layout 13: aiming at the goal itself, avoidance pushes the character north
         // into a pocket and it is stuck; aiming down the field it reaches the goal.
@@ -1467,8 +1462,7 @@ mod tests {
         assert_eq!(run(Guidance::Field, 2.0), Some(Outcome::Reached));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_report_says_where_the_planner_aims() {
         // A wall between start and goal: the field aims round its end, within 8 m; aiming
         // directly, at the goal.
@@ -1503,8 +1497,7 @@ mod tests {
         assert!(field.y.abs() > 3.0 && field.length() <= 8.5, "aim {field}");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn after_an_obstacle_moves_a_crowd_rebuilds_its_fields_one_agent_at_a_time() {
         let character = default_character();
         let agents: Vec<String> = (0..5)
@@ -1548,8 +1541,7 @@ mod tests {
         assert_eq!(world.agents()[3].outcome(), None);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn a_crowd_gets_coarser_fields_and_a_large_one_aims_at_its_goals_directly() {
         let character = default_character();
         let world_of = |extra: usize| {
@@ -1589,8 +1581,7 @@ mod tests {
         assert_eq!(large.settings().guidance, Guidance::Direct);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn crowd_agents_see_each_other_and_bad_edits_are_refused() {
         let character = default_character();
         let scene = Scene::from_json(
@@ -1619,8 +1610,7 @@ mod tests {
         assert!(rotations.iter().all(|q| (q.length() - 1.0).abs() < 1e-3));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_pure_rl_baseline_drives_the_same_character() {
         use crate::planner::pure_rl::{planner::PureRlPlanner, PureRlConfig};
         use crate::sim::scene_gen::Density;
@@ -1640,8 +1630,7 @@ mod tests {
         assert!(agent.position.is_finite());
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn dead_ends_of_the_motion_graph_are_known() {
         let character = default_character();
         let db = &character.db;
@@ -1700,8 +1689,7 @@ mod tests {
         assert_eq!(run(3.0), Some(Outcome::Reached));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_look_ahead_predicts_the_walk_through_its_cross_fades() {
         // In the open, every interval the world plays ends where the look-ahead said it
         // would when it was chosen: the prepared paths are the simulation's own cross-faded

@@ -256,8 +256,7 @@ mod tests {
 
     use super::super::clip_metrics::ClipMetrics;
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     /// The library is synthesised once for all tests (it takes a moment in debug builds).
     fn library() -> &'static [(Clip, ClipInfo)] {
@@ -270,8 +269,7 @@ mod tests {
         GLB.get_or_init(|| default_character_glb().unwrap())
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn every_clip_is_valid_with_unique_parameter_names() {
         let clips = library();
         let mut names: Vec<&str> = clips.iter().map(|(c, _)| c.name.as_str()).collect();
@@ -304,8 +302,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn stance_feet_stay_planted_within_a_centimetre() {
         let skeleton = humanoid_skeleton();
         for (clip, info) in library() {
@@ -328,8 +325,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn loops_end_in_their_first_pose_moved_by_the_root_motion() {
         for (clip, info) in library().iter().filter(|(_, i)| i.looping) {
             let last = clip.frames - 1;
@@ -354,8 +350,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_skate_measure_catches_a_sliding_foot() {
         let skeleton = humanoid_skeleton();
         let (walk, _) = library().iter().find(|(c, _)| c.name == "walk_1.3").unwrap();
@@ -368,8 +363,7 @@ mod tests {
         assert!(m.max_skate > 0.01, "skate {} not detected", m.max_skate);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn measured_speed_and_turn_rate_match_the_names() {
         let skeleton = humanoid_skeleton();
         for (clip, info) in library() {
@@ -439,8 +433,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_body_leans_into_turns_and_forward_with_speed() {
         let clip = |name: &str| &library().iter().find(|(c, _)| c.name == name).unwrap().0;
         // Mean sideways tilt of the hips' up axis: +X (left) in a left turn.
@@ -472,8 +465,7 @@ mod tests {
         assert!(lean(clip("run_3.5")) > lean(clip("walk_0.8")));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn arms_swing_against_the_legs() {
         use super::super::humanoid::joint;
         let (clip, _) = library().iter().find(|(c, _)| c.name == "walk_1.3").unwrap();
@@ -493,16 +485,14 @@ mod tests {
         assert!(correlation < 0.0, "left hand moves with the left foot");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn generation_is_deterministic_and_under_a_megabyte() {
         let again = default_character_glb().unwrap();
         assert!(again == glb(), "two generations differ");
         assert!(glb().len() < 1_000_000, "{} bytes", glb().len());
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_character_loads_with_the_gltf_crate() {
         let (doc, buffers, _) = gltf::import_slice(glb()).unwrap();
         let skin = doc.skins().next().unwrap();
@@ -541,8 +531,7 @@ mod tests {
     /// "The generated files are reproduced exactly by the command": the committed asset is
     /// byte for byte what the generator makes now. The file is compiled into the test, so the
     /// WebAssembly run checks that the browser build generates the very same bytes.
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn committed_character_matches_the_generator() {
         let committed: &[u8] = include_bytes!("../../../../../public/models/character.glb");
         let generated = glb();

@@ -249,11 +249,9 @@ fn swing_pose(from: &Stance, to: &Stance, t: f64) -> FootPose {
 mod tests {
     use super::super::trajectory::RootProfile;
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn steady_walk_alternates_feet_and_pivots_stay_put() {
         let profile = RootProfile::Steady {
             speed: 1.3,

@@ -154,11 +154,9 @@ impl GaitParams {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn walks_have_double_support_and_runs_a_flight_phase() {
         for v in [0.8, 1.3, 1.8] {
             assert!(GaitParams::for_speed(v).duty > 0.5);

@@ -212,11 +212,9 @@ pub fn world_transforms(skeleton: &Skeleton, rotations: &[Quat], translations: &
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn skeleton_has_conventional_joints_in_topological_order() {
         let skeleton = humanoid_skeleton();
         assert!((20..=25).contains(&skeleton.len()), "{} joints", skeleton.len());
@@ -243,8 +241,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn bind_pose_forward_kinematics_reproduces_the_bind_positions() {
         let skeleton = humanoid_skeleton();
         let rotations: Vec<Quat> = skeleton.joints.iter().map(|j| j.bind_rotation).collect();

@@ -75,11 +75,9 @@ pub fn solve_two_bone(
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn reachable_targets_are_hit_exactly_with_the_knee_forward() {
         let hip = DVec3::new(0.1, 0.9, 0.0);
         for target in [
@@ -98,8 +96,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn unreachable_and_degenerate_targets_stay_finite() {
         let hip = DVec3::new(0.0, 0.9, 0.0);
         let far = solve_two_bone(hip, DVec3::new(0.0, -2.0, 0.0), DVec3::Z, 0.42, 0.42);

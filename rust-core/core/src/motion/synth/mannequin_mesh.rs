@@ -359,11 +359,9 @@ fn vertex_normals(positions: &[Vec3], indices: &[Vec<u32>]) -> Vec<Vec3> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn weights_sum_to_one_and_reference_real_joints() {
         let mesh = mannequin_mesh();
         assert_eq!(mesh.positions.len(), mesh.weights.len());
@@ -384,8 +382,7 @@ mod tests {
         assert!(hi.y > 1.7 && hi.y < 1.85, "highest point {}", hi.y);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn normals_point_outwards_and_the_visor_faces_forward() {
         let mesh = mannequin_mesh();
         // Each capsule's vertices are consecutive; its normals point away from its centre.

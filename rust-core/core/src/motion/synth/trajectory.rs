@@ -348,11 +348,9 @@ impl RootTrajectory {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn steady_turn_follows_a_circle_with_phase_zero_at_time_zero() {
         let w = 30f64.to_radians();
         let profile = RootProfile::Steady {
@@ -374,8 +372,7 @@ mod tests {
         crate::assert_approx!(traj.time_at_phase(1.0), 32.0 / 30.0, 1e-9);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn stop_closes_the_gait_at_a_touchdown_after_the_root_rests() {
         let profile = RootProfile::Stop {
             steady: 1.0,

@@ -173,11 +173,9 @@ impl ToJson for PureRlConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn defaults_are_valid_and_bad_values_are_named() {
         PureRlConfig::default().validate().unwrap();
         let bad = PureRlConfig {

@@ -242,8 +242,7 @@ mod tests {
     use crate::geometry::perception::Viewer;
     use crate::geometry::{perceive, PerceptionSettings};
     use glam::DVec2;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn seen(shapes: &[Shape], heading_deg: f64) -> Perception {
         let viewer = Viewer {
@@ -255,8 +254,7 @@ mod tests {
         perceive(&viewer, shapes, None, &PerceptionSettings::default())
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn bins_and_sectors() {
         assert_eq!(bin(0.5, &GOAL_DISTANCE_EDGES), 0);
         assert_eq!(bin(1.0, &GOAL_DISTANCE_EDGES), 1);
@@ -272,8 +270,7 @@ mod tests {
         assert_eq!(sector(f64::NAN, 8), 0);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn classes_match_the_generator_sizes() {
         use crate::sim::scene_gen::{BOX_SIZES, CYLINDER_RADII};
         for (size, r) in CYLINDER_RADII.iter().enumerate() {
@@ -303,8 +300,7 @@ mod tests {
         assert_eq!(orientation_bin(&Shape::circle(DVec2::ZERO, 1.0), 33.0), 0);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn keys_tell_apart_what_the_state_holds() {
         let enc = StateEncoder::new(2, 3.0, 10).unwrap();
         assert_eq!(enc.state_parameters(), 11);
@@ -334,8 +330,7 @@ mod tests {
         assert!(enc.key_space().unwrap() > keys.iter().copied().max().unwrap());
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn slots_hold_the_nearest_in_order() {
         let enc1 = StateEncoder::new(1, 3.0, 4).unwrap();
         let near = Shape::circle(DVec2::new(1.5, 0.0), 0.3);
@@ -359,8 +354,7 @@ mod tests {
         );
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn bad_encodings_are_refused() {
         assert!(StateEncoder::new(MAX_SLOTS + 1, 3.0, 4).is_err());
         assert!(StateEncoder::new(1, f64::NAN, 4).is_err());

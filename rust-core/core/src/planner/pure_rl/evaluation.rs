@@ -157,8 +157,7 @@ mod tests {
     use crate::planner::pure_rl::trainer::train_on_layouts;
     use crate::policy::synthetic_db::synthetic_db;
     use glam::DVec2;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     /// A cylinder right between start and goal: walking straight at the goal hits it.
     fn blocked() -> Layout {
@@ -172,8 +171,7 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn training_beats_an_untrained_table_on_a_blocked_path() {
         let db = synthetic_db(2, 7, 6, 3);
         let config = PureRlConfig {
@@ -196,8 +194,7 @@ mod tests {
         assert!(training.steps > 600);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn cross_density_covers_every_environment_with_held_out_layouts() {
         let db = synthetic_db(2, 5, 4, 3);
         let untrained = PureRlPlanner::untrained(&db, Density::Sparse, &PureRlConfig::default()).unwrap();

@@ -150,8 +150,7 @@ mod tests {
     use super::*;
     use crate::assert_approx;
     use crate::motion::database::ContactPhase;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn interval(speed: f64, heading_change: f64, duration: f64) -> Interval {
         Interval {
@@ -172,8 +171,7 @@ mod tests {
         heading_deg: 0.0,
     };
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn straight_and_turning_moves() {
         let far_goal = DVec2::new(100.0, 0.0);
         let m = play_interval(START, &interval(1.5, 0.0, 0.5), far_goal, &[], 0.3, 0.5);
@@ -189,8 +187,7 @@ mod tests {
         assert_approx!(m.pose.position.y, r, 2e-3);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn collisions_and_reaching() {
         let wall = [Shape::oriented_box(
             DVec2::new(1.0, 0.0),
@@ -241,8 +238,7 @@ mod tests {
         assert_eq!(m.pose.position, DVec2::ZERO);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn episodes_start_with_a_straight_walk() {
         let db = crate::policy::synthetic_db::synthetic_db(3, 5, 4, 1);
         let i = &db.intervals[start_interval(&db)];

@@ -471,8 +471,7 @@ mod tests {
     use super::*;
     use crate::policy::synthetic_db::synthetic_db;
     use crate::test_support::edited_json as edited;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     fn small_config() -> PureRlConfig {
         PureRlConfig {
@@ -496,16 +495,14 @@ mod tests {
         }
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn the_written_document_is_serdes_byte_for_byte() {
         let (_, planner) = trained();
         let serde_text = serde_json::to_string(&planner.document()).unwrap() + "\n";
         assert_eq!(planner.to_json(), serde_text);
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn same_seed_same_bytes_and_a_round_trip() {
         let (db, a) = trained();
         let (_, b) = trained();
@@ -519,8 +516,7 @@ mod tests {
         assert_ne!(other.to_json(), text, "another seed trains on other layouts");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn state_parameters_grow_with_clutter() {
         let db = synthetic_db(2, 3, 3, 1);
         let counts: Vec<usize> = Density::ALL
@@ -535,8 +531,7 @@ mod tests {
         assert!(counts[0] > 3, "more than the fuzzy+RL controller's 3");
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn malformed_and_mismatched_documents_are_refused() {
         let (db, p) = trained();
         let text = p.to_json();
@@ -612,8 +607,7 @@ mod tests {
         assert!(refused(&text, &bigger).contains("different motion database"));
     }
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn unknown_states_fall_back_towards_the_goal_and_are_counted() {
         use crate::geometry::perception::Viewer;
         use crate::geometry::{perceive, PerceptionSettings};

@@ -124,11 +124,9 @@ impl ToJson for TableEntry {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn rows_are_capped_ordered_and_checked() {
         let mut t = SparseQTable::new();
         assert!(t.row_or_insert(9, 2, || vec![1.0, 2.0]).is_some());

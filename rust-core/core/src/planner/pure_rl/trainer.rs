@@ -311,12 +311,10 @@ impl Run<'_> {
 mod tests {
     use super::*;
     use crate::policy::synthetic_db::synthetic_db;
-    #[cfg(target_family = "wasm")]
-    use wasm_bindgen_test::wasm_bindgen_test;
+    use stride_test::stride_test;
 
     /// The same bytes natively and as WebAssembly: this hash is checked on both targets.
-    #[cfg_attr(not(target_family = "wasm"), test)]
-    #[cfg_attr(target_family = "wasm", wasm_bindgen_test)]
+    #[stride_test]
     fn training_output_is_pinned_across_targets() {
         let db = synthetic_db(2, 5, 4, 11);
         let config = PureRlConfig {
