@@ -20,8 +20,13 @@ pub mod io;
 pub mod motion;
 pub mod planner;
 pub mod policy;
+pub mod scene;
 pub mod sim;
 
+// Every document the core writes, byte for byte what serde_json writes: a test over all the
+// layers, so it sits at the top.
+#[cfg(test)]
+mod document_writer_tests;
 #[cfg(test)]
 pub(crate) mod test_support;
 

@@ -1,4 +1,5 @@
-use stride_core::motion::database::{BuildOptions, ContactPhase, MotionDb, DEFAULT_K};
+use stride_core::motion::build::BuildOptions;
+use stride_core::motion::database::{ContactPhase, MotionDb, DEFAULT_K};
 use stride_core::motion::knn::Search;
 use stride_core::motion::manifest::Manifest;
 use stride_core::motion::similarity::DEFAULT_SAMPLES;

@@ -157,7 +157,7 @@ impl RawTrainer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use stride_core::policy::synthetic_db::synthetic_db;
+    use stride_core::motion::synthetic_db::synthetic_db;
     use stride_test::stride_test;
     #[cfg(target_family = "wasm")]
     wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);

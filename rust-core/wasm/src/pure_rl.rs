@@ -66,7 +66,7 @@ impl RawPureRlPlanner {
 pub fn train_pure_rl(db_json: &str, density: &str, episodes: u32, seed: u64) -> Result<String, JsError> {
     use stride_core::motion::database::MotionDb;
     use stride_core::planner::pure_rl::PureRlConfig;
-    use stride_core::sim::scene_gen::Density;
+    use stride_core::scene::generator::Density;
     let density = Density::from_name(density).map_err(js_error)?;
     let db = MotionDb::from_json(db_json).map_err(|e| js_error(e.context("motion database")))?;
     let defaults = PureRlConfig::default();

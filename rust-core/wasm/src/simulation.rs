@@ -7,8 +7,8 @@ use stride_core::motion::database::MotionDb;
 use stride_core::planner::fuzzy_planner::FuzzyPlanner;
 use stride_core::policy::fingerprint::db_fingerprint;
 use stride_core::policy::lookup::PolicyLookup;
+use stride_core::scene::document::Scene;
 use stride_core::sim::character::Character;
-use stride_core::sim::scene::Scene;
 use stride_core::sim::world::{SimSettings, World};
 use wasm_bindgen::prelude::*;
 
@@ -388,6 +388,6 @@ impl RawSimulation {
 /// `cluttered`, as scene JSON.
 #[wasm_bindgen(js_name = generateScene)]
 pub fn generate_scene(density: &str, seed: u64) -> Result<String, JsError> {
-    let density = stride_core::sim::scene_gen::Density::from_name(density).map_err(js_error)?;
-    Ok(stride_core::sim::scene_gen::generate(density, seed).to_json())
+    let density = stride_core::scene::generator::Density::from_name(density).map_err(js_error)?;
+    Ok(stride_core::scene::generator::generate(density, seed).to_json())
 }

@@ -1,5 +1,5 @@
+use stride_core::scene::document::Scene;
 use stride_core::sim::point_agent_world::PointAgentWorld as World;
-use stride_core::sim::scene::Scene;
 use wasm_bindgen::prelude::*;
 
 use crate::js_error;

@@ -10,7 +10,7 @@ use std::path::Path;
 
 use stride_core::motion::database::MotionDb;
 use stride_core::planner::pure_rl::PureRlPlanner;
-use stride_core::sim::scene_gen::Density;
+use stride_core::scene::generator::Density;
 
 #[test]
 fn every_shipped_planner_fits_the_shipped_database() {

@@ -9,8 +9,8 @@ use stride_core::planner::fuzzy_planner::FuzzyPlanner;
 
 use stride_core::planner::pure_rl::planner::PureRlPlanner;
 use stride_core::planner::pure_rl::PureRlConfig;
+use stride_core::scene::generator::Density;
 use stride_core::sim::experiment::{layouts, run_fuzzy_rl, run_pure_rl, summarize, trajectory_svg, Summary};
-use stride_core::sim::scene_gen::Density;
 use stride_core::sim::world::SimSettings;
 
 use super::args::{Args, CliError, CliResult};

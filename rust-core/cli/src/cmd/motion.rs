@@ -3,12 +3,14 @@
 use std::path::Path;
 use std::time::Instant;
 
-use stride_core::motion::database::{BuildOptions, MotionDb, DEFAULT_K};
+use stride_core::io::import::import;
+use stride_core::motion::build::BuildOptions;
+use stride_core::motion::database::{MotionDb, DEFAULT_K};
 use stride_core::motion::knn::{neighbors, Search};
 use stride_core::motion::knn_bench::bench_features;
 use stride_core::motion::manifest::Manifest;
 use stride_core::motion::similarity::DEFAULT_SAMPLES;
-use stride_core::motion::source::{import, SourceKind, DEFAULT_FPS};
+use stride_core::motion::source::{SourceKind, DEFAULT_FPS};
 
 use super::args::{read_text, Args, CliError, CliResult};
 
@@ -58,7 +60,7 @@ fn options(args: &Args) -> CliResult<BuildOptions> {
     })
 }
 
-fn build_db(path: &str, args: &Args) -> CliResult<(MotionDb, stride_core::motion::database::BuildReport)> {
+fn build_db(path: &str, args: &Args) -> CliResult<(MotionDb, stride_core::motion::build::BuildReport)> {
     let bytes = read_bytes(path)?;
     let base = Path::new(path).parent();
     Ok(MotionDb::build_from_bytes(&bytes, path, base, &options(args)?)?)
@@ -113,7 +115,7 @@ fn inspect(args: &[String]) -> CliResult {
     Ok(())
 }
 
-fn summary(db: &MotionDb, report: Option<&stride_core::motion::database::BuildReport>) -> CliResult<String> {
+fn summary(db: &MotionDb, report: Option<&stride_core::motion::build::BuildReport>) -> CliResult<String> {
     use std::fmt::Write;
     let mut s = String::new();
     let names: Vec<&str> = db.skeleton.joints.iter().map(|j| j.name.as_str()).collect();

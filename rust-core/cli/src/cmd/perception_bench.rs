@@ -8,7 +8,7 @@ use glam::DVec2;
 use stride_core::geometry::perception::Viewer;
 use stride_core::geometry::{perceive_into, Perception, PerceptionSettings, Shape, SpatialGrid};
 use stride_core::planner::FuzzyPlanner;
-use stride_core::sim::rng::Rng;
+use stride_core::scene::rng::Rng;
 
 use super::args::{Args, CliError, CliResult};
 

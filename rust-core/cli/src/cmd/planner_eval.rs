@@ -3,7 +3,7 @@
 //! seeded random scenes of each density; prints success rates and path length ratios.
 
 use stride_core::planner::{evaluate_density, FuzzyPlanner, TrialSettings};
-use stride_core::sim::scene_gen::Density;
+use stride_core::scene::generator::Density;
 
 use super::args::{read_text, Args, CliResult};
 

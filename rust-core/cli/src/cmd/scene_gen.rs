@@ -1,7 +1,7 @@
 //! `stride scene-gen DENSITY [--seed S] [-o FILE]`: a seeded random scene of the paper's
 //! environments (sparse, semi-cluttered, cluttered) as scene JSON v1.
 
-use stride_core::sim::scene_gen::{generate, Density};
+use stride_core::scene::generator::{generate, Density};
 
 use super::args::{Args, CliError, CliResult};
 

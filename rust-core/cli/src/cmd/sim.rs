@@ -3,8 +3,8 @@
 use glam::DVec2;
 use stride_core::geometry::visibility::shortest_path_length;
 use stride_core::planner::fuzzy_planner::FuzzyPlanner;
+use stride_core::scene::document::Scene;
 use stride_core::sim::lookahead::Margins;
-use stride_core::sim::scene::Scene;
 use stride_core::sim::world::{Guidance, SimSettings, World};
 
 use super::args::{read_text, Args, CliError, CliResult};
@@ -79,7 +79,7 @@ pub fn run(args: &[String]) -> CliResult {
         settings.agent_radius_m,
     );
     let ratio = match (agent.outcome(), shortest) {
-        (Some(stride_core::sim::outcome::Outcome::Reached), Some(s)) if s > 1e-9 => {
+        (Some(stride_core::scene::outcome::Outcome::Reached), Some(s)) if s > 1e-9 => {
             Some(agent.metrics.path_length_m / s)
         }
         _ => None,
@@ -130,7 +130,7 @@ pub fn run(args: &[String]) -> CliResult {
 /// collision is counted as with another agent when the nearest other agent was closer than the
 /// nearest obstacle at the end.
 fn crowd_summary(world: &World) -> serde_json::Value {
-    use stride_core::sim::outcome::Outcome;
+    use stride_core::scene::outcome::Outcome;
     let agents = world.agents();
     let count = |o: Option<Outcome>| agents.iter().filter(|a| a.outcome() == o).count();
     let agent_collisions = (0..agents.len())
@@ -152,7 +152,7 @@ fn pure_rl_planner(
     db: &stride_core::motion::database::MotionDb,
 ) -> CliResult<stride_core::planner::pure_rl::PureRlPlanner> {
     use stride_core::planner::pure_rl::{PureRlConfig, PureRlPlanner};
-    use stride_core::sim::scene_gen::Density;
+    use stride_core::scene::generator::Density;
     if let Some(path) = args.value("--pure-rl") {
         return PureRlPlanner::from_json(&read_text(path)?, db)
             .map_err(|e| CliError::Failed(format!("{path}: {e}")));

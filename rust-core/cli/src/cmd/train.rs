@@ -146,7 +146,7 @@ fn draw_progress(progress: f64, done: u32, total: u32) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use stride_core::policy::synthetic_db::synthetic_db;
+    use stride_core::motion::synthetic_db::synthetic_db;
 
     fn scratch_dir(name: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("stride-{name}-{}", std::process::id()));

@@ -10,7 +10,7 @@ use std::path::Path;
 
 use stride_core::planner::pure_rl::evaluation::{evaluate_layouts, held_out_layouts, EvalSummary};
 use stride_core::planner::pure_rl::{PureRlConfig, PureRlPlanner};
-use stride_core::sim::scene_gen::Density;
+use stride_core::scene::generator::Density;
 
 use super::args::{Args, CliError, CliResult};
 use super::train::{curve_path, load_db, write_text};
@@ -152,7 +152,7 @@ fn summary_json(s: &EvalSummary) -> serde_json::Value {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use stride_core::policy::synthetic_db::synthetic_db;
+    use stride_core::motion::synthetic_db::synthetic_db;
 
     fn strings(args: &[&str]) -> Vec<String> {
         args.iter().map(|s| s.to_string()).collect()

@@ -203,7 +203,7 @@ fn could_block(shape: &Shape, p: DVec2, dir: DVec2, radius: f64, reach: f64) -> 
 mod tests {
     use super::*;
     use crate::assert_approx;
-    use crate::sim::rng::Rng;
+    use crate::scene::rng::Rng;
     use stride_test::stride_test;
 
     #[stride_test]

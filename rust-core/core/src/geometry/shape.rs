@@ -5,7 +5,6 @@ use glam::DVec2;
 
 use super::convex_polygon::{self, ConvexPolygon};
 use super::oriented_box::OrientedBox;
-use crate::sim::scene::Obstacle;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
@@ -22,23 +21,6 @@ impl Shape {
     /// `size` is the full extent along the box's own axes, `rotation_deg` counter-clockwise.
     pub fn oriented_box(center: DVec2, size: DVec2, rotation_deg: f64) -> Shape {
         Shape::Box(OrientedBox::new(center, size, rotation_deg))
-    }
-
-    /// The outline of a validated scene obstacle (errors only for a polygon that is not convex,
-    /// which a validated scene excludes).
-    pub fn from_obstacle(obstacle: &Obstacle) -> crate::Result<Shape> {
-        Ok(match obstacle {
-            Obstacle::Box {
-                center,
-                size,
-                rotation_deg,
-            } => Shape::oriented_box(DVec2::from(*center), DVec2::from(*size), *rotation_deg),
-            Obstacle::Cylinder { center, radius } => Shape::circle(DVec2::from(*center), *radius),
-            Obstacle::Polygon { points } => {
-                let pts: Vec<DVec2> = points.iter().map(|p| DVec2::from(*p)).collect();
-                Shape::Polygon(ConvexPolygon::new(&pts)?)
-            }
-        })
     }
 
     /// Signed distance from `p` to the outline: positive outside, negative inside.

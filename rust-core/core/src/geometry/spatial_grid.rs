@@ -173,7 +173,7 @@ impl SpatialGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::rng::Rng;
+    use crate::scene::rng::Rng;
     use stride_test::stride_test;
 
     #[stride_test]

@@ -7,7 +7,7 @@
 //! ([`MIN_SPEED`], [`MIN_TURN_RATE`]) are not locomotion and are dropped.
 
 use super::analysis::{ClipAnalysis, LEFT, RIGHT};
-use super::database::{ContactPhase, Interval};
+use super::types::{ContactPhase, Interval};
 use crate::geometry::angles::wrap_pi;
 
 pub const MIN_INTERVAL_S: f64 = 0.2;

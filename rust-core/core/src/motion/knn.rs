@@ -16,8 +16,8 @@
 //! bounds stay exact: a candidate costlier than the current K-th can neither enter nor displace
 //! a member of its own group, which is by then cheaper still.
 
-use super::database::Neighbor;
 use super::similarity::{interval_cost, CostWeights, IntervalFeatures};
+use super::types::Neighbor;
 
 /// Pivots for the lower bound.
 pub const PIVOTS: usize = 16;

@@ -2,9 +2,9 @@
 //! deterministic pseudo-random places (a golden-ratio sequence, so no RNG is needed), the way a
 //! large motion-capture database would have them.
 
-use super::database::prepare;
 use super::humanoid::HumanoidMap;
 use super::manifest::Manifest;
+use super::prepare::prepare;
 use super::similarity::{joint_weights, CostWeights, IntervalFeatures, DEFAULT_ROOT_WEIGHT};
 use super::source::ImportedMotion;
 

@@ -1,8 +1,11 @@
 //! Skeletons, clips, poses and the motion database of animation intervals.
 
 pub mod analysis;
+pub mod build;
 pub mod clip;
 pub mod database;
+#[cfg(all(test, not(target_family = "wasm")))]
+mod database_tests;
 pub mod footskate;
 pub mod heading;
 pub mod humanoid;
@@ -11,9 +14,12 @@ pub mod kinematics;
 pub mod knn;
 pub mod knn_bench;
 pub mod manifest;
+pub mod prepare;
 pub mod root_motion;
 pub mod rotation;
 pub mod similarity;
 pub mod skeleton;
 pub mod source;
 pub mod synth;
+pub mod synthetic_db;
+pub mod types;

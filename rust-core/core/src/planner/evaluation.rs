@@ -3,7 +3,7 @@
 
 use super::fuzzy_planner::FuzzyPlanner;
 use super::trial::{run_trial, Outcome, TrialSettings};
-use crate::sim::scene_gen::{generate, Density};
+use crate::scene::generator::{generate, Density};
 
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct EvaluationSummary {

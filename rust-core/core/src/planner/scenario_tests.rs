@@ -6,8 +6,8 @@ use glam::DVec2;
 use super::*;
 use crate::geometry::perception::Viewer;
 use crate::geometry::{perceive, PerceptionSettings, Shape};
-use crate::sim::scene::{AgentStart, Obstacle, Scene, SCENE_VERSION};
-use crate::sim::scene_gen::Density;
+use crate::scene::document::{AgentStart, Obstacle, Scene, SCENE_VERSION};
+use crate::scene::generator::Density;
 use stride_test::stride_test;
 
 fn scene(start: [f64; 2], heading_deg: f64, goal: [f64; 2], obstacles: Vec<Obstacle>) -> Scene {

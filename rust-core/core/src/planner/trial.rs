@@ -9,8 +9,8 @@ use crate::geometry::perception::Viewer;
 use crate::geometry::{
     perceive_into, shortest_path_length, Perception, PerceptionSettings, Shape, SpatialGrid,
 };
-pub use crate::sim::outcome::Outcome;
-use crate::sim::scene::Scene;
+use crate::scene::document::Scene;
+pub use crate::scene::outcome::Outcome;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrialSettings {
@@ -78,7 +78,7 @@ pub fn run_trial(
         .obstacles
         .iter()
         .enumerate()
-        .map(|(i, o)| Shape::from_obstacle(o).map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
+        .map(|(i, o)| o.shape().map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
         .collect::<crate::Result<Vec<Shape>>>()?;
     let grid = SpatialGrid::new(&shapes, 2.0);
     let radius = settings.perception.agent_radius;

@@ -2,7 +2,7 @@
 //! training and evaluation commands that behaves like the planner: values concentrated where
 //! the planner's output terms peak, held for a few decisions, then changed.
 
-use crate::sim::rng::PolicyRng;
+use crate::scene::rng::PolicyRng;
 
 /// The fuzzy planner's output range (the `turn` and `speed` output variables of the default
 /// engine): turns in degrees, positive = left; speeds in metres per second.

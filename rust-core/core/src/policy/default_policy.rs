@@ -51,7 +51,7 @@ mod tests {
             &bytes,
             &path.to_string_lossy(),
             None,
-            &crate::motion::database::BuildOptions::default(),
+            &crate::motion::build::BuildOptions::default(),
         )
         .unwrap();
         let mut trainer = Trainer::new(db.clone(), Hyperparameters::defaults_for_k(db.k)).unwrap();

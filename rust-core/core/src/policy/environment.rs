@@ -5,7 +5,7 @@
 use super::command::CommandSampler;
 use super::mdp::TaskState;
 use crate::motion::database::MotionDb;
-use crate::sim::rng::PolicyRng;
+use crate::scene::rng::PolicyRng;
 
 /// What one decision did.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -16,7 +16,7 @@ use super::lookup::PolicyLookup;
 use super::mdp::{check_db, mean_neighbor_cost, TaskState};
 use crate::io::json_writer::{JsonWriter, ToJson};
 use crate::motion::database::MotionDb;
-use crate::sim::rng::PolicyRng;
+use crate::scene::rng::PolicyRng;
 
 /// Units of the score's error terms.
 pub const SCORE_HEADING_DEG: f64 = 30.0;
@@ -190,8 +190,8 @@ impl ToJson for EvalReport {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::motion::synthetic_db::{clip_db, synthetic_db};
     use crate::policy::hyperparameters::Hyperparameters;
-    use crate::policy::synthetic_db::{clip_db, synthetic_db};
     use crate::policy::trainer::Trainer;
     use stride_test::stride_test;
 

@@ -66,7 +66,7 @@ impl Fnv1a {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::policy::synthetic_db::synthetic_db;
+    use crate::motion::synthetic_db::synthetic_db;
     use stride_test::stride_test;
 
     #[stride_test]

@@ -287,13 +287,13 @@ fn grid_cell(p: &[f64; 2], origin: [f64; 2], cell: f64, nx: usize, ny: usize) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::motion::synthetic_db::synthetic_db;
     use crate::policy::fingerprint::db_fingerprint;
     use crate::policy::hyperparameters::Hyperparameters;
     use crate::policy::policy_file::{
         DatabaseRef, PolicyTable, TrainingSummary, POLICY_FORMAT, POLICY_VERSION,
     };
-    use crate::policy::synthetic_db::synthetic_db;
-    use crate::sim::rng::PolicyRng;
+    use crate::scene::rng::PolicyRng;
     use stride_test::stride_test;
 
     /// A policy over `db` whose tables hold random states: some uniform, some clustered,

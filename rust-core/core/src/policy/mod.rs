@@ -11,5 +11,4 @@ pub mod lookup;
 pub mod mdp;
 pub mod policy_file;
 pub mod q_table;
-pub mod synthetic_db;
 pub mod trainer;

@@ -272,7 +272,7 @@ impl ToJson for PolicyFile {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::policy::synthetic_db::synthetic_db;
+    use crate::motion::synthetic_db::synthetic_db;
     use crate::policy::trainer::Trainer;
     use crate::test_support::edited_json as edited;
     use stride_test::stride_test;

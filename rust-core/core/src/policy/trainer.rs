@@ -15,7 +15,7 @@ use super::mdp::{check_db, reward, task_success, TaskScales, TaskState};
 use super::policy_file::{DatabaseRef, PolicyFile, TrainingSummary, POLICY_FORMAT, POLICY_VERSION};
 use super::q_table::{argmax, QTables};
 use crate::motion::database::MotionDb;
-use crate::sim::rng::PolicyRng;
+use crate::scene::rng::PolicyRng;
 
 /// Decimal places of the Q values written to a policy file (keeps files small; far finer
 /// than the differences between actions).
@@ -347,7 +347,7 @@ fn mean_weight(db: &MotionDb) -> f64 {
 mod tests {
     use super::*;
     use crate::assert_approx;
-    use crate::policy::synthetic_db::synthetic_db;
+    use crate::motion::synthetic_db::synthetic_db;
     use stride_test::stride_test;
 
     fn quick(db: &MotionDb, seed: u64, algorithm: Algorithm) -> Hyperparameters {

@@ -231,7 +231,7 @@ fn gap(v: f64, lo: f64, cell: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::rng::Rng;
+    use crate::scene::rng::Rng;
     use stride_test::stride_test;
 
     #[stride_test]

@@ -232,7 +232,7 @@ fn sin_approx(x: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::rng::Rng;
+    use crate::scene::rng::Rng;
     use stride_test::stride_test;
 
     fn random_rotation(rng: &mut Rng) -> Quat {

@@ -14,14 +14,16 @@ use std::sync::Arc;
 use glam::DVec2;
 
 use super::character::Character;
-use super::outcome::Outcome;
-use super::rng::Rng;
-use super::scene::{AgentSpec, AgentStart, Obstacle, Scene, MAX_AGENTS, MAX_OBSTACLES, SCENE_VERSION};
-use super::scene_gen::{paper_obstacle, MIN_GAP};
 use super::world::{SimSettings, World};
 use crate::geometry::Shape;
 use crate::io::json_writer::JsonWriter;
 use crate::planner::fuzzy_planner::FuzzyPlanner;
+use crate::scene::document::{
+    AgentSpec, AgentStart, Obstacle, Scene, MAX_AGENTS, MAX_OBSTACLES, SCENE_VERSION,
+};
+use crate::scene::generator::{paper_obstacle, MIN_GAP};
+use crate::scene::outcome::Outcome;
+use crate::scene::rng::Rng;
 
 /// Ground each agent gets on average, m² (a 3 m x 3 m square: a busy but walkable crowd).
 const AREA_PER_AGENT_M2: f64 = 9.0;
@@ -349,7 +351,7 @@ fn place_obstacles(rng: &mut Rng, count: usize, side: f64) -> crate::Result<(Vec
         let placed = (0..PLACEMENT_TRIES).find_map(|_| {
             let center = [rng.range(-half, half), rng.range(-half, half)];
             let obstacle = paper_obstacle(rng, center, |deg| deg);
-            let shape = Shape::from_obstacle(&obstacle).ok()?;
+            let shape = obstacle.shape().ok()?;
             (!shapes.iter().any(|s| s.distance_to(&shape) < MIN_GAP)).then_some((obstacle, shape))
         });
         let Some((obstacle, shape)) = placed else {

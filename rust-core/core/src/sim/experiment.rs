@@ -7,13 +7,13 @@ use glam::DVec2;
 use serde::Serialize;
 
 use super::character::Character;
-use super::outcome::Outcome;
-use super::scene::Scene;
-use super::scene_gen::{generate, Density};
 use super::world::{SimSettings, World};
 use crate::geometry::visibility::shortest_path_length;
 use crate::planner::fuzzy_planner::FuzzyPlanner;
 use crate::planner::pure_rl::planner::PureRlPlanner;
+use crate::scene::document::Scene;
+use crate::scene::generator::{generate, Density};
+use crate::scene::outcome::Outcome;
 
 /// One walk through one layout.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -151,11 +151,7 @@ pub fn trajectory_svg(scene: &Scene, runs: &[(&str, &RunResult)]) -> String {
         DVec2::from(scene.agent.position).min(DVec2::from(scene.goal)),
         DVec2::from(scene.agent.position).max(DVec2::from(scene.goal)),
     );
-    let shapes: Vec<_> = scene
-        .obstacles
-        .iter()
-        .filter_map(|o| crate::geometry::shape::Shape::from_obstacle(o).ok())
-        .collect();
+    let shapes: Vec<_> = scene.obstacles.iter().filter_map(|o| o.shape().ok()).collect();
     for s in &shapes {
         let (a, b) = s.aabb();
         lo = lo.min(a);

@@ -13,7 +13,7 @@ use glam::DVec2;
 
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
-use super::outcome::AgentMetrics;
+use crate::scene::outcome::AgentMetrics;
 
 /// One step as the feet were then: enough to pose them afterwards.
 #[derive(Debug, Clone, Copy, PartialEq)]

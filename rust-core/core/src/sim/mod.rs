@@ -1,4 +1,5 @@
-//! Scenes and the simulation of agents walking through them.
+//! The top floor: agents walking through a scene, each with a character, the fuzzy planner and
+//! the animation policy (or the pure-RL planner), and the measurements of their walks.
 
 pub mod agent_grid;
 pub mod animation_player;
@@ -9,12 +10,8 @@ pub mod experiment;
 pub mod field_aim;
 pub mod foot_skate;
 pub mod lookahead;
-pub mod outcome;
 pub mod point_agent_world;
-pub mod rng;
 pub mod route;
-pub mod scene;
-pub mod scene_gen;
 pub mod speed_limits;
 pub mod world;
 

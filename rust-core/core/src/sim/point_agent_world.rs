@@ -4,8 +4,8 @@
 
 use glam::DVec2;
 
-use super::scene::Scene;
 use crate::geometry::angles::wrap_pi as wrap_angle;
+use crate::scene::document::Scene;
 
 /// Walking speed of the point agent, m/s.
 const WALK_SPEED: f64 = 1.3;

@@ -17,9 +17,9 @@
 use std::sync::Arc;
 
 use super::crowd_bench::{CrowdBench, CrowdBenchConfig};
-use super::scene::Scene;
 use super::world::{SimSettings, World};
 use crate::planner::fuzzy_planner::FuzzyPlanner;
+use crate::scene::document::Scene;
 use crate::test_support::default_character;
 use stride_test::stride_test;
 

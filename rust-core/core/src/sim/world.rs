@@ -16,9 +16,7 @@ use super::animation_player::AnimationPlayer;
 use super::character::Character;
 use super::foot_skate::FootSkate;
 use super::lookahead::{GroundPose, Margins};
-use super::outcome::{AgentMetrics, Outcome};
 use super::route::Route;
-use super::scene::Scene;
 use crate::geometry::angles::wrap_pi;
 use crate::geometry::convex_polygon::nearest_on_segment;
 use crate::geometry::nav_field::{NavField, NavFieldSettings};
@@ -29,6 +27,8 @@ use crate::io::json_writer::JsonWriter;
 use crate::planner::fuzzy_planner::{Command, FuzzyPlanner};
 use crate::planner::pure_rl::planner::PureRlPlanner;
 use crate::policy::mdp::TaskState;
+use crate::scene::document::Scene;
+use crate::scene::outcome::{AgentMetrics, Outcome};
 
 /// The simulation's default time step, s; the look-ahead's cross-faded paths are played with
 /// it (`Character` prepares them once for every world).
@@ -300,7 +300,7 @@ impl World {
             .obstacles
             .iter()
             .enumerate()
-            .map(|(i, o)| Shape::from_obstacle(o).map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
+            .map(|(i, o)| o.shape().map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
             .collect::<crate::Result<Vec<_>>>()?;
         let grid = SpatialGrid::new(&obstacles, 2.0);
         let mut perception_settings = PerceptionSettings {
@@ -614,7 +614,7 @@ impl World {
     }
 
     /// Replaces the static obstacles while the agents keep walking (the page's editor).
-    pub fn set_obstacles(&mut self, obstacles: Vec<super::scene::Obstacle>) -> crate::Result<()> {
+    pub fn set_obstacles(&mut self, obstacles: Vec<crate::scene::document::Obstacle>) -> crate::Result<()> {
         let mut scene = self.scene.clone();
         scene.obstacles = obstacles;
         scene.validate()?;
@@ -622,7 +622,7 @@ impl World {
             .obstacles
             .iter()
             .enumerate()
-            .map(|(i, o)| Shape::from_obstacle(o).map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
+            .map(|(i, o)| o.shape().map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
             .collect::<crate::Result<Vec<_>>>()?;
         self.grid = SpatialGrid::new(&shapes, 2.0);
         self.obstacles = shapes;
@@ -1432,7 +1432,7 @@ mod tests {
         // Sparse layout 3: without looking ahead the character walks into an obstacle; with it,
         // the same planner and policy reach the goal.
         let character = default_character();
-        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Sparse, 3);
+        let scene = crate::scene::generator::generate(crate::scene::generator::Density::Sparse, 3);
         let run = |lookahead_depth: u32| {
             let settings = SimSettings {
                 lookahead_depth,
@@ -1449,7 +1449,7 @@ mod tests {
         // Cluttered layout 13: aiming at the goal itself, avoidance pushes the character north
         // into a pocket and it is stuck; aiming down the field it reaches the goal.
         let character = default_character();
-        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Cluttered, 13);
+        let scene = crate::scene::generator::generate(crate::scene::generator::Density::Cluttered, 13);
         let run = |guidance: Guidance, obstacle_distance_scale: f64| {
             let settings = SimSettings {
                 guidance,
@@ -1517,7 +1517,7 @@ mod tests {
             world.agents().iter().all(|a| a.field.is_some()),
             "every agent has its field"
         );
-        let moved = vec![crate::sim::scene::Obstacle::Box {
+        let moved = vec![crate::scene::document::Obstacle::Box {
             center: [5.0, 1.0],
             size: [1.0, 1.0],
             rotation_deg: 0.0,
@@ -1597,7 +1597,7 @@ mod tests {
         assert_eq!(world.agents().len(), 2);
         assert!(world.agents().iter().all(|a| a.metrics.min_clearance_m < 10.0));
         let err = world
-            .set_obstacles(vec![crate::sim::scene::Obstacle::Cylinder {
+            .set_obstacles(vec![crate::scene::document::Obstacle::Cylinder {
                 center: [1.0, 1.0],
                 radius: -1.0,
             }])
@@ -1613,7 +1613,7 @@ mod tests {
     #[stride_test]
     fn the_pure_rl_baseline_drives_the_same_character() {
         use crate::planner::pure_rl::{planner::PureRlPlanner, PureRlConfig};
-        use crate::sim::scene_gen::Density;
+        use crate::scene::generator::Density;
         let character = default_character();
         let pure =
             PureRlPlanner::untrained(&character.db, Density::Sparse, &PureRlConfig::default()).unwrap();
@@ -1677,7 +1677,7 @@ mod tests {
         // cylinder it cannot get round and is stuck; choosing by the field once it has made
         // no progress for 3 s, it gets out and reaches the goal.
         let character = default_character();
-        let scene = crate::sim::scene_gen::generate(crate::sim::scene_gen::Density::Cluttered, 16);
+        let scene = crate::scene::generator::generate(crate::scene::generator::Density::Cluttered, 16);
         let run = |progress_after_s: f64| {
             let settings = SimSettings {
                 progress_after_s,

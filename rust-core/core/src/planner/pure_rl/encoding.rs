@@ -272,7 +272,7 @@ mod tests {
 
     #[stride_test]
     fn classes_match_the_generator_sizes() {
-        use crate::sim::scene_gen::{BOX_SIZES, CYLINDER_RADII};
+        use crate::scene::generator::{BOX_SIZES, CYLINDER_RADII};
         for (size, r) in CYLINDER_RADII.iter().enumerate() {
             assert_eq!(shape_class(&Shape::circle(DVec2::ZERO, *r)), size as u64);
         }

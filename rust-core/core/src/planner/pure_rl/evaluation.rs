@@ -9,7 +9,7 @@ use super::planner::PureRlPlanner;
 use crate::geometry::perception::Viewer;
 use crate::geometry::{perceive_into, Perception, PerceptionSettings};
 use crate::motion::database::MotionDb;
-use crate::sim::scene_gen::Density;
+use crate::scene::generator::Density;
 
 /// Figures of one planner over a set of layouts.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -152,10 +152,10 @@ pub fn cross_density(planner: &PureRlPlanner, db: &MotionDb, runs: usize) -> [(D
 mod tests {
     use super::*;
     use crate::geometry::Shape;
+    use crate::motion::synthetic_db::synthetic_db;
     use crate::planner::pure_rl::config::PureRlConfig;
     use crate::planner::pure_rl::kinematics::Pose;
     use crate::planner::pure_rl::trainer::train_on_layouts;
-    use crate::policy::synthetic_db::synthetic_db;
     use glam::DVec2;
     use stride_test::stride_test;
 

@@ -240,7 +240,7 @@ mod tests {
 
     #[stride_test]
     fn episodes_start_with_a_straight_walk() {
-        let db = crate::policy::synthetic_db::synthetic_db(3, 5, 4, 1);
+        let db = crate::motion::synthetic_db::synthetic_db(3, 5, 4, 1);
         let i = &db.intervals[start_interval(&db)];
         assert_approx!(i.turn_rate, 0.0, 1e-12);
         assert!(i.speed < 1.0, "{}", i.speed);

@@ -6,8 +6,8 @@ use glam::DVec2;
 
 use super::kinematics::Pose;
 use crate::geometry::Shape;
-use crate::sim::scene::Scene;
-use crate::sim::scene_gen::{generate, Density};
+use crate::scene::document::Scene;
+use crate::scene::generator::{generate, Density};
 
 /// Most training layouts (their index takes 24 bits of the generator seed).
 pub const MAX_TRAINING_LAYOUTS: u32 = 1 << 24;
@@ -29,7 +29,7 @@ impl Layout {
             .obstacles
             .iter()
             .enumerate()
-            .map(|(i, o)| Shape::from_obstacle(o).map_err(|e| e.context(format!("obstacles[{i}]"))))
+            .map(|(i, o)| o.shape().map_err(|e| e.context(format!("obstacles[{i}]"))))
             .collect::<crate::Result<Vec<_>>>()?;
         Ok(Layout {
             shapes,
@@ -59,11 +59,7 @@ impl Layout {
     fn generated(density: Density, seed: u64) -> Layout {
         let scene = generate(density, seed);
         // Generated obstacles are boxes and cylinders, which always have an outline.
-        let shapes = scene
-            .obstacles
-            .iter()
-            .filter_map(|o| Shape::from_obstacle(o).ok())
-            .collect();
+        let shapes = scene.obstacles.iter().filter_map(|o| o.shape().ok()).collect();
         Layout {
             shapes,
             start: Pose {

@@ -27,7 +27,7 @@ use crate::motion::database::{Interval, MotionDb, Neighbor};
 use crate::policy::fingerprint::db_fingerprint;
 use crate::policy::mdp::check_db;
 use crate::policy::policy_file::DatabaseRef;
-use crate::sim::scene_gen::Density;
+use crate::scene::generator::Density;
 
 pub const PURE_RL_FORMAT: &str = "stride-pure-rl";
 pub const PURE_RL_VERSION: u32 = 1;
@@ -469,7 +469,7 @@ impl ToJson for PlannerFile {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::policy::synthetic_db::synthetic_db;
+    use crate::motion::synthetic_db::synthetic_db;
     use crate::test_support::edited_json as edited;
     use stride_test::stride_test;
 

@@ -10,7 +10,7 @@ use glam::DVec2;
 
 use super::encoding::MAX_SLOTS;
 use crate::geometry::{shortest_path, Shape};
-use crate::sim::scene_gen::{generate, Density};
+use crate::scene::generator::{generate, Density};
 
 /// Distance between samples along the path, m.
 pub const SAMPLE_SPACING: f64 = 0.5;
@@ -58,11 +58,7 @@ pub fn survey(density: Density, layouts: u64, sensing_range: f64, agent_radius: 
     let mut counts: Vec<usize> = Vec::new();
     for i in 0..layouts {
         let scene = generate(density, SURVEY_SEED_BASE + i);
-        let shapes: Vec<Shape> = scene
-            .obstacles
-            .iter()
-            .filter_map(|o| Shape::from_obstacle(o).ok())
-            .collect();
+        let shapes: Vec<Shape> = scene.obstacles.iter().filter_map(|o| o.shape().ok()).collect();
         let start = DVec2::from(scene.agent.position);
         let goal = DVec2::from(scene.goal);
         let Some(path) = shortest_path(start, goal, &shapes, agent_radius) else {

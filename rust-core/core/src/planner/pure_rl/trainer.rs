@@ -20,8 +20,8 @@ use crate::geometry::perception::Viewer;
 use crate::geometry::{perceive_into, Perception, PerceptionSettings};
 use crate::motion::database::MotionDb;
 use crate::policy::mdp::check_db;
-use crate::sim::rng::Rng;
-use crate::sim::scene_gen::Density;
+use crate::scene::generator::Density;
+use crate::scene::rng::Rng;
 
 /// Learning-curve points over a run.
 const CURVE_POINTS: u32 = 100;
@@ -310,7 +310,7 @@ impl Run<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::policy::synthetic_db::synthetic_db;
+    use crate::motion::synthetic_db::synthetic_db;
     use stride_test::stride_test;
 
     /// The same bytes natively and as WebAssembly: this hash is checked on both targets.

@@ -15,8 +15,8 @@
 
 use glam::DVec2;
 
+use super::document::{AgentStart, Obstacle, Scene, SCENE_VERSION};
 use super::rng::Rng;
-use super::scene::{AgentStart, Obstacle, Scene, SCENE_VERSION};
 use crate::geometry::visibility::shortest_path_with;
 use crate::geometry::Shape;
 
@@ -121,7 +121,7 @@ fn attempt(density: Density, seed: u64, rng: &mut Rng) -> Option<Scene> {
             round_to(rng.range(-lim, lim), 1e-3),
         ];
         let obstacle = paper_obstacle(rng, center, |deg| round_to(deg, 0.1));
-        let shape = Shape::from_obstacle(&obstacle).ok()?;
+        let shape = obstacle.shape().ok()?;
         if shape.signed_distance(start) < ENDPOINT_CLEARANCE
             || shape.signed_distance(goal) < ENDPOINT_CLEARANCE
         {
@@ -173,11 +173,7 @@ mod tests {
                 assert_eq!(scene.obstacles.len(), density.obstacle_count());
                 let again = Scene::from_json(&scene.to_json()).unwrap();
                 assert_eq!(again, scene, "JSON round trip");
-                let shapes: Vec<Shape> = scene
-                    .obstacles
-                    .iter()
-                    .map(|o| Shape::from_obstacle(o).unwrap())
-                    .collect();
+                let shapes: Vec<Shape> = scene.obstacles.iter().map(|o| o.shape().unwrap()).collect();
                 let start = DVec2::from(scene.agent.position);
                 let goal = DVec2::from(scene.goal);
                 for s in &shapes {

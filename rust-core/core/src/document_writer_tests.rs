@@ -7,15 +7,15 @@ use std::collections::BTreeMap;
 use glam::{Quat, Vec3};
 use serde::Serialize;
 
-use super::json_writer::{JsonWriter, ToJson};
+use crate::io::json_writer::{JsonWriter, ToJson};
 use crate::motion::database::MotionDb;
+use crate::motion::synthetic_db::synthetic_db;
 use crate::policy::evaluation::{EvalReport, Metrics};
 use crate::policy::hyperparameters::Hyperparameters;
 use crate::policy::policy_file::PolicyFile;
-use crate::policy::synthetic_db::synthetic_db;
 use crate::policy::trainer::Trainer;
-use crate::sim::scene::{AgentSpec, PlannerSettings, Scene};
-use crate::sim::scene_gen::{generate, Density};
+use crate::scene::document::{AgentSpec, PlannerSettings, Scene};
+use crate::scene::generator::{generate, Density};
 use stride_test::stride_test;
 
 /// Both writers, compact and pretty, must agree; on failure the first difference is shown.

@@ -5,7 +5,7 @@
 
 use crate::motion::database::{ContactPhase, MotionDb, Neighbor, MOTION_DB_FORMAT, MOTION_DB_VERSION};
 use crate::motion::knn::weighted_neighbors;
-use crate::sim::rng::PolicyRng;
+use crate::scene::rng::PolicyRng;
 
 /// An interval as this module builds it; turned into the database's JSON form at the end.
 #[derive(Debug, Clone, serde::Serialize)]

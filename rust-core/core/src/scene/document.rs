@@ -1,7 +1,10 @@
 //! The scene document shared by the CLI, the experiments and the page's share links
 //! (`docs/schemas/stride-scene.schema.json`). Ground-plane coordinates `[x, y]` in metres.
 
+use glam::DVec2;
 use serde::Serialize;
+
+use crate::geometry::Shape;
 use serde_json::Value;
 
 use crate::io::json_path::JsonPath;
@@ -41,6 +44,25 @@ pub enum Obstacle {
     Polygon {
         points: Vec<[f64; 2]>,
     },
+}
+
+impl Obstacle {
+    /// The outline of a validated scene obstacle (errors only for a polygon that is not convex,
+    /// which a validated scene excludes).
+    pub fn shape(&self) -> crate::Result<Shape> {
+        Ok(match self {
+            Obstacle::Box {
+                center,
+                size,
+                rotation_deg,
+            } => Shape::oriented_box(DVec2::from(*center), DVec2::from(*size), *rotation_deg),
+            Obstacle::Cylinder { center, radius } => Shape::circle(DVec2::from(*center), *radius),
+            Obstacle::Polygon { points } => {
+                let pts: Vec<DVec2> = points.iter().map(|p| DVec2::from(*p)).collect();
+                Shape::Polygon(crate::geometry::ConvexPolygon::new(&pts)?)
+            }
+        })
+    }
 }
 
 /// One more agent, with its own goal.

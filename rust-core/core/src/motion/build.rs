@@ -1,0 +1,216 @@
+//! Building the motion database: clips prepared (looping, root motion, unrolling), cut into
+//! intervals at foot plants, compared with equation (2) and linked to their K nearest
+//! neighbours with equation (3) weights.
+
+use super::database::{
+    MotionDb, SourceInfo, DEFAULT_K, DEFAULT_TRANSITION_TIME, MAX_K, MAX_SAMPLES, MOTION_DB_FORMAT,
+    MOTION_DB_VERSION,
+};
+use super::humanoid::HumanoidMap;
+use super::intervals::{detect_cuts, is_locomotion, segments};
+use super::knn::{neighbors, Search, SearchStats};
+use super::manifest::Manifest;
+use super::prepare::prepare;
+pub use super::prepare::ClipOutcome;
+use super::similarity::{joint_weights, CostWeights, IntervalFeatures, DEFAULT_ROOT_WEIGHT, DEFAULT_SAMPLES};
+use super::source::{ImportedMotion, SourceKind, DEFAULT_FPS};
+use super::types::Interval;
+use crate::io::import::import;
+
+/// Options of [`MotionDb::build`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuildOptions {
+    pub k: usize,
+    pub samples: usize,
+    pub manifest: Manifest,
+    pub search: Search,
+    /// At most one neighbour from each clip (the nearest of it); `false` is the paper's plain
+    /// K nearest. See [`super::knn`] for why the default keeps clips apart.
+    pub one_neighbor_per_clip: bool,
+}
+
+impl Default for BuildOptions {
+    fn default() -> Self {
+        BuildOptions {
+            k: DEFAULT_K,
+            samples: DEFAULT_SAMPLES,
+            manifest: Manifest::default(),
+            search: Search::Pruned { threads: 2 },
+            one_neighbor_per_clip: true,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuildReport {
+    pub clips: Vec<ClipOutcome>,
+    pub notes: Vec<String>,
+    pub search: SearchStats,
+}
+
+impl MotionDb {
+    /// Builds the database: clips -> intervals -> equation (2) -> K nearest neighbours with
+    /// equation (3) weights.
+    pub fn build(
+        imported: &ImportedMotion,
+        source: SourceInfo,
+        options: &BuildOptions,
+    ) -> crate::Result<(MotionDb, BuildReport)> {
+        if options.k == 0 || options.k > MAX_K {
+            crate::bail!("k = {} must be between 1 and {MAX_K}", options.k);
+        }
+        if options.samples < 2 || options.samples > MAX_SAMPLES {
+            crate::bail!(
+                "samples = {} must be between 2 and {MAX_SAMPLES}",
+                options.samples
+            );
+        }
+        options.manifest.validate()?;
+        let skeleton = &imported.skeleton;
+        let map = HumanoidMap::find(skeleton)?;
+        let (prepared, mut outcomes) = prepare(imported, &options.manifest, &map);
+
+        let mut weights = joint_weights(skeleton);
+        for (name, w) in &options.manifest.joint_weights {
+            let j = skeleton.index_of(name).ok_or_else(|| {
+                crate::Error::new(format!(
+                    "manifest: joint_weights names '{name}', which is not a joint"
+                ))
+            })?;
+            weights[j] = *w;
+        }
+        let cost_weights = CostWeights {
+            root: options.manifest.root_weight.unwrap_or(DEFAULT_ROOT_WEIGHT),
+            joints: weights.clone(),
+        };
+
+        let mut intervals: Vec<Interval> = Vec::new();
+        let mut features = IntervalFeatures::new(options.samples, skeleton.len());
+        let mut clips = Vec::new();
+        let mut infos = Vec::new();
+        let mut analyses = Vec::new();
+        for p in prepared {
+            let fps = p.clip.fps;
+            let used_duration = p.clip.duration() as f64;
+            let segs: Vec<Interval> = match &p.facts.cuts {
+                Some(cuts) => {
+                    if let Some(bad) = cuts.iter().find(|&&t| t > used_duration + 1e-6) {
+                        crate::bail!(
+                            "manifest: clips.{}.cuts: {bad} s is past the clip's end ({used_duration:.3} s)",
+                            p.info.name
+                        );
+                    }
+                    segments(&p.analysis, fps, cuts, None)
+                }
+                None => {
+                    let cuts = detect_cuts(&p.analysis, fps, p.info.looping);
+                    let period = p.info.looping.then_some(p.info.duration);
+                    segments(&p.analysis, fps, &cuts, period)
+                        .into_iter()
+                        .filter(is_locomotion)
+                        .collect()
+                }
+            };
+            let outcome = outcomes
+                .iter_mut()
+                .find(|o| o.name == p.info.name && o.reason.is_none() && o.intervals == 0);
+            if segs.is_empty() {
+                if let Some(o) = outcome {
+                    o.reason =
+                        Some("no locomotion: no foot plant starts a step that travels or turns".into());
+                }
+                continue;
+            }
+            if let Some(o) = outcome {
+                o.intervals = segs.len();
+            }
+            let clip_index = clips.len();
+            for s in segs {
+                features.push(&p.clip, &p.analysis, s.start, s.end);
+                intervals.push(Interval {
+                    id: intervals.len(),
+                    clip: clip_index,
+                    ..s
+                });
+            }
+            clips.push(p.clip);
+            infos.push(p.info);
+            analyses.push(p.analysis);
+        }
+        if intervals.is_empty() {
+            let reasons: Vec<String> = outcomes
+                .iter()
+                .map(|o| format!("{}: {}", o.name, o.reason.as_deref().unwrap_or("no intervals")))
+                .collect();
+            crate::bail!(
+                "no locomotion found in {} clip(s) ({})",
+                outcomes.len(),
+                if reasons.is_empty() {
+                    "the file has no animations".to_string()
+                } else {
+                    reasons.join("; ")
+                }
+            );
+        }
+        if intervals.len() < 2 {
+            crate::bail!("only one locomotion interval found: at least two are needed to link neighbours");
+        }
+        let clip_of: Vec<usize> = intervals.iter().map(|it| it.clip).collect();
+        let groups = options.one_neighbor_per_clip.then_some(clip_of.as_slice());
+        let (rows, stats) = neighbors(&features, &cost_weights, options.k, options.search, groups);
+        for (interval, row) in intervals.iter_mut().zip(rows) {
+            interval.neighbors = row;
+        }
+        let db = MotionDb {
+            format: MOTION_DB_FORMAT.into(),
+            version: MOTION_DB_VERSION,
+            source,
+            manifest: options.manifest.clone(),
+            skeleton: skeleton.clone(),
+            clips,
+            clip_info: infos,
+            k: options.k.min(intervals.len() - 1),
+            samples: options.samples,
+            transition_time: options
+                .manifest
+                .transition_time
+                .unwrap_or(DEFAULT_TRANSITION_TIME),
+            root_weight: cost_weights.root,
+            joint_weights: weights,
+            intervals,
+            analyses,
+        };
+        db.validate()?;
+        Ok((
+            db,
+            BuildReport {
+                clips: outcomes,
+                notes: imported.notes.clone(),
+                search: stats,
+            },
+        ))
+    }
+
+    /// Imports `bytes` and builds.
+    pub fn build_from_bytes(
+        bytes: &[u8],
+        file: &str,
+        base_dir: Option<&std::path::Path>,
+        options: &BuildOptions,
+    ) -> crate::Result<(MotionDb, BuildReport)> {
+        let kind = SourceKind::from_path(file)?;
+        let fps = options.manifest.fps.map_or(DEFAULT_FPS, |f| f as f32);
+        let imported = import(bytes, kind, base_dir, fps).map_err(|e| e.context(file))?;
+        let name = file.rsplit(['/', '\\']).next().unwrap_or(file).to_string();
+        MotionDb::build(
+            &imported,
+            SourceInfo {
+                file: name,
+                kind,
+                fps,
+            },
+            options,
+        )
+        .map_err(|e| e.context(file))
+    }
+}

@@ -1,0 +1,356 @@
+//! Tests of the motion database: building, reading, validating and querying it.
+
+use super::build::*;
+use super::database::*;
+use super::types::*;
+use crate::motion::manifest::Manifest;
+use crate::motion::root_motion::RootMotionSource;
+use stride_test::stride_test;
+
+fn shared_file(rel: &str) -> Option<(Vec<u8>, String)> {
+    let dir = crate::test_support::shared_dir()?;
+    let path = dir.join("motion-data").join(rel);
+    Some((std::fs::read(&path).unwrap(), path.to_string_lossy().into_owned()))
+}
+
+fn kaykit() -> Option<(MotionDb, BuildReport, Vec<u8>)> {
+    let (bytes, path) = shared_file("kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb")?;
+    let (db, report) = MotionDb::build_from_bytes(&bytes, &path, None, &BuildOptions::default()).unwrap();
+    Some((db, report, bytes))
+}
+
+/// `public/motion/default-db.json` is what `stride motion build public/models/character.glb`
+/// writes today, and the default character yields at least the paper's 46 intervals.
+#[test]
+fn default_db_is_current() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let (Ok(glb), Ok(json)) = (
+        std::fs::read(root.join("public/models/character.glb")),
+        std::fs::read_to_string(root.join("public/motion/default-db.json")),
+    ) else {
+        eprintln!("skipping: the default character or database is absent");
+        return;
+    };
+    let (db, _) = MotionDb::build_from_bytes(&glb, "character.glb", None, &BuildOptions::default()).unwrap();
+    assert!(db.intervals.len() >= 46, "{} intervals", db.intervals.len());
+    assert!(
+        db.to_json() + "\n" == json,
+        "public/motion/default-db.json is stale: regenerate it with \
+         `stride motion build public/models/character.glb -o public/motion/default-db.json` (docs/motion.md)"
+    );
+    let loaded = MotionDb::load(&json, &glb).unwrap();
+    assert!(
+        loaded.intervals.iter().any(|i| i.turn_rate > 20.0) && loaded.intervals.iter().any(|i| i.speed > 5.0)
+    );
+}
+
+#[test]
+fn kaykit_walks_and_runs_become_intervals() {
+    let Some((db, report, _)) = kaykit() else { return };
+    assert_eq!(db.source.file, "Rig_Medium_MovementBasic.glb");
+    let names: Vec<&str> = db.clip_info.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["Running_A", "Running_B", "Walking_A", "Walking_B", "Walking_C"]
+    );
+    assert!(db.intervals.len() >= 10, "{} intervals", db.intervals.len());
+    for it in &db.intervals {
+        // One neighbour per clip: five clips, so at most five (K = 6).
+        assert!(
+            !it.neighbors.is_empty() && it.neighbors.len() <= 5,
+            "{:?}",
+            it.neighbors
+        );
+        let mut clips: Vec<usize> = it.neighbors.iter().map(|n| db.intervals[n.id].clip).collect();
+        clips.sort_unstable();
+        clips.dedup();
+        assert_eq!(
+            clips.len(),
+            it.neighbors.len(),
+            "a clip twice among {:?}",
+            it.neighbors
+        );
+        assert!(
+            it.speed > 0.3 && it.speed < 5.0,
+            "interval {} speed {}",
+            it.id,
+            it.speed
+        );
+    }
+    // In-place clips get root motion from the planted feet: no foot-skate in a clip.
+    assert!(db
+        .clip_info
+        .iter()
+        .all(|c| c.root_motion == RootMotionSource::Feet && c.looping));
+    let skate = db.skate_report().unwrap();
+    assert!(
+        skate.clips.iter().all(|s| s.count > 0 && s.mean_mm < 1.0),
+        "{skate:?}"
+    );
+    // Walking_A's two steps follow each other around the loop.
+    let walk: Vec<usize> = db
+        .intervals
+        .iter()
+        .filter(|i| i.clip == 2)
+        .map(|i| i.id)
+        .collect();
+    assert_eq!(db.successor(walk[0]), Some(walk[1]));
+    assert_eq!(db.successor(walk[1]), Some(walk[0]));
+    let jump = report.clips.iter().find(|c| c.name == "Jump_Idle").unwrap();
+    assert!(jump.reason.as_deref().unwrap().contains("no locomotion"));
+}
+
+#[test]
+fn json_round_trip_and_attach() {
+    let Some((db, _, bytes)) = kaykit() else { return };
+    let json = db.to_json();
+    let mut back = MotionDb::from_json(&json).unwrap();
+    assert!(back.clips.is_empty());
+    assert!(back
+        .interval_pose(0, 0.0)
+        .unwrap_err()
+        .message()
+        .contains("attach"));
+    // serde_json reads floats to within an ulp or so, not bit for bit.
+    assert_eq!(back.intervals.len(), db.intervals.len());
+    for (a, b) in back.intervals.iter().zip(&db.intervals) {
+        assert_eq!((a.id, a.clip, a.contact), (b.id, b.clip, b.contact));
+        crate::assert_approx!(a.start, b.start, 1e-12);
+        let ids = |x: &Interval| x.neighbors.iter().map(|n| n.id).collect::<Vec<_>>();
+        assert_eq!(ids(a), ids(b));
+        for (na, nb) in a.neighbors.iter().zip(&b.neighbors) {
+            crate::assert_approx!(na.cost, nb.cost, 1e-12);
+            crate::assert_approx!(na.weight, nb.weight, 1e-12);
+        }
+    }
+    assert_eq!(back.skeleton, db.skeleton);
+    back.attach_source(&bytes, None).unwrap();
+    assert_eq!(back.clips, db.clips);
+    // Pose API: at t = 0 the root is over the start point, heading delta 0; the end of an
+    // interval has moved forward (+Z of the start heading frame) by about speed * duration.
+    let it = &back.intervals[0];
+    let p0 = back.interval_pose(0, 0.0).unwrap();
+    assert_eq!(p0.rotations.len(), back.skeleton.len());
+    assert!(
+        p0.root_position.x.abs() < 0.05 && p0.root_position.z.abs() < 0.05,
+        "{:?}",
+        p0.root_position
+    );
+    crate::assert_approx!(p0.heading_delta_deg, 0.0, 1e-9);
+    let p1 = back.interval_pose(0, it.duration()).unwrap();
+    let forward = p1.root_position.z as f64 - p0.root_position.z as f64;
+    crate::assert_approx!(forward, it.speed * it.duration(), 0.05);
+    let traj = back.root_trajectory(it.clip).unwrap();
+    assert_eq!(traj.len(), back.clips[it.clip].frames);
+    assert_eq!(back.foot_contacts(it.clip).unwrap().len(), traj.len());
+    assert!(back.interval_pose(999, 0.0).is_err());
+    assert!(back.interval_pose(0, f64::NAN).is_err());
+}
+
+/// The schema in docs/ names every field the builder writes, and requires what it must.
+#[test]
+fn schema_matches_the_written_document() {
+    let Some((db, _, _)) = kaykit() else { return };
+    let schema_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../docs/schemas/stride-motion-db.schema.json");
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(schema_path).unwrap()).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&db.to_json()).unwrap();
+    let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+    let props = &schema["properties"];
+    for k in keys(&doc) {
+        assert!(props.get(&k).is_some(), "top-level '{k}' missing from the schema");
+    }
+    for r in schema["required"].as_array().unwrap() {
+        assert!(
+            doc.get(r.as_str().unwrap()).is_some(),
+            "required '{r}' not written"
+        );
+    }
+    let interval_props = &props["intervals"]["items"]["properties"];
+    for k in keys(&doc["intervals"][0]) {
+        assert!(
+            interval_props.get(&k).is_some(),
+            "interval '{k}' missing from the schema"
+        );
+    }
+    let clip_props = &props["clips"]["items"]["properties"];
+    for k in keys(&doc["clips"][0]) {
+        assert!(clip_props.get(&k).is_some(), "clip '{k}' missing from the schema");
+    }
+}
+
+/// The reader without the shared files: a database written and read back is the same, and
+/// a damaged one is refused with the field's path.
+#[stride_test]
+fn the_reader_round_trips_and_names_bad_fields() {
+    let db = crate::motion::synthetic_db::synthetic_db(2, 3, 3, 4);
+    let json = db.to_json();
+    let back = MotionDb::from_json(&json).unwrap();
+    assert_eq!(back.to_json(), json);
+    assert_eq!(back.intervals, db.intervals);
+    assert_eq!(back.skeleton, db.skeleton);
+    let good: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let refused = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = good.clone();
+        edit(&mut v);
+        MotionDb::from_json(&v.to_string())
+            .unwrap_err()
+            .message()
+            .to_string()
+    };
+    assert_eq!(
+        refused(&|v| v["intervals"][1]["speed"] = "x".into()),
+        "motion database: intervals[1].speed: expected a number, found a string"
+    );
+    assert_eq!(
+        refused(&|v| v["k"] = (-1).into()),
+        "motion database: k: expected a non-negative integer, found -1"
+    );
+    assert_eq!(
+        refused(&|v| {
+            v.as_object_mut().unwrap().remove("skeleton");
+        }),
+        "motion database: missing field `skeleton`"
+    );
+    assert_eq!(
+        refused(&|v| v["skeleton"]["joints"][0]["name"] = 3.into()),
+        "motion database: skeleton.joints[0].name: expected a string, found a number"
+    );
+    assert!(refused(&|v| v["source"]["kind"] = "fbx".into()).starts_with(
+        "motion database: source.kind: unknown variant `fbx`, expected one of `glb`, `gltf`, `bvh`"
+    ));
+    // Members it does not know are ignored, as before (the format has no `deny_unknown_fields`).
+    let mut extra = good.clone();
+    extra["comment"] = "made by hand".into();
+    assert!(MotionDb::from_json(&extra.to_string()).is_ok());
+}
+
+#[test]
+fn loading_rejects_bad_documents() {
+    let Some((db, _, _)) = kaykit() else { return };
+    let good: serde_json::Value = serde_json::from_str(&db.to_json()).unwrap();
+    let check = |edit: &dyn Fn(&mut serde_json::Value), needle: &str| {
+        let mut v = good.clone();
+        edit(&mut v);
+        let e = MotionDb::from_json(&v.to_string()).unwrap_err();
+        assert!(e.message().contains(needle), "expected '{needle}' in: {e}");
+    };
+    check(&|v| v["format"] = "other".into(), "format");
+    check(&|v| v["version"] = 2.into(), "version 2");
+    check(
+        &|v| v["intervals"][0]["neighbors"][0]["id"] = 9999.into(),
+        "out of range",
+    );
+    check(
+        &|v| v["intervals"][1]["neighbors"][0]["id"] = 1.into(),
+        "own neighbour",
+    );
+    check(&|v| v["intervals"][0]["clip"] = 77.into(), "clip 77");
+    check(
+        &|v| v["intervals"][0]["neighbors"][0]["weight"] = "x".into(),
+        "motion database: intervals[0].neighbors[0].weight: expected a number, found a string",
+    );
+    check(
+        &|v| {
+            v["intervals"][0].as_object_mut().unwrap().remove("contact");
+        },
+        "motion database: intervals[0]: missing field `contact`",
+    );
+    check(
+        &|v| v["intervals"][0]["contact"] = "hop".into(),
+        "intervals[0].contact: unknown variant `hop`, expected one of `left_stance`",
+    );
+    check(
+        &|v| v["skeleton"]["joints"][0]["bind_rotation"] = serde_json::json!([0, 0, 1]),
+        "skeleton.joints[0].bind_rotation: expected an array of 4 numbers, found 3 elements",
+    );
+    check(
+        &|v| v["manifest"] = serde_json::json!({"clips": {"walk": {"speed": 1, "pace": 2}}}),
+        "manifest.clips.walk: unknown field `pace`",
+    );
+    let json = db.to_json();
+    for cut in [0, 1, json.len() / 2, json.len() - 2] {
+        assert!(MotionDb::from_json(&json[..cut]).is_err());
+    }
+}
+
+#[test]
+fn other_shared_files() {
+    let build = |rel: &str| {
+        let (bytes, path) = shared_file(rel)?;
+        Some(MotionDb::build_from_bytes(
+            &bytes,
+            &path,
+            None,
+            &BuildOptions::default(),
+        ))
+    };
+    let Some(fox) = build("khronos-fox/Fox.glb") else {
+        return;
+    };
+    assert!(fox.unwrap_err().message().contains("not a humanoid"));
+    let knight = build("kaykit-character-animations-cc0/Knight.glb")
+        .unwrap()
+        .unwrap_err();
+    assert!(knight.message().contains("no locomotion"), "{knight}");
+    let (cesium, _) = build("khronos-cesiumman/CesiumMan.glb").unwrap().unwrap();
+    assert_eq!(cesium.intervals.len(), 2);
+    if cfg!(feature = "bvh") {
+        let (cmu, _) = build("cmu-mocap-131-start-walk-stop/131_01.bvh")
+            .unwrap()
+            .unwrap();
+        assert!(cmu.intervals.len() >= 8, "{} intervals", cmu.intervals.len());
+        assert!(cmu.intervals.iter().all(|i| i.speed < 2.5));
+        assert_eq!(cmu.clip_info[0].root_motion, RootMotionSource::Clip);
+    } else {
+        let e = build("cmu-mocap-131-start-walk-stop/131_01.bvh")
+            .unwrap()
+            .unwrap_err();
+        assert!(
+            e.message().contains("BVH import is not part of this build"),
+            "{e}"
+        );
+    }
+    let (robot, _) = build("threejs-robotexpressive/RobotExpressive.glb")
+        .unwrap()
+        .unwrap();
+    assert!(robot.clip_info.iter().any(|c| c.name == "Walking"));
+}
+
+#[test]
+fn manifest_speed_cuts_and_skip() {
+    let Some((bytes, path)) = shared_file("kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb")
+    else {
+        return;
+    };
+    let manifest = Manifest::from_json(
+        r#"{"only_listed": true, "transition_time": 0.3, "clips": {
+            "Walking_A": {"speed": 1.2, "turn_rate": 30},
+            "Running_A": {"cuts": [0.0, 0.4, 0.8]},
+            "Walking_B": {"skip": true}}}"#,
+    )
+    .unwrap();
+    let options = BuildOptions {
+        manifest,
+        ..BuildOptions::default()
+    };
+    let (db, report) = MotionDb::build_from_bytes(&bytes, &path, None, &options).unwrap();
+    assert_eq!(db.transition_time, 0.3);
+    let names: Vec<&str> = db.clip_info.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["Running_A", "Walking_A"]);
+    let run: Vec<_> = db.intervals.iter().filter(|i| i.clip == 0).collect();
+    assert_eq!(run.len(), 2);
+    assert_eq!((run[0].start, run[0].end), (0.0, 0.4));
+    for it in db.intervals.iter().filter(|i| i.clip == 1) {
+        crate::assert_approx!(it.speed, 1.2, 0.05);
+        crate::assert_approx!(it.turn_rate, 30.0, 3.0);
+    }
+    assert!(report
+        .clips
+        .iter()
+        .any(|c| c.reason.as_deref() == Some("skipped by the manifest")));
+    let bad = Manifest::from_json(r#"{"clips": {"x": {"cuts": [0.5, 0.2]}}}"#).unwrap_err();
+    assert!(bad.message().contains("increasing"));
+    assert!(Manifest::from_json(r#"{"clipz": {}}"#).is_err());
+}
