@@ -4,21 +4,8 @@
 use std::fmt::Write;
 
 use super::engine::Engine;
+use super::number_format::format_number;
 use super::term::Term;
-
-/// `nan`, `inf`, `-inf` as fuzzylite spells them; otherwise Rust's shortest round-trip form.
-#[inline]
-pub fn format_number(x: f64) -> String {
-    if x.is_nan() {
-        "nan".into()
-    } else if x == f64::INFINITY {
-        "inf".into()
-    } else if x == f64::NEG_INFINITY {
-        "-inf".into()
-    } else {
-        format!("{x:?}")
-    }
-}
 
 #[inline]
 fn term_line(out: &mut String, t: &Term) {

@@ -21,6 +21,7 @@ pub mod fll_writer;
 pub mod hedge;
 pub mod norm;
 pub mod number;
+pub mod number_format;
 pub mod rule;
 pub mod term;
 pub mod variable;

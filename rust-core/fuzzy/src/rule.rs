@@ -180,7 +180,7 @@ impl Activation {
 
     #[inline]
     pub fn to_fll(self) -> String {
-        use super::fll_writer::format_number as n;
+        use super::number_format::format_number as n;
         match self {
             Activation::General => "General".into(),
             Activation::First { rules, threshold } => format!("First {rules} {}", n(threshold)),

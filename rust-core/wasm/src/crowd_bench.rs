@@ -5,9 +5,9 @@ use stride_core::planner::fuzzy_planner::FuzzyPlanner;
 use stride_core::sim::crowd_bench::{CrowdBench, CrowdBenchConfig};
 use wasm_bindgen::prelude::*;
 
+use crate::character::RawCharacter;
 use crate::fuzzy::now_ms;
 use crate::js_error;
-use crate::simulation::RawCharacter;
 
 #[wasm_bindgen]
 #[derive(Debug)]

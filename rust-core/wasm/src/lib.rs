@@ -2,6 +2,7 @@
 //! out. Errors cross as JavaScript `Error`s carrying the core's message; nothing here panics on
 //! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
 
+mod character;
 mod crowd_bench;
 mod fuzzy;
 mod motion;
@@ -10,12 +11,13 @@ mod pure_rl;
 mod simulation;
 mod world;
 
+pub use character::RawCharacter;
 pub use crowd_bench::RawCrowdBench;
 pub use fuzzy::RawEngine;
 pub use motion::RawMotionDb;
 pub use policy::{RawPolicy, RawTrainer};
 pub use pure_rl::{train_pure_rl, RawPureRlPlanner};
-pub use simulation::{generate_scene, RawCharacter, RawSimulation};
+pub use simulation::{generate_scene, RawSimulation};
 pub use world::RawWorld;
 
 use wasm_bindgen::prelude::*;

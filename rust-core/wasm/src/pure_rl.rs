@@ -7,8 +7,8 @@ use stride_core::planner::pure_rl::PureRlPlanner;
 use stride_core::policy::fingerprint::db_fingerprint;
 use wasm_bindgen::prelude::*;
 
+use crate::character::RawCharacter;
 use crate::js_error;
-use crate::simulation::RawCharacter;
 
 /// A pure-RL planner trained on one density, for one character's motion database.
 #[wasm_bindgen]
