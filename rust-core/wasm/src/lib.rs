@@ -7,6 +7,7 @@ mod crowd_bench;
 mod fuzzy;
 mod motion;
 mod policy;
+mod pose_buffer;
 mod pure_rl;
 mod simulation;
 mod world;

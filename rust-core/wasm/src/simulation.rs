@@ -1,16 +1,17 @@
 use std::sync::Arc;
 
-use glam::{DVec2, Quat, Vec3};
+use glam::DVec2;
 use js_sys::{Float32Array, Float64Array};
 use stride_core::geometry::visibility::shortest_path_length;
 use stride_core::planner::fuzzy_planner::FuzzyPlanner;
 use stride_core::policy::fingerprint::db_fingerprint;
 use stride_core::scene::document::Scene;
-use stride_core::sim::world::{SimSettings, World};
+use stride_core::sim::world::{SceneChange, SimSettings, World};
 use wasm_bindgen::prelude::*;
 
 use crate::character::RawCharacter;
 use crate::js_error;
+use crate::pose_buffer::PoseBuffer;
 use crate::pure_rl::RawPureRlPlanner;
 
 /// A world of agents walking through a scene.
@@ -18,7 +19,7 @@ use crate::pure_rl::RawPureRlPlanner;
 #[derive(Debug)]
 pub struct RawSimulation {
     world: World,
-    rotations: Vec<Quat>,
+    poses: PoseBuffer,
     pending: f64,
 }
 
@@ -41,10 +42,10 @@ impl RawSimulation {
             ..SimSettings::default()
         };
         let world = World::new(scene, Arc::clone(&character.0), &planner, settings).map_err(js_error)?;
-        let rotations = vec![Quat::IDENTITY; character.0.joint_count()];
+        let poses = PoseBuffer::new(character.0.joint_count());
         Ok(RawSimulation {
             world,
-            rotations,
+            poses,
             pending: 0.0,
         })
     }
@@ -183,16 +184,7 @@ impl RawSimulation {
     /// frame (x left, y up, z forward). The root frame itself is the agent's ground position
     /// and heading from `agentStates`.
     pub fn pose(&mut self, i: usize) -> Float32Array {
-        let mut hips = Vec3::ZERO;
-        if !self.world.pose(i, &mut hips, &mut self.rotations) {
-            return Float32Array::new_with_length(0);
-        }
-        let mut v = Vec::with_capacity(4 * self.rotations.len() + 3);
-        for q in &self.rotations {
-            v.extend(q.to_array());
-        }
-        v.extend(hips.to_array());
-        Float32Array::from(v.as_slice())
+        self.poses.poses(&self.world, i..i + 1)
     }
 
     #[wasm_bindgen(js_name = setGoal)]
@@ -200,29 +192,19 @@ impl RawSimulation {
         self.world.set_goal(i, [x, y]);
     }
 
-    /// Replaces the obstacles and goals with those of `scene_json` while the agents keep
-    /// walking from where they are (the page's editor). A bad scene throws and changes nothing.
+    /// Takes an edited scene: the core decides what it changed and applies it
+    /// (`World::apply_scene`), and says which: `"unchanged"`, `"goals"` (the agents walk on
+    /// to their moved goals), `"obstacles"` (they walk on from where they are) or `"restart"`
+    /// (a start, the crowd or the planner settings changed: the walk starts again at time 0).
+    /// A bad scene throws and changes nothing.
     #[wasm_bindgen(js_name = setScene)]
-    pub fn set_scene(&mut self, scene_json: &str) -> Result<(), JsError> {
+    pub fn set_scene(&mut self, scene_json: &str) -> Result<String, JsError> {
         let scene = Scene::from_json(scene_json).map_err(js_error)?;
-        self.world
-            .set_obstacles(scene.obstacles.clone())
-            .map_err(js_error)?;
-        // Only the goals that moved: a goal set again, even where it was, drops the agent's
-        // navigation fields and restarts its stuck monitor, and the page sends the whole scene
-        // at every move of an obstacle drag (every agent of a crowd then rebuilt its fields).
-        let goals = std::iter::once(scene.goal).chain(scene.agents.iter().map(|a| a.goal));
-        for (k, goal) in goals.enumerate() {
-            let moved = self
-                .world
-                .agents()
-                .get(k)
-                .is_some_and(|a| a.goal.to_array() != goal);
-            if moved {
-                self.world.set_goal(k, goal);
-            }
+        let change = self.world.apply_scene(&scene).map_err(js_error)?;
+        if change == SceneChange::Restart {
+            self.pending = 0.0;
         }
-        Ok(())
+        Ok(change.as_str().to_string())
     }
 }
 
@@ -246,19 +228,7 @@ impl RawSimulation {
     /// laid out as [`RawSimulation::pose`]: one copy across the boundary for a whole crowd.
     pub fn poses(&mut self, count: usize) -> Float32Array {
         let count = count.min(self.world.agents().len());
-        let stride = 4 * self.rotations.len() + 3;
-        let mut v = Vec::with_capacity(count * stride);
-        let mut hips = Vec3::ZERO;
-        for i in 0..count {
-            if !self.world.pose(i, &mut hips, &mut self.rotations) {
-                return Float32Array::new_with_length(0);
-            }
-            for q in &self.rotations {
-                v.extend(q.to_array());
-            }
-            v.extend(hips.to_array());
-        }
-        Float32Array::from(v.as_slice())
+        self.poses.poses(&self.world, 0..count)
     }
 
     /// Length of the shortest collision-free path for the agents' disk from `(x0, y0)` to

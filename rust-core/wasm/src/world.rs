@@ -22,6 +22,13 @@ impl RawWorld {
         self.0.step(dt);
     }
 
+    /// Takes an edited scene and says what it changed, as `RawSimulation.setScene` does.
+    #[wasm_bindgen(js_name = setScene)]
+    pub fn set_scene(&mut self, scene_json: &str) -> Result<String, JsError> {
+        let scene = Scene::from_json(scene_json).map_err(js_error)?;
+        Ok(self.0.apply_scene(&scene).map_err(js_error)?.as_str().to_string())
+    }
+
     #[wasm_bindgen(js_name = setGoal)]
     pub fn set_goal(&mut self, x: f64, y: f64) {
         self.0.set_goal([x, y]);

@@ -1,19 +1,29 @@
 //! The top floor: agents walking through a scene, each with a character, the fuzzy planner and
 //! the animation policy (or the pure-RL planner), and the measurements of their walks.
 
+pub mod agent;
 pub mod agent_grid;
 pub mod animation_player;
 pub mod character;
 pub mod clip_track;
 pub mod crowd_bench;
+pub mod decision;
 pub mod experiment;
 pub mod field_aim;
 pub mod foot_skate;
+pub mod guidance;
+mod keep_clear;
 pub mod lookahead;
+mod perceive;
 pub mod point_agent_world;
+mod report;
 pub mod route;
+pub mod scene_change;
+pub mod settings;
 pub mod speed_limits;
 pub mod world;
+#[cfg(test)]
+mod world_tests;
 
 #[cfg(test)]
 mod trajectory_golden_tests;

@@ -1,9 +1,9 @@
-//! The thin slice: a point agent that turns towards the goal and walks there, ignoring
-//! obstacles. It proved the pipeline Rust -> WebAssembly -> three.js before the planner and the
-//! animation controller existed; [`super::world::World`] is the real simulation.
+//! A point agent that turns towards the goal and walks there, ignoring obstacles: what the page
+//! shows while a character loads; [`super::world::World`] is the simulation of the paper.
 
 use glam::DVec2;
 
+use super::scene_change::SceneChange;
 use crate::geometry::angles::wrap_pi as wrap_angle;
 use crate::scene::document::Scene;
 
@@ -43,6 +43,33 @@ impl PointAgentWorld {
     pub fn set_goal(&mut self, goal: [f64; 2]) {
         self.scene.goal = goal;
         self.reached = false;
+    }
+
+    /// Takes an edited scene (see [`SceneChange`]): a moved start walks again from it; a moved
+    /// goal is walked to from here; obstacles are kept for the record (the point agent ignores
+    /// them). A scene that does not validate is refused and nothing changes.
+    pub fn apply_scene(&mut self, scene: &Scene) -> crate::Result<SceneChange> {
+        scene.validate()?;
+        if scene.agent != self.scene.agent
+            || scene.agents != self.scene.agents
+            || scene.seed != self.scene.seed
+        {
+            *self = PointAgentWorld::new(scene.clone());
+            return Ok(SceneChange::Restart);
+        }
+        let change = if scene.obstacles != self.scene.obstacles {
+            SceneChange::Obstacles
+        } else if scene.goal != self.scene.goal {
+            SceneChange::Goals
+        } else {
+            SceneChange::Unchanged
+        };
+        let goal_moved = scene.goal != self.scene.goal;
+        self.scene = scene.clone();
+        if goal_moved {
+            self.reached = false;
+        }
+        Ok(change)
     }
 
     /// Advances by `dt` seconds (non-finite or negative steps are ignored).

@@ -1,0 +1,239 @@
+//! Keeping clear: the look-ahead plays the policy's choice forward through its cross-fades
+//! and keeps it when the walk stays clear of obstacles and of other agents where they will be;
+//! else, or after a while without progress, the neighbour whose clear sequence leads furthest
+//! down the field, with relaxed margins before giving up.
+
+use std::sync::Arc;
+
+use glam::DVec2;
+
+use super::lookahead::{GroundPose, Margins};
+use super::perceive::{predicted_velocity, AGENT_MARGIN_M, AGENT_PREDICTION_S};
+use super::world::World;
+use crate::geometry::convex_polygon::nearest_on_segment;
+use crate::policy::mdp::TaskState;
+use crate::scene::outcome::Outcome;
+
+/// The look-ahead aims to bring the root this far inside the goal radius (the cross-fade
+/// bends the real path by a few centimetres).
+const GOAL_APPROACH_FRACTION: f64 = 0.8;
+/// The lesser margins the look-ahead asks, in turn, when no neighbour keeps the full ones: a
+/// way out a few centimetres closer to an obstacle beats walking into it, m.
+const RELAXED_MARGINS_M: [f64; 2] = [0.05, 0.0];
+/// How far ahead of a sequence's end pose its progress is read from the field, m.
+const PROGRESS_NOSE_M: f64 = 0.3;
+
+impl World {
+    /// The policy's choice `preferred` among the neighbours of `ended` if the look-ahead finds
+    /// that it keeps agent `i` clear. Else, or when the agent has made no progress for
+    /// [`SimSettings::progress_after_s`], the neighbour whose clear sequence ends nearest the
+    /// goal along its navigation field (without a field: the clear neighbour nearest the
+    /// command, `state`), asking less clearance ([`RELAXED_MARGINS_M`]) before giving up;
+    /// else, with every way blocked, the one whose own step keeps the most clearance.
+    pub(super) fn keep_clear(&mut self, i: usize, ended: usize, preferred: usize, state: TaskState) -> usize {
+        let character = Arc::clone(&self.character);
+        let look = character.lookahead();
+        let settings = self.settings;
+        let depth = settings.lookahead_depth;
+        let radius = self.perception_settings.agent_radius;
+        let agent = &self.agents[i];
+        let from = GroundPose {
+            position: agent.position,
+            heading: agent.heading,
+        };
+        let reach = look.reach_m(depth) + settings.lookahead_margins.moving_m;
+        // Everything the sequences could touch, gathered once: a few obstacles and agents
+        // (those that can walk into reach within the prediction, below).
+        let mut near = std::mem::take(&mut self.near_buffer);
+        self.grid.query_circle(from.position, reach + radius, &mut near);
+        let mut others: Vec<(DVec2, DVec2)> = Vec::new();
+        if self.agents.len() > 1 {
+            let agents = &self.agents;
+            let db = &character.db;
+            // Within reach of the sequences, with room for the agent's own size and margin: an
+            // agent whose predicted track never comes that near cannot touch them.
+            let touch = reach + 2.0 * radius + AGENT_MARGIN_M;
+            let gather = touch + look.top_speed_mps() * AGENT_PREDICTION_S;
+            self.agent_grid.for_each_near(from.position, gather, |j| {
+                let other = &agents[j];
+                if j == i || other.outcome == Some(Outcome::Reached) {
+                    return;
+                }
+                let velocity = predicted_velocity(other, db);
+                let track_end = other.position + velocity * AGENT_PREDICTION_S;
+                if (nearest_on_segment(other.position, track_end, from.position) - from.position).length()
+                    <= touch
+                {
+                    others.push((other.position, velocity));
+                }
+            });
+        }
+        let obstacles = &self.obstacles;
+        // Other agents where they will be `t` s from now if they keep walking as they walk
+        // now (at most [`AGENT_PREDICTION_S`] ahead): two agents walking into each other's
+        // path then both see it coming, where agents seen standing still walked into each
+        // other (docs/walk.md, section 8).
+        let clearance = |p: DVec2, t: f64| {
+            let mut best = f64::INFINITY;
+            for &k in near.iter() {
+                best = best.min(obstacles[k].signed_distance(p) - radius);
+            }
+            let ahead = t.min(AGENT_PREDICTION_S);
+            // The least squared distance, then one square root: the same value to the bit
+            // (sqrt and the subtraction are monotonic), without a root per agent per sample.
+            let mut nearest_squared = f64::INFINITY;
+            for (o, v) in &others {
+                let d = (*o + *v * ahead - p).length_squared();
+                nearest_squared = if d < nearest_squared { d } else { nearest_squared };
+            }
+            best.min(nearest_squared.sqrt() - 2.0 * radius - AGENT_MARGIN_M)
+        };
+        // Already closer than the margin (the cross-fade bends the path a little): ask only
+        // that it gets no closer, else every way out looks blocked.
+        let margin = settings
+            .lookahead_margins
+            .at_most((clearance(from.position, 0.0) - 0.01).max(0.0));
+        let keeps = |id: usize, margin: Margins| {
+            look.keeps_clear(
+                ended,
+                character.continuation(id),
+                from,
+                0.0,
+                depth,
+                margin,
+                &clearance,
+            )
+        };
+        // The goal within a few steps: the way that reaches it soonest (the policy's if it is
+        // among the soonest). Without this a character circles a goal it passes within a
+        // metre of, its slow turns being too wide and a stop not among their neighbours.
+        let goal = agent.goal;
+        let goal_radius = settings.goal_radius_m * GOAL_APPROACH_FRACTION;
+        let arrival = if from.position.distance(goal) <= reach + goal_radius {
+            let soonest = |id: usize| {
+                look.intervals_to_reach(
+                    ended,
+                    character.continuation(id),
+                    from,
+                    0.0,
+                    depth,
+                    super::lookahead::GoalDisk {
+                        center: goal,
+                        radius: goal_radius,
+                    },
+                    margin,
+                    &clearance,
+                )
+            };
+            let preferred_arrival = soonest(preferred);
+            let best = character.db.intervals[ended]
+                .neighbors
+                .iter()
+                .filter(|n| character.can_return(character.continuation(n.id)))
+                .filter_map(|n| soonest(n.id).map(|t| (t, n.id)))
+                .min_by_key(|&(t, _)| t);
+            match (preferred_arrival, best) {
+                (Some(p), Some((b, _))) if p <= b => Some(preferred),
+                (_, Some((_, id))) => Some(id),
+                _ => None,
+            }
+        } else {
+            None
+        };
+        let field = self.agents[i].field.clone();
+        let dithering =
+            field.is_some() && self.time - self.agents[i].last_progress_time > settings.progress_after_s;
+        let open = near.is_empty() && others.is_empty();
+        let choice = if let Some(id) = arrival {
+            id
+        } else if !dithering && (open || keeps(preferred, margin)) {
+            preferred
+        } else {
+            let db = &character.db;
+            // The neighbours that keep the way back open, the policy's choice first, then
+            // nearest the command. (Not by the policy's Q-values: near its best action they
+            // rank the others poorly, turning on the spot to the left, then to the right, for
+            // ever. The task error after the step says which follows the command best.)
+            let scales = character.policy.task_scales();
+            let error = |id: usize| {
+                let next = &db.intervals[character.continuation(id)];
+                state.after(&db.intervals[ended], next).task_error(scales)
+            };
+            let mut candidates: Vec<(usize, usize)> = db.intervals[ended]
+                .neighbors
+                .iter()
+                .enumerate()
+                .filter(|(_, n)| n.id != preferred && character.can_return(character.continuation(n.id)))
+                .map(|(k, n)| (k, n.id))
+                .collect();
+            // The database's nearest-first order breaks ties.
+            candidates.sort_by(|a, b| error(a.1).total_cmp(&error(b.1)).then(a.0.cmp(&b.0)));
+            let candidates: Vec<usize> = std::iter::once(preferred)
+                .chain(candidates.into_iter().map(|(_, id)| id))
+                .collect();
+            let choose = |margin: Margins| -> Option<usize> {
+                match &field {
+                    // Progress: where each clear sequence ends, scored by the field's walking
+                    // distance from a point just ahead of the end pose, so that of two ends
+                    // side by side the one facing the way on is better (a turn on the spot
+                    // towards the way out is progress; a creep towards a wall is not).
+                    Some(f) => {
+                        let ahead = |p: GroundPose| {
+                            let (sin, cos) = libm::sincos(p.heading);
+                            f.walking_distance(p.position + DVec2::new(cos, sin) * PROGRESS_NOSE_M)
+                        };
+                        candidates
+                            .iter()
+                            .filter_map(|&id| {
+                                look.best_end(
+                                    ended,
+                                    character.continuation(id),
+                                    from,
+                                    0.0,
+                                    if dithering {
+                                        settings.progress_depth.max(depth)
+                                    } else {
+                                        depth
+                                    },
+                                    margin,
+                                    &clearance,
+                                    &ahead,
+                                )
+                                .map(|s| (s, id))
+                            })
+                            .fold(None, |best: Option<(f64, usize)>, c| match best {
+                                Some(b) if b.0 <= c.0 => Some(b),
+                                _ => Some(c),
+                            })
+                            .map(|(_, id)| id)
+                    }
+                    None => candidates[1..].iter().copied().find(|&id| keeps(id, margin)),
+                }
+            };
+            std::iter::once(margin)
+                .chain(RELAXED_MARGINS_M.iter().map(|&m| margin.at_most(m)))
+                .find_map(choose)
+                .unwrap_or_else(|| {
+                    candidates
+                        .iter()
+                        .map(|&id| {
+                            (
+                                look.walk(ended, character.continuation(id), from, 0.0, &clearance)
+                                    .0,
+                                id,
+                            )
+                        })
+                        .fold((f64::NEG_INFINITY, preferred), |best, c| {
+                            if c.0 > best.0 {
+                                c
+                            } else {
+                                best
+                            }
+                        })
+                        .1
+                })
+        };
+        self.near_buffer = near;
+        choice
+    }
+}

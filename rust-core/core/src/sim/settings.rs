@@ -1,0 +1,130 @@
+//! The simulation's settings: the time step, the planner's guidance, the look-ahead, the
+//! progress and stuck rules, and how a crowd's fields are sized.
+
+use crate::geometry::nav_field::NavFieldSettings;
+
+/// The simulation's default time step, s; the look-ahead's cross-faded paths are played with
+/// it (`Character` prepares them once for every world).
+pub const STEP_S: f64 = 1.0 / 60.0;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimSettings {
+    /// The fixed time step, s.
+    pub dt: f64,
+    pub goal_radius_m: f64,
+    pub agent_radius_m: f64,
+    pub time_limit_s: f64,
+    /// An agent whose best distance to its goal has not shrunk by `stuck_progress_m` within
+    /// this long is stuck.
+    pub stuck_after_s: f64,
+    pub stuck_progress_m: f64,
+    /// Measure foot-skate (forward kinematics of both legs every step).
+    pub measure_feet: bool,
+    /// Record `[t, x, y, heading_deg]` of every agent every `trajectory_every` steps (0: never).
+    pub trajectory_every: u32,
+    /// Added to the agent's radius in what the planner perceives, m: a character turns far
+    /// more slowly than the point agent the planner's sets were tuned on (its clips turn at
+    /// 60 deg/s at most), so it must start avoiding earlier. Collisions use the true radius.
+    pub planning_margin_m: f64,
+    /// Each agent's planner reads obstacle distances divided by this
+    /// ([`crate::planner::fuzzy_planner::PlannerConfig::obstacle_distance_scale`]): the
+    /// characters turn at a third of the point agent's rate, so they avoid from farther off.
+    /// 2.0 by default, measured best with `Guidance::Field` (with `Guidance::Direct`, 3.0 is:
+    /// without a field to lead it round them, the planner must see obstacles sooner).
+    pub obstacle_distance_scale: f64,
+    /// Where the goal-seeking layer aims (see [`super::route`] and [`Guidance::Field`]).
+    pub guidance: Guidance,
+    /// The navigation field's cells and the room it prefers (`Guidance::Field`).
+    pub field: NavFieldSettings,
+    /// With more agents than this, `Guidance::Field` builds coarser fields (`crowd_field_cell_m`):
+    /// a field per agent is built at every goal or obstacle change (a few milliseconds each).
+    pub field_max_agents: usize,
+    /// With more agents than this, `Guidance::Field` aims at the goal directly: even coarse
+    /// fields cost too much for a crowd that large.
+    pub crowd_field_max_agents: usize,
+    /// The cell edge of the fields of a crowd of more than `field_max_agents`, m.
+    pub crowd_field_cell_m: f64,
+    /// How many intervals the animation controller looks ahead before it commits to the
+    /// policy's choice (0: never, the paper's controller as it is; see [`super::lookahead`]).
+    pub lookahead_depth: u32,
+    /// The clearance the look-ahead keeps along the predicted root path, m: while moving, and
+    /// where a sequence ends standing (enough to turn on the spot from there: the in-place
+    /// turns' root sways by a few millimetres, and a character stopped against an obstacle,
+    /// facing it, could not turn away).
+    pub lookahead_margins: super::lookahead::Margins,
+    /// After this long without progress (the stuck monitor's measure), the animation
+    /// controller plays the neighbour whose clear sequence leads furthest down the navigation
+    /// field instead of the policy's choice, until progress resumes, s.
+    pub progress_after_s: f64,
+    /// How many intervals that progress choice looks ahead (more than the look-ahead's own
+    /// check: a way out of a pocket often starts with turns on the spot that lead nowhere
+    /// within three intervals, and a shallow search turned left, then right, for ever).
+    pub progress_depth: u32,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        SimSettings {
+            dt: STEP_S,
+            goal_radius_m: 0.5,
+            agent_radius_m: 0.3,
+            time_limit_s: 120.0,
+            stuck_after_s: 15.0,
+            stuck_progress_m: 0.5,
+            measure_feet: true,
+            trajectory_every: 6,
+            planning_margin_m: 0.0,
+            obstacle_distance_scale: 2.0,
+            guidance: Guidance::Field,
+            field: NavFieldSettings {
+                comfort_m: 1.5,
+                min_clearance_m: 0.2,
+                ..NavFieldSettings::default()
+            },
+            field_max_agents: 16,
+            // Measured (docs/walk.md, section 8): in crowds of 31 and 50, 0.3 m cells reach as
+            // many goals as 0.15 m ones (61.9%, against 44.0% aiming directly) at a quarter of
+            // the cost, about 2.5 ms per agent natively; 0.45 m cells no better.
+            crowd_field_max_agents: 64,
+            crowd_field_cell_m: 0.3,
+            lookahead_depth: 3,
+            lookahead_margins: super::lookahead::Margins {
+                moving_m: 0.15,
+                resting_m: 0.2,
+            },
+            progress_after_s: 3.0,
+            progress_depth: 5,
+        }
+    }
+}
+
+/// What the planner's goal angle is measured to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Guidance {
+    /// The goal itself, as in the paper.
+    Direct,
+    /// The next corner of the shortest collision-free route to the goal.
+    Route,
+    /// A point a little way down the navigation field of the goal (walking distance round
+    /// the obstacles, keeping room where there is room; see [`crate::geometry::nav_field`]).
+    Field,
+}
+
+impl Guidance {
+    pub fn from_name(name: &str) -> crate::Result<Guidance> {
+        match name {
+            "direct" => Ok(Guidance::Direct),
+            "route" => Ok(Guidance::Route),
+            "field" => Ok(Guidance::Field),
+            other => crate::bail!("unknown guidance {other:?} (direct, route, field)"),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Guidance::Direct => "direct",
+            Guidance::Route => "route",
+            Guidance::Field => "field",
+        }
+    }
+}

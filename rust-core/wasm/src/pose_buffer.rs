@@ -1,0 +1,46 @@
+//! The pose layout the page reads, owned here on the Rust side of the binding (its TypeScript
+//! twin is `web/bridge/pose-buffer.ts`): for each agent, every joint's local rotation
+//! `[x, y, z, w]` (joint 0: the hips relative to the character's root frame), then the hips
+//! position `[x, y, z]` in that frame (x left, y up, z forward): `4 * joints + 3` floats.
+
+use glam::{Quat, Vec3};
+use js_sys::Float32Array;
+use stride_core::sim::world::World;
+
+#[derive(Debug)]
+pub(crate) struct PoseBuffer {
+    rotations: Vec<Quat>,
+    floats: Vec<f32>,
+}
+
+impl PoseBuffer {
+    pub(crate) fn new(joints: usize) -> PoseBuffer {
+        PoseBuffer {
+            rotations: vec![Quat::IDENTITY; joints],
+            floats: Vec::new(),
+        }
+    }
+
+    /// Floats per agent.
+    pub(crate) fn stride(&self) -> usize {
+        4 * self.rotations.len() + 3
+    }
+
+    /// The poses of agents `0..count` of `world`, one after the other; empty when one of them
+    /// has no pose (an agent index out of range, a skeleton of another size).
+    pub(crate) fn poses(&mut self, world: &World, agents: std::ops::Range<usize>) -> Float32Array {
+        self.floats.clear();
+        self.floats.reserve(agents.len() * self.stride());
+        let mut hips = Vec3::ZERO;
+        for i in agents {
+            if !world.pose(i, &mut hips, &mut self.rotations) {
+                return Float32Array::new_with_length(0);
+            }
+            for q in &self.rotations {
+                self.floats.extend(q.to_array());
+            }
+            self.floats.extend(hips.to_array());
+        }
+        Float32Array::from(self.floats.as_slice())
+    }
+}
