@@ -26,8 +26,8 @@ import {
   setObstacleShape,
   sizeClassOf,
   type Handle,
-} from './scene/scene-edits';
-import type { SizeClass } from './scene/obstacle-sizes';
+} from './scene-doc/scene-edits';
+import type { SizeClass } from './scene-doc/obstacle-sizes';
 import { AddressBar } from './share/address-bar';
 import { obstacleCenter, type SceneDoc } from './share/scene-doc';
 import { HelpOverlay } from './ui/help-overlay';

@@ -10,7 +10,7 @@ import { PureRlPlanner, WalkingCharacter } from '../../web/bridge/simulation';
 import { parseCharacter, type Character } from '../../web/scene/character';
 import { CrowdFigures } from '../../web/scene/crowd-figures';
 import { makeGhost } from '../../web/scene/ghost';
-import { withCrowd } from '../../web/scene/crowd-layout';
+import { withCrowd } from '../../web/scene-doc/crowd-layout';
 import { SimSession } from '../../web/sim/session';
 import { DEFAULT_SCENE } from '../../web/share/scene-doc';
 import { publicFile } from './public-file';

@@ -3,7 +3,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../web/bridge/core';
 import { SimSession } from '../../web/sim/session';
 import { DEFAULT_SCENE } from '../../web/share/scene-doc';
-import { addObstacle, makeObstacle, moveHandle } from '../../web/scene/scene-edits';
+import { addObstacle, makeObstacle, moveHandle } from '../../web/scene-doc/scene-edits';
 
 beforeAll(async () => {
   await loadCore();

@@ -1,6 +1,6 @@
 /**
  * How crowds fare, measured (not a timed test): `npm run bench:crowd` sets STRIDE_CROWD_EVAL=1
- * and walks the page's own crowds, `withCrowd` of web/scene/crowd-layout.ts on the three
+ * and walks the page's own crowds, `withCrowd` of web/scene-doc/crowd-layout.ts on the three
  * presets, through `stride sim --json` (release build), then prints every agent's outcomes
  * counted per preset and crowd size: reached, collisions (and how many with another agent),
  * stuck. Settings: STRIDE_CROWD_SIZES (extra agents, default "5,15"), STRIDE_CROWD_SEEDS
@@ -13,7 +13,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { promisify } from 'node:util';
 import { it } from 'vitest';
-import { withCrowd } from '../../web/scene/crowd-layout';
+import { withCrowd } from '../../web/scene-doc/crowd-layout';
 import type { SceneDoc } from '../../web/share/scene-doc';
 
 const ENABLED = process.env.STRIDE_CROWD_EVAL === '1';

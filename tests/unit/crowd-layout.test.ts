@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { MAX_CROWD, seededRandom, withCrowd } from '../../web/scene/crowd-layout';
+import { MAX_CROWD, seededRandom, withCrowd } from '../../web/scene-doc/crowd-layout';
 import { DEFAULT_SCENE, type SceneDoc } from '../../web/share/scene-doc';
 import { densityOf } from '../../web/ui/planner-panel';
 

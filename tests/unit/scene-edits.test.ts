@@ -9,8 +9,8 @@ import {
   rotateObstacle,
   setObstacleShape,
   sizeClassOf,
-} from '../../web/scene/scene-edits';
-import { BOX_SIZES, CYLINDER_RADII } from '../../web/scene/obstacle-sizes';
+} from '../../web/scene-doc/scene-edits';
+import { BOX_SIZES, CYLINDER_RADII } from '../../web/scene-doc/obstacle-sizes';
 import { DEFAULT_SCENE, obstacleCenter, type SceneDoc } from '../../web/share/scene-doc';
 
 const scene = (): SceneDoc => JSON.parse(JSON.stringify(DEFAULT_SCENE)) as SceneDoc;

@@ -6,7 +6,7 @@
  */
 import { Box3, type BufferGeometry, Color, InstancedMesh, type Material, Matrix4, type Object3D, Quaternion, Vector3 } from 'three';
 import type { ObstacleDoc } from '../share/scene-doc';
-import type { Handle } from './scene-edits';
+import type { Handle } from '../scene-doc/scene-edits';
 import { groundToThree } from './ground-plane';
 
 /** The obstacles one instanced mesh shows, in instance order. */

@@ -5,7 +5,7 @@
  */
 import { type Camera, type Object3D, Plane, Raycaster, Vector2, Vector3 } from 'three';
 import type { Point } from '../share/scene-doc';
-import type { Handle } from './scene-edits';
+import type { Handle } from '../scene-doc/scene-edits';
 import { threeToGround } from './ground-plane';
 import { boundsOf } from './obstacle-instances';
 

@@ -36,7 +36,7 @@ import {
   WebGLRenderer,
 } from 'three';
 import type { ObstacleDoc, SceneDoc } from '../share/scene-doc';
-import type { Handle } from './scene-edits';
+import type { Handle } from '../scene-doc/scene-edits';
 import { groundToThree, headingToYaw } from './ground-plane';
 import { Trail } from './trail';
 import type { QualityLevel } from './quality';

@@ -10,7 +10,7 @@ import type { App, PlannerMode } from '../app';
 import { byId } from '../app';
 import { fetchText } from '../bridge/assets';
 import { PureRlPlanner, type WalkingCharacter } from '../bridge/simulation';
-import { withCrowd, MAX_CROWD } from '../scene/crowd-layout';
+import { withCrowd, MAX_CROWD } from '../scene-doc/crowd-layout';
 import type { SceneDoc } from '../share/scene-doc';
 import { DENSITIES } from './presets';
 import { trainPureRlInWorker } from '../policy/pure-rl-training';
