@@ -34,12 +34,7 @@ import { HelpOverlay } from './ui/help-overlay';
 import { MetricsPanel, type Metrics } from './ui/metrics-panel';
 import { actionForKey, type Action } from './ui/shortcuts';
 import { clearError, messageOf, setStatus, showError } from './ui/status';
-
-export function byId<T extends HTMLElement = HTMLElement>(id: string): T {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`the page has no #${id} element`);
-  return el as T;
-}
+import { byId, onClick } from './ui/dom';
 
 /** Rotation step of the rotate buttons and keys, degrees. */
 const ROTATE_STEP_DEG = 15;
@@ -529,26 +524,20 @@ export class App {
   }
 
   #wireButtons(): void {
-    // Buttons give the focus back after a click, so that Space is the pause key, not "press
-    // the last button again".
-    const click = (id: string, f: () => void): void =>
-      byId(id).addEventListener('click', (e) => {
-        f();
-        (e.currentTarget as HTMLElement).blur();
-      });
-    click('play', () => this.perform('pause'));
-    click('step', () => this.perform('step'));
-    click('reset', () => this.perform('reset'));
-    click('follow', () => this.perform('follow'));
-    click('help-button', () => this.perform('help'));
-    click('delete', () => this.perform('delete'));
-    click('rotate-left', () => this.perform('rotate-left'));
-    click('rotate-right', () => this.perform('rotate-right'));
-    click('error-close', () => clearError());
+    // Buttons give the focus back after a click (`onClick`), so that Space stays the pause key.
+    onClick('play', () => this.perform('pause'));
+    onClick('step', () => this.perform('step'));
+    onClick('reset', () => this.perform('reset'));
+    onClick('follow', () => this.perform('follow'));
+    onClick('help-button', () => this.perform('help'));
+    onClick('delete', () => this.perform('delete'));
+    onClick('rotate-left', () => this.perform('rotate-left'));
+    onClick('rotate-right', () => this.perform('rotate-right'));
+    onClick('error-close', () => clearError());
     byId<HTMLSelectElement>('speed').addEventListener('change', (e) => {
       this.clock.setTimeScale(Number((e.target as HTMLSelectElement).value));
     });
-    click('add', () => {
+    onClick('add', () => {
       const shape = byId<HTMLSelectElement>('add-shape').value as 'box' | 'cylinder';
       const size = byId<HTMLSelectElement>('add-size').value as SizeClass;
       // A new obstacle goes halfway between the character and the goal, where it matters.
@@ -558,7 +547,7 @@ export class App {
         this.#select((this.doc.obstacles?.length ?? 1) - 1);
       }
     });
-    click('reshape', () => {
+    onClick('reshape', () => {
       const index = this.stage.selected;
       const o = index === undefined ? undefined : this.doc.obstacles?.[index];
       if (index === undefined || !o || o.shape === 'polygon') return;

@@ -3,7 +3,8 @@
  * and builds the application. Each step is one small named function.
  */
 import { loadCore, World } from './bridge/core';
-import { App, byId } from './app';
+import { App } from './app';
+import { byId } from './ui/dom';
 import { decodeScene, sceneValueOfHash, type SceneValidator } from './share/link-codec';
 import { DEFAULT_SCENE, type SceneDoc } from './share/scene-doc';
 import { messageOf, setStatus, showError } from './ui/status';

@@ -4,7 +4,7 @@
  * thin-slice figure walks, and the panel says why.
  */
 import type { App } from '../app';
-import { byId } from '../app';
+import { byId } from './dom';
 import { hasBinding, unavailable } from '../bridge/optional';
 import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
 import { MotionDb } from '../bridge/motion-db';

@@ -4,7 +4,7 @@
  * are set with sliders here and the core evaluates the engine on them.
  */
 import type { App } from '../app';
-import { byId } from '../app';
+import { byId } from './dom';
 import { FuzzyEngine } from '../bridge/fuzzy-engine';
 import { unavailable } from '../bridge/optional';
 import { MembershipPlots } from '../plots/membership-plots';

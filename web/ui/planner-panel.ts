@@ -7,7 +7,7 @@
  * share links carry it.
  */
 import type { App, PlannerMode } from '../app';
-import { byId } from '../app';
+import { byId } from './dom';
 import { fetchText } from '../bridge/assets';
 import { PureRlPlanner, type WalkingCharacter } from '../bridge/simulation';
 import { withCrowd, MAX_CROWD } from '../scene-doc/crowd-layout';

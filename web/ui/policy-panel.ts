@@ -5,7 +5,7 @@
  * live learning curve; the result becomes the active policy and can be downloaded.
  */
 import type { App } from '../app';
-import { byId } from '../app';
+import { byId, download } from './dom';
 import { hasBinding, unavailable } from '../bridge/optional';
 import { LearningCurvePlot } from '../plots/learning-curve';
 import { fetchText } from '../bridge/assets';
@@ -97,15 +97,6 @@ async function fetchPolicy(url: string, quietIfMissing: boolean): Promise<void> 
     return;
   }
   offerPolicy(text, url);
-}
-
-function download(name: string, text: string): void {
-  const url = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
-  const a = document.createElement('a');
-  a.href = url;
-  a.download = name;
-  a.click();
-  setTimeout(() => URL.revokeObjectURL(url), 1000);
 }
 
 function wireTraining(): void {

@@ -3,7 +3,7 @@
  * and random layouts of each density from the core's seeded generator (when the build has it).
  */
 import type { App } from '../app';
-import { byId } from '../app';
+import { byId } from './dom';
 import { rawExport, unavailable } from '../bridge/optional';
 import { readSceneShape } from '../share/scene-doc';
 import { fetchText } from '../bridge/assets';
