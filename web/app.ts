@@ -4,6 +4,8 @@
  */
 import { Box3, Group, Vector3 } from 'three';
 import { SimSession } from './sim/session';
+import type { PlannerMode } from './sim/planner-mode';
+import { PolicyState } from './policy/policy-state';
 import type { PureRlPlanner, WalkingCharacter } from './bridge/simulation';
 import type { Character } from './scene/character';
 import { CrowdFigures } from './scene/crowd-figures';
@@ -34,15 +36,13 @@ import { HelpOverlay } from './ui/help-overlay';
 import { MetricsPanel, type Metrics } from './ui/metrics-panel';
 import { actionForKey, type Action } from './ui/shortcuts';
 import { clearError, messageOf, setStatus, showError } from './ui/status';
+import { CharacterState } from './ui/character-panel';
+import type { SceneOptions } from './ui/scene-host';
 import { byId, onClick } from './ui/dom';
 
 /** Rotation step of the rotate buttons and keys, degrees. */
 const ROTATE_STEP_DEG = 15;
 
-/** Which planner walks agent 0: the paper's fuzzy+RL, the pure-RL baseline, or both at once. */
-export type PlannerMode = 'fuzzy' | 'pure-rl' | 'compare';
-
-/** The status words of one walk's outcome at time `t` (s, one decimal). */
 /** `[x, y]` the planner aimed at, from a `report()` (empty when it has none). */
 function plannerAim(report: Record<string, unknown> | null): number[] {
   const planner = report?.['planner'] as { aim?: unknown } | undefined;
@@ -82,9 +82,13 @@ export class App {
   /** The last frame's JavaScript split: core steps, figures (poses, crowd, overlays), render call, ms. */
   readonly lastFrameSplit = { stepMs: 0, figuresMs: 0, renderMs: 0, steps: 0 };
   /** Called each frame after the core stepped (plots, controller panel). */
-  readonly afterStep: ((app: App) => void)[] = [];
+  readonly afterStep: (() => void)[] = [];
   /** Called when a new scene replaced the old one (preset, random layout, link, file). */
-  readonly afterSceneRestart: ((app: App) => void)[] = [];
+  readonly afterSceneRestart: (() => void)[] = [];
+  /** The motion database policies are checked against, and the active policy. */
+  readonly policyState = new PolicyState();
+  /** The character loaded last and its motion database. */
+  readonly characterState = new CharacterState();
   #editor: PointerEditor;
   #last = performance.now();
   #fpsFrames = 0;
@@ -158,7 +162,7 @@ export class App {
    * Makes `next` the scene: the core checks it (an invalid one is refused with the banner and the
    * previous scene stays), the stage shows it and the address bar carries it.
    */
-  setScene(next: SceneDoc, options: { restart?: boolean; frame?: boolean } = {}): boolean {
+  setScene(next: SceneDoc, options: SceneOptions = {}): boolean {
     const startsBefore = JSON.stringify([this.doc.agent, (this.doc.agents ?? []).map((a) => a.position)]);
     try {
       if (options.restart) {
@@ -190,7 +194,7 @@ export class App {
     if (options.frame) this.#frameScene(next);
     this.#updateSelectionTools();
     this.address.schedule(next);
-    if (options.restart) for (const f of this.afterSceneRestart) f(this);
+    if (options.restart) for (const f of this.afterSceneRestart) f();
     return true;
   }
 
@@ -254,7 +258,7 @@ export class App {
     this.#placeGhost();
     this.#updateOverlays([a.x, a.y, a.headingDeg]);
     if (this.#showTrail) this.stage.trail.push(a.x, a.y);
-    for (const f of this.afterStep) f(this);
+    for (const f of this.afterStep) f();
     this.rig.update(this.stage.agentRoot.position);
     const t2 = performance.now();
     this.stage.render();

@@ -63,8 +63,8 @@ async function start(): Promise<void> {
   wireShareButton(app);
   wireHashChange(app);
   wirePresets(app);
-  wireFuzzyPanel(app);
-  wirePolicyPanel(app);
+  wireFuzzyPanel();
+  wirePolicyPanel(app.policyState);
   wireCharacter(app);
   wirePlannerPanel(app);
   // Reachable from the console (and the end-to-end tests) as `stride`.

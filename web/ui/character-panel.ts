@@ -3,7 +3,6 @@
  * drop). It is shown once the core can pose it (the motion database binding); until then the
  * thin-slice figure walks, and the panel says why.
  */
-import type { App } from '../app';
 import { byId } from './dom';
 import { hasBinding, unavailable } from '../bridge/optional';
 import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
@@ -12,15 +11,43 @@ import { fetchAsset, fetchText } from '../bridge/assets';
 import { DEFAULT_DB_URL, DEFAULT_POLICY_URL, offerPolicy, setMotionDatabase } from './policy-panel';
 import { WalkingCharacter } from '../bridge/simulation';
 import { readSceneShape } from '../share/scene-doc';
+import type { PolicyState } from '../policy/policy-state';
 import { messageOf, showError } from './status';
+import type { SceneHost } from './scene-host';
 
-let character: Character | undefined;
+/** The character loaded last and the core's motion database for it (one, held by the application). */
+export class CharacterState {
+  #figure: Character | undefined;
+  #database: MotionDb | undefined;
 
-export function loadedCharacter(): Character | undefined {
-  return character;
+  get figure(): Character | undefined {
+    return this.#figure;
+  }
+
+  get database(): MotionDb | undefined {
+    return this.#database;
+  }
+
+  /** Takes `db` as the database of the character being loaded (the previous one is freed). */
+  setDatabase(db: MotionDb): void {
+    this.#database?.dispose();
+    this.#database = db;
+  }
+
+  setFigure(figure: Character): void {
+    this.#figure = figure;
+  }
 }
 
-function describe(c: Character, label: string): string {
+/** What the character panel needs of the application. */
+export interface CharacterHost extends SceneHost {
+  readonly characterState: CharacterState;
+  readonly policyState: PolicyState;
+  /** Walks `figure` with the full simulation from now on (see `App.useWalkingCharacter`). */
+  useWalkingCharacter(walking: WalkingCharacter, figure: Character): void;
+}
+
+function describe(c: Character, label: string, database: MotionDb | undefined): string {
   const db = database ? ` Motion database: ${database.intervalCount} intervals, K = ${database.k}.` : '';
   const posed = hasBinding('RawMotionDb')
     ? ' It walks once the simulation binding poses it; the thin-slice figure walks until then.'
@@ -43,9 +70,7 @@ async function databaseFor(bytes: Uint8Array, label: string, isDefault: boolean)
   return MotionDb.build(bytes, label);
 }
 
-let database: MotionDb | undefined;
-
-async function useCharacter(app: App, load: Promise<[Character, Uint8Array]>, label: string, isDefault = false): Promise<void> {
+async function useCharacter(app: CharacterHost, load: Promise<[Character, Uint8Array]>, label: string, isDefault = false): Promise<void> {
   const note = byId('controller');
   try {
     const [next, bytes] = await load;
@@ -55,13 +80,12 @@ async function useCharacter(app: App, load: Promise<[Character, Uint8Array]>, la
       const db = await databaseFor(bytes, label, isDefault);
       const missing = next.bindJoints(db.jointNames);
       if (missing.length > 0) throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${label}`);
-      database?.dispose();
-      database = db;
+      app.characterState.setDatabase(db);
       // The policy panel reads the default database itself; an imported character brings its own.
-      if (!isDefault) setMotionDatabase(db.toJson(), `${label} (${db.intervalCount} intervals, K = ${db.k})`);
+      if (!isDefault) setMotionDatabase(app.policyState, db.toJson(), `${label} (${db.intervalCount} intervals, K = ${db.k})`);
     }
-    character = next;
-    note.textContent = describe(next, label);
+    app.characterState.setFigure(next);
+    note.textContent = describe(next, label, app.characterState.database);
     if (isDefault) await walkDefaultCharacter(app, next, bytes, label);
   } catch (e) {
     const quiet = isDefault;
@@ -74,7 +98,7 @@ async function useCharacter(app: App, load: Promise<[Character, Uint8Array]>, la
  * The default character walks with the full simulation: its shipped database and policy are
  * checked by the core (a mismatch is refused with the banner and the thin slice stays).
  */
-async function walkDefaultCharacter(app: App, figure: Character, bytes: Uint8Array, label: string): Promise<void> {
+async function walkDefaultCharacter(app: CharacterHost, figure: Character, bytes: Uint8Array, label: string): Promise<void> {
   const [dbJson, policyJson] = await Promise.all([
     fetchText(DEFAULT_DB_URL, MAX_CHARACTER_BYTES),
     fetchText(DEFAULT_POLICY_URL, MAX_CHARACTER_BYTES),
@@ -95,7 +119,7 @@ function loadFile(file: File): Promise<[Character, Uint8Array]> {
   return file.arrayBuffer().then(async (b) => [await parseCharacter(b.slice(0), file.name), new Uint8Array(b)]);
 }
 
-async function onDrop(app: App, file: File): Promise<void> {
+async function onDrop(app: CharacterHost, file: File): Promise<void> {
   if (/\.(glb|gltf)$/i.test(file.name)) {
     await useCharacter(app, loadFile(file), file.name);
     return;
@@ -115,10 +139,10 @@ async function onDrop(app: App, file: File): Promise<void> {
     }
     return;
   }
-  offerPolicy(text, file.name);
+  offerPolicy(app.policyState, text, file.name);
 }
 
-export function wireCharacter(app: App): void {
+export function wireCharacter(app: CharacterHost): void {
   const defaultCharacter = fetchAsset(DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES)
     .then((r) => r.arrayBuffer())
     .then(async (b): Promise<[Character, Uint8Array]> => [await parseCharacter(b.slice(0), DEFAULT_CHARACTER_URL), new Uint8Array(b)]);

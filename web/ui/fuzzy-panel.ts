@@ -3,7 +3,6 @@
  * membership plots. Until the simulation binding reports the planner's live inputs, the inputs
  * are set with sliders here and the core evaluates the engine on them.
  */
-import type { App } from '../app';
 import { byId } from './dom';
 import { FuzzyEngine } from '../bridge/fuzzy-engine';
 import { unavailable } from '../bridge/optional';
@@ -55,7 +54,7 @@ function showFiredRules(list: HTMLElement, engine: FuzzyEngine): void {
   );
 }
 
-export function wireFuzzyPanel(_app: App): void {
+export function wireFuzzyPanel(): void {
   const note = byId('plots-note');
   if (!FuzzyEngine.available()) {
     note.textContent = `Membership plots: ${unavailable('RawEngine')}.`;

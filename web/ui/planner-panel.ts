@@ -6,7 +6,6 @@
  * database) one is trained in a Web Worker. The crowd goes into the scene document, so
  * share links carry it.
  */
-import type { App, PlannerMode } from '../app';
 import { byId } from './dom';
 import { fetchText } from '../bridge/assets';
 import { PureRlPlanner, type WalkingCharacter } from '../bridge/simulation';
@@ -14,7 +13,9 @@ import { withCrowd, MAX_CROWD } from '../scene-doc/crowd-layout';
 import type { SceneDoc } from '../share/scene-doc';
 import { DENSITIES } from './presets';
 import { trainPureRlInWorker } from '../policy/pure-rl-training';
+import type { PlannerMode } from '../sim/planner-mode';
 import { messageOf, showError } from './status';
+import type { SceneHost } from './scene-host';
 
 export type Density = (typeof DENSITIES)[number];
 /** Largest planner file read, bytes. */
@@ -71,7 +72,21 @@ function plannerFor(character: WalkingCharacter, density: Density, say: (text: s
   return planner;
 }
 
-function describe(app: App): string {
+/** What the planner panel needs of the application. */
+export interface PlannerHost extends SceneHost {
+  readonly session: { readonly character: WalkingCharacter | undefined };
+  readonly plannerMode: PlannerMode;
+  readonly pureRlPlanner: PureRlPlanner | undefined;
+  /** Walks agent 0 with `mode` (see `App.setPlannerMode`); throws, changing nothing, on a refusal. */
+  setPlannerMode(mode: PlannerMode, planner?: PureRlPlanner): void;
+  /** Called when a new scene replaced the old one. */
+  readonly afterSceneRestart: (() => void)[];
+  /** Called each frame after the core stepped. */
+  readonly afterStep: (() => void)[];
+  readonly crowd: { readonly skinnedCount: number; readonly instancedCount: number };
+}
+
+function describe(app: PlannerHost): string {
   const p = app.pureRlPlanner;
   if (app.plannerMode === 'fuzzy' || !p) return 'fuzzy+RL: the layered fuzzy planner commands, the learned policy picks the intervals.';
   const made = trainedNotes.get(p);
@@ -79,7 +94,7 @@ function describe(app: App): string {
   return app.plannerMode === 'compare' ? `Compare: fuzzy+RL (the character) and ${what} (the orange ghost) on the same scene.` : `${what}.`;
 }
 
-export function wirePlannerPanel(app: App): void {
+export function wirePlannerPanel(app: PlannerHost): void {
   const mode = byId<HTMLSelectElement>('planner-mode');
   const density = byId<HTMLSelectElement>('planner-density');
   const note = byId('planner-note');

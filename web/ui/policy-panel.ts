@@ -4,12 +4,11 @@
  * Training in the page runs the core's trainer in a Web Worker, with a progress bar and the
  * live learning curve; the result becomes the active policy and can be downloaded.
  */
-import type { App } from '../app';
 import { byId, download } from './dom';
 import { hasBinding, unavailable } from '../bridge/optional';
 import { LearningCurvePlot } from '../plots/learning-curve';
 import { fetchText } from '../bridge/assets';
-import { readPolicy, type LoadedPolicy } from '../policy/policy-file';
+import type { PolicyState } from '../policy/policy-state';
 import type { TrainMessage, TrainRequest } from '../policy/train-protocol';
 import { messageOf, showError } from './status';
 
@@ -18,33 +17,24 @@ export const DEFAULT_DB_URL = './motion/default-db.json';
 /** Largest database read, bytes. */
 const MAX_DB_BYTES = 64 * 1024 * 1024;
 
-let active: LoadedPolicy | undefined;
-let dbJson: string | undefined;
-
 /**
  * Makes `json` the motion database policies are checked against and trained on (the default
  * one, or one the core built from the user's character). The active policy was for the old
  * database, so it is dropped.
  */
-export function setMotionDatabase(json: string, label: string): void {
-  dbJson = json;
-  active?.raw.free();
-  active = undefined;
-  syncEvaluateButton();
-  byId('policy-note').textContent = `motion database: ${label}; ${describeActive()} (train one, or load one made for it)`;
-}
-
-export function activePolicy(): LoadedPolicy | undefined {
-  return active;
+export function setMotionDatabase(policies: PolicyState, json: string, label: string): void {
+  policies.setDatabase(json);
+  syncEvaluateButton(policies);
+  byId('policy-note').textContent = `motion database: ${label}; ${describeActive(policies)} (train one, or load one made for it)`;
 }
 
 /** Held-out command sequences for the in-page evaluation (small: it runs on the page's thread). */
 const EVAL_SEQUENCES = 20;
 
-function syncEvaluateButton(): void {
+function syncEvaluateButton(policies: PolicyState): void {
   const button = byId<HTMLButtonElement>('evaluate');
-  button.disabled = active === undefined;
-  button.title = active ? `the core runs ${EVAL_SEQUENCES} held-out command sequences` : 'needs an active policy';
+  button.disabled = policies.active === undefined;
+  button.title = policies.active ? `the core runs ${EVAL_SEQUENCES} held-out command sequences` : 'needs an active policy';
 }
 
 /** The core's evaluation of the active policy against the three baselines, as a table (text only). */
@@ -66,29 +56,29 @@ function showEvaluation(json: string): void {
   );
 }
 
-function describeActive(): string {
+function describeActive(policies: PolicyState): string {
+  const active = policies.active;
   return active ? `active policy: ${active.label} (${active.raw.intervals()} intervals)` : 'no policy active';
 }
 
 /** Tries a policy text; on success it becomes the active one. */
-export function offerPolicy(text: string, label: string): boolean {
+export function offerPolicy(policies: PolicyState, text: string, label: string): boolean {
   const note = byId('policy-note');
   try {
-    const next = readPolicy(text, label, dbJson);
-    active?.raw.free();
-    active = next;
-    note.textContent = describeActive();
+    policies.offer(text, label);
+    note.textContent = describeActive(policies);
     byId('evaluation').replaceChildren();
-    syncEvaluateButton();
+    syncEvaluateButton(policies);
     return true;
   } catch (e) {
+    const active = policies.active;
     showError(`${messageOf(e)}. ${active ? `The previous policy (${active.label}) stays active.` : 'No policy is active.'}`);
-    note.textContent = describeActive();
+    note.textContent = describeActive(policies);
     return false;
   }
 }
 
-async function fetchPolicy(url: string, quietIfMissing: boolean): Promise<void> {
+async function fetchPolicy(policies: PolicyState, url: string, quietIfMissing: boolean): Promise<void> {
   let text: string;
   try {
     text = await fetchText(url, MAX_DB_BYTES);
@@ -96,10 +86,10 @@ async function fetchPolicy(url: string, quietIfMissing: boolean): Promise<void> 
     if (!quietIfMissing) showError(`The policy at ${url} could not be fetched: ${messageOf(e)}`);
     return;
   }
-  offerPolicy(text, url);
+  offerPolicy(policies, text, url);
 }
 
-function wireTraining(): void {
+function wireTraining(policies: PolicyState): void {
   const train = byId<HTMLButtonElement>('train');
   const progress = byId<HTMLProgressElement>('train-progress');
   const save = byId<HTMLButtonElement>('train-download');
@@ -113,6 +103,7 @@ function wireTraining(): void {
   let trained: string | undefined;
   save.addEventListener('click', () => trained && download('stride-policy.json', trained));
   train.addEventListener('click', () => {
+    const dbJson = policies.dbJson;
     if (dbJson === undefined) {
       showError('Training needs a motion database: public/motion/default-db.json is not loaded.');
       return;
@@ -139,7 +130,7 @@ function wireTraining(): void {
       curve.update(m.curve);
       trained = m.policyJson;
       save.disabled = false;
-      if (offerPolicy(m.policyJson, `trained in the page (${m.seconds.toFixed(1)} s)`)) byId('policy-note').textContent = describeActive();
+      if (offerPolicy(policies, m.policyJson, `trained in the page (${m.seconds.toFixed(1)} s)`)) byId('policy-note').textContent = describeActive(policies);
     });
     const whole = (id: string): number => Math.max(0, Math.floor(Number(byId<HTMLInputElement>(id).value) || 0));
     // Episodes 0: the core's default (what `stride train` uses).
@@ -148,9 +139,11 @@ function wireTraining(): void {
   });
 }
 
-export function wirePolicyPanel(_app: App): void {
+/** The policy panel over the application's `policies`. */
+export function wirePolicyPanel(policies: PolicyState): void {
   const note = byId('policy-note');
   byId('evaluate').addEventListener('click', () => {
+    const active = policies.active;
     if (!active) return;
     try {
       showEvaluation(active.raw.evaluate(EVAL_SEQUENCES));
@@ -158,11 +151,11 @@ export function wirePolicyPanel(_app: App): void {
       showError(`The evaluation failed: ${messageOf(e)}`);
     }
   });
-  wireTraining();
+  wireTraining(policies);
   byId<HTMLInputElement>('policy-file').addEventListener('change', async (e) => {
     const input = e.target as HTMLInputElement;
     const file = input.files?.[0];
-    if (file) offerPolicy(await file.text(), file.name);
+    if (file) offerPolicy(policies, await file.text(), file.name);
     input.value = '';
   });
   if (!hasBinding('RawPolicy')) {
@@ -171,12 +164,12 @@ export function wirePolicyPanel(_app: App): void {
   const fromQuery = new URLSearchParams(location.search).get('policy');
   // The database first: a policy is checked against the database it was trained on.
   void fetchText(DEFAULT_DB_URL, MAX_DB_BYTES)
-    .then((text) => (dbJson = text))
+    .then((text) => policies.setDatabase(text, true))
     .catch(() => undefined)
     .then(() => {
-      if (fromQuery) return fetchPolicy(fromQuery, false);
-      if (hasBinding('RawPolicy') && dbJson !== undefined) return fetchPolicy(DEFAULT_POLICY_URL, true);
-      if (dbJson === undefined) note.textContent += ' No motion database (public/motion/default-db.json) in this checkout.';
+      if (fromQuery) return fetchPolicy(policies, fromQuery, false);
+      if (hasBinding('RawPolicy') && policies.dbJson !== undefined) return fetchPolicy(policies, DEFAULT_POLICY_URL, true);
+      if (policies.dbJson === undefined) note.textContent += ' No motion database (public/motion/default-db.json) in this checkout.';
       return undefined;
     });
 }

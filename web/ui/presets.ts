@@ -2,12 +2,12 @@
  * Presets: the paper's sparse, semi-cluttered and cluttered environments from `public/scenes/`,
  * and random layouts of each density from the core's seeded generator (when the build has it).
  */
-import type { App } from '../app';
 import { byId } from './dom';
 import { rawExport, unavailable } from '../bridge/optional';
 import { readSceneShape } from '../share/scene-doc';
 import { fetchText } from '../bridge/assets';
 import { messageOf, showError } from './status';
+import type { SceneHost } from './scene-host';
 
 export const DENSITIES = ['sparse', 'semi-cluttered', 'cluttered'] as const;
 
@@ -18,7 +18,7 @@ async function fetchPreset(name: string): Promise<unknown> {
   return JSON.parse(await fetchText(`./scenes/${name}.json`, MAX_PRESET_BYTES)) as unknown;
 }
 
-export function wirePresets(app: App): void {
+export function wirePresets(app: SceneHost): void {
   const select = byId<HTMLSelectElement>('preset');
   for (const name of DENSITIES) {
     const option = document.createElement('option');
