@@ -7,6 +7,7 @@ import { SimSession } from './sim/session';
 import type { PlannerMode } from './sim/planner-mode';
 import { PolicyState } from './policy/policy-state';
 import type { PureRlPlanner, WalkingCharacter } from './bridge/simulation';
+import { PoseBuffer } from './bridge/pose-buffer';
 import type { Character } from './scene/character';
 import { CrowdFigures } from './scene/crowd-figures';
 import { GHOST_COLOR, makeGhost } from './scene/ghost';
@@ -99,6 +100,9 @@ export class App {
   #metricsFrame = 0;
   #mode: PlannerMode = 'fuzzy';
   #pureRl: PureRlPlanner | undefined;
+  /** The core's poses of agent 0 and the skinned crowd, and of the ghost, read each frame. */
+  #poses = new PoseBuffer();
+  #ghostPose = new PoseBuffer();
 
   constructor(initial: SceneDoc) {
     const viewport = byId('viewport');
@@ -414,13 +418,9 @@ export class App {
     const crowd = this.crowd.count > 0;
     const skinned = crowd ? this.crowd.skinnedCount : 0;
     const wanted = this.#figure || skinned > 0 ? 1 + skinned : 0;
-    const poses = wanted > 0 ? sim.poses(wanted) : undefined;
-    const stride = poses && wanted > 0 ? poses.length / wanted : 0;
-    if (this.#figure && poses && stride > 3) {
-      this.#figure.applyRotations(poses.subarray(0, stride - 3));
-      this.#figure.applyRootPosition(poses[stride - 3]!, poses[stride - 2]!, poses[stride - 1]!);
-    }
-    if (crowd) this.crowd.update(states, poses, stride);
+    const poses = wanted > 0 ? sim.poses(wanted, this.#poses) : undefined;
+    if (this.#figure && poses) this.#figure.applyPose(poses, 0);
+    if (crowd) this.crowd.update(states, poses);
   }
 
   /** The compare mode's pure-RL walk: the ghost figure posed by its own simulation. */
@@ -431,12 +431,7 @@ export class App {
     groundToThree(a.x, a.y, 0, this.ghostRoot.position);
     this.ghostRoot.rotation.y = headingToYaw(a.headingDeg);
     if (this.#showTrail) this.ghostTrail.push(a.x, a.y);
-    if (!this.#ghost) return;
-    const pose = sim.pose(0);
-    const n = pose.length - 3;
-    if (n <= 0) return;
-    this.#ghost.applyRotations(pose);
-    this.#ghost.applyRootPosition(pose[n]!, pose[n + 1]!, pose[n + 2]!);
+    if (this.#ghost) this.#ghost.applyPose(sim.pose(0, this.#ghostPose), 0);
   }
 
   /** Agent 0's perception and command, read from the core only when an overlay is on. */

@@ -4,7 +4,7 @@
  * of at least 1 when the walk ends at the goal.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { InstancedMesh, MeshLambertMaterial } from 'three';
+import { InstancedMesh, MeshLambertMaterial, Quaternion } from 'three';
 import { loadCore } from '../../web/bridge/core';
 import { PureRlPlanner, WalkingCharacter } from '../../web/bridge/simulation';
 import { parseCharacter, type Character } from '../../web/scene/character';
@@ -46,10 +46,11 @@ describe('crowd figures', () => {
     expect([crowd.count, crowd.skinnedCount, crowd.instancedCount]).toEqual([11, 3, 8]);
     const sim = session.simulation!;
     const poses = sim.poses(4);
-    const stride = poses.length / 4;
+    expect(poses.count).toBe(4);
+    expect(poses.jointCount).toBe(walking.jointNames.length);
     const figures = crowd.group.children.find((c): c is InstancedMesh => c instanceof InstancedMesh && c.material instanceof MeshLambertMaterial && c.geometry.getAttribute('position').count > 300);
     expect(figures?.count).toBe(0);
-    crowd.update(sim.agentStates(), poses, stride);
+    crowd.update(sim.agentStates(), poses);
     expect(figures?.count).toBe(8);
     // The clones have their own bones (SkeletonUtils), set from their own agent's pose.
     const clones = crowd.group.children.filter((c) => c.visible && c.type === 'Group');
@@ -57,8 +58,9 @@ describe('crowd figures', () => {
     const hips = walking.jointNames[0]!;
     const bone = (root: typeof clones[number]) => root.getObjectByName(hips)!;
     expect(bone(clones[0]!)).not.toBe(bone(clones[1]!));
-    const pose1 = poses.subarray(stride, 2 * stride);
-    expect(bone(clones[0]!).quaternion.toArray()).toEqual(Array.from(pose1.subarray(0, 4)));
+    const hips1 = new Quaternion();
+    poses.quaternion(1, 0, hips1);
+    expect(bone(clones[0]!).quaternion.toArray()).toEqual(hips1.toArray());
     const states = sim.agentStates();
     expect(clones[1]!.position.x).toBeCloseTo(states[3 * 2]!, 6);
     expect(clones[1]!.position.z).toBeCloseTo(-states[3 * 2 + 1]!, 6);

@@ -8,6 +8,7 @@
 import { rawExport } from './optional';
 import { RawCharacter, RawPureRlPlanner, RawSimulation } from '../wasm-pkg/stride_wasm.js';
 import type { AgentState } from './core';
+import { PoseBuffer } from './pose-buffer';
 
 export type SimOutcome = 'running' | 'reached' | 'collision' | 'stuck' | 'timeout';
 
@@ -143,9 +144,14 @@ export class Simulation {
     return this.#live().agentStates();
   }
 
-  /** The poses of agents `0..count` one after the other (`4 * joints + 3` numbers each). */
-  poses(count: number): Float32Array {
-    return this.#live().poses(count);
+  /**
+   * The poses of agents `0..count` (at most every agent), read into `into`: one copy from the
+   * core for all of them.
+   */
+  poses(count: number, into = new PoseBuffer()): PoseBuffer {
+    const raw = this.#live();
+    const n = Math.max(0, Math.min(count, raw.agentCount()));
+    return into.assign(raw.poses(n), n);
   }
 
   /** Shortest collision-free path for the agents' disk among the obstacles, m (NaN: none). */
@@ -199,9 +205,9 @@ export class Simulation {
     this.#live().setScene(sceneJson);
   }
 
-  /** `4 * joints` local rotations (x, y, z, w), then the hips position in the root frame. */
-  pose(i = 0): Float32Array {
-    return this.#live().pose(i);
+  /** Agent `i`'s pose, read into `into` (as its only pose, index 0). */
+  pose(i = 0, into = new PoseBuffer()): PoseBuffer {
+    return into.assign(this.#live().pose(i), 1);
   }
 
   /** What the planner and the animation controller last did, and the walk's measurements. */

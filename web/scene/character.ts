@@ -5,6 +5,7 @@
 import { type Bone, type Object3D, type SkinnedMesh, Group } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { fetchAsset } from '../bridge/assets';
+import type { PoseBuffer } from '../bridge/pose-buffer';
 
 export const DEFAULT_CHARACTER_URL = './models/character.glb';
 /** Largest character file accepted, bytes. */
@@ -43,14 +44,22 @@ export class Character {
   }
 
   /**
-   * Puts the first joint (the hips) at `(x, y, z)` in the character's root frame (x left, y up,
-   * z forward: glTF's own), as the core's pose gives it.
+   * Poses the bones from `agent`'s pose in `pose` (the core's simulation): each bound joint's
+   * local rotation, and the first joint (the hips) placed in the character's root frame (x left,
+   * y up, z forward: glTF's own). Nothing when `pose` does not hold that agent.
    */
-  applyRootPosition(x: number, y: number, z: number): void {
-    this.#jointBones[0]?.position.set(x, y, z);
+  applyPose(pose: PoseBuffer, agent = 0): void {
+    if (!pose.has(agent)) return;
+    const n = Math.min(this.#jointBones.length, pose.jointCount);
+    for (let j = 0; j < n; j++) {
+      const bone = this.#jointBones[j];
+      if (bone) pose.quaternion(agent, j, bone.quaternion);
+    }
+    const hips = this.#jointBones[0];
+    if (hips) pose.hips(agent, hips.position);
   }
 
-  /** Sets the bones' local rotations from `[x, y, z, w]` per joint (the core's order). */
+  /** Sets the bones' local rotations from `[x, y, z, w]` per joint (the core's order; a motion database's sampled pose). */
   applyRotations(rotations: ArrayLike<number>): void {
     const n = Math.min(this.#jointBones.length, Math.floor(rotations.length / 4));
     for (let j = 0; j < n; j++) {

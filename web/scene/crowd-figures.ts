@@ -6,6 +6,7 @@
  */
 import { CylinderGeometry, Group, InstancedMesh, Matrix4, MeshLambertMaterial, type Object3D, Vector3, Quaternion } from 'three';
 import { clone as cloneSkinned } from 'three/examples/jsm/utils/SkeletonUtils.js';
+import type { PoseBuffer } from '../bridge/pose-buffer';
 import { Character } from './character';
 import { Crowd } from './crowd';
 import { groundToThree, headingToYaw } from './ground-plane';
@@ -132,10 +133,9 @@ export class CrowdFigures {
 
   /**
    * Places every agent but agent 0 from the core's `[x, y, heading_deg]` per agent (agent 0
-   * first), posing the skinned ones from `poses` (agents 0.. one after the other, `stride`
-   * numbers each: rotations then the hips position).
+   * first), posing the skinned ones from `poses` (the poses of agents 0.., when there are any).
    */
-  update(states: Float64Array, poses: Float32Array | undefined, stride: number): void {
+  update(states: Float64Array, poses: PoseBuffer | undefined): void {
     const n = Math.min(this.#count, Math.floor(states.length / 3) - 1);
     let k = 0;
     for (; k < n && k < this.#skinned.length && this.#skinned[k]!.root.visible; k++) {
@@ -143,11 +143,7 @@ export class CrowdFigures {
       const agent = k + 1;
       groundToThree(states[3 * agent]!, states[3 * agent + 1]!, 0, figure.root.position);
       figure.root.rotation.y = headingToYaw(states[3 * agent + 2]!);
-      if (poses && poses.length >= (agent + 1) * stride) {
-        const pose = poses.subarray(agent * stride, (agent + 1) * stride);
-        figure.applyRotations(pose);
-        figure.applyRootPosition(pose[stride - 3]!, pose[stride - 2]!, pose[stride - 1]!);
-      }
+      if (poses) figure.applyPose(poses, agent);
     }
     if (!this.#instanced) return;
     const rest = Math.max(0, n - k);
