@@ -34,7 +34,9 @@ import type { SizeClass } from './scene-doc/obstacle-sizes';
 import { AddressBar } from './share/address-bar';
 import { obstacleCenter, type SceneDoc } from './share/scene-doc';
 import { HelpOverlay } from './ui/help-overlay';
-import { MetricsPanel, type Metrics } from './ui/metrics-panel';
+import { MetricsPanel } from './ui/metrics-panel';
+import { FrameMeter, type FrameSplit } from './ui/frame-meter';
+import { crowdSummary, WalkReadouts } from './ui/walk-readouts';
 import { actionForKey, type Action } from './ui/shortcuts';
 import { clearError, messageOf, setStatus, showError } from './ui/status';
 import { CharacterState } from './ui/character-panel';
@@ -49,14 +51,6 @@ function plannerAim(report: Record<string, unknown> | null): number[] {
   const planner = report?.['planner'] as { aim?: unknown } | undefined;
   const aim = planner?.aim;
   return Array.isArray(aim) && aim.length === 2 && aim.every((v) => typeof v === 'number') ? (aim as number[]) : [];
-}
-
-function outcomeText(outcome: string, t: string): string | undefined {
-  if (outcome === 'reached') return `reached the goal in ${t} s`;
-  if (outcome === 'collision') return `collision at ${t} s`;
-  if (outcome === 'stuck') return `stuck at ${t} s (no progress towards the goal)`;
-  if (outcome === 'timeout') return `timed out at ${t} s`;
-  return undefined;
 }
 
 export class App {
@@ -76,12 +70,8 @@ export class App {
   /** Where the compare mode's ghost stands. */
   readonly ghostRoot = new Group();
   readonly ghostTrail = new Trail(4000, GHOST_COLOR);
-  /** Milliseconds of JavaScript per frame (core step + figure update + render call), smoothed. */
-  jsFrameMs = 0;
-  /** The same for the last frame alone, unsmoothed (the frame-cost benchmark takes medians). */
-  lastJsFrameMs = 0;
-  /** The last frame's JavaScript split: core steps, figures (poses, crowd, overlays), render call, ms. */
-  readonly lastFrameSplit = { stepMs: 0, figuresMs: 0, renderMs: 0, steps: 0 };
+  /** What each frame's JavaScript costs (and the `#fps` readout). */
+  readonly meter = new FrameMeter();
   /** Called each frame after the core stepped (plots, controller panel). */
   readonly afterStep: (() => void)[] = [];
   /** Called when a new scene replaced the old one (preset, random layout, link, file). */
@@ -92,17 +82,15 @@ export class App {
   readonly characterState = new CharacterState();
   #editor: PointerEditor;
   #last = performance.now();
-  #fpsFrames = 0;
-  #fpsSince = performance.now();
   #showTrail = true;
   #figure: Character | undefined;
   #ghost: Character | undefined;
-  #metricsFrame = 0;
   #mode: PlannerMode = 'fuzzy';
   #pureRl: PureRlPlanner | undefined;
   /** The core's poses of agent 0 and the skinned crowd, and of the ghost, read each frame. */
   #poses = new PoseBuffer();
   #ghostPose = new PoseBuffer();
+  #readouts: WalkReadouts;
 
   constructor(initial: SceneDoc) {
     const viewport = byId('viewport');
@@ -121,6 +109,7 @@ export class App {
       (enabled) => (this.rig.controls.enabled = enabled),
     );
     this.metrics = new MetricsPanel(byId('metrics'), 'not measured by this build of the core yet');
+    this.#readouts = new WalkReadouts(this.metrics);
     this.help = new HelpOverlay(byId('help'), byId<HTMLTableElement>('help-keys'));
     this.applyQuality();
     this.stage.showScene(initial);
@@ -245,15 +234,33 @@ export class App {
     this.#syncPlaybackControls();
   }
 
-  /** One animation frame: advance the clock, step the core, place the figures, render. */
+  /** One animation frame: step the core, pose the figures, render (then the frame's readouts). */
   frame(now: number): void {
     const real = (now - this.#last) / 1000;
     this.#last = now;
     const t0 = performance.now();
+    const dt = this.#step(real);
+    const t1 = performance.now();
+    this.#pose();
+    const t2 = performance.now();
+    this.stage.render();
+    this.meter.record(t0, t1, t2, performance.now(), dt);
+    this.#afterFrame(now, real);
+  }
+
+  /** Advances the clock by `real` seconds of wall time and the walks by what it gives; returns that, s. */
+  #step(real: number): number {
     const dt = this.clock.advance(real);
     this.session.step(dt);
     this.compare?.step(dt);
-    const t1 = performance.now();
+    return dt;
+  }
+
+  /**
+   * Everything drawn from the core's state after a step: agent 0 and its figure, the crowd, the
+   * ghost, the overlays and trail; then the panels that follow the walk, and the camera.
+   */
+  #pose(): void {
     // Every agent's [x, y, heading] in one copy (agent 0 first), when the full simulation runs.
     const states = this.session.simulation?.agentStates();
     const a = states ? { x: states[0]!, y: states[1]!, headingDeg: states[2]! } : this.session.agent();
@@ -264,16 +271,28 @@ export class App {
     if (this.#showTrail) this.stage.trail.push(a.x, a.y);
     for (const f of this.afterStep) f();
     this.rig.update(this.stage.agentRoot.position);
-    const t2 = performance.now();
-    this.stage.render();
-    const t3 = performance.now();
-    this.lastJsFrameMs = t3 - t0;
-    Object.assign(this.lastFrameSplit, { stepMs: t1 - t0, figuresMs: t2 - t1, renderMs: t3 - t2, steps: Math.round(dt * 60) });
-    this.jsFrameMs += 0.1 * (this.lastJsFrameMs - this.jsFrameMs);
-    this.#updateStatus();
-    this.#updateMetrics();
+  }
+
+  /** After the render call: the status line and metrics, the quality level, the frame rate. */
+  #afterFrame(now: number, real: number): void {
+    this.#readouts.update(this.session, this.compare, this.clock, this.crowd.count);
     if (this.quality.observe(real)) this.applyQuality();
-    this.#updateFps(now);
+    this.meter.tick(now, this.quality.current.name);
+  }
+
+  /** Milliseconds of JavaScript per frame, smoothed (see `meter`). */
+  get jsFrameMs(): number {
+    return this.meter.jsFrameMs;
+  }
+
+  /** The last frame's JavaScript, ms (the frame-cost benchmark reads it). */
+  get lastJsFrameMs(): number {
+    return this.meter.lastJsFrameMs;
+  }
+
+  /** The last frame's JavaScript split: core steps, figures (poses, crowd, overlays), render call, ms. */
+  get lastFrameSplit(): Readonly<FrameSplit> {
+    return this.meter.lastFrameSplit;
   }
 
   /**
@@ -348,8 +367,7 @@ export class App {
     const comparing = this.compare !== undefined;
     this.ghostRoot.visible = comparing && this.#ghost !== undefined;
     this.ghostTrail.line.visible = comparing && this.#showTrail;
-    this.metrics.setColumns(comparing ? [this.session.plannerName, this.compare!.plannerName] : [this.session.plannerName]);
-    this.#metricsFrame = 0;
+    this.#readouts.setWalks(this.session, this.compare);
   }
 
   #clearTrails(): void {
@@ -363,49 +381,9 @@ export class App {
     this.crowd.resize(agents.length, agents.map((a) => a.goal));
   }
 
-  /** The metrics panel, from the core's report of each walk (read every few frames). */
-  #updateMetrics(): void {
-    if (this.#metricsFrame++ % 10 !== 0) return;
-    this.metrics.update(this.#metricsOf(this.session), 0);
-    if (this.compare) this.metrics.update(this.#metricsOf(this.compare), 1);
-    const crowd = byId('crowd-status');
-    const text = this.crowd.count > 0 ? this.crowdSummary() : '';
-    if (crowd.textContent !== text) crowd.textContent = text;
-  }
-
   /** The crowd's outcomes in words: `crowd of 12: 7 walking, 4 reached, 1 collision`. */
   crowdSummary(): string {
-    const sim = this.session.simulation;
-    if (!sim) return '';
-    const counts = new Map<string, number>();
-    for (let i = 1; i < sim.agentCount; i++) {
-      const o = sim.outcome(i);
-      const word = o === 'running' ? 'walking' : o;
-      counts.set(word, (counts.get(word) ?? 0) + 1);
-    }
-    // A fixed order, not the map's insertion order, so the line does not reshuffle.
-    const parts = ['walking', 'reached', 'collision', 'stuck', 'timeout'].filter((w) => counts.has(w)).map((w) => `${counts.get(w)} ${w}`);
-    return `crowd of ${sim.agentCount - 1}: ${parts.join(', ')}`;
-  }
-
-  #metricsOf(session: SimSession): Metrics {
-    const sim = session.simulation;
-    const time_s = session.endedAt ?? session.time;
-    const outcome = session.outcome;
-    if (!sim) return { outcome, time_s };
-    const r = sim.report(0) as {
-      path_length_m?: number;
-      transitions?: number;
-      foot_skate_mm_per_frame?: number;
-    } | null;
-    return {
-      outcome,
-      time_s,
-      distance_m: r?.path_length_m,
-      path_length_ratio: session.pathLengthRatio(r?.path_length_m),
-      transitions: r?.transitions,
-      foot_skate_mm_per_frame: r?.foot_skate_mm_per_frame,
-    };
+    return crowdSummary(this.session);
   }
 
   /**
@@ -459,32 +437,6 @@ export class App {
       requestAnimationFrame(loop);
     };
     requestAnimationFrame(loop);
-  }
-
-  #updateStatus(): void {
-    const words = (session: SimSession): string | undefined =>
-      outcomeText(session.outcome, (session.endedAt ?? session.time).toFixed(1));
-    const t = this.session.time.toFixed(1);
-    const running = this.clock.paused ? `paused at ${t} s` : `running: ${t} s at ${this.clock.timeScale}×`;
-    if (!this.compare) {
-      setStatus(words(this.session) ?? running);
-      return;
-    }
-    // Compare mode: each planner's outcome in turn, named.
-    const part = (s: SimSession): string => `${s.plannerName} ${words(s) ?? (this.clock.paused ? 'paused' : 'walking')}`;
-    setStatus(`${part(this.session)} · ${part(this.compare)} (${running})`);
-  }
-
-  #updateFps(now: number): void {
-    this.#fpsFrames++;
-    if (now - this.#fpsSince < 1000) return;
-    const fps = (this.#fpsFrames * 1000) / (now - this.#fpsSince);
-    this.#fpsFrames = 0;
-    this.#fpsSince = now;
-    const el = byId('fps');
-    el.textContent = `${fps.toFixed(0)} fps · js ${this.jsFrameMs.toFixed(2)} ms · ${this.quality.current.name}`;
-    el.dataset.fps = fps.toFixed(1);
-    el.dataset.jsMs = this.jsFrameMs.toFixed(3);
   }
 
   #drag(handle: Handle, to: [number, number]): void {
