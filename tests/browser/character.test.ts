@@ -4,7 +4,6 @@ import { Quaternion } from 'three';
 import { parseCharacter } from '../../web/scene/character';
 import { publicFile } from './public-file';
 import { loadCore } from '../../web/bridge/core';
-import { hasBinding } from '../../web/bridge/optional';
 import { MotionDb } from '../../web/bridge/motion-db';
 
 async function characterBytes(): Promise<ArrayBuffer | undefined> {
@@ -42,8 +41,8 @@ describe('the character', () => {
   it('moves its bones with poses the core samples from its own database', async (ctx) => {
     await loadCore();
     const bytes = await characterBytes();
-    if (!bytes || !hasBinding('RawMotionDb')) {
-      console.log(`skipped: ${!bytes ? 'public/models/character.glb is absent' : 'this build of the core has no RawMotionDb binding yet'}`);
+    if (!bytes) {
+      console.log('skipped: public/models/character.glb is absent');
       ctx.skip();
       return;
     }

@@ -2,7 +2,6 @@
 import { describe, expect, it } from 'vitest';
 import type { TrainMessage, TrainRequest } from '../../web/policy/train-protocol';
 import { loadCore } from '../../web/bridge/core';
-import { hasBinding } from '../../web/bridge/optional';
 
 function run(request: TrainRequest): Promise<TrainMessage> {
   const worker = new Worker(new URL('../../web/policy/train-worker.ts', import.meta.url), { type: 'module' });
@@ -18,13 +17,8 @@ function run(request: TrainRequest): Promise<TrainMessage> {
 }
 
 describe('training worker', () => {
-  it('reports the core trainer refusing a database that is not one', async (ctx) => {
+  it('reports the core trainer refusing a database that is not one', async () => {
     await loadCore();
-    if (!hasBinding('RawTrainer')) {
-      console.log('skipped: this build of the core has no RawTrainer binding');
-      ctx.skip();
-      return;
-    }
     const reply = await run({ type: 'train', dbJson: '{"format": "not-a-db"}', seed: 1, episodes: 10, algorithm: 'q' });
     expect(reply.type).toBe('error');
     expect(reply.type === 'error' && reply.message).toMatch(/motion database/);

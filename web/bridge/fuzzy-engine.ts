@@ -1,39 +1,11 @@
 /**
- * The fuzzy engine of the core, seen through the plots' plain data types (`plots/fuzzy-view.ts`).
+ * The fuzzy engine of the core (`RawEngine`, typed by the generated bindings), seen through the
+ * plots' plain data types (`fuzzy-shape.ts`).
  * Every number comes from the core: term curves are sampled with the core's membership
  * functions, degrees, aggregates and outputs are the core's after `process()`.
  */
-import type { EngineFrame, EngineShape, TermShape, VariableShape } from '../plots/fuzzy-view';
-import { rawExport, unavailable } from './optional';
-
-/** The `RawEngine` binding (`rust-core/wasm/src/fuzzy.rs`), the part the page uses. */
-export interface RawEngineApi {
-  free(): void;
-  name(): string;
-  inputCount(): number;
-  outputCount(): number;
-  inputName(i: number): string;
-  outputName(i: number): string;
-  /** `[min, max]` */
-  inputRange(i: number): ArrayLike<number>;
-  outputRange(i: number): ArrayLike<number>;
-  inputTermNames(i: number): string[];
-  outputTermNames(i: number): string[];
-  /** `points` memberships evenly spaced over the range, ends included. */
-  inputTermCurve(i: number, term: number, points: number): ArrayLike<number>;
-  outputTermCurve(o: number, term: number, points: number): ArrayLike<number>;
-  setInputs(values: Float64Array): void;
-  process(): void;
-  output(o: number): number;
-  inputTermDegrees(i: number): ArrayLike<number>;
-  ruleTexts(): string[];
-  ruleActivations(): ArrayLike<number>;
-  /** Empty for Takagi-Sugeno outputs. */
-  outputAggregateSamples(o: number): ArrayLike<number>;
-  outputSamplePoints(o: number): ArrayLike<number>;
-}
-
-type RawEngineCtor = new (fll: string) => RawEngineApi;
+import { RawEngine } from '../wasm-pkg/stride_wasm.js';
+import type { EngineFrame, EngineShape, TermShape, VariableShape } from './fuzzy-shape';
 
 /** Samples per term curve drawn. */
 const CURVE_SAMPLES = 121;
@@ -63,17 +35,11 @@ export class FuzzyEngine {
   readonly shape: EngineShape;
   readonly ruleTexts: string[];
   #inputs: Float64Array = new Float64Array(0);
-  #raw: RawEngineApi | undefined;
-
-  static available(): boolean {
-    return rawExport('RawEngine') !== undefined;
-  }
+  #raw: RawEngine | undefined;
 
   /** Parses an FLL engine with the core; throws the core's Error naming the line. */
   constructor(fll: string) {
-    const Ctor = rawExport<RawEngineCtor>('RawEngine');
-    if (!Ctor) throw new Error(unavailable('RawEngine'));
-    const raw = new Ctor(fll);
+    const raw = new RawEngine(fll);
     this.#raw = raw;
     const variables: VariableShape[] = [];
     for (let i = 0; i < raw.inputCount(); i++) {
@@ -103,7 +69,7 @@ export class FuzzyEngine {
     this.ruleTexts = raw.ruleTexts();
   }
 
-  #live(): RawEngineApi {
+  #live(): RawEngine {
     if (!this.#raw) throw new Error('FuzzyEngine used after dispose()');
     return this.#raw;
   }

@@ -1,30 +1,11 @@
 /**
- * The motion database of the core (`RawMotionDb`), typed: intervals, their K neighbours with the
- * equation (2) costs and (3) weights, and poses sampled by the core for the character.
+ * The motion database of the core (`RawMotionDb`, typed by the generated bindings): intervals,
+ * their K neighbours with the equation (2) costs and (3) weights, and poses sampled by the core
+ * for the character.
  */
-import { rawExport, unavailable } from './optional';
+import { RawMotionDb } from '../wasm-pkg/stride_wasm.js';
 
-export interface RawMotionDbApi {
-  free(): void;
-  toJson(): string;
-  intervalCount(): number;
-  k(): number;
-  transitionTime(): number;
-  jointNames(): string[];
-  clipNames(): string[];
-  /** 7 numbers per interval: clip, start s, end s, speed m/s, turn rate deg/s, heading change deg, contact. */
-  intervals(): Float64Array;
-  neighborIds(): Uint32Array;
-  neighborCosts(): Float64Array;
-  neighborWeights(): Float64Array;
-  /** `4 * joints` rotation components (x, y, z, w), then root x, y, z and heading change (deg). */
-  samplePose(interval: number, t: number): Float32Array;
-}
-interface RawMotionDbStatics {
-  build(bytes: Uint8Array, fileName: string, manifestJson: string | undefined, k: number, samples: number): RawMotionDbApi;
-  fromJson(json: string, sourceBytes: Uint8Array): RawMotionDbApi;
-}
-
+/** 7 numbers per interval in `RawMotionDb.intervals()`: clip, start s, end s, speed m/s, turn rate deg/s, heading change deg, contact. */
 export const INTERVAL_STRIDE = 7;
 export const CONTACT_PHASES = ['left stance', 'right stance', 'double support', 'flight'] as const;
 
@@ -52,19 +33,13 @@ export interface Pose {
   headingDeltaDeg: number;
 }
 
-function statics(): RawMotionDbStatics {
-  const s = rawExport<RawMotionDbStatics>('RawMotionDb');
-  if (!s) throw new Error(unavailable('RawMotionDb'));
-  return s;
-}
-
 export class MotionDb {
   readonly jointNames: string[];
   readonly clipNames: string[];
   readonly k: number;
-  #raw: RawMotionDbApi | undefined;
+  #raw: RawMotionDb | undefined;
 
-  private constructor(raw: RawMotionDbApi) {
+  private constructor(raw: RawMotionDb) {
     this.#raw = raw;
     this.jointNames = raw.jointNames();
     this.clipNames = raw.clipNames();
@@ -73,15 +48,15 @@ export class MotionDb {
 
   /** Builds a database from a character's clips in the core (throws the core's Error). */
   static build(bytes: Uint8Array, fileName: string, k = 0, samples = 0): MotionDb {
-    return new MotionDb(statics().build(bytes, fileName, undefined, k, samples));
+    return new MotionDb(RawMotionDb.build(bytes, fileName, undefined, k, samples));
   }
 
   /** A database document together with the file its clips come from. */
   static fromJson(json: string, sourceBytes: Uint8Array): MotionDb {
-    return new MotionDb(statics().fromJson(json, sourceBytes));
+    return new MotionDb(RawMotionDb.fromJson(json, sourceBytes));
   }
 
-  #live(): RawMotionDbApi {
+  #live(): RawMotionDb {
     if (!this.#raw) throw new Error('MotionDb used after dispose()');
     return this.#raw;
   }
@@ -125,6 +100,7 @@ export class MotionDb {
     return out;
   }
 
+  /** `samplePose`: `4 * joints` rotation components (x, y, z, w), then root x, y, z and heading change (deg). */
   pose(interval: number, t: number): Pose {
     const flat = this.#live().samplePose(interval, t);
     const n = this.jointNames.length * 4;

@@ -1,46 +1,28 @@
 /**
  * The animation controller's policy and trainer (`RawPolicy`, `RawTrainer` in
- * `rust-core/wasm/src/policy.rs`), typed. Both take the motion database as its JSON document.
+ * `rust-core/wasm/src/policy.rs`, typed by the generated bindings). Both take the motion
+ * database as its JSON document.
  */
-import { rawExport, unavailable } from './optional';
+import { RawPolicy, RawTrainer } from '../wasm-pkg/stride_wasm.js';
 
-export interface RawPolicyApi {
-  free(): void;
-  /** The interval to play after `interval`; -1 when there is none. */
-  chooseNext(interval: number, speedErrorMps: number, headingErrorDeg: number): number;
-  /** The policy and the three baselines on held-out command sequences (JSON). */
-  evaluate(sequences: number): string;
-  intervals(): number;
-}
-type RawPolicyCtor = new (dbJson: string, policyJson: string) => RawPolicyApi;
-
-export interface RawTrainerApi {
-  free(): void;
-  /** Runs up to `n` more episodes; returns the fraction done in [0, 1]. */
-  trainEpisodes(n: number): number;
-  isDone(): boolean;
-  episodesDone(): number;
-  episodesTotal(): number;
-  /** The learning-curve points so far, flattened, `RawTrainer.curveColumns()` values each. */
-  curve(): Float64Array;
-  curveCsv(): string;
-  policyJson(): string;
-}
-export type RawTrainerCtor = (new (dbJson: string, seed: bigint, episodes: number, algorithm: string) => RawTrainerApi) & {
-  curveColumns(): number;
-};
+export type { RawPolicy, RawTrainer };
 
 /** Checks a policy against the database with the core; throws the core's Error. */
-export function corePolicy(dbJson: string, policyJson: string): RawPolicyApi {
-  const Ctor = rawExport<RawPolicyCtor>('RawPolicy');
-  if (!Ctor) throw new Error(unavailable('RawPolicy'));
-  return new Ctor(dbJson, policyJson);
+export function corePolicy(dbJson: string, policyJson: string): RawPolicy {
+  return new RawPolicy(dbJson, policyJson);
 }
 
-export function coreTrainer(): RawTrainerCtor {
-  const Ctor = rawExport<RawTrainerCtor>('RawTrainer');
-  if (!Ctor) throw new Error(unavailable('RawTrainer'));
-  return Ctor;
+/**
+ * A trainer of the database `dbJson` (`episodes` 0: the core's default; `algorithm` `q` or
+ * `sarsa`); throws the core's Error.
+ */
+export function coreTrainer(dbJson: string, seed: bigint, episodes: number, algorithm: string): RawTrainer {
+  return new RawTrainer(dbJson, seed, episodes, algorithm);
+}
+
+/** Numbers per point of `RawTrainer.curve()` (see `curvePoints`). */
+export function curveColumns(): number {
+  return RawTrainer.curveColumns();
 }
 
 /** One learning-curve point, as the trainer reports it. */

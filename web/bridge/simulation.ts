@@ -1,57 +1,35 @@
 /**
  * The full simulation binding (agents walking with the fuzzy planner and the animation
- * controller): `Simulation` over `RawSimulation`, `WalkingCharacter` over `RawCharacter`. The page
- * falls back to `World` (the thin-slice point agent) until a character is ready to walk.
- *
- * The binding's shape, all numbers from the core (metres, seconds, degrees, ground plane [x, y]):
+ * controller): `Simulation` over `RawSimulation`, `WalkingCharacter` over `RawCharacter`, typed
+ * by the generated bindings (`rust-core/wasm/src/simulation.rs`, `pure_rl.rs`). The page falls
+ * back to `World` (the thin-slice point agent) until a character is ready to walk. All numbers
+ * are the core's: metres, seconds, degrees, ground plane `[x, y]`.
  */
-import { rawExport } from './optional';
-import { RawCharacter, RawPureRlPlanner, RawSimulation } from '../wasm-pkg/stride_wasm.js';
+import {
+  RawCharacter,
+  RawPureRlPlanner,
+  RawSimulation,
+  generateScene as rawGenerateScene,
+  trainPureRl as rawTrainPureRl,
+} from '../wasm-pkg/stride_wasm.js';
 import type { AgentState } from './core';
 import { PoseBuffer } from './pose-buffer';
 
+/** How a walk stands (`RawSimulation.outcome`). */
 export type SimOutcome = 'running' | 'reached' | 'collision' | 'stuck' | 'timeout';
 
-export interface RawSimulationApi {
-  free(): void;
-  /** Advances by `dt` seconds (the core subdivides into its fixed step). */
-  step(dt: number): void;
-  time(): number;
-  agentCount(): number;
-  /** `[x, y, heading_deg]` per agent. */
-  agentStates(): Float64Array;
-  outcome(agent: number): SimOutcome;
-  setGoal(agent: number, x: number, y: number): void;
-  /** Replaces obstacles (and goals) of a running simulation, keeping the agents where they are. */
-  setScene(sceneJson: string): void;
-  /** Joint names of the character the poses are for, in pose order. */
-  jointNames(): string[];
-  /** The pose of one agent: `4 * joints` local rotations (x, y, z, w), root position x, y, z. */
-  pose(agent: number): Float32Array;
-  /** The planner's engine inputs as last fed (FLL order), for the membership plots. */
-  plannerInputs(agent: number): Float64Array;
-  /** `[desired_turn_deg, desired_speed_mps]` */
-  command(agent: number): Float64Array;
-  /** Nearest surface point of each perceived obstacle, `[x, y]` pairs. */
-  perceivedPoints(agent: number): Float64Array;
-  /** `[playing, chosen, k, neighbour ids..., weights..., q values...]` */
-  controllerState(agent: number): Float64Array;
-  /** `{time_s, path_length_m, transitions, foot_skate_mm_per_frame, …}` as JSON. */
-  metrics(agent: number): string;
-  /** The poses of agents `0..count` one after the other (one copy for a crowd). */
-  poses(count: number): Float32Array;
-  /** Shortest collision-free path length for the agents' disk between two points, m (NaN: none). */
-  shortestPathLength(x0: number, y0: number, x1: number, y1: number): number;
-  /** `[index, min x, min y, max x, max y]` of the obstacle the agent avoids, or empty. */
-  perceivedObstacle(agent: number): Float64Array;
-  /** The pure-RL baseline chooses every agent's intervals from now on. */
-  usePureRl(planner: RawPureRlPlanner): void;
+/** A seeded random layout of the paper's environments (`sparse`, `semi-cluttered`, `cluttered`), as scene JSON. */
+export function generateScene(density: string, seed: bigint): string {
+  return rawGenerateScene(density, seed);
 }
 
-export function simulationAvailable(): boolean {
-  return rawExport('RawSimulation') !== undefined;
+/**
+ * Trains the pure-RL baseline planner for `density` on the database `dbJson` (what `stride
+ * train-pure-rl` makes from the same inputs) and returns its JSON; for the page's Web Worker.
+ */
+export function trainPureRl(dbJson: string, density: string, episodes: number, seed: bigint): string {
+  return rawTrainPureRl(dbJson, density, episodes, seed);
 }
-
 
 /** A character the core can walk: its motion database (clips attached) and its policy. */
 export class WalkingCharacter {

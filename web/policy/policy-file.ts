@@ -2,7 +2,7 @@
  * Reading a policy file: size cap, JSON, the `stride-policy` v1 header, then the core, which
  * checks the tables and that the policy was trained on the database in use (its fingerprint).
  */
-import { corePolicy, type RawPolicyApi } from '../bridge/policy';
+import { corePolicy, type RawPolicy } from '../bridge/policy';
 
 /** Largest policy accepted, bytes. */
 export const MAX_POLICY_BYTES = 32 * 1024 * 1024;
@@ -15,7 +15,7 @@ export class PolicyFileError extends Error {
 export interface LoadedPolicy {
   label: string;
   json: string;
-  raw: RawPolicyApi;
+  raw: RawPolicy;
 }
 
 /** The header checks, before the core (so a stray file gets a plain message). */

@@ -5,7 +5,7 @@
  * shipped planner fits the walking character's database. One message in, one out.
  */
 import { loadCore } from '../bridge/core';
-import { rawExport, unavailable } from '../bridge/optional';
+import { trainPureRl } from '../bridge/simulation';
 import type { PureRlTrainMessage, PureRlTrainRequest } from './train-protocol';
 
 const post = (m: PureRlTrainMessage): void => (self as unknown as DedicatedWorkerGlobalScope).postMessage(m);
@@ -15,9 +15,6 @@ self.addEventListener('message', (e: MessageEvent<PureRlTrainRequest>) => {
   const { dbJson, density, episodes, seed } = e.data;
   loadCore()
     .then(() => {
-      // Looked up, not imported: a build of the core without the trainer still builds the page.
-      const trainPureRl = rawExport<(db: string, density: string, episodes: number, seed: bigint) => string>('trainPureRl');
-      if (!trainPureRl) throw new Error(unavailable('trainPureRl'));
       const started = performance.now();
       const plannerJson = trainPureRl(dbJson, density, episodes, BigInt(Math.max(0, Math.floor(seed))));
       post({ type: 'done', plannerJson, seconds: (performance.now() - started) / 1000 });

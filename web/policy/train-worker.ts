@@ -4,7 +4,7 @@
  * report progress and the learning curve between them without freezing the page.
  */
 import { loadCore } from '../bridge/core';
-import { coreTrainer, curvePoints } from '../bridge/policy';
+import { coreTrainer, curveColumns, curvePoints } from '../bridge/policy';
 import type { TrainMessage, TrainRequest } from './train-protocol';
 
 /** Aim for a progress message about this often, ms. */
@@ -14,9 +14,8 @@ const post = (m: TrainMessage): void => (self as unknown as DedicatedWorkerGloba
 
 async function train(request: TrainRequest): Promise<void> {
   await loadCore();
-  const Trainer = coreTrainer();
-  const columns = Trainer.curveColumns();
-  const trainer = new Trainer(request.dbJson, BigInt(Math.max(0, Math.floor(request.seed))), request.episodes, request.algorithm);
+  const columns = curveColumns();
+  const trainer = coreTrainer(request.dbJson, BigInt(Math.max(0, Math.floor(request.seed))), request.episodes, request.algorithm);
   const started = performance.now();
   try {
     let slice = 1;

@@ -4,7 +4,6 @@
  * thin-slice figure walks, and the panel says why.
  */
 import { byId } from './dom';
-import { hasBinding, unavailable } from '../bridge/optional';
 import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
 import { MotionDb } from '../bridge/motion-db';
 import { fetchAsset, fetchText } from '../bridge/assets';
@@ -49,9 +48,7 @@ export interface CharacterHost extends SceneHost {
 
 function describe(c: Character, label: string, database: MotionDb | undefined): string {
   const db = database ? ` Motion database: ${database.intervalCount} intervals, K = ${database.k}.` : '';
-  const posed = hasBinding('RawMotionDb')
-    ? ' It walks once the simulation binding poses it; the thin-slice figure walks until then.'
-    : ` Not shown yet: ${unavailable('RawMotionDb')}.`;
+  const posed = ' It walks once the simulation binding poses it; the thin-slice figure walks until then.';
   return `Character ${label}: ${c.jointCount} joints, ${c.clipNames.length} clips.${db}${posed}`;
 }
 
@@ -74,16 +71,14 @@ async function useCharacter(app: CharacterHost, load: Promise<[Character, Uint8A
   const note = byId('controller');
   try {
     const [next, bytes] = await load;
-    if (hasBinding('RawMotionDb')) {
-      note.textContent = `Character ${label}: building its motion database in the core…`;
-      await new Promise((r) => setTimeout(r, 0)); // let the note show before the core works
-      const db = await databaseFor(bytes, label, isDefault);
-      const missing = next.bindJoints(db.jointNames);
-      if (missing.length > 0) throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${label}`);
-      app.characterState.setDatabase(db);
-      // The policy panel reads the default database itself; an imported character brings its own.
-      if (!isDefault) setMotionDatabase(app.policyState, db.toJson(), `${label} (${db.intervalCount} intervals, K = ${db.k})`);
-    }
+    note.textContent = `Character ${label}: building its motion database in the core…`;
+    await new Promise((r) => setTimeout(r, 0)); // let the note show before the core works
+    const db = await databaseFor(bytes, label, isDefault);
+    const missing = next.bindJoints(db.jointNames);
+    if (missing.length > 0) throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${label}`);
+    app.characterState.setDatabase(db);
+    // The policy panel reads the default database itself; an imported character brings its own.
+    if (!isDefault) setMotionDatabase(app.policyState, db.toJson(), `${label} (${db.intervalCount} intervals, K = ${db.k})`);
     app.characterState.setFigure(next);
     note.textContent = describe(next, label, app.characterState.database);
     if (isDefault) await walkDefaultCharacter(app, next, bytes, label);

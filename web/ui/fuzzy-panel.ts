@@ -5,7 +5,6 @@
  */
 import { byId } from './dom';
 import { FuzzyEngine } from '../bridge/fuzzy-engine';
-import { unavailable } from '../bridge/optional';
 import { MembershipPlots } from '../plots/membership-plots';
 import { fetchText } from '../bridge/assets';
 import { messageOf } from './status';
@@ -56,10 +55,6 @@ function showFiredRules(list: HTMLElement, engine: FuzzyEngine): void {
 
 export function wireFuzzyPanel(): void {
   const note = byId('plots-note');
-  if (!FuzzyEngine.available()) {
-    note.textContent = `Membership plots: ${unavailable('RawEngine')}.`;
-    return;
-  }
   loadEngineText()
     .then((fll) => {
       const engine = new FuzzyEngine(fll);

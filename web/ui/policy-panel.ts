@@ -5,7 +5,6 @@
  * live learning curve; the result becomes the active policy and can be downloaded.
  */
 import { byId, download } from './dom';
-import { hasBinding, unavailable } from '../bridge/optional';
 import { LearningCurvePlot } from '../plots/learning-curve';
 import { fetchText } from '../bridge/assets';
 import type { PolicyState } from '../policy/policy-state';
@@ -95,11 +94,6 @@ function wireTraining(policies: PolicyState): void {
   const save = byId<HTMLButtonElement>('train-download');
   const curve = new LearningCurvePlot(byId('learning-curve') as unknown as SVGSVGElement);
   curve.update([]);
-  if (!hasBinding('RawTrainer')) {
-    train.disabled = true;
-    train.title = unavailable('RawTrainer');
-    return;
-  }
   let trained: string | undefined;
   save.addEventListener('click', () => trained && download('stride-policy.json', trained));
   train.addEventListener('click', () => {
@@ -158,9 +152,6 @@ export function wirePolicyPanel(policies: PolicyState): void {
     if (file) offerPolicy(policies, await file.text(), file.name);
     input.value = '';
   });
-  if (!hasBinding('RawPolicy')) {
-    note.textContent = `Policies: ${unavailable('RawPolicy')}.`;
-  }
   const fromQuery = new URLSearchParams(location.search).get('policy');
   // The database first: a policy is checked against the database it was trained on.
   void fetchText(DEFAULT_DB_URL, MAX_DB_BYTES)
@@ -168,7 +159,7 @@ export function wirePolicyPanel(policies: PolicyState): void {
     .catch(() => undefined)
     .then(() => {
       if (fromQuery) return fetchPolicy(policies, fromQuery, false);
-      if (hasBinding('RawPolicy') && policies.dbJson !== undefined) return fetchPolicy(policies, DEFAULT_POLICY_URL, true);
+      if (policies.dbJson !== undefined) return fetchPolicy(policies, DEFAULT_POLICY_URL, true);
       if (policies.dbJson === undefined) note.textContent += ' No motion database (public/motion/default-db.json) in this checkout.';
       return undefined;
     });

@@ -1,9 +1,9 @@
 /**
  * Presets: the paper's sparse, semi-cluttered and cluttered environments from `public/scenes/`,
- * and random layouts of each density from the core's seeded generator (when the build has it).
+ * and random layouts of each density from the core's seeded generator.
  */
 import { byId } from './dom';
-import { rawExport, unavailable } from '../bridge/optional';
+import { generateScene } from '../bridge/simulation';
 import { readSceneShape } from '../share/scene-doc';
 import { fetchText } from '../bridge/assets';
 import { messageOf, showError } from './status';
@@ -42,19 +42,12 @@ export function wirePresets(app: SceneHost): void {
     select.value = '';
   });
 
-  // The generator binding: `generateScene(density, seed)` returning the scene JSON.
-  const generate = rawExport<(density: string, seed: bigint | number) => string>('generateScene');
-  const button = byId<HTMLButtonElement>('random-go');
-  if (!generate) {
-    button.disabled = true;
-    button.title = unavailable('generateScene');
-    return;
-  }
-  button.addEventListener('click', () => {
+  // The core's seeded generator: the same density and seed give the same layout.
+  byId<HTMLButtonElement>('random-go').addEventListener('click', () => {
     const density = byId<HTMLSelectElement>('random-density').value;
     const seed = Math.max(0, Math.floor(Number(byId<HTMLInputElement>('random-seed').value) || 0));
     try {
-      app.setScene(readSceneShape(JSON.parse(generate(density, BigInt(seed)))), { restart: true, frame: true });
+      app.setScene(readSceneShape(JSON.parse(generateScene(density, BigInt(seed)))), { restart: true, frame: true });
     } catch (e) {
       showError(`The random ${density} layout could not be made: ${messageOf(e)}`);
     }
