@@ -178,7 +178,10 @@ export class Simulation {
     this.#live().setGoal(0, x, y);
   }
 
-  /** Obstacles and goals of an edited scene; the agents keep walking from where they are. */
+  /**
+   * Obstacles and goals of an edited scene; the agents keep walking from where they are. The
+   * core does not say what changed (yet): `sceneChange` in sim/session.ts works it out.
+   */
   setScene(sceneJson: string): void {
     this.#live().setScene(sceneJson);
   }

@@ -22,6 +22,32 @@ interface Leg {
   shortest?: number;
 }
 
+/**
+ * What an edit of the scene changed, for `SimSession.applyScene`:
+ * - `goal`: only agent 0's goal;
+ * - `in-place`: obstacles or goals, which the running full simulation takes (`setScene`);
+ * - `restart`: agent 0's start or the crowd's starts: the walk starts again;
+ * - `rebuild`: obstacles of the point agent's World, rebuilt where the agent stands.
+ */
+export type SceneChange = { kind: 'goal' } | { kind: 'in-place'; goalMoved: boolean } | { kind: 'restart' } | { kind: 'rebuild' };
+
+/**
+ * What changed from `prev` to `next`, worked out by the page by comparing the two documents;
+ * `inPlace`: the running simulation can take new obstacles and goals (the full one can).
+ *
+ * This is the one place the page guesses: once the core's `set_scene` says what it changed,
+ * its answer replaces this comparison here and `applyScene` stays as it is.
+ */
+export function sceneChange(prev: SceneDoc, next: SceneDoc, inPlace: boolean): SceneChange {
+  if (JSON.stringify({ ...prev, goal: null }) === JSON.stringify({ ...next, goal: null })) return { kind: 'goal' };
+  // The crowd's starts: other agents' goals go to the running simulation like agent 0's.
+  const starts = (d: SceneDoc): string => JSON.stringify((d.agents ?? []).map((a) => [a.position, a.heading_deg ?? 0]));
+  const sameStarts = JSON.stringify(prev.agent) === JSON.stringify(next.agent) && starts(prev) === starts(next);
+  const goalMoved = prev.goal[0] !== next.goal[0] || prev.goal[1] !== next.goal[1];
+  if (sameStarts && inPlace) return { kind: 'in-place', goalMoved };
+  return sameStarts ? { kind: 'rebuild' } : { kind: 'restart' };
+}
+
 export class SimSession {
   #doc: SceneDoc;
   #world: World | Simulation;
@@ -119,36 +145,27 @@ export class SimSession {
   }
 
   /**
-   * Takes an edited scene. A new goal is given to the running world. Moving the start restarts
-   * the walk. Other edits (obstacles) need a new World, since the binding has no call to change
-   * obstacles in place: it is built with the agent where it stands now, and the clock kept.
-   * Throws the core's Error if the edited scene is invalid (the previous one stays).
+   * Takes an edited scene. A new goal is given to the running world. Moving the start (or
+   * another crowd) restarts the walk. Other edits (obstacles) go to the running full
+   * simulation; the point agent's World has no call for them, so a new one is built with the
+   * agent where it stands now, and the clock kept. Throws the core's Error if the edited scene
+   * is invalid (the previous one stays).
    */
   applyScene(next: SceneDoc): void {
-    const prev = this.#doc;
-    const sameExceptGoal = JSON.stringify({ ...prev, goal: null }) === JSON.stringify({ ...next, goal: null });
-    const goalMoved = prev.goal[0] !== next.goal[0] || prev.goal[1] !== next.goal[1];
-    // The crowd's starts: other agents' goals go to the running simulation like agent 0's.
-    const starts = (d: SceneDoc): string => JSON.stringify((d.agents ?? []).map((a) => [a.position, a.heading_deg ?? 0]));
-    const sameAgents = starts(prev) === starts(next);
-    if (sameExceptGoal) {
+    const change = sceneChange(this.#doc, next, this.#world instanceof Simulation);
+    if (change.kind === 'goal') {
       const a = this.#world.agent();
       this.#startLeg([a.x, a.y], this.#walked());
       this.#world.setGoal(next.goal[0], next.goal[1]);
-    } else if (
-      this.#world instanceof Simulation &&
-      JSON.stringify(prev.agent) === JSON.stringify(next.agent) &&
-      sameAgents
-    ) {
+    } else if (change.kind === 'in-place' && this.#world instanceof Simulation) {
       this.#world.setScene(JSON.stringify(next)); // throws before anything changes
-      if (goalMoved) {
+      if (change.goalMoved) {
         const a = this.#world.agent();
         this.#startLeg([a.x, a.y], this.#walked());
       } else {
         this.#leg.shortest = undefined; // the obstacles changed: the same leg, another shortest path
       }
-    } else if (JSON.stringify(prev.agent) !== JSON.stringify(next.agent) || !sameAgents) {
-      // A moved start or another crowd: the walk starts again.
+    } else if (change.kind === 'restart') {
       this.#replaceWorld(next);
       this.#timeOffset = 0;
       this.#startLeg([...next.agent.position], 0);
