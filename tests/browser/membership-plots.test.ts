@@ -73,13 +73,8 @@ describe('membership plots', () => {
     expect(container.querySelector('.mask-value')!.textContent).toBe('mask —');
   });
 
-  it('plots the core engine when this build has it', async (ctx) => {
+  it('plots the core engine', async (ctx) => {
     await loadCore();
-    if (!FuzzyEngine.available()) {
-      console.log('skipped: this build of the core has no RawEngine binding yet');
-      ctx.skip();
-      return;
-    }
     const response = await publicFile('engines/layered_nav.fll');
     if (!response) {
       console.log('skipped: public/engines/layered_nav.fll is absent');
