@@ -34,42 +34,51 @@ export function densityOf(doc: SceneDoc): Density {
   return 'cluttered';
 }
 
-/** The planners loaded, per character and density (a planner belongs to one database). */
-const cache = new WeakMap<WalkingCharacter, Map<Density, Promise<PureRlPlanner>>>();
-
 /**
- * The shipped planner for `density` when it fits the character's database; otherwise (another
- * character, a rebuilt database, a missing file) one trained in a Web Worker with the same
- * episodes and seed as the shipped ones. `say` tells the user what is happening.
+ * The pure-RL planners loaded, per character and density (a planner belongs to one database),
+ * and how each was made when it was not the shipped file. One per planner panel.
  */
-async function loadOrTrain(character: WalkingCharacter, density: Density, say: (text: string) => void): Promise<PureRlPlanner> {
-  let why: string;
-  try {
-    return new PureRlPlanner(await fetchText(plannerUrl(density), MAX_PLANNER_BYTES), character);
-  } catch (e) {
-    why = messageOf(e);
-  }
-  say(`No shipped pure-RL planner fits this character (${why}): training one for ${density} layouts in the page…`);
-  const { plannerJson, seconds } = await trainPureRlInWorker(character.databaseJson(), density);
-  const planner = new PureRlPlanner(plannerJson, character);
-  trainedNotes.set(planner, `trained in the page in ${seconds.toFixed(1)} s`);
-  return planner;
-}
+class PureRlPlanners {
+  #byCharacter = new WeakMap<WalkingCharacter, Map<Density, Promise<PureRlPlanner>>>();
+  #trainedNotes = new WeakMap<PureRlPlanner, string>();
 
-/** How a planner was made, when it was not the shipped file. */
-const trainedNotes = new WeakMap<PureRlPlanner, string>();
-
-function plannerFor(character: WalkingCharacter, density: Density, say: (text: string) => void): Promise<PureRlPlanner> {
-  let byDensity = cache.get(character);
-  if (!byDensity) cache.set(character, (byDensity = new Map()));
-  let planner = byDensity.get(density);
-  if (!planner) {
-    planner = loadOrTrain(character, density, say);
-    // A failure is not kept: the next try starts again.
-    planner.catch(() => byDensity.delete(density));
-    byDensity.set(density, planner);
+  /** How `planner` was made, when it was not the shipped file. */
+  trainedNote(planner: PureRlPlanner): string | undefined {
+    return this.#trainedNotes.get(planner);
   }
-  return planner;
+
+  /** The planner for `character` and `density`, loaded or trained once (a failure is not kept). */
+  for(character: WalkingCharacter, density: Density, say: (text: string) => void): Promise<PureRlPlanner> {
+    let byDensity = this.#byCharacter.get(character);
+    if (!byDensity) this.#byCharacter.set(character, (byDensity = new Map()));
+    let planner = byDensity.get(density);
+    if (!planner) {
+      planner = this.#loadOrTrain(character, density, say);
+      // A failure is not kept: the next try starts again.
+      planner.catch(() => byDensity.delete(density));
+      byDensity.set(density, planner);
+    }
+    return planner;
+  }
+
+  /**
+   * The shipped planner for `density` when it fits the character's database; otherwise (another
+   * character, a rebuilt database, a missing file) one trained in a Web Worker with the same
+   * episodes and seed as the shipped ones. `say` tells the user what is happening.
+   */
+  async #loadOrTrain(character: WalkingCharacter, density: Density, say: (text: string) => void): Promise<PureRlPlanner> {
+    let why: string;
+    try {
+      return new PureRlPlanner(await fetchText(plannerUrl(density), MAX_PLANNER_BYTES), character);
+    } catch (e) {
+      why = messageOf(e);
+    }
+    say(`No shipped pure-RL planner fits this character (${why}): training one for ${density} layouts in the page…`);
+    const { plannerJson, seconds } = await trainPureRlInWorker(character.databaseJson(), density);
+    const planner = new PureRlPlanner(plannerJson, character);
+    this.#trainedNotes.set(planner, `trained in the page in ${seconds.toFixed(1)} s`);
+    return planner;
+  }
 }
 
 /** What the planner panel needs of the application. */
@@ -86,10 +95,10 @@ export interface PlannerHost extends SceneHost {
   readonly crowd: { readonly skinnedCount: number; readonly instancedCount: number };
 }
 
-function describe(app: PlannerHost): string {
+function describe(app: PlannerHost, planners: PureRlPlanners): string {
   const p = app.pureRlPlanner;
   if (app.plannerMode === 'fuzzy' || !p) return 'fuzzy+RL: the layered fuzzy planner commands, the learned policy picks the intervals.';
-  const made = trainedNotes.get(p);
+  const made = planners.trainedNote(p);
   const what = `pure-RL trained on ${p.density} layouts (state of ${p.stateParameters} parameters, ${p.tableEntries} table rows${made ? `, ${made}` : ''})`;
   return app.plannerMode === 'compare' ? `Compare: fuzzy+RL (the character) and ${what} (the orange ghost) on the same scene.` : `${what}.`;
 }
@@ -98,7 +107,8 @@ export function wirePlannerPanel(app: PlannerHost): void {
   const mode = byId<HTMLSelectElement>('planner-mode');
   const density = byId<HTMLSelectElement>('planner-density');
   const note = byId('planner-note');
-  note.textContent = describe(app);
+  const planners = new PureRlPlanners();
+  note.textContent = describe(app, planners);
   /** Last request wins: a slow fetch for an older choice does not override a newer one. */
   let request = 0;
   let loading = false;
@@ -114,7 +124,7 @@ export function wirePlannerPanel(app: PlannerHost): void {
         const d = density.value === 'auto' ? densityOf(app.doc) : (density.value as Density);
         note.textContent = `loading the pure-RL planner for ${d} layouts…`;
         loading = true;
-        const planner = await plannerFor(character, d, (text) => {
+        const planner = await planners.for(character, d, (text) => {
           if (mine === request) note.textContent = text;
         }).finally(() => (loading = false));
         if (mine !== request) return;
@@ -125,7 +135,7 @@ export function wirePlannerPanel(app: PlannerHost): void {
       showError(`The pure-RL baseline could not be used: ${messageOf(e)}. Staying with ${app.plannerMode}.`);
       mode.value = app.plannerMode;
     }
-    note.textContent = describe(app);
+    note.textContent = describe(app, planners);
   };
   mode.addEventListener('change', () => void apply());
   density.addEventListener('change', () => {
@@ -139,7 +149,7 @@ export function wirePlannerPanel(app: PlannerHost): void {
   app.afterStep.push(() => {
     if (!loading && mode.value !== app.plannerMode) {
       mode.value = app.plannerMode;
-      note.textContent = describe(app);
+      note.textContent = describe(app, planners);
     }
   });
 
