@@ -46,13 +46,6 @@ import { byId, onClick } from './ui/dom';
 /** Rotation step of the rotate buttons and keys, degrees. */
 const ROTATE_STEP_DEG = 15;
 
-/** `[x, y]` the planner aimed at, from a `report()` (empty when it has none). */
-function plannerAim(report: Record<string, unknown> | null): number[] {
-  const planner = report?.['planner'] as { aim?: unknown } | undefined;
-  const aim = planner?.aim;
-  return Array.isArray(aim) && aim.length === 2 && aim.every((v) => typeof v === 'number') ? (aim as number[]) : [];
-}
-
 export class App {
   readonly clock = new SimClock();
   readonly stage: Stage;
@@ -421,7 +414,7 @@ export class App {
       points: this.overlays.rays.visible ? sim.perceivedPoints(0) : [],
       avoided: this.overlays.box.visible ? sim.perceivedObstacle(0) : [],
       command: this.overlays.arrow.visible && !this.session.pureRl ? sim.command(0) : [],
-      aim: this.overlays.aim.visible && !this.session.pureRl ? plannerAim(sim.report(0)) : [],
+      aim: this.overlays.aim.visible && !this.session.pureRl ? sim.plannerAim(0) : [],
     });
   }
 

@@ -196,6 +196,13 @@ export class Simulation {
     return JSON.parse(this.#live().metrics(i)) as Record<string, unknown> | null;
   }
 
+  /** `[x, y]` agent `i`'s planner aimed at, from its `report()` (empty when it has none). */
+  plannerAim(i = 0): number[] {
+    const planner = this.report(i)?.['planner'] as { aim?: unknown } | undefined;
+    const aim = planner?.aim;
+    return Array.isArray(aim) && aim.length === 2 && aim.every((v) => typeof v === 'number') ? (aim as number[]) : [];
+  }
+
   dispose(): void {
     this.#raw?.free();
     this.#raw = undefined;
