@@ -1,9 +1,10 @@
 /** The page's simulation session over the real core: which edits keep the walk going. */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../web/bridge/core';
-import { SimSession } from '../../web/sim/session';
+import { SimSession, sceneChange } from '../../web/sim/session';
 import { DEFAULT_SCENE } from '../../web/share/scene-doc';
 import { addObstacle, makeObstacle, moveHandle } from '../../web/scene-doc/scene-edits';
+import { withCrowd } from '../../web/scene-doc/crowd-layout';
 
 beforeAll(async () => {
   await loadCore();
@@ -62,5 +63,16 @@ describe('SimSession', () => {
     walked(s, 0.5);
     expect(s.time).toBeGreaterThan(0);
     s.dispose();
+  });
+
+  it('works out what an edit changed', () => {
+    const doc = DEFAULT_SCENE;
+    const obstacle = addObstacle(doc, makeObstacle('box', 'small', [-5, -5]));
+    expect(sceneChange(doc, moveHandle(doc, { kind: 'goal' }, [0, 10]), true)).toEqual({ kind: 'goal' });
+    expect(sceneChange(doc, obstacle, true)).toEqual({ kind: 'in-place', goalMoved: false });
+    expect(sceneChange(doc, moveHandle(obstacle, { kind: 'goal' }, [0, 10]), true)).toEqual({ kind: 'in-place', goalMoved: true });
+    expect(sceneChange(doc, obstacle, false)).toEqual({ kind: 'rebuild' });
+    expect(sceneChange(doc, moveHandle(doc, { kind: 'start' }, [1, -1]), true)).toEqual({ kind: 'restart' });
+    expect(sceneChange(doc, withCrowd(doc, 3, 1), true)).toEqual({ kind: 'restart' });
   });
 });
