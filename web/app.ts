@@ -4,7 +4,10 @@
  */
 import { Box3, Group, Vector3 } from 'three';
 import { SimSession } from './sim/session';
+import type { PlannerMode } from './sim/planner-mode';
+import { PolicyState } from './policy/policy-state';
 import type { PureRlPlanner, WalkingCharacter } from './bridge/simulation';
+import { PoseBuffer } from './bridge/pose-buffer';
 import type { Character } from './scene/character';
 import { CrowdFigures } from './scene/crowd-figures';
 import { GHOST_COLOR, makeGhost } from './scene/ghost';
@@ -26,42 +29,22 @@ import {
   setObstacleShape,
   sizeClassOf,
   type Handle,
-} from './scene/scene-edits';
-import type { SizeClass } from './scene/obstacle-sizes';
+} from './scene-doc/scene-edits';
+import type { SizeClass } from './scene-doc/obstacle-sizes';
 import { AddressBar } from './share/address-bar';
 import { obstacleCenter, type SceneDoc } from './share/scene-doc';
 import { HelpOverlay } from './ui/help-overlay';
-import { MetricsPanel, type Metrics } from './ui/metrics-panel';
+import { MetricsPanel } from './ui/metrics-panel';
+import { FrameMeter, type FrameSplit } from './ui/frame-meter';
+import { crowdSummary, WalkReadouts } from './ui/walk-readouts';
 import { actionForKey, type Action } from './ui/shortcuts';
 import { clearError, messageOf, setStatus, showError } from './ui/status';
-
-export function byId<T extends HTMLElement = HTMLElement>(id: string): T {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`the page has no #${id} element`);
-  return el as T;
-}
+import { CharacterState } from './ui/character-panel';
+import type { SceneOptions } from './ui/scene-host';
+import { byId, onClick } from './ui/dom';
 
 /** Rotation step of the rotate buttons and keys, degrees. */
 const ROTATE_STEP_DEG = 15;
-
-/** Which planner walks agent 0: the paper's fuzzy+RL, the pure-RL baseline, or both at once. */
-export type PlannerMode = 'fuzzy' | 'pure-rl' | 'compare';
-
-/** The status words of one walk's outcome at time `t` (s, one decimal). */
-/** `[x, y]` the planner aimed at, from a `report()` (empty when it has none). */
-function plannerAim(report: Record<string, unknown> | null): number[] {
-  const planner = report?.['planner'] as { aim?: unknown } | undefined;
-  const aim = planner?.aim;
-  return Array.isArray(aim) && aim.length === 2 && aim.every((v) => typeof v === 'number') ? (aim as number[]) : [];
-}
-
-function outcomeText(outcome: string, t: string): string | undefined {
-  if (outcome === 'reached') return `reached the goal in ${t} s`;
-  if (outcome === 'collision') return `collision at ${t} s`;
-  if (outcome === 'stuck') return `stuck at ${t} s (no progress towards the goal)`;
-  if (outcome === 'timeout') return `timed out at ${t} s`;
-  return undefined;
-}
 
 export class App {
   readonly clock = new SimClock();
@@ -80,26 +63,27 @@ export class App {
   /** Where the compare mode's ghost stands. */
   readonly ghostRoot = new Group();
   readonly ghostTrail = new Trail(4000, GHOST_COLOR);
-  /** Milliseconds of JavaScript per frame (core step + figure update + render call), smoothed. */
-  jsFrameMs = 0;
-  /** The same for the last frame alone, unsmoothed (the frame-cost benchmark takes medians). */
-  lastJsFrameMs = 0;
-  /** The last frame's JavaScript split: core steps, figures (poses, crowd, overlays), render call, ms. */
-  readonly lastFrameSplit = { stepMs: 0, figuresMs: 0, renderMs: 0, steps: 0 };
+  /** What each frame's JavaScript costs (and the `#fps` readout). */
+  readonly meter = new FrameMeter();
   /** Called each frame after the core stepped (plots, controller panel). */
-  readonly afterStep: ((app: App) => void)[] = [];
+  readonly afterStep: (() => void)[] = [];
   /** Called when a new scene replaced the old one (preset, random layout, link, file). */
-  readonly afterSceneRestart: ((app: App) => void)[] = [];
+  readonly afterSceneRestart: (() => void)[] = [];
+  /** The motion database policies are checked against, and the active policy. */
+  readonly policyState = new PolicyState();
+  /** The character loaded last and its motion database. */
+  readonly characterState = new CharacterState();
   #editor: PointerEditor;
   #last = performance.now();
-  #fpsFrames = 0;
-  #fpsSince = performance.now();
   #showTrail = true;
   #figure: Character | undefined;
   #ghost: Character | undefined;
-  #metricsFrame = 0;
   #mode: PlannerMode = 'fuzzy';
   #pureRl: PureRlPlanner | undefined;
+  /** The core's poses of agent 0 and the skinned crowd, and of the ghost, read each frame. */
+  #poses = new PoseBuffer();
+  #ghostPose = new PoseBuffer();
+  #readouts: WalkReadouts;
 
   constructor(initial: SceneDoc) {
     const viewport = byId('viewport');
@@ -118,6 +102,7 @@ export class App {
       (enabled) => (this.rig.controls.enabled = enabled),
     );
     this.metrics = new MetricsPanel(byId('metrics'), 'not measured by this build of the core yet');
+    this.#readouts = new WalkReadouts(this.metrics);
     this.help = new HelpOverlay(byId('help'), byId<HTMLTableElement>('help-keys'));
     this.applyQuality();
     this.stage.showScene(initial);
@@ -163,7 +148,7 @@ export class App {
    * Makes `next` the scene: the core checks it (an invalid one is refused with the banner and the
    * previous scene stays), the stage shows it and the address bar carries it.
    */
-  setScene(next: SceneDoc, options: { restart?: boolean; frame?: boolean } = {}): boolean {
+  setScene(next: SceneDoc, options: SceneOptions = {}): boolean {
     const startsBefore = JSON.stringify([this.doc.agent, (this.doc.agents ?? []).map((a) => a.position)]);
     try {
       if (options.restart) {
@@ -195,7 +180,7 @@ export class App {
     if (options.frame) this.#frameScene(next);
     this.#updateSelectionTools();
     this.address.schedule(next);
-    if (options.restart) for (const f of this.afterSceneRestart) f(this);
+    if (options.restart) for (const f of this.afterSceneRestart) f();
     return true;
   }
 
@@ -242,15 +227,33 @@ export class App {
     this.#syncPlaybackControls();
   }
 
-  /** One animation frame: advance the clock, step the core, place the figures, render. */
+  /** One animation frame: step the core, pose the figures, render (then the frame's readouts). */
   frame(now: number): void {
     const real = (now - this.#last) / 1000;
     this.#last = now;
     const t0 = performance.now();
+    const dt = this.#step(real);
+    const t1 = performance.now();
+    this.#pose();
+    const t2 = performance.now();
+    this.stage.render();
+    this.meter.record(t0, t1, t2, performance.now(), dt);
+    this.#afterFrame(now, real);
+  }
+
+  /** Advances the clock by `real` seconds of wall time and the walks by what it gives; returns that, s. */
+  #step(real: number): number {
     const dt = this.clock.advance(real);
     this.session.step(dt);
     this.compare?.step(dt);
-    const t1 = performance.now();
+    return dt;
+  }
+
+  /**
+   * Everything drawn from the core's state after a step: agent 0 and its figure, the crowd, the
+   * ghost, the overlays and trail; then the panels that follow the walk, and the camera.
+   */
+  #pose(): void {
     // Every agent's [x, y, heading] in one copy (agent 0 first), when the full simulation runs.
     const states = this.session.simulation?.agentStates();
     const a = states ? { x: states[0]!, y: states[1]!, headingDeg: states[2]! } : this.session.agent();
@@ -259,18 +262,30 @@ export class App {
     this.#placeGhost();
     this.#updateOverlays([a.x, a.y, a.headingDeg]);
     if (this.#showTrail) this.stage.trail.push(a.x, a.y);
-    for (const f of this.afterStep) f(this);
+    for (const f of this.afterStep) f();
     this.rig.update(this.stage.agentRoot.position);
-    const t2 = performance.now();
-    this.stage.render();
-    const t3 = performance.now();
-    this.lastJsFrameMs = t3 - t0;
-    Object.assign(this.lastFrameSplit, { stepMs: t1 - t0, figuresMs: t2 - t1, renderMs: t3 - t2, steps: Math.round(dt * 60) });
-    this.jsFrameMs += 0.1 * (this.lastJsFrameMs - this.jsFrameMs);
-    this.#updateStatus();
-    this.#updateMetrics();
+  }
+
+  /** After the render call: the status line and metrics, the quality level, the frame rate. */
+  #afterFrame(now: number, real: number): void {
+    this.#readouts.update(this.session, this.compare, this.clock, this.crowd.count);
     if (this.quality.observe(real)) this.applyQuality();
-    this.#updateFps(now);
+    this.meter.tick(now, this.quality.current.name);
+  }
+
+  /** Milliseconds of JavaScript per frame, smoothed (see `meter`). */
+  get jsFrameMs(): number {
+    return this.meter.jsFrameMs;
+  }
+
+  /** The last frame's JavaScript, ms (the frame-cost benchmark reads it). */
+  get lastJsFrameMs(): number {
+    return this.meter.lastJsFrameMs;
+  }
+
+  /** The last frame's JavaScript split: core steps, figures (poses, crowd, overlays), render call, ms. */
+  get lastFrameSplit(): Readonly<FrameSplit> {
+    return this.meter.lastFrameSplit;
   }
 
   /**
@@ -345,8 +360,7 @@ export class App {
     const comparing = this.compare !== undefined;
     this.ghostRoot.visible = comparing && this.#ghost !== undefined;
     this.ghostTrail.line.visible = comparing && this.#showTrail;
-    this.metrics.setColumns(comparing ? [this.session.plannerName, this.compare!.plannerName] : [this.session.plannerName]);
-    this.#metricsFrame = 0;
+    this.#readouts.setWalks(this.session, this.compare);
   }
 
   #clearTrails(): void {
@@ -360,49 +374,9 @@ export class App {
     this.crowd.resize(agents.length, agents.map((a) => a.goal));
   }
 
-  /** The metrics panel, from the core's report of each walk (read every few frames). */
-  #updateMetrics(): void {
-    if (this.#metricsFrame++ % 10 !== 0) return;
-    this.metrics.update(this.#metricsOf(this.session), 0);
-    if (this.compare) this.metrics.update(this.#metricsOf(this.compare), 1);
-    const crowd = byId('crowd-status');
-    const text = this.crowd.count > 0 ? this.crowdSummary() : '';
-    if (crowd.textContent !== text) crowd.textContent = text;
-  }
-
   /** The crowd's outcomes in words: `crowd of 12: 7 walking, 4 reached, 1 collision`. */
   crowdSummary(): string {
-    const sim = this.session.simulation;
-    if (!sim) return '';
-    const counts = new Map<string, number>();
-    for (let i = 1; i < sim.agentCount; i++) {
-      const o = sim.outcome(i);
-      const word = o === 'running' ? 'walking' : o;
-      counts.set(word, (counts.get(word) ?? 0) + 1);
-    }
-    // A fixed order, not the map's insertion order, so the line does not reshuffle.
-    const parts = ['walking', 'reached', 'collision', 'stuck', 'timeout'].filter((w) => counts.has(w)).map((w) => `${counts.get(w)} ${w}`);
-    return `crowd of ${sim.agentCount - 1}: ${parts.join(', ')}`;
-  }
-
-  #metricsOf(session: SimSession): Metrics {
-    const sim = session.simulation;
-    const time_s = session.endedAt ?? session.time;
-    const outcome = session.outcome;
-    if (!sim) return { outcome, time_s };
-    const r = sim.report(0) as {
-      path_length_m?: number;
-      transitions?: number;
-      foot_skate_mm_per_frame?: number;
-    } | null;
-    return {
-      outcome,
-      time_s,
-      distance_m: r?.path_length_m,
-      path_length_ratio: session.pathLengthRatio(r?.path_length_m),
-      transitions: r?.transitions,
-      foot_skate_mm_per_frame: r?.foot_skate_mm_per_frame,
-    };
+    return crowdSummary(this.session);
   }
 
   /**
@@ -415,13 +389,9 @@ export class App {
     const crowd = this.crowd.count > 0;
     const skinned = crowd ? this.crowd.skinnedCount : 0;
     const wanted = this.#figure || skinned > 0 ? 1 + skinned : 0;
-    const poses = wanted > 0 ? sim.poses(wanted) : undefined;
-    const stride = poses && wanted > 0 ? poses.length / wanted : 0;
-    if (this.#figure && poses && stride > 3) {
-      this.#figure.applyRotations(poses.subarray(0, stride - 3));
-      this.#figure.applyRootPosition(poses[stride - 3]!, poses[stride - 2]!, poses[stride - 1]!);
-    }
-    if (crowd) this.crowd.update(states, poses, stride);
+    const poses = wanted > 0 ? sim.poses(wanted, this.#poses) : undefined;
+    if (this.#figure && poses) this.#figure.applyPose(poses, 0);
+    if (crowd) this.crowd.update(states, poses);
   }
 
   /** The compare mode's pure-RL walk: the ghost figure posed by its own simulation. */
@@ -432,12 +402,7 @@ export class App {
     groundToThree(a.x, a.y, 0, this.ghostRoot.position);
     this.ghostRoot.rotation.y = headingToYaw(a.headingDeg);
     if (this.#showTrail) this.ghostTrail.push(a.x, a.y);
-    if (!this.#ghost) return;
-    const pose = sim.pose(0);
-    const n = pose.length - 3;
-    if (n <= 0) return;
-    this.#ghost.applyRotations(pose);
-    this.#ghost.applyRootPosition(pose[n]!, pose[n + 1]!, pose[n + 2]!);
+    if (this.#ghost) this.#ghost.applyPose(sim.pose(0, this.#ghostPose), 0);
   }
 
   /** Agent 0's perception and command, read from the core only when an overlay is on. */
@@ -449,7 +414,7 @@ export class App {
       points: this.overlays.rays.visible ? sim.perceivedPoints(0) : [],
       avoided: this.overlays.box.visible ? sim.perceivedObstacle(0) : [],
       command: this.overlays.arrow.visible && !this.session.pureRl ? sim.command(0) : [],
-      aim: this.overlays.aim.visible && !this.session.pureRl ? plannerAim(sim.report(0)) : [],
+      aim: this.overlays.aim.visible && !this.session.pureRl ? sim.plannerAim(0) : [],
     });
   }
 
@@ -465,32 +430,6 @@ export class App {
       requestAnimationFrame(loop);
     };
     requestAnimationFrame(loop);
-  }
-
-  #updateStatus(): void {
-    const words = (session: SimSession): string | undefined =>
-      outcomeText(session.outcome, (session.endedAt ?? session.time).toFixed(1));
-    const t = this.session.time.toFixed(1);
-    const running = this.clock.paused ? `paused at ${t} s` : `running: ${t} s at ${this.clock.timeScale}×`;
-    if (!this.compare) {
-      setStatus(words(this.session) ?? running);
-      return;
-    }
-    // Compare mode: each planner's outcome in turn, named.
-    const part = (s: SimSession): string => `${s.plannerName} ${words(s) ?? (this.clock.paused ? 'paused' : 'walking')}`;
-    setStatus(`${part(this.session)} · ${part(this.compare)} (${running})`);
-  }
-
-  #updateFps(now: number): void {
-    this.#fpsFrames++;
-    if (now - this.#fpsSince < 1000) return;
-    const fps = (this.#fpsFrames * 1000) / (now - this.#fpsSince);
-    this.#fpsFrames = 0;
-    this.#fpsSince = now;
-    const el = byId('fps');
-    el.textContent = `${fps.toFixed(0)} fps · js ${this.jsFrameMs.toFixed(2)} ms · ${this.quality.current.name}`;
-    el.dataset.fps = fps.toFixed(1);
-    el.dataset.jsMs = this.jsFrameMs.toFixed(3);
   }
 
   #drag(handle: Handle, to: [number, number]): void {
@@ -529,26 +468,20 @@ export class App {
   }
 
   #wireButtons(): void {
-    // Buttons give the focus back after a click, so that Space is the pause key, not "press
-    // the last button again".
-    const click = (id: string, f: () => void): void =>
-      byId(id).addEventListener('click', (e) => {
-        f();
-        (e.currentTarget as HTMLElement).blur();
-      });
-    click('play', () => this.perform('pause'));
-    click('step', () => this.perform('step'));
-    click('reset', () => this.perform('reset'));
-    click('follow', () => this.perform('follow'));
-    click('help-button', () => this.perform('help'));
-    click('delete', () => this.perform('delete'));
-    click('rotate-left', () => this.perform('rotate-left'));
-    click('rotate-right', () => this.perform('rotate-right'));
-    click('error-close', () => clearError());
+    // Buttons give the focus back after a click (`onClick`), so that Space stays the pause key.
+    onClick('play', () => this.perform('pause'));
+    onClick('step', () => this.perform('step'));
+    onClick('reset', () => this.perform('reset'));
+    onClick('follow', () => this.perform('follow'));
+    onClick('help-button', () => this.perform('help'));
+    onClick('delete', () => this.perform('delete'));
+    onClick('rotate-left', () => this.perform('rotate-left'));
+    onClick('rotate-right', () => this.perform('rotate-right'));
+    onClick('error-close', () => clearError());
     byId<HTMLSelectElement>('speed').addEventListener('change', (e) => {
       this.clock.setTimeScale(Number((e.target as HTMLSelectElement).value));
     });
-    click('add', () => {
+    onClick('add', () => {
       const shape = byId<HTMLSelectElement>('add-shape').value as 'box' | 'cylinder';
       const size = byId<HTMLSelectElement>('add-size').value as SizeClass;
       // A new obstacle goes halfway between the character and the goal, where it matters.
@@ -558,7 +491,7 @@ export class App {
         this.#select((this.doc.obstacles?.length ?? 1) - 1);
       }
     });
-    click('reshape', () => {
+    onClick('reshape', () => {
       const index = this.stage.selected;
       const o = index === undefined ? undefined : this.doc.obstacles?.[index];
       if (index === undefined || !o || o.shape === 'polygon') return;

@@ -1,56 +1,35 @@
 /**
  * The full simulation binding (agents walking with the fuzzy planner and the animation
- * controller): `Simulation` over `RawSimulation`, `WalkingCharacter` over `RawCharacter`. The page
- * falls back to `World` (the thin-slice point agent) until a character is ready to walk.
- *
- * The binding's shape, all numbers from the core (metres, seconds, degrees, ground plane [x, y]):
+ * controller): `Simulation` over `RawSimulation`, `WalkingCharacter` over `RawCharacter`, typed
+ * by the generated bindings (`rust-core/wasm/src/simulation.rs`, `pure_rl.rs`). The page falls
+ * back to `World` (the thin-slice point agent) until a character is ready to walk. All numbers
+ * are the core's: metres, seconds, degrees, ground plane `[x, y]`.
  */
-import { rawExport } from './optional';
-import { RawCharacter, RawPureRlPlanner, RawSimulation } from '../wasm-pkg/stride_wasm.js';
+import {
+  RawCharacter,
+  RawPureRlPlanner,
+  RawSimulation,
+  generateScene as rawGenerateScene,
+  trainPureRl as rawTrainPureRl,
+} from '../wasm-pkg/stride_wasm.js';
 import type { AgentState } from './core';
+import { PoseBuffer } from './pose-buffer';
 
+/** How a walk stands (`RawSimulation.outcome`). */
 export type SimOutcome = 'running' | 'reached' | 'collision' | 'stuck' | 'timeout';
 
-export interface RawSimulationApi {
-  free(): void;
-  /** Advances by `dt` seconds (the core subdivides into its fixed step). */
-  step(dt: number): void;
-  time(): number;
-  agentCount(): number;
-  /** `[x, y, heading_deg]` per agent. */
-  agentStates(): Float64Array;
-  outcome(agent: number): SimOutcome;
-  setGoal(agent: number, x: number, y: number): void;
-  /** Replaces obstacles (and goals) of a running simulation, keeping the agents where they are. */
-  setScene(sceneJson: string): void;
-  /** Joint names of the character the poses are for, in pose order. */
-  jointNames(): string[];
-  /** The pose of one agent: `4 * joints` local rotations (x, y, z, w), root position x, y, z. */
-  pose(agent: number): Float32Array;
-  /** The planner's engine inputs as last fed (FLL order), for the membership plots. */
-  plannerInputs(agent: number): Float64Array;
-  /** `[desired_turn_deg, desired_speed_mps]` */
-  command(agent: number): Float64Array;
-  /** Nearest surface point of each perceived obstacle, `[x, y]` pairs. */
-  perceivedPoints(agent: number): Float64Array;
-  /** `[playing, chosen, k, neighbour ids..., weights..., q values...]` */
-  controllerState(agent: number): Float64Array;
-  /** `{time_s, path_length_m, transitions, foot_skate_mm_per_frame, …}` as JSON. */
-  metrics(agent: number): string;
-  /** The poses of agents `0..count` one after the other (one copy for a crowd). */
-  poses(count: number): Float32Array;
-  /** Shortest collision-free path length for the agents' disk between two points, m (NaN: none). */
-  shortestPathLength(x0: number, y0: number, x1: number, y1: number): number;
-  /** `[index, min x, min y, max x, max y]` of the obstacle the agent avoids, or empty. */
-  perceivedObstacle(agent: number): Float64Array;
-  /** The pure-RL baseline chooses every agent's intervals from now on. */
-  usePureRl(planner: RawPureRlPlanner): void;
+/** A seeded random layout of the paper's environments (`sparse`, `semi-cluttered`, `cluttered`), as scene JSON. */
+export function generateScene(density: string, seed: bigint): string {
+  return rawGenerateScene(density, seed);
 }
 
-export function simulationAvailable(): boolean {
-  return rawExport('RawSimulation') !== undefined;
+/**
+ * Trains the pure-RL baseline planner for `density` on the database `dbJson` (what `stride
+ * train-pure-rl` makes from the same inputs) and returns its JSON; for the page's Web Worker.
+ */
+export function trainPureRl(dbJson: string, density: string, episodes: number, seed: bigint): string {
+  return rawTrainPureRl(dbJson, density, episodes, seed);
 }
-
 
 /** A character the core can walk: its motion database (clips attached) and its policy. */
 export class WalkingCharacter {
@@ -143,9 +122,14 @@ export class Simulation {
     return this.#live().agentStates();
   }
 
-  /** The poses of agents `0..count` one after the other (`4 * joints + 3` numbers each). */
-  poses(count: number): Float32Array {
-    return this.#live().poses(count);
+  /**
+   * The poses of agents `0..count` (at most every agent), read into `into`: one copy from the
+   * core for all of them.
+   */
+  poses(count: number, into = new PoseBuffer()): PoseBuffer {
+    const raw = this.#live();
+    const n = Math.max(0, Math.min(count, raw.agentCount()));
+    return into.assign(raw.poses(n), n);
   }
 
   /** Shortest collision-free path for the agents' disk among the obstacles, m (NaN: none). */
@@ -194,19 +178,29 @@ export class Simulation {
     this.#live().setGoal(0, x, y);
   }
 
-  /** Obstacles and goals of an edited scene; the agents keep walking from where they are. */
+  /**
+   * Obstacles and goals of an edited scene; the agents keep walking from where they are. The
+   * core does not say what changed (yet): `sceneChange` in sim/session.ts works it out.
+   */
   setScene(sceneJson: string): void {
     this.#live().setScene(sceneJson);
   }
 
-  /** `4 * joints` local rotations (x, y, z, w), then the hips position in the root frame. */
-  pose(i = 0): Float32Array {
-    return this.#live().pose(i);
+  /** Agent `i`'s pose, read into `into` (as its only pose, index 0). */
+  pose(i = 0, into = new PoseBuffer()): PoseBuffer {
+    return into.assign(this.#live().pose(i), 1);
   }
 
   /** What the planner and the animation controller last did, and the walk's measurements. */
   report(i = 0): Record<string, unknown> | null {
     return JSON.parse(this.#live().metrics(i)) as Record<string, unknown> | null;
+  }
+
+  /** `[x, y]` agent `i`'s planner aimed at, from its `report()` (empty when it has none). */
+  plannerAim(i = 0): number[] {
+    const planner = this.report(i)?.['planner'] as { aim?: unknown } | undefined;
+    const aim = planner?.aim;
+    return Array.isArray(aim) && aim.length === 2 && aim.every((v) => typeof v === 'number') ? (aim as number[]) : [];
   }
 
   dispose(): void {

@@ -3,10 +3,8 @@
  * membership plots. Until the simulation binding reports the planner's live inputs, the inputs
  * are set with sliders here and the core evaluates the engine on them.
  */
-import type { App } from '../app';
-import { byId } from '../app';
+import { byId } from './dom';
 import { FuzzyEngine } from '../bridge/fuzzy-engine';
-import { unavailable } from '../bridge/optional';
 import { MembershipPlots } from '../plots/membership-plots';
 import { fetchText } from '../bridge/assets';
 import { messageOf } from './status';
@@ -55,12 +53,8 @@ function showFiredRules(list: HTMLElement, engine: FuzzyEngine): void {
   );
 }
 
-export function wireFuzzyPanel(_app: App): void {
+export function wireFuzzyPanel(): void {
   const note = byId('plots-note');
-  if (!FuzzyEngine.available()) {
-    note.textContent = `Membership plots: ${unavailable('RawEngine')}.`;
-    return;
-  }
   loadEngineText()
     .then((fll) => {
       const engine = new FuzzyEngine(fll);
