@@ -1,7 +1,7 @@
 /** The page's simulation session over the real core: which edits keep the walk going. */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../web/bridge/core';
-import { SimSession, sceneChange } from '../../web/sim/session';
+import { SimSession } from '../../web/sim/session';
 import { DEFAULT_SCENE } from '../../web/share/scene-doc';
 import { addObstacle, makeObstacle, moveHandle } from '../../web/scene-doc/scene-edits';
 import { withCrowd } from '../../web/scene-doc/crowd-layout';
@@ -65,14 +65,17 @@ describe('SimSession', () => {
     s.dispose();
   });
 
-  it('works out what an edit changed', () => {
-    const doc = DEFAULT_SCENE;
-    const obstacle = addObstacle(doc, makeObstacle('box', 'small', [-5, -5]));
-    expect(sceneChange(doc, moveHandle(doc, { kind: 'goal' }, [0, 10]), true)).toEqual({ kind: 'goal' });
-    expect(sceneChange(doc, obstacle, true)).toEqual({ kind: 'in-place', goalMoved: false });
-    expect(sceneChange(doc, moveHandle(obstacle, { kind: 'goal' }, [0, 10]), true)).toEqual({ kind: 'in-place', goalMoved: true });
-    expect(sceneChange(doc, obstacle, false)).toEqual({ kind: 'rebuild' });
-    expect(sceneChange(doc, moveHandle(doc, { kind: 'start' }, [1, -1]), true)).toEqual({ kind: 'restart' });
-    expect(sceneChange(doc, withCrowd(doc, 3, 1), true)).toEqual({ kind: 'restart' });
+  it('says what each edit changed, as the core decided it', () => {
+    const s = new SimSession(DEFAULT_SCENE);
+    walked(s, 1);
+    const obstacle = addObstacle(s.doc, makeObstacle('box', 'small', [-5, -5]));
+    expect(s.applyScene(s.doc)).toBe('unchanged');
+    expect(s.applyScene(moveHandle(s.doc, { kind: 'goal' }, [0, 10]))).toBe('goals');
+    expect(s.applyScene(addObstacle(s.doc, makeObstacle('box', 'small', [-5, -5])))).toBe('obstacles');
+    expect(s.time).toBeCloseTo(1, 6);
+    expect(s.applyScene(withCrowd(s.doc, 3, 1))).toBe('restart');
+    expect(s.time).toBe(0);
+    expect(obstacle.obstacles).toHaveLength(3);
+    s.dispose();
   });
 });

@@ -26,6 +26,22 @@ export interface AgentState {
 }
 
 /** A simulated world, made from a scene JSON document (throws an Error naming the bad field). */
+/**
+ * What the core's `setScene` says an edit changed: nothing; only goals (walked to from where the
+ * agents are); the obstacles (walked among from where the agents are); or a start, the crowd or
+ * the planner settings, so the walk started again at time 0.
+ */
+export type SceneChange = 'unchanged' | 'goals' | 'obstacles' | 'restart';
+
+const SCENE_CHANGES: readonly SceneChange[] = ['unchanged', 'goals', 'obstacles', 'restart'];
+
+/** The core's answer, checked: a word this bridge does not know is an error, not a guess. */
+export function sceneChangeOf(word: string): SceneChange {
+  const change = SCENE_CHANGES.find((c) => c === word);
+  if (!change) throw new Error(`the core's setScene answered '${word}', not one of ${SCENE_CHANGES.join(', ')}`);
+  return change;
+}
+
 export class World {
   #raw: RawWorld | undefined;
 
@@ -44,6 +60,11 @@ export class World {
 
   setGoal(x: number, y: number): void {
     this.#live().setGoal(x, y);
+  }
+
+  /** Takes an edited scene and says what it changed (the point agent ignores obstacles). */
+  setScene(sceneJson: string): SceneChange {
+    return sceneChangeOf(this.#live().setScene(sceneJson));
   }
 
   agent(): AgentState {

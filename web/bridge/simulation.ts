@@ -12,7 +12,7 @@ import {
   generateScene as rawGenerateScene,
   trainPureRl as rawTrainPureRl,
 } from '../wasm-pkg/stride_wasm.js';
-import type { AgentState } from './core';
+import { sceneChangeOf, type AgentState, type SceneChange } from './core';
 import { PoseBuffer } from './pose-buffer';
 
 /** How a walk stands (`RawSimulation.outcome`). */
@@ -179,11 +179,11 @@ export class Simulation {
   }
 
   /**
-   * Obstacles and goals of an edited scene; the agents keep walking from where they are. The
-   * core does not say what changed (yet): `sceneChange` in sim/session.ts works it out.
+   * Takes an edited scene; the core decides what it changed, applies it and says which
+   * (`World::apply_scene`). Throws the core's Error, changing nothing, for an invalid scene.
    */
-  setScene(sceneJson: string): void {
-    this.#live().setScene(sceneJson);
+  setScene(sceneJson: string): SceneChange {
+    return sceneChangeOf(this.#live().setScene(sceneJson));
   }
 
   /** Agent `i`'s pose, read into `into` (as its only pose, index 0). */

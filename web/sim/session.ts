@@ -1,10 +1,11 @@
 /**
  * The simulation of the page: the current scene document and the core's simulation made from
  * it — the full one (`Simulation`: the character walking with the fuzzy planner and the learned
- * policy) once a character is ready, else the thin-slice point agent (`World`). Edits arrive as
- * new documents; goals and obstacles go to the running simulation, a moved start restarts it.
+ * policy) once a character is ready, else a point agent walking straight to the goal (`World`)
+ * while it loads. Edits arrive as new documents; the core decides what each changed
+ * (`setScene`) and this keeps the page's own bookkeeping (the clock, agent 0's leg) in step.
  */
-import { World, type AgentState } from '../bridge/core';
+import { World, type AgentState, type SceneChange } from '../bridge/core';
 import { Simulation, type PureRlPlanner, type SimOutcome, type WalkingCharacter } from '../bridge/simulation';
 import { cloneScene, type SceneDoc } from '../share/scene-doc';
 
@@ -22,40 +23,12 @@ interface Leg {
   shortest?: number;
 }
 
-/**
- * What an edit of the scene changed, for `SimSession.applyScene`:
- * - `goal`: only agent 0's goal;
- * - `in-place`: obstacles or goals, which the running full simulation takes (`setScene`);
- * - `restart`: agent 0's start or the crowd's starts: the walk starts again;
- * - `rebuild`: obstacles of the point agent's World, rebuilt where the agent stands.
- */
-export type SceneChange = { kind: 'goal' } | { kind: 'in-place'; goalMoved: boolean } | { kind: 'restart' } | { kind: 'rebuild' };
-
-/**
- * What changed from `prev` to `next`, worked out by the page by comparing the two documents;
- * `inPlace`: the running simulation can take new obstacles and goals (the full one can).
- *
- * This is the one place the page guesses: once the core's `set_scene` says what it changed,
- * its answer replaces this comparison here and `applyScene` stays as it is.
- */
-export function sceneChange(prev: SceneDoc, next: SceneDoc, inPlace: boolean): SceneChange {
-  if (JSON.stringify({ ...prev, goal: null }) === JSON.stringify({ ...next, goal: null })) return { kind: 'goal' };
-  // The crowd's starts: other agents' goals go to the running simulation like agent 0's.
-  const starts = (d: SceneDoc): string => JSON.stringify((d.agents ?? []).map((a) => [a.position, a.heading_deg ?? 0]));
-  const sameStarts = JSON.stringify(prev.agent) === JSON.stringify(next.agent) && starts(prev) === starts(next);
-  const goalMoved = prev.goal[0] !== next.goal[0] || prev.goal[1] !== next.goal[1];
-  if (sameStarts && inPlace) return { kind: 'in-place', goalMoved };
-  return sameStarts ? { kind: 'rebuild' } : { kind: 'restart' };
-}
-
 export class SimSession {
   #doc: SceneDoc;
   #world: World | Simulation;
   readonly character: WalkingCharacter | undefined;
   /** The pure-RL baseline chooses the intervals instead of planner and policy, when set. */
   readonly pureRl: PureRlPlanner | undefined;
-  /** Simulated time before the current World was built (edits that rebuild it keep the clock). */
-  #timeOffset = 0;
   #leg: Leg;
   /** When agent 0's walk ended (reached, collision, stuck), s; undefined while it walks. */
   #endedAt: number | undefined;
@@ -74,7 +47,7 @@ export class SimSession {
     return this.character ? new Simulation(json, this.character, this.pureRl) : new World(json);
   }
 
-  /** `fuzzy+RL`, `pure-RL` or `point agent` (the thin slice, before a character is ready). */
+  /** `fuzzy+RL`, `pure-RL` or `point agent` (before a character is ready). */
   get plannerName(): string {
     if (!this.character) return 'point agent';
     return this.pureRl ? 'pure-RL' : 'fuzzy+RL';
@@ -119,7 +92,7 @@ export class SimSession {
   }
 
   get time(): number {
-    return this.#timeOffset + this.#world.time;
+    return this.#world.time;
   }
 
   get outcome(): Outcome {
@@ -140,44 +113,29 @@ export class SimSession {
   /** Starts the walk again from the scene's start. */
   reset(): void {
     this.#replaceWorld(this.#doc);
-    this.#timeOffset = 0;
     this.#startLeg([...this.#doc.agent.position], 0);
   }
 
   /**
-   * Takes an edited scene. A new goal is given to the running world. Moving the start (or
-   * another crowd) restarts the walk. Other edits (obstacles) go to the running full
-   * simulation; the point agent's World has no call for them, so a new one is built with the
-   * agent where it stands now, and the clock kept. Throws the core's Error if the edited scene
-   * is invalid (the previous one stays).
+   * Takes an edited scene; the core says what it changed and applies it: moved goals are
+   * walked to from where the agents are, new obstacles are walked among from where they are, a
+   * moved start (or another crowd) starts the walk again at time 0. Returns the change. Throws
+   * the core's Error if the edited scene is invalid (the previous one stays).
    */
-  applyScene(next: SceneDoc): void {
-    const change = sceneChange(this.#doc, next, this.#world instanceof Simulation);
-    if (change.kind === 'goal') {
-      const a = this.#world.agent();
-      this.#startLeg([a.x, a.y], this.#walked());
-      this.#world.setGoal(next.goal[0], next.goal[1]);
-    } else if (change.kind === 'in-place' && this.#world instanceof Simulation) {
-      this.#world.setScene(JSON.stringify(next)); // throws before anything changes
-      if (change.goalMoved) {
-        const a = this.#world.agent();
-        this.#startLeg([a.x, a.y], this.#walked());
-      } else {
-        this.#leg.shortest = undefined; // the obstacles changed: the same leg, another shortest path
-      }
-    } else if (change.kind === 'restart') {
-      this.#replaceWorld(next);
-      this.#timeOffset = 0;
-      this.#startLeg([...next.agent.position], 0);
-    } else {
-      const a = this.#world.agent();
-      const time = this.time;
-      const here = cloneScene(next);
-      here.agent = { position: [a.x, a.y], heading_deg: a.headingDeg };
-      this.#replaceWorld(here);
-      this.#timeOffset = time;
+  applyScene(next: SceneDoc): SceneChange {
+    const here = this.#world.agent();
+    const walked = this.#walked();
+    const change = this.#world.setScene(JSON.stringify(next)); // throws before anything changes
+    const goalMoved = this.#doc.goal[0] !== next.goal[0] || this.#doc.goal[1] !== next.goal[1];
+    if (change === 'restart') {
+        this.#startLeg([...next.agent.position], 0);
+    } else if (goalMoved) {
+      this.#startLeg([here.x, here.y], walked);
+    } else if (change === 'obstacles') {
+      this.#leg.shortest = undefined; // the same leg, another shortest path
     }
     this.#doc = cloneScene(next);
+    return change;
   }
 
   #replaceWorld(doc: SceneDoc): void {
