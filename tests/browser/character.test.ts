@@ -10,6 +10,45 @@ async function characterBytes(): Promise<ArrayBuffer | undefined> {
   return (await publicFile('models/character.glb'))?.arrayBuffer();
 }
 
+/**
+ * `glb` with its nodes renamed by `rename` (index, name) -> new name or undefined (no name):
+ * the JSON chunk rewritten, padded with spaces to 4 bytes as GLB asks, the binary chunk kept.
+ */
+function renamedGlb(glb: ArrayBuffer, rename: (index: number, name: string) => string | undefined): Uint8Array {
+  const view = new DataView(glb);
+  const jsonLength = view.getUint32(12, true);
+  const json = JSON.parse(new TextDecoder().decode(new Uint8Array(glb, 20, jsonLength))) as { nodes: { name?: string }[] };
+  json.nodes.forEach((node, i) => {
+    const name = rename(i, node.name ?? '');
+    if (name === undefined) delete node.name;
+    else node.name = name;
+  });
+  let text = JSON.stringify(json);
+  while (new TextEncoder().encode(text).length % 4 !== 0) text += ' ';
+  const jsonBytes = new TextEncoder().encode(text);
+  const rest = new Uint8Array(glb, 20 + jsonLength);
+  const out = new Uint8Array(20 + jsonBytes.length + rest.length);
+  const w = new DataView(out.buffer);
+  w.setUint32(0, 0x46546c67, true); // glTF
+  w.setUint32(4, 2, true);
+  w.setUint32(8, out.length, true);
+  w.setUint32(12, jsonBytes.length, true);
+  w.setUint32(16, 0x4e4f534a, true); // JSON
+  out.set(jsonBytes, 20);
+  out.set(rest, 20 + jsonBytes.length);
+  return out;
+}
+
+/** Mixamo's prefix, Blender's `.L`/`.R` sides, a space, a slash and a node with no name. */
+function riggedTheirWay(index: number, name: string): string | undefined {
+  if (name === 'neck') return undefined;
+  if (name === 'spine') return 'Spine 01';
+  if (name === 'chest') return 'rig/Chest';
+  const side = name.startsWith('left_') ? '.L' : name.startsWith('right_') ? '.R' : '';
+  const base = name.replace(/^(left|right)_/, '').replace(/(^|_)([a-z])/g, (_, __, c: string) => c.toUpperCase());
+  return side ? `${base}${side}` : `mixamorig:${base}`;
+}
+
 describe('the character', () => {
   it('loads, binds joints by name and moves its bones from a pose', async (ctx) => {
     const bytes = await characterBytes();
@@ -61,6 +100,34 @@ describe('the character', () => {
     const moved = a.filter((q, j) => q.angleTo(b[j]!) > 0.02).length;
     expect(moved).toBeGreaterThan(3); // legs and arms at least
     expect(db.neighbours(walk.id)).toHaveLength(db.k);
+    db.dispose();
+  }, 120_000);
+
+  it('binds the joints of a rig whose names three.js rewrites (Mixamo, Blender, unnamed nodes)', async (ctx) => {
+    await loadCore();
+    const bytes = await characterBytes();
+    if (!bytes) {
+      console.log('skipped: public/models/character.glb is absent');
+      ctx.skip();
+      return;
+    }
+    const theirs = renamedGlb(bytes, riggedTheirWay);
+    const character = await parseCharacter(theirs.buffer as ArrayBuffer, 'mixamo-blender.glb');
+    // three's names are not the file's: the loader sanitized them.
+    expect(character.bones.has('mixamorig:Hips')).toBe(false);
+    expect(character.bones.has('mixamorigHips')).toBe(true);
+    const db = MotionDb.build(theirs, 'mixamo-blender.glb');
+    expect(db.jointNames).toContain('mixamorig:Hips');
+    expect(db.jointNames).toContain('UpperLeg.L');
+    expect(db.jointNames).toContain('node3');
+    expect(character.bindJoints(db.jointNames)).toEqual([]);
+    // Each joint drives the bone of its own node: the pose of `UpperLeg.L` lands on that bone.
+    const walk = db.intervals().find((i) => i.speed > 0.5)!;
+    const pose = db.pose(walk.id, 0.2).rotations;
+    character.applyRotations(pose);
+    const k = db.jointNames.indexOf('UpperLeg.L');
+    const bone = character.bones.get('UpperLegL')!;
+    expect(bone.quaternion.toArray()).toEqual([...pose.slice(4 * k, 4 * k + 4)].map((v) => Math.fround(v)));
     db.dispose();
   }, 120_000);
 

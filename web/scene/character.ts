@@ -1,6 +1,13 @@
 /**
- * A skinned glTF character: loaded with three's GLTFLoader, its bones found by name, and posed
- * from the core's pose (local joint rotations as quaternions, in the core's joint order).
+ * A skinned glTF character: loaded with three's GLTFLoader, its bones matched to the core's
+ * joints, and posed from the core's pose (local joint rotations as quaternions, in the core's
+ * joint order).
+ *
+ * Matching: the core names a joint by its glTF node's name as written in the file (`node{n}`
+ * when it has none). three's loader renames nodes (`PropertyBinding.sanitizeNodeName` drops
+ * `[ ] . : /` and turns spaces into `_`, and duplicates get a suffix), so `mixamorig:Hips` or
+ * `Shoulder.L` are not three's bone names. Each bone is therefore also known by its node's name
+ * in the file, found through the loader's node index (`parser.associations`).
  */
 import { type Bone, type Object3D, type SkinnedMesh, Group } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
@@ -18,8 +25,14 @@ export class Character {
   readonly clipNames: string[];
   /** For each core joint (in the order last given to `bindJoints`), its bone or undefined. */
   #jointBones: (Bone | undefined)[] = [];
+  /** Bones by their node's name in the file, where three renamed them. */
+  readonly #byFileName = new Map<string, Bone>();
 
-  constructor(scene: Object3D, clipNames: string[]) {
+  /**
+   * `fileName(object)`: the name the file gives the node `object` was made from, as the core
+   * names its joints (undefined for objects not made from a node).
+   */
+  constructor(scene: Object3D, clipNames: string[], fileName: (o: Object3D) => string | undefined = () => undefined) {
     this.clipNames = clipNames;
     this.root.add(scene);
     scene.traverse((o) => {
@@ -28,7 +41,11 @@ export class Character {
         mesh.castShadow = true;
         mesh.frustumCulled = false; // its bounds are the bind pose's, not the animated one's
         this.skinnedMeshes.push(mesh);
-        for (const bone of mesh.skeleton.bones) this.bones.set(bone.name, bone);
+        for (const bone of mesh.skeleton.bones) {
+          this.bones.set(bone.name, bone);
+          const named = fileName(bone);
+          if (named !== undefined && named !== bone.name) this.#byFileName.set(named, bone);
+        }
       }
     });
   }
@@ -37,9 +54,12 @@ export class Character {
     return this.bones.size;
   }
 
-  /** Maps the core's joint names to bones; returns the names with no bone of that name. */
+  /**
+   * Maps the core's joint names to bones (by the node's name in the file, else three's name);
+   * returns the names with no bone.
+   */
   bindJoints(jointNames: readonly string[]): string[] {
-    this.#jointBones = jointNames.map((n) => this.bones.get(n));
+    this.#jointBones = jointNames.map((n) => this.#byFileName.get(n) ?? this.bones.get(n));
     return jointNames.filter((_, i) => this.#jointBones[i] === undefined);
   }
 
@@ -76,7 +96,14 @@ export async function parseCharacter(data: ArrayBuffer, label: string): Promise<
   const gltf = await new GLTFLoader().parseAsync(data, '').catch((e: unknown) => {
     throw new Error(`${label} is not a glTF/GLB file three.js can read (${e instanceof Error ? e.message : String(e)})`);
   });
-  const character = new Character(gltf.scene, gltf.animations.map((a) => a.name));
+  const nodes = (gltf.parser.json as { nodes?: { name?: unknown }[] }).nodes ?? [];
+  const fileName = (o: Object3D): string | undefined => {
+    const index = gltf.parser.associations.get(o)?.nodes;
+    if (index === undefined) return undefined;
+    const name = nodes[index]?.name;
+    return typeof name === 'string' ? name : `node${index}`;
+  };
+  const character = new Character(gltf.scene, gltf.animations.map((a) => a.name), fileName);
   if (character.skinnedMeshes.length === 0) throw new Error(`${label} has no skinned mesh (no skin to animate)`);
   return character;
 }
