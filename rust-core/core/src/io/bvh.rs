@@ -64,6 +64,14 @@ impl<'a> Tokens<'a> {
 }
 
 const MAX_JOINTS: usize = 1024;
+/// Most frames a take may state (the CMU takes have a few thousand).
+const MAX_FRAMES: f32 = 1.0e6;
+/// Longest take accepted, seconds (as for glTF clips): resampling allocates its length times
+/// the frame rate.
+const MAX_CLIP_SECONDS: f32 = 600.0;
+/// Most joint samples (frames x joints) of a take, as read and as resampled: 4 Mi samples,
+/// 112 MiB of rotations and translations (ten minutes at 120 fps of a 58-joint skeleton).
+const MAX_SAMPLES: usize = 1 << 22;
 
 pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
     let mut tk = Tokens {
@@ -163,8 +171,11 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
     tk.expect("MOTION")?;
     tk.expect("Frames:")?;
     let frames_in = tk.number("frame count")?;
-    if frames_in < 1.0 || frames_in.fract() != 0.0 || frames_in > 1.0e6 {
+    if frames_in < 1.0 || frames_in.fract() != 0.0 {
         crate::bail!("BVH: frame count {frames_in} is not a positive whole number");
+    }
+    if frames_in > MAX_FRAMES {
+        crate::bail!("BVH: frame count {frames_in} is more than the {MAX_FRAMES} accepted");
     }
     let frames_in = frames_in as usize;
     tk.expect("Frame")?;
@@ -173,7 +184,22 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
     if !(frame_time > 0.0 && frame_time < 10.0) {
         crate::bail!("BVH: frame time {frame_time} s is not positive");
     }
-    let mut data = Vec::with_capacity(frames_in * channel_count);
+    let jc = joints.len();
+    let duration = (frames_in - 1) as f32 * frame_time;
+    if duration > MAX_CLIP_SECONDS {
+        crate::bail!(
+            "BVH: {frames_in} frames of {frame_time} s make a {duration:.0} s take, over the {MAX_CLIP_SECONDS} s limit"
+        );
+    }
+    if frames_in * jc > MAX_SAMPLES {
+        crate::bail!(
+            "BVH: {frames_in} frames of {jc} joints are more than the {MAX_SAMPLES} joint samples accepted"
+        );
+    }
+    // Reserved for what the text can hold (a value and a separator are two bytes at least), not
+    // for what the `Frames:` line claims: a short file saying a million frames is refused when
+    // its values run out.
+    let mut data = Vec::with_capacity((frames_in * channel_count).min(text.len() / 2 + 1));
     for f in 0..frames_in {
         for _ in 0..channel_count {
             let v = tk
@@ -190,7 +216,6 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
         1.0 / frame_time
     )];
     // Local transforms of each source frame.
-    let jc = joints.len();
     let mut rot_in = Vec::with_capacity(frames_in * jc);
     let mut pos_in = Vec::with_capacity(frames_in * jc);
     for f in 0..frames_in {
@@ -237,8 +262,13 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
             .collect(),
     };
     // Resample.
-    let duration = (frames_in - 1) as f32 * frame_time;
-    let frames = (duration * fps).round() as usize + 1;
+    let frames = (duration * fps).round() + 1.0;
+    if !(fps > 0.0 && frames * jc as f32 <= MAX_SAMPLES as f32) {
+        crate::bail!(
+            "BVH: {duration} s at {fps} fps of {jc} joints are more than the {MAX_SAMPLES} joint samples accepted"
+        );
+    }
+    let frames = frames as usize;
     let mut rotations = Vec::with_capacity(frames * jc);
     let mut translations = Vec::with_capacity(frames * jc);
     for f in 0..frames {

@@ -526,7 +526,7 @@ fn gltf_seed_cut_down_imports() {
     // The fuzz run's seeds are importable: it mutates working files, not broken ones.
     let seeds = seeds();
     let (_, glb) = &seeds.small[0];
-    within_limit("cut-down character", || {
+    within_limit("cut-down character", 0, || {
         read(&glb_bytes(&to_text(&glb.json), &glb.bin))
     })
     .unwrap();

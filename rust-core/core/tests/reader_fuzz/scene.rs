@@ -51,6 +51,6 @@ fn scene_reader_fuzz() {
 #[test]
 fn scene_deep_nesting_is_refused() {
     let deep = format!("{}1{}", "[".repeat(100_000), "]".repeat(100_000));
-    let e = within_limit("deep scene", || Scene::from_json(&deep)).unwrap_err();
+    let e = within_limit("deep scene", deep.len(), || Scene::from_json(&deep)).unwrap_err();
     assert!(e.message().contains("recursion limit"), "{e}");
 }

@@ -221,13 +221,24 @@ pub fn panic_message(payload: &Box<dyn std::any::Any + Send>) -> String {
 }
 
 /// Runs `read` once as a named regression case would: it must return (not panic) within
-/// [`CASE_LIMIT`]; its result is handed back for the case's own assertions.
-pub fn within_limit<T>(what: &str, read: impl FnOnce() -> T) -> T {
+/// [`CASE_LIMIT`] and allocate within the cap of an `input_len`-byte input; its result is handed
+/// back for the case's own assertions.
+pub fn within_limit<T>(what: &str, input_len: usize, read: impl FnOnce() -> T) -> T {
+    let guard = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let region = Region::new(GLOBAL);
     let t0 = Instant::now();
-    let out = catch_unwind(AssertUnwindSafe(read))
-        .unwrap_or_else(|p| panic!("{what}: the reader panicked: {}", panic_message(&p)));
+    let out = catch_unwind(AssertUnwindSafe(read));
     let elapsed = t0.elapsed();
+    let stats = region.change();
+    drop(guard);
+    let out = out.unwrap_or_else(|p| panic!("{what}: the reader panicked: {}", panic_message(&p)));
     assert!(elapsed <= CASE_LIMIT, "{what}: took {elapsed:?}");
+    let allocated = stats.bytes_allocated + stats.bytes_reallocated.max(0) as usize;
+    let cap = ALLOC_BASE + ALLOC_PER_INPUT_BYTE * input_len;
+    assert!(
+        allocated <= cap,
+        "{what}: allocated {allocated} bytes, over the cap of {cap}"
+    );
     out
 }
 
