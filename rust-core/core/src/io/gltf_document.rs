@@ -278,7 +278,8 @@ impl GltfDocument {
         let stride = view.byte_stride.unwrap_or(element).max(element);
         // Checked arithmetic: the sizes come from the file and may be absurd.
         let needed = match a.count {
-            0 => Some(0),
+            // No elements, but the offset must still lie in the view (the slice below starts there).
+            0 => Some(a.byte_offset),
             n => stride
                 .checked_mul(n - 1)
                 .and_then(|x| x.checked_add(element))

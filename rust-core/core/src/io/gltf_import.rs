@@ -20,6 +20,9 @@ use crate::motion::source::{ImportedClip, ImportedMotion};
 
 /// Longest clip accepted, seconds (guards allocations against corrupt key times).
 const MAX_CLIP_SECONDS: f32 = 600.0;
+/// Most joint samples (frames x joints) of a resampled clip: 4 Mi samples, 112 MiB of rotations
+/// and translations (ten minutes at 120 fps of a 58-joint skeleton).
+const MAX_CLIP_SAMPLES: usize = 1 << 22;
 /// Name given to unnamed animations.
 const UNNAMED: &str = "animation";
 
@@ -458,8 +461,16 @@ fn resample(
             t1 - t0
         );
     }
-    let frames = ((t1 - t0) * fps).round() as usize + 1;
     let jc = skeleton.len();
+    let frames = ((t1 - t0) * fps).round() + 1.0;
+    if !(fps > 0.0 && frames * jc as f32 <= MAX_CLIP_SAMPLES as f32) {
+        crate::bail!(
+            "clip '{}': {:.1} s at {fps} fps of {jc} joints are more than the {MAX_CLIP_SAMPLES} joint samples accepted",
+            p.name,
+            t1 - t0
+        );
+    }
+    let frames = frames as usize;
     let mut rotations = Vec::with_capacity(frames * jc);
     let mut translations = Vec::with_capacity(frames * jc);
     // Per joint: which track drives translation / rotation.

@@ -266,7 +266,20 @@ fn aimed_edit(json: &mut Value, rng: &mut Rng) -> String {
 /// Graph edits: cycles, shared children, out-of-range and duplicate joints, crossed samplers.
 fn graph_edit(json: &mut Value, rng: &mut Rng) -> String {
     let nodes = json["nodes"].as_array().map_or(0, Vec::len).max(1);
-    match rng.below(5) {
+    match rng.below(6) {
+        5 => {
+            // An accessor's extent and position both changed: a count with an offset.
+            let Some((i, acc)) = element(json, "accessors", rng) else {
+                return "no accessor".into();
+            };
+            let count = *rng.pick(&[0u64, 1, 2, 1 << 20, u64::from(u32::MAX), u64::MAX]);
+            let offset = *rng.pick(&[0u64, 4, 4096, 1 << 20, u64::from(u32::MAX), u64::MAX]);
+            if let Some(acc) = acc.as_object_mut() {
+                acc.insert("count".into(), json!(count));
+                acc.insert("byteOffset".into(), json!(offset));
+            }
+            format!("accessors[{i}]: count {count}, byteOffset {offset}")
+        }
         0 => {
             // A node made a child of itself or of one of its own descendants' children.
             let (a, b) = (rng.below(nodes), rng.below(nodes));
@@ -530,4 +543,44 @@ fn gltf_seed_cut_down_imports() {
         read(&glb_bytes(&to_text(&glb.json), &glb.bin))
     })
     .unwrap();
+}
+
+/// The cut-down shipped character with `edit` applied to its JSON, as GLB bytes.
+fn edited_character(edit: impl FnOnce(&mut Value)) -> Vec<u8> {
+    let seeds = seeds();
+    let mut glb = seeds.small[0].1.clone();
+    edit(&mut glb.json);
+    glb_bytes(&to_text(&glb.json), &glb.bin)
+}
+
+fn refused(what: &str, bytes: &[u8]) -> String {
+    within_limit(what, bytes.len(), || read(bytes)).expect_err(what)
+}
+
+/// An accessor of no elements whose byteOffset lies past the end of its buffer view: the
+/// reader checked the offset only through the elements' extent, and then sliced the view from
+/// the offset (a panic).
+#[test]
+fn gltf_empty_accessor_offset_past_its_view() {
+    let bytes = edited_character(|json| {
+        let input = json["animations"][0]["samplers"][0]["input"].as_u64().unwrap() as usize;
+        json["accessors"][input]["count"] = json!(0);
+        json["accessors"][input]["byteOffset"] = json!(1_000_000);
+    });
+    let e = refused("count 0, byteOffset 1000000", &bytes);
+    assert!(e.contains("runs past the end of its buffer"), "{e}");
+}
+
+/// The importer itself (without `motion::source::import`'s frame-rate check) refuses a frame
+/// rate that would resample a clip to more samples than the cap, or is not a number.
+#[test]
+fn gltf_absurd_frame_rate() {
+    let bytes = edited_character(|_| {});
+    for fps in [f32::INFINITY, f32::NAN, 1e9, -1.0, 0.0] {
+        let e = within_limit("frame rate", bytes.len(), || {
+            stride_core::io::gltf_import::import_gltf(&bytes, None, fps)
+        })
+        .expect_err("an absurd frame rate");
+        assert!(e.message().contains("joint samples accepted"), "{fps}: {e}");
+    }
 }
