@@ -676,6 +676,18 @@ impl MotionDb {
         if self.k > MAX_K {
             crate::bail!("motion database: k {} is over {MAX_K}", self.k);
         }
+        // Each clip of the source file once: attaching copies one clip's samples per entry, and
+        // one clip listed 30,000 times made gigabytes of copies.
+        let mut listed = std::collections::BTreeMap::new();
+        for (c, info) in self.clip_info.iter().enumerate() {
+            if let Some(first) = listed.insert(info.source_index, c) {
+                crate::bail!(
+                    "motion database: clips[{c}] ('{}') has the source_index {} of clips[{first}]: each clip of the file is listed once",
+                    info.name,
+                    info.source_index
+                );
+            }
+        }
         for (c, info) in self.clip_info.iter().enumerate() {
             if !(info.fps.is_finite() && info.fps > 0.0 && info.duration.is_finite() && info.duration >= 0.0)
             {

@@ -23,16 +23,16 @@ const CHUNK_BIN: u32 = 0x004E_4942;
 
 /// A GLB taken apart: its JSON document and its BIN chunk.
 #[derive(Debug, Clone)]
-struct Glb {
-    json: Value,
-    bin: Vec<u8>,
+pub(crate) struct Glb {
+    pub json: Value,
+    pub bin: Vec<u8>,
 }
 
 fn u32_at(bytes: &[u8], at: usize) -> u32 {
     u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"))
 }
 
-fn split(bytes: &[u8]) -> Glb {
+pub(crate) fn split(bytes: &[u8]) -> Glb {
     assert_eq!(u32_at(bytes, 0), GLB_MAGIC, "a GLB seed");
     let json_len = u32_at(bytes, 12) as usize;
     let json = serde_json::from_slice(&bytes[20..20 + json_len]).expect("seed JSON");
@@ -47,7 +47,7 @@ fn split(bytes: &[u8]) -> Glb {
 }
 
 /// A GLB file of a JSON text and a BIN chunk, lengths and padding as the format wants them.
-fn glb_bytes(json: &str, bin: &[u8]) -> Vec<u8> {
+pub(crate) fn glb_bytes(json: &str, bin: &[u8]) -> Vec<u8> {
     let mut j = json.as_bytes().to_vec();
     while j.len() % 4 != 0 {
         j.push(b' ');
@@ -72,7 +72,7 @@ fn glb_bytes(json: &str, bin: &[u8]) -> Vec<u8> {
 
 /// `glb` with only the animations `keep` and the accessors they use (their bytes copied into a
 /// new BIN chunk, one buffer view each): no meshes, materials or inverse bind matrices.
-fn cut_down(glb: &Glb, keep: &[usize]) -> Glb {
+pub(crate) fn cut_down(glb: &Glb, keep: &[usize]) -> Glb {
     let j = &glb.json;
     let accessors = j["accessors"].as_array().cloned().unwrap_or_default();
     let views = j["bufferViews"].as_array().cloned().unwrap_or_default();

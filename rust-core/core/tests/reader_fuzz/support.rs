@@ -393,7 +393,8 @@ pub fn mutate_node(node: &mut Value, rng: &mut Rng) -> String {
                     // A huge array: one element repeated.
                     let len = *rng.pick(&[1_000, 3_000, 10_000, 30_000]);
                     let element = items[rng.below(n)].clone();
-                    let element = if size_hint(&element) > 64 {
+                    // Many elements, but not megabytes of text: big elements become a number.
+                    let element = if size_hint(&element) * len > 60_000 {
                         Value::from(0)
                     } else {
                         element
