@@ -19,7 +19,13 @@ use crate::support::{case_count, json_mutant, repo_file, run_cases, text, to_tex
 const KEEP: &[&str] = &["walk_1.3", "walk_1.3_turn_left_30", "jog_2.5", "start_walk"];
 
 /// The shipped database and character cut down to the clips [`KEEP`].
-fn seed() -> (Value, Vec<u8>) {
+pub(crate) fn seed() -> (Value, Vec<u8>) {
+    let (db, glb, _) = cut_down_db();
+    (db, glb)
+}
+
+/// [`seed`], and for each interval of the shipped database its id in the cut-down one.
+pub(crate) fn cut_down_db() -> (Value, Vec<u8>, Vec<Option<usize>>) {
     let json = std::fs::read_to_string(repo_file("public/motion/default-db.json")).expect("default-db.json");
     let glb = std::fs::read(repo_file("public/models/character.glb")).expect("character.glb");
     let mut db: Value = serde_json::from_str(&json).expect("JSON");
@@ -75,7 +81,7 @@ fn seed() -> (Value, Vec<u8>) {
     db["clips"] = json!(new_clips);
     db["intervals"] = json!(new_intervals);
     let cut = cut_down(&split(&glb), &animations);
-    (db, glb_bytes(&to_text(&cut.json), &cut.bin))
+    (db, glb_bytes(&to_text(&cut.json), &cut.bin), new_id)
 }
 
 fn read(bytes: &[u8], source: &[u8]) -> Result<(), String> {
