@@ -113,6 +113,8 @@ pub struct Tally {
     pub slowest: Duration,
     /// Time inside the reader, all cases.
     pub reading: Duration,
+    /// Time making the cases' inputs.
+    pub making: Duration,
 }
 
 /// Runs `cases` cases of `reader`: case `i` draws its input with `mutate` from an [`Rng`] seeded
@@ -138,7 +140,9 @@ pub fn run_cases(
             continue;
         }
         let mut rng = Rng::new(seed.wrapping_add(i as u64));
+        let t_make = Instant::now();
         let mutant = mutate(&mut rng);
+        tally.making += t_make.elapsed();
         if verbose {
             eprintln!("{reader} case {i}: {}", mutant.description);
         }
@@ -187,10 +191,11 @@ pub fn run_cases(
     }
     let total = started.elapsed();
     eprintln!(
-        "{reader}: {} cases in {:.2} s, {:.2} s of it reading ({} Ok, {} Err; slowest {:.1} ms; seed {})",
+        "{reader}: {} cases in {:.2} s: {:.2} s reading, {:.2} s making inputs ({} Ok, {} Err; slowest {:.1} ms; seed {})",
         tally.ok + tally.err + failures.len(),
         total.as_secs_f64(),
         tally.reading.as_secs_f64(),
+        tally.making.as_secs_f64(),
         tally.ok,
         tally.err,
         tally.slowest.as_secs_f64() * 1e3,
@@ -394,7 +399,7 @@ pub fn mutate_node(node: &mut Value, rng: &mut Rng) -> String {
                     let len = *rng.pick(&[1_000, 3_000, 10_000, 30_000]);
                     let element = items[rng.below(n)].clone();
                     // Many elements, but not megabytes of text: big elements become a number.
-                    let element = if size_hint(&element) * len > 60_000 {
+                    let element = if size_hint(&element) * len > 20_000 {
                         Value::from(0)
                     } else {
                         element
@@ -556,15 +561,37 @@ pub fn write_json(v: &Value, out: &mut String) {
                 if i > 0 {
                     out.push(',');
                 }
-                let k = k.strip_prefix(DUPLICATE).unwrap_or(k);
-                out.push_str(&serde_json::to_string(k).expect("a key"));
+                write_string(k.strip_prefix(DUPLICATE).unwrap_or(k), out);
                 out.push(':');
                 write_json(item, out);
             }
             out.push('}');
         }
-        scalar => out.push_str(&serde_json::to_string(scalar).expect("a scalar")),
+        Value::String(s) => write_string(s, out),
+        // `Number`'s `Display` is its JSON text.
+        Value::Number(n) => {
+            use std::fmt::Write;
+            let _ = write!(out, "{n}");
+        }
+        Value::Bool(b) => out.push_str(if *b { "true" } else { "false" }),
+        Value::Null => out.push_str("null"),
     }
+}
+
+fn write_string(s: &str, out: &mut String) {
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => {
+                use std::fmt::Write;
+                let _ = write!(out, "\\u{:04x}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
 }
 
 pub fn to_text(v: &Value) -> String {
