@@ -34,6 +34,11 @@ keep cargo-native cargo test --manifest-path rust-core/Cargo.toml --workspace
 step "soak: a million agent-steps of the crowd simulation (release; ignored in the debug run above)"
 keep cargo-soak cargo test --manifest-path rust-core/Cargo.toml --release -p stride-core --test crowd_soak -- --ignored
 
+step "fuzz: every reader of outside data on 10,000 mutated real files each (release; ignored in the debug run above)"
+# Scene, policy, motion database, pure-RL planner, glTF/GLB and BVH (rust-core/core/tests/reader_fuzz):
+# a panic, a case over 1 s or an allocation over its cap fails, printing the case to rerun.
+keep cargo-fuzz cargo test --manifest-path rust-core/Cargo.toml --release -p stride-core --test reader_fuzz -- --ignored
+
 step "wasm-pack test --headless --chrome (the core's tests as WebAssembly in Chromium)"
 # webdriver.json passes --no-sandbox etc. to Chromium (root in CI has no sandbox).
 # The core's library tests run in three pages: one page runs its tests back to back without

@@ -13,6 +13,12 @@ export const FRAGMENT_KEY = 'scene';
 export const MAX_LINK_CHARS = 64 * 1024;
 /** Largest scene JSON a link may inflate to, bytes (a scene at the core's limits fits). */
 export const MAX_SCENE_JSON_BYTES = 512 * 1024;
+/**
+ * Deepest nesting of arrays and objects accepted: the core's JSON reader stops at 128 levels,
+ * and a document much deeper parses here but overflows the stack when written out again
+ * (`JSON.stringify`, `cloneScene`).
+ */
+export const MAX_SCENE_JSON_DEPTH = 128;
 
 export type LinkErrorKind =
   | 'link-too-long'
@@ -119,6 +125,13 @@ export async function decodeScene(value: string, validate?: SceneValidator): Pro
   } catch {
     throw new LinkError('not-utf8', 'the share link does not hold UTF-8 text');
   }
+  const depth = nestingDepth(json);
+  if (depth > MAX_SCENE_JSON_DEPTH) {
+    throw new LinkError(
+      'invalid-scene',
+      `the shared scene is not valid: its values are nested ${depth} levels deep, more than the ${MAX_SCENE_JSON_DEPTH} accepted`,
+    );
+  }
   let parsed: unknown;
   try {
     parsed = JSON.parse(json);
@@ -132,6 +145,23 @@ export async function decodeScene(value: string, validate?: SceneValidator): Pro
   } catch (e) {
     throw new LinkError('invalid-scene', `the shared scene is not valid: ${e instanceof Error ? e.message : String(e)}`);
   }
+}
+
+/** The deepest nesting of arrays and objects in a JSON text (brackets inside strings are not counted). */
+function nestingDepth(json: string): number {
+  let depth = 0;
+  let deepest = 0;
+  let inString = false;
+  for (let i = 0; i < json.length; i++) {
+    const c = json.charCodeAt(i);
+    if (inString) {
+      if (c === 0x5c) i++; // a backslash escapes the next character
+      else if (c === 0x22) inString = false;
+    } else if (c === 0x22) inString = true;
+    else if (c === 0x5b || c === 0x7b) deepest = Math.max(deepest, ++depth);
+    else if (c === 0x5d || c === 0x7d) depth--;
+  }
+  return deepest;
 }
 
 /** The `#scene=` value in a location hash (`#scene=...&other=...`), or undefined. */
