@@ -242,28 +242,28 @@ fn first_motion_row(lines: &[String]) -> usize {
 fn edit(lines: &mut Vec<String>, rng: &mut Rng) -> String {
     match rng.below(11) {
         0 => match line_starting(lines, "Frames:", rng) {
-            Some(i) => set_word(lines, i, 1, *rng.pick(FRAME_COUNTS)),
+            Some(i) => set_word(lines, i, 1, rng.word(FRAME_COUNTS)),
             None => "no Frames line".into(),
         },
         1 => match line_starting(lines, "Frame", rng) {
-            Some(i) => set_word(lines, i, 2, *rng.pick(FRAME_TIMES)),
+            Some(i) => set_word(lines, i, 2, rng.word(FRAME_TIMES)),
             None => "no Frame Time line".into(),
         },
         2 => match line_starting(lines, "CHANNELS", rng) {
-            Some(i) => set_word(lines, i, 1, *rng.pick(CHANNEL_COUNTS)),
+            Some(i) => set_word(lines, i, 1, rng.word(CHANNEL_COUNTS)),
             None => "no CHANNELS line".into(),
         },
         3 => match line_starting(lines, "CHANNELS", rng) {
             Some(i) => {
                 let k = 2 + rng.below(6);
-                set_word(lines, i, k, *rng.pick(CHANNEL_NAMES))
+                set_word(lines, i, k, rng.word(CHANNEL_NAMES))
             }
             None => "no CHANNELS line".into(),
         },
         4 => match line_starting(lines, "OFFSET", rng) {
             Some(i) => {
                 let k = 1 + rng.below(3);
-                set_word(lines, i, k, *rng.pick(NUMBERS))
+                set_word(lines, i, k, rng.word(NUMBERS))
             }
             None => "no OFFSET line".into(),
         },
@@ -363,7 +363,7 @@ fn edit(lines: &mut Vec<String>, rng: &mut Rng) -> String {
                 }
                 _ => {
                     let k = rng.below(words);
-                    set_word(lines, i, k, *rng.pick(NUMBERS))
+                    set_word(lines, i, k, rng.word(NUMBERS))
                 }
             }
         }

@@ -49,11 +49,11 @@ pub(crate) fn split(bytes: &[u8]) -> Glb {
 /// A GLB file of a JSON text and a BIN chunk, lengths and padding as the format wants them.
 pub(crate) fn glb_bytes(json: &str, bin: &[u8]) -> Vec<u8> {
     let mut j = json.as_bytes().to_vec();
-    while j.len() % 4 != 0 {
+    while !j.len().is_multiple_of(4) {
         j.push(b' ');
     }
     let mut b = bin.to_vec();
-    while b.len() % 4 != 0 {
+    while !b.len().is_multiple_of(4) {
         b.push(0);
     }
     let total = 12 + 8 + j.len() + if b.is_empty() { 0 } else { 8 + b.len() };

@@ -61,6 +61,11 @@ impl Rng {
     pub fn pick<'a, T>(&mut self, items: &'a [T]) -> &'a T {
         &items[self.below(items.len())]
     }
+
+    /// [`Rng::pick`] of a list of words, as the word itself.
+    pub fn word<'a>(&mut self, items: &[&'a str]) -> &'a str {
+        items[self.below(items.len())]
+    }
 }
 
 /// The run's seed: `STRIDE_FUZZ_SEED`, else `PROPTEST_RNG_SEED` (which scripts/test.sh sets in
@@ -354,7 +359,7 @@ pub fn mutate_node(node: &mut Value, rng: &mut Rng) -> String {
             4 => (Value::Object(Map::new()), "an empty object"),
             5 => (Value::String(NESTED_ARRAYS.into()), "arrays nested 10,000 deep"),
             6 => (Value::String(NESTED_OBJECTS.into()), "objects nested 10,000 deep"),
-            7 => (number(*rng.pick(NASTY_NUMBERS)), "a nasty number"),
+            7 => (number(rng.word(NASTY_NUMBERS)), "a nasty number"),
             _ => (Value::String((*rng.pick(NASTY_STRINGS)).into()), "a nasty string"),
         };
         let shown = describe(&replacement);
@@ -434,7 +439,7 @@ pub fn mutate_node(node: &mut Value, rng: &mut Rng) -> String {
                     format!("[{i}]: {what}")
                 }
                 _ => {
-                    items.push(number(*rng.pick(NASTY_NUMBERS)));
+                    items.push(number(rng.word(NASTY_NUMBERS)));
                     "empty array given a number".into()
                 }
             }
