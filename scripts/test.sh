@@ -37,7 +37,7 @@ keep cargo-soak cargo test --manifest-path rust-core/Cargo.toml --release -p str
 step "fuzz: every reader of outside data on 10,000 mutated real files each (release; ignored in the debug run above)"
 # Scene, policy, motion database, pure-RL planner, glTF/GLB and BVH (rust-core/core/tests/reader_fuzz):
 # a panic, a case over 1 s or an allocation over its cap fails, printing the case to rerun.
-keep cargo-fuzz cargo test --manifest-path rust-core/Cargo.toml --release -p stride-core --test reader_fuzz -- --ignored
+keep cargo-fuzz cargo test --manifest-path rust-core/Cargo.toml --release -p stride-core --test reader_fuzz -- --ignored --nocapture
 
 step "wasm-pack test --headless --chrome (the core's tests as WebAssembly in Chromium)"
 # webdriver.json passes --no-sandbox etc. to Chromium (root in CI has no sandbox).
