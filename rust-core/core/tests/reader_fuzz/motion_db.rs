@@ -7,7 +7,7 @@
 //! structure, but a case reads 10 KB and imports four clips instead of 130 KB and 35.
 //! Mutations: the document's tree (numbers made huge, negative, fractional or strings, arrays
 //! emptied or made huge, objects nested 10,000 deep, wrong types, keys dropped or doubled) and
-//! its raw text.
+//! its raw text. A few cases mutate the whole shipped database (with the whole character).
 
 use serde_json::{json, Value};
 use stride_core::motion::database::MotionDb;
@@ -94,11 +94,28 @@ fn read(bytes: &[u8], source: &[u8]) -> Result<(), String> {
 #[ignore = "release: scripts/test.sh runs it with --ignored"]
 fn motion_db_reader_fuzz() {
     let (db, source) = seed();
+    let whole_text =
+        std::fs::read_to_string(repo_file("public/motion/default-db.json")).expect("default-db.json");
+    let whole: Value = serde_json::from_str(&whole_text).expect("JSON");
+    let character = std::fs::read(repo_file("public/models/character.glb")).expect("character.glb");
+    // A case says which source file it is for in its first byte (W: the whole character).
     run_cases(
         "motion database",
         case_count(10_000),
-        |rng| json_mutant(&db, "default-db.json (4 clips)", rng),
-        |bytes| read(bytes, &source),
+        |rng| {
+            let (mut m, tag) = if rng.chance(0.002) {
+                (json_mutant(&whole, "default-db.json (whole)", rng), b'W')
+            } else {
+                (json_mutant(&db, "default-db.json (4 clips)", rng), b' ')
+            };
+            m.bytes.insert(0, tag);
+            m
+        },
+        |bytes| match bytes.split_first() {
+            Some((b'W', doc)) => read(doc, &character),
+            Some((_, doc)) => read(doc, &source),
+            None => unreachable!("a case has its tag"),
+        },
     );
 }
 
