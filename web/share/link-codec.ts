@@ -125,18 +125,19 @@ export async function decodeScene(value: string, validate?: SceneValidator): Pro
   } catch {
     throw new LinkError('not-utf8', 'the share link does not hold UTF-8 text');
   }
+  let parsed: unknown;
+  try {
+    parsed = JSON.parse(json);
+  } catch (e) {
+    throw new LinkError('not-json', `the share link does not hold JSON (${e instanceof Error ? e.message : String(e)})`);
+  }
+  // Checked on the text: the parsed value is what is too deep to walk.
   const depth = nestingDepth(json);
   if (depth > MAX_SCENE_JSON_DEPTH) {
     throw new LinkError(
       'invalid-scene',
       `the shared scene is not valid: its values are nested ${depth} levels deep, more than the ${MAX_SCENE_JSON_DEPTH} accepted`,
     );
-  }
-  let parsed: unknown;
-  try {
-    parsed = JSON.parse(json);
-  } catch (e) {
-    throw new LinkError('not-json', `the share link does not hold JSON (${e instanceof Error ? e.message : String(e)})`);
   }
   try {
     // The core first: it is the authority, and its messages name the field.
