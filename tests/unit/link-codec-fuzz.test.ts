@@ -103,8 +103,10 @@ function edit(root: Json, path: number[], kind: number, pick: number): { root: J
         // Many elements, not megabytes: a big or deeply nested element becomes a number.
         const first = node[0]!;
         const big = JSON.stringify(first).length > 64 || (typeof first === 'string' && first.startsWith('\u0002'));
-        const element = big ? 0 : first;
-        put(Array.from({ length: len }, () => element));
+        const composite = typeof first === 'object' && first !== null;
+        const element = big || (composite && len > 10_000) ? 0 : first;
+        // A copy each: a later edit of one element must not change them all.
+        put(Array.from({ length: len }, () => (composite && element !== 0 ? clone(element) : element)));
         return { root, what: `${at}: array grown to ${len}` };
       }
       put([]);
