@@ -7,6 +7,7 @@
 use glam::{Quat, Vec3};
 
 use crate::motion::clip::Clip;
+use crate::motion::humanoid::HumanoidMap;
 use crate::motion::manifest::ClipManifest;
 use crate::motion::skeleton::{Joint, Skeleton};
 use crate::motion::source::{ImportedClip, ImportedMotion};
@@ -209,12 +210,6 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
         }
     }
 
-    let scale = unit_scale(&joints);
-    let notes = vec![format!(
-        "{} joints, {frames_in} frames at {:.1} fps, lengths x {scale} to metres",
-        joints.len(),
-        1.0 / frame_time
-    )];
     // Local transforms of each source frame.
     let mut rot_in = Vec::with_capacity(frames_in * jc);
     let mut pos_in = Vec::with_capacity(frames_in * jc);
@@ -247,20 +242,24 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
                 }
             }
             rot_in.push(rot.normalize());
-            pos_in.push(pos * scale);
+            pos_in.push(pos);
         }
     }
-    let skeleton = Skeleton {
-        joints: joints
-            .iter()
-            .map(|j| Joint {
-                name: j.name.clone(),
-                parent: j.parent,
-                bind_translation: j.offset * scale,
-                bind_rotation: Quat::IDENTITY,
-            })
-            .collect(),
-    };
+    let (skeleton, scale, posed_at) = bind_pose(&joints, &rot_in, &pos_in, frames_in);
+    for p in &mut pos_in {
+        *p *= scale;
+    }
+    let mut notes = vec![format!(
+        "{} joints, {frames_in} frames at {:.1} fps, lengths x {scale} to metres",
+        joints.len(),
+        1.0 / frame_time
+    )];
+    if let Some(f) = posed_at {
+        notes.push(format!(
+            "the rest pose does not stand as a humanoid (offsets along each joint's own axis, a \
+             Maya-style joint orient): frame {f}'s pose is the bind pose"
+        ));
+    }
     // Resample.
     let frames = (duration * fps).round() + 1.0;
     if !(fps > 0.0 && frames * jc as f32 <= MAX_SAMPLES as f32) {
@@ -292,6 +291,75 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
     })
 }
 
+/// The skeleton's bind pose, its unit scale and, when it is not the rest pose, the frame it is.
+///
+/// BVH's rest pose is the offsets with no rotation. Many files stand upright in it (CMU's), but
+/// files from Maya-style rigs give each joint's offset along its own axis (the joint orient
+/// folded into the rotations), so the rest pose is a tangle and only the animated pose stands.
+/// The humanoid test is therefore made on the rest pose first and then on the evaluated pose
+/// of a few frames (the first, a quarter, half and three quarters in); the first that stands as
+/// a humanoid is the bind pose, with the unit scale guessed from its leg length. When none
+/// does, the rest pose is kept and the database build says why it is not a humanoid.
+fn bind_pose(
+    joints: &[BvhJoint],
+    rot_in: &[Quat],
+    pos_in: &[Vec3],
+    frames_in: usize,
+) -> (Skeleton, f32, Option<usize>) {
+    let jc = joints.len();
+    let posed = |frame: Option<usize>| -> (Skeleton, f32) {
+        let local = |j: usize| match frame {
+            // The root stays where the rest pose puts it: its animated place is the clip's.
+            Some(f) if joints[j].parent.is_some() => (rot_in[f * jc + j], pos_in[f * jc + j]),
+            Some(f) => (rot_in[f * jc + j], joints[j].offset),
+            None => (Quat::IDENTITY, joints[j].offset),
+        };
+        // The leg length: root to the lowest joint or end point, vertically.
+        let mut world: Vec<(Quat, Vec3)> = Vec::with_capacity(jc);
+        let mut lowest = 0.0f32;
+        for (j, joint) in joints.iter().enumerate() {
+            let (r, t) = local(j);
+            let w = match joint.parent {
+                Some(p) => (world[p].0 * r, world[p].1 + world[p].0 * t),
+                None => (r, Vec3::ZERO),
+            };
+            lowest = lowest.min(w.1.y);
+            if let Some(e) = joint.end_offset {
+                lowest = lowest.min((w.1 + w.0 * e).y);
+            }
+            world.push(w);
+        }
+        let scale = unit_scale_for_leg(-lowest);
+        let skeleton = Skeleton {
+            joints: joints
+                .iter()
+                .enumerate()
+                .map(|(j, joint)| {
+                    let (r, t) = local(j);
+                    Joint {
+                        name: joint.name.clone(),
+                        parent: joint.parent,
+                        bind_translation: t * scale,
+                        bind_rotation: r.normalize(),
+                    }
+                })
+                .collect(),
+        };
+        (skeleton, scale)
+    };
+    let rest = posed(None);
+    if HumanoidMap::find(&rest.0).is_ok() || frames_in == 0 {
+        return (rest.0, rest.1, None);
+    }
+    for f in [0, frames_in / 4, frames_in / 2, 3 * frames_in / 4] {
+        let (skeleton, scale) = posed(Some(f));
+        if HumanoidMap::find(&skeleton).is_ok() {
+            return (skeleton, scale, Some(f));
+        }
+    }
+    (rest.0, rest.1, None)
+}
+
 /// Metres per file unit, from the leg length (root to the lowest end point in the rest pose,
 /// vertical component): about 0.9 m for an adult. Files in metres (leg 0.5-1.5), centimetres
 /// (50-150), inches (20-60) and the CMU ASF-derived unit (leg 12-20 units of 1/0.45 inch =
@@ -305,20 +373,6 @@ pub fn unit_scale_for_leg(leg: f32) -> f32 {
         l if (20.0..=60.0).contains(&l) => 0.0254,
         _ => 1.0,
     }
-}
-
-fn unit_scale(joints: &[BvhJoint]) -> f32 {
-    // Rest-pose positions (no rotation in BVH rest pose).
-    let mut pos = vec![Vec3::ZERO; joints.len()];
-    let mut lowest = 0.0f32;
-    for (i, j) in joints.iter().enumerate() {
-        pos[i] = j.parent.map_or(Vec3::ZERO, |p| pos[p] + j.offset);
-        lowest = lowest.min(pos[i].y);
-        if let Some(e) = j.end_offset {
-            lowest = lowest.min(pos[i].y + e.y);
-        }
-    }
-    unit_scale_for_leg(-lowest)
 }
 
 #[cfg(test)]

@@ -10,7 +10,8 @@
 #![cfg(feature = "bvh")]
 
 use glam::EulerRot;
-use stride_core::motion::source::{import, SourceKind};
+use stride_core::io::import::import;
+use stride_core::motion::source::SourceKind;
 
 use crate::support::{
     case_count, mutate_bytes, repo_file, run_cases, shared_file, within_limit, Mutant, Rng,

@@ -10,7 +10,8 @@
 //! and the same document as `.gltf` text with an embedded base64 buffer.
 
 use serde_json::{json, Value};
-use stride_core::motion::source::{import, SourceKind};
+use stride_core::io::import::import;
+use stride_core::motion::source::SourceKind;
 
 use crate::support::{
     case_count, mutate_bytes, mutate_node, mutate_tree, repo_file, run_cases, shared_file, to_text,

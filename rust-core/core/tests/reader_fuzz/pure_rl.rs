@@ -10,7 +10,7 @@
 use serde_json::{json, Value};
 use stride_core::motion::database::MotionDb;
 use stride_core::planner::pure_rl::{PureRlConfig, PureRlPlanner};
-use stride_core::sim::scene_gen::Density;
+use stride_core::scene::generator::Density;
 
 use crate::policy::shipped_db;
 use crate::support::{case_count, json_mutant, repo_file, run_cases, text, to_text, within_limit};

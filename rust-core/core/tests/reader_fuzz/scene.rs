@@ -1,6 +1,6 @@
 //! The scene reader, `Scene::from_json` (CLI files, the page's share links).
 
-use stride_core::sim::scene::Scene;
+use stride_core::scene::document::Scene;
 
 use crate::support::{case_count, json_mutant, repo_file, run_cases, text, within_limit};
 
