@@ -17,8 +17,9 @@ use super::args::{read_text, Args, CliError, CliResult};
 const USAGE: &str = "\
 usage:
     stride motion build INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] -o DB.json
-    stride motion inspect INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors]
-        (--all-neighbors: the paper's plain K nearest; by default at most one neighbour per clip)
+    stride motion inspect INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] [--measures]
+        (--all-neighbors: the paper's plain K nearest; by default at most one neighbour per clip;
+         --measures: what each clip's class was measured from)
     stride motion inspect DB.json --source INPUT.glb
     stride motion bench-knn INPUT.glb|.gltf|.bvh [--intervals 5000] [--samples 8] [--k 6] [--threads 2] [--repeat 3] [--check]";
 
@@ -92,7 +93,7 @@ fn inspect(args: &[String]) -> CliResult {
     let args = Args::parse(
         args,
         &["--manifest", "--k", "--samples", "--source"],
-        &["--all-neighbors"],
+        &["--all-neighbors", "--measures"],
     )?;
     let [input] = args.positional.as_slice() else {
         return Err(CliError::Usage(USAGE.into()));
@@ -108,14 +109,27 @@ fn inspect(args: &[String]) -> CliResult {
         db.attach_source(&read_bytes(source)?, Path::new(source).parent())?;
         (db, None)
     } else {
-        let (db, report) = build_db(input, &args)?;
-        (db, Some(report))
+        match build_db(input, &args) {
+            Ok((db, report)) => (db, Some(report)),
+            Err(e) => {
+                // No database (no locomotion at all): still say what every clip is.
+                let bytes = read_bytes(input)?;
+                if let Ok(r) = MotionDb::survey(&bytes, input, Path::new(input).parent(), &options(&args)?) {
+                    print!("{}", clip_table(&r, args.has("--measures")));
+                }
+                return Err(e);
+            }
+        }
     };
-    print!("{}", summary(&db, report.as_ref())?);
+    print!("{}", summary(&db, report.as_ref(), args.has("--measures"))?);
     Ok(())
 }
 
-fn summary(db: &MotionDb, report: Option<&stride_core::motion::build::BuildReport>) -> CliResult<String> {
+fn summary(
+    db: &MotionDb,
+    report: Option<&stride_core::motion::build::BuildReport>,
+    measures: bool,
+) -> CliResult<String> {
     use std::fmt::Write;
     let mut s = String::new();
     let names: Vec<&str> = db.skeleton.joints.iter().map(|j| j.name.as_str()).collect();
@@ -129,17 +143,7 @@ fn summary(db: &MotionDb, report: Option<&stride_core::motion::build::BuildRepor
         for n in &r.notes {
             let _ = writeln!(s, "note: {n}");
         }
-        let _ = writeln!(s, "clips in file: {}", r.clips.len());
-        for c in &r.clips {
-            match &c.reason {
-                Some(reason) => {
-                    let _ = writeln!(s, "  {:<28} left out: {reason}", c.name);
-                }
-                None => {
-                    let _ = writeln!(s, "  {:<28} {} intervals", c.name, c.intervals);
-                }
-            }
-        }
+        s.push_str(&clip_table(r, measures));
     }
     let skate = db.skate_report()?;
     let _ = writeln!(s, "clips used: {}", db.clip_info.len());
@@ -173,13 +177,14 @@ fn summary(db: &MotionDb, report: Option<&stride_core::motion::build::BuildRepor
             .collect();
         let _ = writeln!(
             s,
-            "  #{:<4} {:<22} {:6.3}-{:6.3} s {:<15} {:5.2} m/s {:7.1} deg/s  -> {}",
+            "  #{:<4} {:<22} {:6.3}-{:6.3} s {:<15} {:5.2} m/s {:<8} {:7.1} deg/s  -> {}",
             it.id,
             db.clip_info[it.clip].name,
             it.start,
             it.end,
             format!("{:?}", it.contact),
             it.speed,
+            it.travel.name(),
             it.turn_rate,
             nb.join(" ")
         );
@@ -197,6 +202,52 @@ fn summary(db: &MotionDb, report: Option<&stride_core::motion::build::BuildRepor
         p.mean_mm, p.max_mm, p.count
     );
     Ok(s)
+}
+
+/// Every clip of the file with its class, measures and what the build made of it.
+fn clip_table(r: &stride_core::motion::build::BuildReport, measures: bool) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(s, "clips in file: {}", r.clips.len());
+    for c in &r.clips {
+        let class = c
+            .classification
+            .as_ref()
+            .map_or_else(|| "-".to_string(), |k| k.summary());
+        let fate = match &c.reason {
+            Some(reason) => format!("left out: {reason}"),
+            None if c.off_direction > 0 => format!(
+                "{} intervals ({} step(s) travelling another way left out)",
+                c.intervals, c.off_direction
+            ),
+            None => format!("{} intervals", c.intervals),
+        };
+        let _ = writeln!(s, "  {:<28} {class:<52} {fate}", c.name);
+        if measures {
+            if let Some(k) = &c.classification {
+                let m = &k.measures;
+                let _ = writeln!(
+                    s,
+                    "  {:<28} over {:.2} s: forward {:+.2} left {:+.2} m/s, head {:+.0} deg from the hips; hips drop {:+.2}, head over hips >= {} leg lengths (leg {:.3} m); {} stance changes; {:.2} s in the air; {}",
+                    "",
+                    m.duration,
+                    m.forward_mps,
+                    m.left_mps,
+                    m.look_offset_deg,
+                    m.hips_drop / m.leg_length,
+                    m.head_over_hips.map_or_else(|| "-".to_string(), |h| format!("{h:+.2}")),
+                    m.leg_length,
+                    m.steps,
+                    m.flight_s,
+                    m.unmatched_travel.map_or_else(
+                        || "no foot planted while the root moves".to_string(),
+                        |u| format!("the planted foot slides {:.0}% of the travel", 100.0 * u)
+                    )
+                );
+            }
+        }
+    }
+    s
 }
 
 fn median(v: &mut [f64]) -> f64 {

@@ -2,6 +2,7 @@
 //! intervals at foot plants, compared with equation (2) and linked to their K nearest
 //! neighbours with equation (3) weights.
 
+use super::classify::{classify, interval_travel, Classification};
 use super::database::{
     MotionDb, SourceInfo, DEFAULT_K, DEFAULT_TRANSITION_TIME, MAX_K, MAX_SAMPLES, MOTION_DB_FORMAT,
     MOTION_DB_VERSION,
@@ -10,11 +11,12 @@ use super::humanoid::HumanoidMap;
 use super::intervals::{detect_cuts, is_locomotion, segments};
 use super::knn::{neighbors, Search, SearchStats};
 use super::manifest::Manifest;
-use super::prepare::prepare;
 pub use super::prepare::ClipOutcome;
+use super::prepare::{prepare, PreparedClip};
 use super::similarity::{joint_weights, CostWeights, IntervalFeatures, DEFAULT_ROOT_WEIGHT, DEFAULT_SAMPLES};
+use super::skeleton::Skeleton;
 use super::source::{ImportedMotion, SourceKind, DEFAULT_FPS};
-use super::types::Interval;
+use super::types::{Interval, Travel};
 use crate::io::import::import;
 
 /// Options of [`MotionDb::build`].
@@ -84,46 +86,13 @@ impl MotionDb {
             joints: weights.clone(),
         };
 
+        let selected = select(prepared, &mut outcomes, skeleton, &map)?;
         let mut intervals: Vec<Interval> = Vec::new();
         let mut features = IntervalFeatures::new(options.samples, skeleton.len());
         let mut clips = Vec::new();
         let mut infos = Vec::new();
         let mut analyses = Vec::new();
-        for p in prepared {
-            let fps = p.clip.fps;
-            let used_duration = p.clip.duration() as f64;
-            let segs: Vec<Interval> = match &p.facts.cuts {
-                Some(cuts) => {
-                    if let Some(bad) = cuts.iter().find(|&&t| t > used_duration + 1e-6) {
-                        crate::bail!(
-                            "manifest: clips.{}.cuts: {bad} s is past the clip's end ({used_duration:.3} s)",
-                            p.info.name
-                        );
-                    }
-                    segments(&p.analysis, fps, cuts, None)
-                }
-                None => {
-                    let cuts = detect_cuts(&p.analysis, fps, p.info.looping);
-                    let period = p.info.looping.then_some(p.info.duration);
-                    segments(&p.analysis, fps, &cuts, period)
-                        .into_iter()
-                        .filter(is_locomotion)
-                        .collect()
-                }
-            };
-            let outcome = outcomes
-                .iter_mut()
-                .find(|o| o.name == p.info.name && o.reason.is_none() && o.intervals == 0);
-            if segs.is_empty() {
-                if let Some(o) = outcome {
-                    o.reason =
-                        Some("no locomotion: no foot plant starts a step that travels or turns".into());
-                }
-                continue;
-            }
-            if let Some(o) = outcome {
-                o.intervals = segs.len();
-            }
+        for (p, segs) in selected {
             let clip_index = clips.len();
             for s in segs {
                 features.push(&p.clip, &p.analysis, s.start, s.end);
@@ -191,6 +160,34 @@ impl MotionDb {
         ))
     }
 
+    /// What a build would make of every clip, without linking neighbours, and without failing
+    /// when no clip gives intervals: for `stride motion inspect` on a file of emotes, and for
+    /// the page. The outcomes are those [`MotionDb::build`] reports.
+    pub fn survey(
+        bytes: &[u8],
+        file: &str,
+        base_dir: Option<&std::path::Path>,
+        options: &BuildOptions,
+    ) -> crate::Result<BuildReport> {
+        let kind = SourceKind::from_path(file)?;
+        let fps = options.manifest.fps.map_or(DEFAULT_FPS, |f| f as f32);
+        let imported = import(bytes, kind, base_dir, fps).map_err(|e| e.context(file))?;
+        MotionDb::survey_imported(&imported, &options.manifest).map_err(|e| e.context(file))
+    }
+
+    /// [`MotionDb::survey`] of clips already imported.
+    pub fn survey_imported(imported: &ImportedMotion, manifest: &Manifest) -> crate::Result<BuildReport> {
+        manifest.validate()?;
+        let map = HumanoidMap::find(&imported.skeleton)?;
+        let (prepared, mut outcomes) = prepare(imported, manifest, &map);
+        select(prepared, &mut outcomes, &imported.skeleton, &map)?;
+        Ok(BuildReport {
+            clips: outcomes,
+            notes: imported.notes.clone(),
+            search: SearchStats::default(),
+        })
+    }
+
     /// Imports `bytes` and builds.
     pub fn build_from_bytes(
         bytes: &[u8],
@@ -213,4 +210,113 @@ impl MotionDb {
         )
         .map_err(|e| e.context(file))
     }
+}
+
+/// The clips that give intervals, each with its interval candidates (ids and neighbours not
+/// yet set), in file order: every clip classified (`motion/classify.rs`), clips whose class is
+/// left out by default (or by the manifest) dropped with the reason on their outcome, then cut
+/// at foot plants, keeping the steps that travel or turn the clip's way.
+fn select(
+    prepared: Vec<PreparedClip>,
+    outcomes: &mut [ClipOutcome],
+    skeleton: &Skeleton,
+    map: &HumanoidMap,
+) -> crate::Result<Vec<(PreparedClip, Vec<Interval>)>> {
+    let mut selected = Vec::new();
+    for p in prepared {
+        let fps = p.clip.fps;
+        let used_duration = p.clip.duration() as f64;
+        let Some(outcome) = outcomes.iter_mut().find(|o| {
+            o.name == p.info.name && o.reason.is_none() && o.intervals == 0 && o.classification.is_none()
+        }) else {
+            continue;
+        };
+        let period = p.info.looping.then_some(p.info.duration);
+        let class = class_of(&p, skeleton, map, period);
+        let kept = p.facts.include.unwrap_or_else(|| class.kept_by_default());
+        outcome.classification = Some(class.clone());
+        if !kept {
+            outcome.reason = Some(left_out_because(&class, p.facts.include.is_some()));
+            continue;
+        }
+        let mut segs: Vec<Interval> = match &p.facts.cuts {
+            Some(cuts) => {
+                if let Some(bad) = cuts.iter().find(|&&t| t > used_duration + 1e-6) {
+                    crate::bail!(
+                        "manifest: clips.{}.cuts: {bad} s is past the clip's end ({used_duration:.3} s)",
+                        p.info.name
+                    );
+                }
+                segments(&p.analysis, fps, cuts, None)
+            }
+            None => {
+                let cuts = detect_cuts(&p.analysis, fps, p.info.looping);
+                segments(&p.analysis, fps, &cuts, period)
+                    .into_iter()
+                    .filter(is_locomotion)
+                    .collect()
+            }
+        };
+        // A step of a forward clip that travels another way (a shuffle back before a start)
+        // would be played as forward: left out unless the manifest keeps the whole clip.
+        // Directions are measured against where the character looks, as the clip's.
+        let look = class.measures.look_offset_deg.to_radians();
+        for s in &mut segs {
+            s.travel = interval_travel(&p.analysis, fps, s.start, s.end, look);
+        }
+        if p.facts.include != Some(true) {
+            let before = segs.len();
+            segs.retain(|s| s.travel == Travel::Forward);
+            outcome.off_direction = before - segs.len();
+        }
+        if segs.is_empty() {
+            outcome.reason = Some(if outcome.off_direction > 0 {
+                format!(
+                    "no forward step: {} step(s) travel another way than the clip's facing",
+                    outcome.off_direction
+                )
+            } else {
+                "no locomotion: no foot plant starts a step that travels or turns".into()
+            });
+            continue;
+        }
+        outcome.intervals = segs.len();
+        selected.push((p, segs));
+    }
+    Ok(selected)
+}
+
+/// The clip's measured class, or the manifest's `class` over it (the measures are kept).
+fn class_of(p: &PreparedClip, skeleton: &Skeleton, map: &HumanoidMap, period: Option<f64>) -> Classification {
+    let mut c = classify(skeleton, map, &p.clip, &p.analysis, period, p.info.root_motion);
+    if let Some(forced) = p.facts.class {
+        if forced != c.class {
+            c.why = format!(
+                "{} by the manifest (measured {}: {})",
+                forced.name(),
+                c.class.name(),
+                c.why
+            );
+            c.class = forced;
+        }
+    }
+    c
+}
+
+/// Why a classified clip is left out, for the build report.
+fn left_out_because(c: &Classification, by_manifest: bool) -> String {
+    if by_manifest {
+        return format!("left out by the manifest (include: false); {}", c.why);
+    }
+    if c.class.is_locomotion() {
+        // Kept classes are left out only for their direction.
+        return format!(
+            "{} {}: {:.2} m/s, {:+.0} deg from the facing (the manifest's `include: true` keeps it)",
+            c.measures.travel.name(),
+            c.class.name(),
+            c.measures.speed,
+            c.measures.direction_deg
+        );
+    }
+    c.why.clone()
 }

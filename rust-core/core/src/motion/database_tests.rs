@@ -49,15 +49,19 @@ fn kaykit_walks_and_runs_become_intervals() {
     let Some((db, report, _)) = kaykit() else { return };
     assert_eq!(db.source.file, "Rig_Medium_MovementBasic.glb");
     let names: Vec<&str> = db.clip_info.iter().map(|c| c.name.as_str()).collect();
-    assert_eq!(
-        names,
-        ["Running_A", "Running_B", "Walking_A", "Walking_B", "Walking_C"]
-    );
-    assert!(db.intervals.len() >= 10, "{} intervals", db.intervals.len());
+    // Running_B's root motion, inferred from its feet, goes backward: left out (motion/classify.rs).
+    assert_eq!(names, ["Running_A", "Walking_A", "Walking_B", "Walking_C"]);
+    let running_b = report.clips.iter().find(|c| c.name == "Running_B").unwrap();
+    assert!(running_b
+        .reason
+        .as_deref()
+        .unwrap()
+        .starts_with("backward locomotion"));
+    assert!(db.intervals.len() >= 8, "{} intervals", db.intervals.len());
     for it in &db.intervals {
-        // One neighbour per clip: five clips, so at most five (K = 6).
+        // One neighbour per clip: four clips, so at most four (K = 6).
         assert!(
-            !it.neighbors.is_empty() && it.neighbors.len() <= 5,
+            !it.neighbors.is_empty() && it.neighbors.len() <= 4,
             "{:?}",
             it.neighbors
         );
@@ -91,13 +95,13 @@ fn kaykit_walks_and_runs_become_intervals() {
     let walk: Vec<usize> = db
         .intervals
         .iter()
-        .filter(|i| i.clip == 2)
+        .filter(|i| db.clip_info[i.clip].name == "Walking_A")
         .map(|i| i.id)
         .collect();
     assert_eq!(db.successor(walk[0]), Some(walk[1]));
     assert_eq!(db.successor(walk[1]), Some(walk[0]));
     let jump = report.clips.iter().find(|c| c.name == "Jump_Idle").unwrap();
-    assert!(jump.reason.as_deref().unwrap().contains("no locomotion"));
+    assert!(jump.reason.as_deref().unwrap().starts_with("a jump"), "{jump:?}");
 }
 
 #[test]
@@ -300,7 +304,8 @@ fn other_shared_files() {
         let (cmu, _) = build("cmu-mocap-131-start-walk-stop/131_01.bvh")
             .unwrap()
             .unwrap();
-        assert!(cmu.intervals.len() >= 8, "{} intervals", cmu.intervals.len());
+        // 11 steps, of which 5 travel backward or sideways (start and stop shuffles): left out.
+        assert!(cmu.intervals.len() >= 6, "{} intervals", cmu.intervals.len());
         assert!(cmu.intervals.iter().all(|i| i.speed < 2.5));
         assert_eq!(cmu.clip_info[0].root_motion, RootMotionSource::Clip);
     } else {

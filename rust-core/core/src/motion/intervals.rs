@@ -7,6 +7,7 @@
 //! ([`MIN_SPEED`], [`MIN_TURN_RATE`]) are not locomotion and are dropped.
 
 use super::analysis::{ClipAnalysis, LEFT, RIGHT};
+use super::classify::interval_travel;
 use super::types::{ContactPhase, Interval};
 use crate::geometry::angles::wrap_pi;
 
@@ -48,6 +49,7 @@ pub fn describe(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64) -> Inte
     let heading_change =
         (interpolate(&analysis.heading, fps, end) - interpolate(&analysis.heading, fps, start)).to_degrees();
     let frame = ((start * fps as f64).round() as usize).min(analysis.frames().saturating_sub(1));
+    let travel = interval_travel(analysis, fps, start, end, 0.0);
     Interval {
         id: 0,
         clip: 0,
@@ -60,6 +62,7 @@ pub fn describe(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64) -> Inte
         speed: (dx * dx + dz * dz).sqrt() / duration,
         turn_rate: heading_change / duration,
         heading_change,
+        travel,
         neighbors: Vec::new(),
     }
 }

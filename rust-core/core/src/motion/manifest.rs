@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 use serde_json::Value;
 
+use super::classify::ClipClass;
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
 use crate::io::json_writer::{JsonWriter, ToJson};
@@ -29,6 +30,13 @@ pub struct ClipManifest {
     /// Leave the clip out of the database.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub skip: bool,
+    /// The clip's class, replacing the measured one (`motion/classify.rs`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub class: Option<ClipClass>,
+    /// Keep (`true`) or leave out (`false`) the clip whatever its class and direction; by
+    /// default forward locomotion and turns are kept, everything else is left out.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub include: Option<bool>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -53,13 +61,19 @@ pub struct Manifest {
 
 impl FromJson for ClipManifest {
     fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
-        let o = JsonObject::strict(value, at, &["speed", "turn_rate", "loop", "cuts", "skip"])?;
+        let o = JsonObject::strict(
+            value,
+            at,
+            &["speed", "turn_rate", "loop", "cuts", "skip", "class", "include"],
+        )?;
         Ok(ClipManifest {
             speed: o.field_or_default("speed")?,
             turn_rate: o.field_or_default("turn_rate")?,
             looping: o.field_or_default("loop")?,
             cuts: o.field_or_default("cuts")?,
             skip: o.field_or_default("skip")?,
+            class: o.field_or_default("class")?,
+            include: o.field_or_default("include")?,
         })
     }
 }
@@ -155,6 +169,8 @@ impl ToJson for ClipManifest {
         if self.skip {
             w.field("skip", &self.skip);
         }
+        w.field_if_some("class", &self.class);
+        w.field_if_some("include", &self.include);
         w.end_object();
     }
 }

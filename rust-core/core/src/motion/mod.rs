@@ -2,6 +2,7 @@
 
 pub mod analysis;
 pub mod build;
+pub mod classify;
 pub mod clip;
 pub mod database;
 #[cfg(all(test, not(target_family = "wasm")))]

@@ -2,6 +2,7 @@
 //! is attached at run time: looping detected, root motion inferred or applied, headings unrolled.
 
 use super::analysis::ClipAnalysis;
+use super::classify::Classification;
 use super::clip::Clip;
 use super::database::ClipInfo;
 use super::humanoid::HumanoidMap;
@@ -16,6 +17,11 @@ pub struct ClipOutcome {
     /// Intervals contributed; 0 with `reason` when the clip was left out.
     pub intervals: usize,
     pub reason: Option<String>,
+    /// The measured class (or the manifest's), with the measures; `None` for a clip left out
+    /// before it was measured (skipped by the manifest, a single pose).
+    pub classification: Option<Classification>,
+    /// Intervals of a kept clip left out because they travel another way than the clip.
+    pub off_direction: usize,
 }
 
 /// A clip ready for interval detection.
@@ -61,11 +67,15 @@ pub(crate) fn prepare(
             facts.looping = m.looping.or(facts.looping);
             facts.cuts = m.cuts.clone();
             facts.skip = m.skip;
+            facts.class = m.class.or(facts.class);
+            facts.include = m.include.or(facts.include);
         }
         let leave = |reason: &str| ClipOutcome {
             name: name.clone(),
             intervals: 0,
             reason: Some(reason.to_string()),
+            classification: None,
+            off_direction: 0,
         };
         if facts.skip {
             outcomes.push(leave("skipped by the manifest"));
@@ -115,6 +125,8 @@ pub(crate) fn prepare(
             name,
             intervals: 0,
             reason: None,
+            classification: None,
+            off_direction: 0,
         });
         prepared.push(PreparedClip {
             clip,

@@ -20,6 +20,37 @@ pub enum ContactPhase {
     Flight,
 }
 
+/// Which way an interval travels relative to the way the character faces (the hips' forward
+/// axis): measured from the root's ground displacement in the heading frame (`motion/classify.rs`).
+/// A step that hardly travels (a turn in place) counts as forward.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Travel {
+    #[default]
+    Forward,
+    Backward,
+    Left,
+    Right,
+}
+
+impl Travel {
+    pub const NAMES: [&'static str; 4] = ["forward", "backward", "left", "right"];
+
+    pub fn name(self) -> &'static str {
+        Travel::NAMES[self as usize]
+    }
+
+    /// The share of the interval's speed that carries the character the way it faces:
+    /// 1 forward, -1 backward, 0 sideways.
+    pub fn forward_sign(self) -> f64 {
+        match self {
+            Travel::Forward => 1.0,
+            Travel::Backward => -1.0,
+            Travel::Left | Travel::Right => 0.0,
+        }
+    }
+}
+
 /// A possible successor of an interval: its id, the equation (2) cost of the switch and the
 /// equation (3) weight `W_n = 1 - cost_n / sum_i cost_i`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -45,6 +76,9 @@ pub struct Interval {
     pub turn_rate: f64,
     /// Heading change from start to end, degrees, positive = left.
     pub heading_change: f64,
+    /// Direction of travel relative to the facing; JSON field `travel`, absent = forward (so
+    /// databases written before it read as they were meant).
+    pub travel: Travel,
     /// Successors, nearest (lowest cost) first; never the interval itself.
     pub neighbors: Vec<Neighbor>,
 }
@@ -52,6 +86,12 @@ pub struct Interval {
 impl Interval {
     pub fn duration(&self) -> f64 {
         self.end - self.start
+    }
+
+    /// Ground speed the way the character faces, m/s: `speed` forward, `-speed` backward, 0
+    /// for a strafe. What a forward command compares with.
+    pub fn forward_speed(&self) -> f64 {
+        self.speed * self.travel.forward_sign()
     }
 }
 
@@ -68,6 +108,19 @@ impl FromJson for ContactPhase {
             at,
             &["left_stance", "right_stance", "double_support", "flight"],
         )?])
+    }
+}
+
+impl FromJson for Travel {
+    fn from_json(value: &Value, at: &JsonPath) -> crate::Result<Self> {
+        let all = [Travel::Forward, Travel::Backward, Travel::Left, Travel::Right];
+        Ok(all[variant_index(value, at, &Travel::NAMES)?])
+    }
+}
+
+impl ToJson for Travel {
+    fn write_json(&self, w: &mut JsonWriter) {
+        w.str(self.name());
     }
 }
 
@@ -94,6 +147,7 @@ impl FromJson for Interval {
             speed: o.field("speed")?,
             turn_rate: o.field("turn_rate")?,
             heading_change: o.field("heading_change")?,
+            travel: o.field_or("travel", Travel::Forward)?,
             neighbors: o.field("neighbors")?,
         })
     }
@@ -131,6 +185,9 @@ impl ToJson for Interval {
         w.field("speed", &self.speed);
         w.field("turn_rate", &self.turn_rate);
         w.field("heading_change", &self.heading_change);
+        if self.travel != Travel::Forward {
+            w.field("travel", &self.travel);
+        }
         w.field("neighbors", &self.neighbors);
         w.end_object();
     }

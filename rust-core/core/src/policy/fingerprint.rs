@@ -21,6 +21,11 @@ pub fn db_fingerprint(db: &MotionDb) -> String {
         ] {
             h.f64(x);
         }
+        // Only a direction other than forward is hashed, so that databases written before
+        // intervals had one keep their fingerprint (and their policies).
+        if interval.travel != crate::motion::types::Travel::Forward {
+            h.u64(interval.travel as u64);
+        }
         h.u64(interval.neighbors.len() as u64);
         for nb in &interval.neighbors {
             h.u64(nb.id as u64);

@@ -30,9 +30,12 @@ pub struct TaskScales {
 
 impl TaskState {
     /// The state right after the planner issues `turn_deg`/`speed_mps` while `current` plays.
+    /// Speeds are the intervals' speeds the way the character faces
+    /// ([`Interval::forward_speed`]): a backward step is a negative speed, a strafe none, so a
+    /// forward command is never met by one (databases keep them only when a manifest asks).
     pub fn from_command(turn_deg: f64, speed_mps: f64, current: &Interval) -> Self {
         Self {
-            speed_error_mps: speed_mps - current.speed,
+            speed_error_mps: speed_mps - current.forward_speed(),
             heading_error_deg: wrap_deg(turn_deg),
         }
     }
@@ -41,7 +44,7 @@ impl TaskState {
     /// turns by its heading change; the command is unchanged.
     pub fn after(self, current: &Interval, next: &Interval) -> Self {
         Self {
-            speed_error_mps: self.speed_error_mps + current.speed - next.speed,
+            speed_error_mps: self.speed_error_mps + current.forward_speed() - next.forward_speed(),
             heading_error_deg: wrap_deg(self.heading_error_deg - next.heading_change),
         }
     }

@@ -162,6 +162,7 @@ mod tests {
             speed,
             turn_rate: heading_change / duration,
             heading_change,
+            travel: Default::default(),
             neighbors: vec![],
         }
     }
