@@ -311,7 +311,7 @@ fn left_out_because(c: &Classification, by_manifest: bool) -> String {
     if c.class.is_locomotion() {
         // Kept classes are left out only for their direction.
         return format!(
-            "{} {}: {:.2} m/s, {:+.0} deg from the facing (the manifest's `include: true` keeps it)",
+            "{} {}: {:.2} m/s, {:+.0} deg from where the character looks (the manifest's `include: true` keeps it)",
             c.measures.travel.name(),
             c.class.name(),
             c.measures.speed,

@@ -361,6 +361,9 @@ fn only_forward_locomotion_is_kept_unless_the_manifest_says() {
     // without the field reads as forward.
     let json = db.to_json();
     assert_eq!(json.matches("\"travel\":").count(), backs.len());
+    // As serde_json writes it (the writer tests' rule for every document).
+    let serde = serde_json::to_string(&db).unwrap();
+    assert_eq!(crate::io::json_writer::JsonWriter::to_string(&db), serde);
     let again = MotionDb::from_json(&json).unwrap();
     assert_eq!(
         again

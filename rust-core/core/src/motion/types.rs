@@ -40,6 +40,10 @@ impl Travel {
         Travel::NAMES[self as usize]
     }
 
+    pub fn is_forward(&self) -> bool {
+        *self == Travel::Forward
+    }
+
     /// The share of the interval's speed that carries the character the way it faces:
     /// 1 forward, -1 backward, 0 sideways.
     pub fn forward_sign(self) -> f64 {
@@ -78,6 +82,7 @@ pub struct Interval {
     pub heading_change: f64,
     /// Direction of travel relative to the facing; JSON field `travel`, absent = forward (so
     /// databases written before it read as they were meant).
+    #[serde(skip_serializing_if = "Travel::is_forward")]
     pub travel: Travel,
     /// Successors, nearest (lowest cost) first; never the interval itself.
     pub neighbors: Vec<Neighbor>,
