@@ -86,6 +86,24 @@ fn build(args: &[String]) -> CliResult {
         report.clips.len(),
         db.k
     );
+    // What was left out, by measured class (`stride motion inspect` says why, clip by clip).
+    let mut left: std::collections::BTreeMap<String, usize> = std::collections::BTreeMap::new();
+    for c in report.clips.iter().filter(|c| c.reason.is_some()) {
+        let key = match &c.classification {
+            Some(k) if k.class.is_locomotion() => format!("{} {}", k.measures.travel.name(), k.class.name()),
+            Some(k) => k.class.name().to_string(),
+            None => "skipped or a single pose".to_string(),
+        };
+        *left.entry(key).or_default() += 1;
+    }
+    let off: usize = report.clips.iter().map(|c| c.off_direction).sum();
+    if !left.is_empty() || off > 0 {
+        let mut parts: Vec<String> = left.iter().map(|(k, n)| format!("{n} {k}")).collect();
+        if off > 0 {
+            parts.push(format!("{off} step(s) of kept clips travelling another way"));
+        }
+        crate::out!("left out: {}", parts.join(", "));
+    }
     Ok(())
 }
 
