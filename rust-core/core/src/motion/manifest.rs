@@ -203,13 +203,22 @@ mod tests {
 
     #[stride_test]
     fn a_manifest_reads_and_round_trips() {
-        let text = r#"{"clips": {"walk": {"speed": 1.2, "loop": true, "cuts": [0.5, 1.0]}, "idle": {"skip": true}},
+        let text = r#"{"clips": {"walk": {"speed": 1.2, "loop": true, "cuts": [0.5, 1.0]}, "idle": {"skip": true},
+            "back": {"include": true}, "wave": {"class": "action", "include": false}},
             "only_listed": true, "joint_weights": {"hips": 2}, "root_weight": 0.5, "fps": 30}"#;
         let m = Manifest::from_json(text).unwrap();
         assert_eq!(m.clips["walk"].speed, Some(1.2));
         assert_eq!(m.clips["walk"].looping, Some(true));
         assert_eq!(m.clips["walk"].cuts.as_deref(), Some(&[0.5, 1.0][..]));
         assert!(m.clips["idle"].skip && m.only_listed);
+        assert_eq!(
+            (m.clips["back"].include, m.clips["back"].class),
+            (Some(true), None)
+        );
+        assert_eq!(
+            (m.clips["wave"].include, m.clips["wave"].class),
+            (Some(false), Some(ClipClass::Action))
+        );
         assert_eq!(m.joint_weights["hips"], 2.0);
         assert_eq!(
             (m.root_weight, m.transition_time, m.fps),
@@ -222,6 +231,8 @@ mod tests {
 
     #[stride_test]
     fn manifest_errors_name_the_field() {
+        assert!(error_of(r#"{"clips": {"walk": {"class": "dance"}}}"#)
+            .starts_with("manifest.clips.walk.class: unknown variant `dance`, expected one of `idle`"));
         assert!(error_of(r#"{"clips": {"walk": {"pace": 1}}}"#)
             .starts_with("manifest.clips.walk: unknown field `pace`, expected one of `speed`"));
         assert_eq!(
