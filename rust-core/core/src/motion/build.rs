@@ -288,7 +288,7 @@ fn select(
 
 /// The clip's measured class, or the manifest's `class` over it (the measures are kept).
 fn class_of(p: &PreparedClip, skeleton: &Skeleton, map: &HumanoidMap, period: Option<f64>) -> Classification {
-    let mut c = classify(skeleton, map, &p.clip, &p.analysis, period, p.info.root_motion);
+    let mut c = classify(skeleton, map, &p.clip, &p.analysis, period);
     if let Some(forced) = p.facts.class {
         if forced != c.class {
             c.why = format!(

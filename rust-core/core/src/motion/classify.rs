@@ -18,7 +18,6 @@ use super::heading::yaw_of;
 use super::humanoid::HumanoidMap;
 use super::intervals::interpolate;
 use super::kinematics::joint_tracks;
-use super::root_motion::RootMotionSource;
 use super::skeleton::Skeleton;
 use super::types::Travel;
 use crate::geometry::angles::wrap_pi;
@@ -27,13 +26,15 @@ use crate::io::json_reader::{variant_index, FromJson};
 use crate::io::json_writer::{JsonWriter, ToJson};
 
 /// Below this ground speed (leg lengths per second) a clip or an interval stands still: 0.1 m/s
-/// for a 0.9 m leg. Idles measure 0.00-0.03 leg/s, the slowest walks 0.5 (`docs/motion.md`).
+/// for a 0.9 m leg. Idles and emotes measure 0.00-0.02 leg/s, the slowest locomotion 0.19 (CMU
+/// 131_02, mostly standing), walks 0.84 and more (`docs/motion.md`).
 pub const STILL_SPEED_FACTOR: f64 = 0.12;
-/// Below this turn rate (deg/s) a clip does not turn: the heading of straight walks wanders by
-/// less than 2 deg/s, the default character's gentlest turn is 20 deg/s.
+/// Below this turn rate (deg/s) a clip does not turn: straight clips measure 1.6 deg/s at most,
+/// the default character's turning clips 10-60 deg/s (its 10 deg/s sprints stay locomotion).
 pub const TURN_RATE_DEG_S: f64 = 15.0;
 /// A clip whose hips end lower than they started by this many leg lengths is a fall (a
-/// death): falls drop 0.5-0.9, crouched walks start low and do not drop.
+/// death): deaths drop 0.54-0.95, walks 0.00, starts and stops 0.04; crouched walks start low and
+/// do not drop.
 pub const FALL_DROP_FACTOR: f64 = 0.35;
 /// The lower ankle must be lower than the other by this many leg lengths to take over as the
 /// stance foot; a change of stance foot is a step.
@@ -45,7 +46,8 @@ pub const FLIGHT_FACTOR: f32 = 0.15;
 pub const MIN_FLIGHT_S: f64 = 0.1;
 /// The share of the root's travel, over the frames with a foot in contact, that the planted
 /// foot slides along with it, above which the root travels without the feet (a slide, a
-/// knock-back, a root-driven dodge). Planted walks and runs measure under 0.1.
+/// knock-back, a root-driven dodge). Planted walks and runs measure 0-0.19, the shuffling start
+/// and stop of CMU 131_02 0.44, dodges 0.83-1.
 pub const UNMATCHED_TRAVEL_SHARE: f64 = 0.5;
 /// Within this many degrees of the way the character looks a step is forward; within
 /// [`BACKWARD_CONE_DEG`] of straight back it is backward; otherwise sideways (a strafe).
@@ -220,17 +222,15 @@ pub fn interval_travel(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64, 
 
 /// Measures and classifies a prepared clip (root motion in place, loops unrolled). `period` is
 /// the cycle length of an unrolled loop: speed, direction and turn rate are measured over one
-/// cycle, the steps and the time in the air over the whole analysed clip. `source` says where
-/// the root motion came from (the feet explain the travel of a clip whose travel they made).
+/// cycle, the steps and the time in the air over the whole analysed clip.
 pub fn classify(
     skeleton: &Skeleton,
     map: &HumanoidMap,
     clip: &Clip,
     analysis: &ClipAnalysis,
     period: Option<f64>,
-    source: RootMotionSource,
 ) -> Classification {
-    let measures = measure(skeleton, map, clip, analysis, period, source);
+    let measures = measure(skeleton, map, clip, analysis, period);
     let (class, why) = decide(&measures);
     Classification { class, measures, why }
 }
@@ -241,7 +241,6 @@ fn measure(
     clip: &Clip,
     analysis: &ClipAnalysis,
     period: Option<f64>,
-    _source: RootMotionSource,
 ) -> ClipMeasures {
     let n = analysis.frames();
     let fps = clip.fps as f64;
