@@ -16,7 +16,6 @@ use super::analysis::{ClipAnalysis, LEFT, RIGHT};
 use super::clip::Clip;
 use super::heading::yaw_of;
 use super::humanoid::HumanoidMap;
-use super::intervals::interpolate;
 use super::kinematics::joint_tracks;
 use super::skeleton::Skeleton;
 use super::types::Travel;
@@ -202,20 +201,24 @@ pub fn direction_of(d: [f64; 2], facing: f64, still: f64) -> (f64, Travel) {
 /// by `look_offset` (radians, [`ClipMeasures::look_offset_deg`]). A step slower than the
 /// still speed is forward.
 pub fn interval_travel(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64, look_offset: f64) -> Travel {
-    let ground_at = |t: f64| {
-        let n = analysis.frames();
-        let x = (t * fps as f64).clamp(0.0, n.saturating_sub(1) as f64);
+    let n = analysis.frames();
+    if n == 0 {
+        return Travel::Forward;
+    }
+    // Linear interpolation between frames (as `intervals::interpolate`, which imports this).
+    let at = |t: f64| {
+        let x = (t * fps as f64).clamp(0.0, (n - 1) as f64);
         let a = (x.floor() as usize).min(n - 1);
         let b = (a + 1).min(n - 1);
         let s = x - a as f64;
         let (p, q) = (analysis.ground[a], analysis.ground[b]);
-        [p[0] * (1.0 - s) + q[0] * s, p[1] * (1.0 - s) + q[1] * s]
+        let heading = analysis.heading[a] * (1.0 - s) + analysis.heading[b] * s;
+        (
+            [p[0] * (1.0 - s) + q[0] * s, p[1] * (1.0 - s) + q[1] * s],
+            heading,
+        )
     };
-    if analysis.frames() == 0 {
-        return Travel::Forward;
-    }
-    let (a, b) = (ground_at(start), ground_at(end));
-    let heading = interpolate(&analysis.heading, fps, 0.5 * (start + end));
+    let ((a, _), (b, _), (_, heading)) = (at(start), at(end), at(0.5 * (start + end)));
     let still = STILL_SPEED_FACTOR * analysis.leg_length as f64 * (end - start).max(0.0);
     direction_of([b[0] - a[0], b[1] - a[1]], heading + look_offset, still).1
 }
