@@ -16,9 +16,7 @@ use super::analysis::{ClipAnalysis, LEFT, RIGHT};
 use super::clip::Clip;
 use super::heading::yaw_of;
 use super::humanoid::HumanoidMap;
-use super::intervals::interpolate;
 use super::kinematics::joint_tracks;
-use super::root_motion::RootMotionSource;
 use super::skeleton::Skeleton;
 use super::types::Travel;
 use crate::geometry::angles::wrap_pi;
@@ -27,13 +25,15 @@ use crate::io::json_reader::{variant_index, FromJson};
 use crate::io::json_writer::{JsonWriter, ToJson};
 
 /// Below this ground speed (leg lengths per second) a clip or an interval stands still: 0.1 m/s
-/// for a 0.9 m leg. Idles measure 0.00-0.03 leg/s, the slowest walks 0.5 (`docs/motion.md`).
+/// for a 0.9 m leg. Idles and emotes measure 0.00-0.02 leg/s, the slowest locomotion 0.19 (CMU
+/// 131_02, mostly standing), walks 0.84 and more (`docs/motion.md`).
 pub const STILL_SPEED_FACTOR: f64 = 0.12;
-/// Below this turn rate (deg/s) a clip does not turn: the heading of straight walks wanders by
-/// less than 2 deg/s, the default character's gentlest turn is 20 deg/s.
+/// Below this turn rate (deg/s) a clip does not turn: straight clips measure 1.6 deg/s at most,
+/// the default character's turning clips 10-60 deg/s (its 10 deg/s sprints stay locomotion).
 pub const TURN_RATE_DEG_S: f64 = 15.0;
 /// A clip whose hips end lower than they started by this many leg lengths is a fall (a
-/// death): falls drop 0.5-0.9, crouched walks start low and do not drop.
+/// death): deaths drop 0.54-0.95, walks 0.00, starts and stops 0.04; crouched walks start low and
+/// do not drop.
 pub const FALL_DROP_FACTOR: f64 = 0.35;
 /// The lower ankle must be lower than the other by this many leg lengths to take over as the
 /// stance foot; a change of stance foot is a step.
@@ -45,7 +45,8 @@ pub const FLIGHT_FACTOR: f32 = 0.15;
 pub const MIN_FLIGHT_S: f64 = 0.1;
 /// The share of the root's travel, over the frames with a foot in contact, that the planted
 /// foot slides along with it, above which the root travels without the feet (a slide, a
-/// knock-back, a root-driven dodge). Planted walks and runs measure under 0.1.
+/// knock-back, a root-driven dodge). Planted walks and runs measure 0-0.19, the shuffling start
+/// and stop of CMU 131_02 0.44, dodges 0.83-1.
 pub const UNMATCHED_TRAVEL_SHARE: f64 = 0.5;
 /// Within this many degrees of the way the character looks a step is forward; within
 /// [`BACKWARD_CONE_DEG`] of straight back it is backward; otherwise sideways (a strafe).
@@ -200,37 +201,39 @@ pub fn direction_of(d: [f64; 2], facing: f64, still: f64) -> (f64, Travel) {
 /// by `look_offset` (radians, [`ClipMeasures::look_offset_deg`]). A step slower than the
 /// still speed is forward.
 pub fn interval_travel(analysis: &ClipAnalysis, fps: f32, start: f64, end: f64, look_offset: f64) -> Travel {
-    let ground_at = |t: f64| {
-        let n = analysis.frames();
-        let x = (t * fps as f64).clamp(0.0, n.saturating_sub(1) as f64);
+    let n = analysis.frames();
+    if n == 0 {
+        return Travel::Forward;
+    }
+    // Linear interpolation between frames (as `intervals::interpolate`, which imports this).
+    let at = |t: f64| {
+        let x = (t * fps as f64).clamp(0.0, (n - 1) as f64);
         let a = (x.floor() as usize).min(n - 1);
         let b = (a + 1).min(n - 1);
         let s = x - a as f64;
         let (p, q) = (analysis.ground[a], analysis.ground[b]);
-        [p[0] * (1.0 - s) + q[0] * s, p[1] * (1.0 - s) + q[1] * s]
+        let heading = analysis.heading[a] * (1.0 - s) + analysis.heading[b] * s;
+        (
+            [p[0] * (1.0 - s) + q[0] * s, p[1] * (1.0 - s) + q[1] * s],
+            heading,
+        )
     };
-    if analysis.frames() == 0 {
-        return Travel::Forward;
-    }
-    let (a, b) = (ground_at(start), ground_at(end));
-    let heading = interpolate(&analysis.heading, fps, 0.5 * (start + end));
+    let ((a, _), (b, _), (_, heading)) = (at(start), at(end), at(0.5 * (start + end)));
     let still = STILL_SPEED_FACTOR * analysis.leg_length as f64 * (end - start).max(0.0);
     direction_of([b[0] - a[0], b[1] - a[1]], heading + look_offset, still).1
 }
 
 /// Measures and classifies a prepared clip (root motion in place, loops unrolled). `period` is
 /// the cycle length of an unrolled loop: speed, direction and turn rate are measured over one
-/// cycle, the steps and the time in the air over the whole analysed clip. `source` says where
-/// the root motion came from (the feet explain the travel of a clip whose travel they made).
+/// cycle, the steps and the time in the air over the whole analysed clip.
 pub fn classify(
     skeleton: &Skeleton,
     map: &HumanoidMap,
     clip: &Clip,
     analysis: &ClipAnalysis,
     period: Option<f64>,
-    source: RootMotionSource,
 ) -> Classification {
-    let measures = measure(skeleton, map, clip, analysis, period, source);
+    let measures = measure(skeleton, map, clip, analysis, period);
     let (class, why) = decide(&measures);
     Classification { class, measures, why }
 }
@@ -241,7 +244,6 @@ fn measure(
     clip: &Clip,
     analysis: &ClipAnalysis,
     period: Option<f64>,
-    _source: RootMotionSource,
 ) -> ClipMeasures {
     let n = analysis.frames();
     let fps = clip.fps as f64;
