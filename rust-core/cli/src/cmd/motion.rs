@@ -16,9 +16,10 @@ use super::args::{read_text, Args, CliError, CliResult};
 
 const USAGE: &str = "\
 usage:
-    stride motion build INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] -o DB.json
-    stride motion inspect INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] [--measures]
+    stride motion build INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] [--no-synthesis] -o DB.json
+    stride motion inspect INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] [--no-synthesis] [--measures]
         (--all-neighbors: the paper's plain K nearest; by default at most one neighbour per clip;
+         --no-synthesis: no turning variants of straight cycles for the turn rates the set lacks;
          --measures: what each clip's class was measured from)
     stride motion inspect DB.json --source INPUT.glb
     stride motion bench-knn INPUT.glb|.gltf|.bvh [--intervals 5000] [--samples 8] [--k 6] [--threads 2] [--repeat 3] [--check]";
@@ -57,6 +58,7 @@ fn options(args: &Args) -> CliResult<BuildOptions> {
         samples: args.parsed("--samples", DEFAULT_SAMPLES)?,
         manifest,
         one_neighbor_per_clip: !args.has("--all-neighbors"),
+        synthesize_turns: !args.has("--no-synthesis"),
         ..BuildOptions::default()
     })
 }
@@ -71,7 +73,7 @@ fn build(args: &[String]) -> CliResult {
     let args = Args::parse(
         args,
         &["--manifest", "--k", "--samples", "-o"],
-        &["--all-neighbors"],
+        &["--all-neighbors", "--no-synthesis"],
     )?;
     let ([input], Some(out)) = (args.positional.as_slice(), args.value("-o")) else {
         return Err(CliError::Usage(USAGE.into()));
@@ -111,7 +113,7 @@ fn inspect(args: &[String]) -> CliResult {
     let args = Args::parse(
         args,
         &["--manifest", "--k", "--samples", "--source"],
-        &["--all-neighbors", "--measures"],
+        &["--all-neighbors", "--no-synthesis", "--measures"],
     )?;
     let [input] = args.positional.as_slice() else {
         return Err(CliError::Usage(USAGE.into()));

@@ -2,9 +2,10 @@
 //! intervals at foot plants, compared with equation (2) and linked to their K nearest
 //! neighbours with equation (3) weights.
 
+use super::analysis::ClipAnalysis;
 use super::classify::{classify, interval_travel, Classification};
 use super::database::{
-    MotionDb, SourceInfo, DEFAULT_K, DEFAULT_TRANSITION_TIME, MAX_K, MAX_SAMPLES, MOTION_DB_FORMAT,
+    ClipInfo, MotionDb, SourceInfo, DEFAULT_K, DEFAULT_TRANSITION_TIME, MAX_K, MAX_SAMPLES, MOTION_DB_FORMAT,
     MOTION_DB_VERSION,
 };
 use super::humanoid::HumanoidMap;
@@ -16,6 +17,7 @@ use super::prepare::{prepare, PreparedClip};
 use super::similarity::{joint_weights, CostWeights, IntervalFeatures, DEFAULT_ROOT_WEIGHT, DEFAULT_SAMPLES};
 use super::skeleton::Skeleton;
 use super::source::{ImportedMotion, SourceKind, DEFAULT_FPS};
+use super::synthesize::{is_straight_cycle, mean_motion, missing_rates, turn_warp, Synthesized};
 use super::types::{Interval, Travel};
 use crate::io::import::import;
 
@@ -29,6 +31,9 @@ pub struct BuildOptions {
     /// At most one neighbour from each clip (the nearest of it); `false` is the paper's plain
     /// K nearest. See [`super::knn`] for why the default keeps clips apart.
     pub one_neighbor_per_clip: bool,
+    /// Turning variants of straight cycles for the turn rates the set lacks
+    /// (`motion/synthesize.rs`); `stride motion build --no-synthesis` turns it off.
+    pub synthesize_turns: bool,
 }
 
 impl Default for BuildOptions {
@@ -39,6 +44,7 @@ impl Default for BuildOptions {
             manifest: Manifest::default(),
             search: Search::Pruned { threads: 2 },
             one_neighbor_per_clip: true,
+            synthesize_turns: true,
         }
     }
 }
@@ -86,7 +92,10 @@ impl MotionDb {
             joints: weights.clone(),
         };
 
-        let selected = select(prepared, &mut outcomes, skeleton, &map)?;
+        let mut selected = select(prepared, &mut outcomes, skeleton, &map)?;
+        if options.synthesize_turns {
+            selected = add_turns(selected, &mut outcomes, skeleton, &map);
+        }
         let mut intervals: Vec<Interval> = Vec::new();
         let mut features = IntervalFeatures::new(options.samples, skeleton.len());
         let mut clips = Vec::new();
@@ -284,6 +293,67 @@ fn select(
         selected.push((p, segs));
     }
     Ok(selected)
+}
+
+/// `selected` with turning variants of its straight forward cycles for the rates the set lacks
+/// (`motion/synthesize.rs`), each after its source clip, with its outcome in the report. A clip
+/// the manifest cuts or includes by hand is left as it is.
+fn add_turns(
+    selected: Vec<(PreparedClip, Vec<Interval>)>,
+    outcomes: &mut Vec<ClipOutcome>,
+    skeleton: &Skeleton,
+    map: &HumanoidMap,
+) -> Vec<(PreparedClip, Vec<Interval>)> {
+    let kept: Vec<f64> = (selected.iter())
+        .flat_map(|(_, segs)| segs.iter().map(|s| s.turn_rate))
+        .collect();
+    let rates = missing_rates(&kept);
+    let mut out = Vec::with_capacity(selected.len());
+    for (p, segs) in selected {
+        let mut variants = Vec::new();
+        let straight = mean_motion(&segs).filter(|&(speed, turn)| is_straight_cycle(&p.clip, speed, turn));
+        if let (Some(_), None, None) = (straight, &p.facts.cuts, p.facts.include) {
+            for &rate in &rates {
+                let clip = turn_warp(&p.clip, rate);
+                let analysis = ClipAnalysis::new(skeleton, map, &clip);
+                let period = p.info.looping.then_some(p.info.duration);
+                let cuts = detect_cuts(&analysis, clip.fps, p.info.looping);
+                let segs: Vec<Interval> = segments(&analysis, clip.fps, &cuts, period)
+                    .into_iter()
+                    .filter(is_locomotion)
+                    .collect();
+                if segs.is_empty() {
+                    continue;
+                }
+                let info = ClipInfo {
+                    name: clip.name.clone(),
+                    frames: clip.frames,
+                    synthesized: Some(Synthesized { turn_rate_deg: rate }),
+                    ..p.info.clone()
+                };
+                outcomes.push(ClipOutcome {
+                    name: info.name.clone(),
+                    intervals: segs.len(),
+                    reason: None,
+                    classification: None,
+                    off_direction: 0,
+                });
+                let facts = p.facts.clone();
+                variants.push((
+                    PreparedClip {
+                        clip,
+                        info,
+                        analysis,
+                        facts,
+                    },
+                    segs,
+                ));
+            }
+        }
+        out.push((p, segs));
+        out.extend(variants);
+    }
+    out
 }
 
 /// The clip's measured class, or the manifest's `class` over it (the measures are kept).

@@ -307,6 +307,8 @@ fn build(manifest: Manifest) -> (MotionDb, BuildReport) {
         source,
         &BuildOptions {
             manifest,
+            // Classification alone: no turning variants (motion/synthesize.rs).
+            synthesize_turns: false,
             ..BuildOptions::default()
         },
     )

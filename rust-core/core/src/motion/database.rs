@@ -17,6 +17,7 @@ use super::root_motion::RootMotionSource;
 use super::similarity::{StartFrame, DEFAULT_ROOT_WEIGHT, DEFAULT_SAMPLES};
 use super::skeleton::Skeleton;
 use super::source::{SourceKind, DEFAULT_FPS};
+use super::synthesize::{turn_warp, Synthesized};
 use crate::io::import::import;
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
@@ -59,6 +60,10 @@ pub struct ClipInfo {
     pub duration: f64,
     pub looping: bool,
     pub root_motion: RootMotionSource,
+    /// Made by the build from the source clip `source_index` (`motion/synthesize.rs`); made
+    /// again the same way when the source is attached.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub synthesized: Option<Synthesized>,
 }
 
 /// Everything the animation controller needs at run time.
@@ -116,6 +121,7 @@ impl FromJson for ClipInfo {
             duration: o.field("duration")?,
             looping: o.field("looping")?,
             root_motion: o.field("root_motion")?,
+            synthesized: o.field_or_default("synthesized")?,
         })
     }
 }
@@ -275,17 +281,27 @@ impl MotionDb {
         if self.k > MAX_K {
             crate::bail!("motion database: k {} is over {MAX_K}", self.k);
         }
-        // Each clip of the source file once: attaching copies one clip's samples per entry, and
-        // one clip listed 30,000 times made gigabytes of copies.
+        // Each clip of the source file once, and each of its synthesized variants once:
+        // attaching copies one clip's samples per entry, and one clip listed 30,000 times made
+        // gigabytes of copies. A file clip has at most the synthesizer's rates as variants.
         let mut listed = std::collections::BTreeMap::new();
         for (c, info) in self.clip_info.iter().enumerate() {
-            if let Some(first) = listed.insert(info.source_index, c) {
+            let variant = info.synthesized.map(|s| s.turn_rate_deg.to_bits());
+            if let Some(first) = listed.insert((info.source_index, variant), c) {
                 crate::bail!(
-                    "motion database: clips[{c}] ('{}') has the source_index {} of clips[{first}]: each clip of the file is listed once",
+                    "motion database: clips[{c}] ('{}') has the source_index {} of clips[{first}]: each clip of the file (and each synthesized variant) is listed once",
                     info.name,
                     info.source_index
                 );
             }
+        }
+        let variants = self.clip_info.iter().filter(|i| i.synthesized.is_some()).count();
+        let originals = self.clip_info.len() - variants;
+        if variants > originals * super::synthesize::TURN_RATES_DEG.len() {
+            crate::bail!(
+                "motion database: {variants} synthesized clips from {originals} file clips (at most {} each)",
+                super::synthesize::TURN_RATES_DEG.len()
+            );
         }
         for (c, info) in self.clip_info.iter().enumerate() {
             if !(info.fps.is_finite() && info.fps > 0.0 && info.duration.is_finite() && info.duration >= 0.0)
@@ -377,6 +393,22 @@ impl MotionDb {
             let Some(p) = prepared.iter().find(|p| p.info.source_index == info.source_index) else {
                 crate::bail!("{}: clip '{}' is missing", self.source.file, info.name);
             };
+            if let Some(synth) = info.synthesized {
+                let clip = turn_warp(&p.clip, synth.turn_rate_deg);
+                if clip.name != info.name || clip.frames != info.frames {
+                    crate::bail!(
+                        "{}: synthesized clip '{}' came out as '{}' with {} frames, the database expects {}",
+                        self.source.file,
+                        info.name,
+                        clip.name,
+                        clip.frames,
+                        info.frames
+                    );
+                }
+                analyses.push(ClipAnalysis::new(&imported.skeleton, &map, &clip));
+                clips.push(clip);
+                continue;
+            }
             if p.info.name != info.name || p.clip.frames != info.frames {
                 crate::bail!(
                     "{}: clip {} is '{}' with {} frames, the database expects '{}' with {}",
@@ -556,6 +588,7 @@ impl ToJson for ClipInfo {
         w.field("duration", &self.duration);
         w.field("looping", &self.looping);
         w.field("root_motion", &self.root_motion);
+        w.field_if_some("synthesized", &self.synthesized);
         w.end_object();
     }
 }

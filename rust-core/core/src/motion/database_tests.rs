@@ -48,7 +48,10 @@ fn default_db_is_current() {
 fn kaykit_walks_and_runs_become_intervals() {
     let Some((db, report, _)) = kaykit() else { return };
     assert_eq!(db.source.file, "Rig_Medium_MovementBasic.glb");
-    let names: Vec<&str> = db.clip_info.iter().map(|c| c.name.as_str()).collect();
+    let names: Vec<&str> = (db.clip_info.iter())
+        .filter(|c| c.synthesized.is_none())
+        .map(|c| c.name.as_str())
+        .collect();
     // Running_B's root motion, inferred from its feet, goes backward: left out (motion/classify.rs).
     assert_eq!(names, ["Running_A", "Walking_A", "Walking_B", "Walking_C"]);
     let running_b = report.clips.iter().find(|c| c.name == "Running_B").unwrap();
@@ -59,9 +62,9 @@ fn kaykit_walks_and_runs_become_intervals() {
         .starts_with("backward locomotion"));
     assert!(db.intervals.len() >= 8, "{} intervals", db.intervals.len());
     for it in &db.intervals {
-        // One neighbour per clip: four clips, so at most four (K = 6).
+        // One neighbour per clip (the file's and the synthesized ones): at most K = 6.
         assert!(
-            !it.neighbors.is_empty() && it.neighbors.len() <= 4,
+            !it.neighbors.is_empty() && it.neighbors.len() <= db.k.min(db.clip_info.len()),
             "{:?}",
             it.neighbors
         );
@@ -87,10 +90,13 @@ fn kaykit_walks_and_runs_become_intervals() {
         .iter()
         .all(|c| c.root_motion == RootMotionSource::Feet && c.looping));
     let skate = db.skate_report().unwrap();
-    assert!(
-        skate.clips.iter().all(|s| s.count > 0 && s.mean_mm < 1.0),
-        "{skate:?}"
-    );
+    // The file's clips: none. The turning variants bend the root's path under legs that still
+    // step straight: their planted feet slide 3-4 mm a frame in the clip's own data, which the
+    // run time's foot lock pins (sim/foot_lock.rs).
+    for (s, info) in skate.clips.iter().zip(&db.clip_info) {
+        let most = if info.synthesized.is_some() { 6.0 } else { 1.0 };
+        assert!(s.count > 0 && s.mean_mm < most, "{}: {s:?}", info.name);
+    }
     // Walking_A's two steps follow each other around the loop.
     let walk: Vec<usize> = db
         .intervals
@@ -299,7 +305,12 @@ fn other_shared_files() {
         .unwrap_err();
     assert!(knight.message().contains("no locomotion"), "{knight}");
     let (cesium, _) = build("khronos-cesiumman/CesiumMan.glb").unwrap().unwrap();
-    assert_eq!(cesium.intervals.len(), 2);
+    let own = |db: &MotionDb| {
+        (db.intervals.iter())
+            .filter(|i| db.clip_info[i.clip].synthesized.is_none())
+            .count()
+    };
+    assert_eq!(own(&cesium), 2);
     if cfg!(feature = "bvh") {
         let (cmu, _) = build("cmu-mocap-131-start-walk-stop/131_01.bvh")
             .unwrap()
@@ -358,4 +369,56 @@ fn manifest_speed_cuts_and_skip() {
     let bad = Manifest::from_json(r#"{"clips": {"x": {"cuts": [0.5, 0.2]}}}"#).unwrap_err();
     assert!(bad.message().contains("increasing"));
     assert!(Manifest::from_json(r#"{"clipz": {}}"#).is_err());
+}
+
+/// A set with no turns of its own (KayKit's walks and run) gets turning variants of its straight
+/// cycles at the planner's rates, marked with what they were made from; a database read back and
+/// attached to its file makes them again to the bit.
+#[test]
+fn a_set_without_turns_gets_turning_variants_made_again_on_attach() {
+    let Some((db, report, bytes)) = kaykit() else {
+        return;
+    };
+    let made: Vec<&ClipInfo> = db.clip_info.iter().filter(|c| c.synthesized.is_some()).collect();
+    assert!(!made.is_empty(), "no turning variants");
+    for info in &made {
+        let rate = info.synthesized.unwrap().turn_rate_deg;
+        assert!(crate::motion::synthesize::TURN_RATES_DEG.contains(&rate));
+        assert!(info.name.contains("turn"), "{}", info.name);
+        assert!(report
+            .clips
+            .iter()
+            .any(|c| c.name == info.name && c.intervals > 0));
+        // Its intervals turn the way and at about the rate it was made for.
+        let c = db.clip_info.iter().position(|x| x.name == info.name).unwrap();
+        let turns: Vec<f64> = db
+            .intervals
+            .iter()
+            .filter(|i| i.clip == c)
+            .map(|i| i.turn_rate)
+            .collect();
+        assert!(!turns.is_empty());
+        for t in turns {
+            assert!(
+                (t - rate).abs() < 12.0,
+                "{}: interval turning {t} deg/s",
+                info.name
+            );
+        }
+    }
+    let json = db.to_json();
+    let loaded = MotionDb::load(&json, &bytes).unwrap();
+    assert_eq!(
+        loaded.clips, db.clips,
+        "the attached clips differ from the built ones"
+    );
+    assert_eq!(loaded.to_json(), json);
+    // Off, the set is as the file has it.
+    let (bytes, path) = shared_file("kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb").unwrap();
+    let options = BuildOptions {
+        synthesize_turns: false,
+        ..BuildOptions::default()
+    };
+    let (plain, _) = MotionDb::build_from_bytes(&bytes, &path, None, &options).unwrap();
+    assert!(plain.clip_info.iter().all(|c| c.synthesized.is_none()));
 }

@@ -22,5 +22,6 @@ pub mod similarity;
 pub mod skeleton;
 pub mod source;
 pub mod synth;
+pub mod synthesize;
 pub mod synthetic_db;
 pub mod types;

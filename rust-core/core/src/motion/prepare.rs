@@ -120,6 +120,7 @@ pub(crate) fn prepare(
             duration,
             looping,
             root_motion,
+            synthesized: None,
         };
         outcomes.push(ClipOutcome {
             name,
