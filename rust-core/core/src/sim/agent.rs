@@ -49,16 +49,72 @@ pub struct Agent {
     /// interval, its speed m/s, its turn rate deg/s]`, kept while trajectories are recorded.
     pub decisions: Vec<[f64; 9]>,
     pub(super) last_decision: Option<Decision>,
+    /// How many of this agent's decisions each [`Reason`] settled (indexed by
+    /// [`Reason::index`]): how often the chooser's own pick was the interval played.
+    pub reasons: [u32; Reason::COUNT],
 }
 
-/// The animation controller's last choice: from which interval, in which task state, what.
+/// The animation controller's last choice: from which interval, in which task state, what
+/// the chooser (the policy, or what stands in for it) picked and what was played.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Decision {
     pub from: usize,
     pub state: TaskState,
     /// Index of the policy's nearest sampled state (for its Q-values), if the table has one.
     pub policy_state: Option<usize>,
+    /// The interval the chooser itself picked, before any override.
+    pub policy_choice: usize,
+    /// The interval played: `policy_choice` unless `reason` says why not.
     pub chosen: usize,
+    pub reason: Reason,
+}
+
+/// Why the interval played is the one it is: the chooser's own pick, or which override
+/// replaced it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Reason {
+    /// The chooser's own pick is played.
+    Policy,
+    /// The look-ahead found the pick runs into something (or every way was blocked) and
+    /// played a clear neighbour instead.
+    Safety,
+    /// After a while without progress, the neighbour leading furthest down the field.
+    Progress,
+    /// The goal within the look-ahead's reach: the neighbour that reaches it soonest.
+    Arrival,
+    /// The pick led into a part of the motion graph with no way back.
+    DeadEnd,
+}
+
+impl Reason {
+    pub const COUNT: usize = 5;
+    pub const ALL: [Reason; Reason::COUNT] = [
+        Reason::Policy,
+        Reason::Safety,
+        Reason::Progress,
+        Reason::Arrival,
+        Reason::DeadEnd,
+    ];
+
+    pub fn index(self) -> usize {
+        match self {
+            Reason::Policy => 0,
+            Reason::Safety => 1,
+            Reason::Progress => 2,
+            Reason::Arrival => 3,
+            Reason::DeadEnd => 4,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Reason::Policy => "policy",
+            Reason::Safety => "safety",
+            Reason::Progress => "progress",
+            Reason::Arrival => "arrival",
+            Reason::DeadEnd => "dead_end",
+        }
+    }
 }
 
 impl Agent {
@@ -93,6 +149,7 @@ impl Agent {
             trajectory: Vec::new(),
             decisions: Vec::new(),
             last_decision: None,
+            reasons: [0; Reason::COUNT],
         }
     }
 

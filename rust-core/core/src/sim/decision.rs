@@ -7,7 +7,7 @@
 
 use std::sync::Arc;
 
-use super::agent::Decision;
+use super::agent::{Decision, Reason};
 use super::character::Character;
 use super::settings::Guidance;
 use super::world::World;
@@ -21,8 +21,17 @@ pub enum Chooser {
     /// the neighbour, the look-ahead (when on) checks it.
     #[default]
     FuzzyPolicy,
+    /// As `FuzzyPolicy` with the policy replaced by the greedy task choice: the neighbour whose
+    /// step leaves the least task error (the MDP's `|e_v|/σ_v + |e_h|/σ_h`) for the command.
+    FuzzyGreedy,
+    /// As `FuzzyPolicy` with the policy replaced by a neighbour drawn uniformly from the
+    /// world's seeded generator (the scene's seed: the same walk every time).
+    FuzzyRandom,
     /// The paper's pure-RL baseline: its state grows with the obstacles it sees.
     PureRl(Arc<PureRlPlanner>),
+    /// The pure-RL baseline given the full walk's help: the field's waypoint as its goal, its
+    /// choice through the same dead-end, safety, progress and arrival choices.
+    PureRlAssisted(Arc<PureRlPlanner>),
 }
 
 impl Chooser {
@@ -31,6 +40,16 @@ impl Chooser {
     pub fn is_pure_rl(&self) -> bool {
         matches!(self, Chooser::PureRl(_))
     }
+}
+
+/// Which chooser picks among the neighbours in [`World::checked_choice`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pick {
+    Policy,
+    Greedy,
+    Random,
+    /// Already picked (pure RL): kept as it is.
+    Given(usize),
 }
 
 impl World {
@@ -43,12 +62,39 @@ impl World {
         let current = self.agents[i].player.current().interval;
         let next = match &self.chooser {
             Chooser::PureRl(pure) => {
-                let agent = &self.agents[i];
-                pure.choose_next(&character.db, current, &agent.perception, &self.obstacles)
+                let agent = &mut self.agents[i];
+                let next = pure.choose_next(&character.db, current, &agent.perception, &self.obstacles);
+                agent.reasons[Reason::Policy.index()] += 1;
+                next
             }
-            Chooser::FuzzyPolicy => {
+            Chooser::PureRlAssisted(pure) => {
+                let pure = Arc::clone(pure);
+                let agent = &self.agents[i];
+                let pick = pure.choose_next(&character.db, current, &agent.perception, &self.obstacles);
+                // No fuzzy command: the task state the pick itself meets exactly, so that the
+                // overrides rank the other neighbours by how near they come to it.
+                let from = &character.db.intervals[current];
+                let to = &character.db.intervals[character.continuation(pick)];
+                let state = TaskState {
+                    speed_error_mps: to.speed - from.speed,
+                    heading_error_deg: to.heading_change,
+                };
+                self.checked_choice(i, current, state, Pick::Given(pick), &character)
+            }
+            Chooser::FuzzyPolicy | Chooser::FuzzyGreedy | Chooser::FuzzyRandom => {
+                let pick = match self.chooser {
+                    Chooser::FuzzyGreedy => Pick::Greedy,
+                    Chooser::FuzzyRandom => Pick::Random,
+                    _ => Pick::Policy,
+                };
                 self.command(i, &character);
-                self.fuzzy_policy_choice(i, current, &character)
+                let agent = &self.agents[i];
+                let state = TaskState::from_command(
+                    agent.command.turn_deg,
+                    agent.command.speed_mps,
+                    &character.db.intervals[current],
+                );
+                self.checked_choice(i, current, state, pick, &character)
             }
         };
         self.play_transition(i, current, next, &character);
@@ -82,48 +128,99 @@ impl World {
         }
     }
 
-    /// The policy's choice for the command in the task state it makes, kept out of dead ends of
-    /// the motion graph and (with the look-ahead on) checked by [`World::keep_clear`]; recorded
-    /// as the agent's last decision.
-    fn fuzzy_policy_choice(&mut self, i: usize, current: usize, character: &Character) -> usize {
+    /// The chooser's pick for the task state `state` (the policy's for the command, the
+    /// greedy task choice, a random neighbour, or pure RL's, `Given`), kept out of dead ends of
+    /// the motion graph and (with the look-ahead on) checked by [`World::keep_clear`];
+    /// recorded as the agent's last decision, with the reason the interval played is not the
+    /// pick when it is not.
+    fn checked_choice(
+        &mut self,
+        i: usize,
+        current: usize,
+        state: TaskState,
+        pick: Pick,
+        character: &Character,
+    ) -> usize {
         let settings = self.settings;
         let db = &character.db;
-        let agent = &self.agents[i];
         let interval = &db.intervals[current];
-        let state = TaskState::from_command(agent.command.turn_deg, agent.command.speed_mps, interval);
         let policy_state = character.policy.nearest_state(current, state);
-        let mut next = character
-            .policy
-            .choose_next(current, state)
-            .or_else(|| interval.neighbors.first().map(|n| n.id))
-            .unwrap_or(current);
+        let scales = character.policy.task_scales();
+        let error = |id: usize| {
+            state
+                .after(interval, &db.intervals[character.continuation(id)])
+                .task_error(scales)
+        };
+        let fallback = || interval.neighbors.first().map(|n| n.id).unwrap_or(current);
+        let policy_choice = match pick {
+            Pick::Policy => character
+                .policy
+                .choose_next(current, state)
+                .unwrap_or_else(fallback),
+            // The database's nearest-first order breaks ties.
+            Pick::Greedy => interval
+                .neighbors
+                .iter()
+                .map(|n| n.id)
+                .fold(None, |best: Option<(f64, usize)>, id| {
+                    let e = error(id);
+                    match best {
+                        Some(b) if b.0 <= e => Some(b),
+                        _ => Some((e, id)),
+                    }
+                })
+                .map_or_else(fallback, |(_, id)| id),
+            Pick::Random => match interval.neighbors.len() {
+                0 => current,
+                k => interval.neighbors[self.rng.below(k)].id,
+            },
+            Pick::Given(id) => id,
+        };
+        let mut next = policy_choice;
+        let mut reason = Reason::Policy;
         // Never into a part of the motion graph with no way back (a sprint with no
-        // transition to any walk): the most valuable neighbour that keeps the way open.
+        // transition to any walk): the policy's most valuable neighbour that keeps the way
+        // open (for the other choosers, the one whose step leaves the least task error).
         if !character.can_return(character.continuation(next)) {
             let q = |k: usize| {
                 policy_state
                     .and_then(|s| character.policy.q_value(s, k))
                     .unwrap_or(f64::NEG_INFINITY)
             };
-            if let Some((_, n)) = interval
+            let open = interval
                 .neighbors
                 .iter()
                 .enumerate()
-                .filter(|(_, n)| character.can_return(character.continuation(n.id)))
-                .max_by(|(a, _), (b, _)| q(*a).total_cmp(&q(*b)))
-            {
+                .filter(|(_, n)| character.can_return(character.continuation(n.id)));
+            let best = if pick == Pick::Policy {
+                open.max_by(|(a, _), (b, _)| q(*a).total_cmp(&q(*b)))
+            } else {
+                open.min_by(|(_, a), (_, b)| error(a.id).total_cmp(&error(b.id)))
+            };
+            if let Some((_, n)) = best {
                 next = n.id;
+                reason = Reason::DeadEnd;
             }
         }
         if settings.lookahead_depth > 0 {
-            next = self.keep_clear(i, current, next, state);
+            let (kept, why) = self.keep_clear(i, current, next, state);
+            if kept != next {
+                reason = why;
+            }
+            next = kept;
+        }
+        if next == policy_choice {
+            reason = Reason::Policy;
         }
         let agent = &mut self.agents[i];
+        agent.reasons[reason.index()] += 1;
         agent.last_decision = Some(Decision {
             from: current,
             state,
             policy_state,
+            policy_choice,
             chosen: next,
+            reason,
         });
         if settings.trajectory_every > 0 {
             let n = &db.intervals[next];

@@ -1,12 +1,18 @@
 //! The paper's experiments (§4, Fig. 2, Table 1): many seeded random layouts of each density,
-//! every planner walked through the same layouts, aggregated into honest figures.
+//! every configuration ([`Configuration`]: the paper's two systems, Stride's full walk and its
+//! ablations) walked through the same layouts, aggregated into honest figures: success with its
+//! Wilson interval, time and motion quality over the same successful layouts for every row, and
+//! who decided the intervals played.
 
 use std::sync::Arc;
 
 use glam::DVec2;
 use serde::Serialize;
 
+use super::agent::Reason;
 use super::character::Character;
+use super::decision::Chooser;
+use super::settings::Guidance;
 use super::world::{SimSettings, World};
 use crate::geometry::visibility::shortest_path_length;
 use crate::planner::fuzzy_planner::FuzzyPlanner;
@@ -14,6 +20,17 @@ use crate::planner::pure_rl::planner::PureRlPlanner;
 use crate::scene::document::Scene;
 use crate::scene::generator::{generate, Density};
 use crate::scene::outcome::Outcome;
+
+/// The first seed of the development range: `stride experiment --seed 1` walks layouts
+/// `1_000_001…` (the layouts every walk setting of `SimSettings::default()` was chosen on,
+/// docs/walk.md). Tune here.
+pub const DEVELOPMENT_SEED: u64 = 1;
+/// The first seed of the report range: `--seed 500000` walks layouts `1_500_000…`, which no
+/// setting was chosen on. The published figures (docs/experiments/) come from here only.
+pub const REPORT_SEED: u64 = 500_000;
+/// The layouts of `--seed S` are seeds `S + LAYOUT_SEED_OFFSET, …` (pure RL trains on seeds
+/// from `S` up, well below).
+pub const LAYOUT_SEED_OFFSET: u64 = 1_000_000;
 
 /// One walk through one layout.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -27,25 +44,144 @@ pub struct RunResult {
     pub collisions: u32,
     pub foot_skate_mm_per_frame: f64,
     pub transition_cost: f64,
+    /// How many decisions each [`Reason`] settled, by [`Reason::index`].
+    pub decisions: [u32; Reason::COUNT],
     pub trajectory: Vec<[f64; 4]>,
 }
 
-/// Aggregates over the runs of one planner in one density.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Summary {
-    pub runs: usize,
-    /// Reached the goal without any collision, fraction of runs.
-    pub success_rate: f64,
-    /// Runs that ended in a collision.
-    pub collisions: usize,
-    pub stuck: usize,
-    pub timeouts: usize,
-    /// Mean over the successful runs.
-    pub mean_time_s: Option<f64>,
-    /// Mean over the successful runs.
-    pub path_length_ratio: Option<f64>,
-    pub foot_skate_mm_per_frame: f64,
-    pub transition_cost: f64,
+impl RunResult {
+    /// Reached the goal without any collision.
+    pub fn succeeded(&self) -> bool {
+        self.outcome == Outcome::Reached && self.collisions == 0
+    }
+}
+
+/// The configurations of `stride experiment`: the paper's two systems, Stride's full walk, and
+/// what each part of the walk adds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Configuration {
+    /// The paper's fuzzy + RL system as the paper describes it: the goal angle to the goal
+    /// itself, no look-ahead (so no safety, progress or arrival choice), no field.
+    PaperFuzzyRl,
+    /// The paper's pure-RL planner.
+    PureRl,
+    /// Stride's full walk (the defaults).
+    FuzzyRl,
+    /// Pure RL given the full walk's help (the field's waypoint as its goal, the same
+    /// dead-end, safety, progress and arrival choices).
+    PureRlAssisted,
+    /// The full walk with the policy replaced by the greedy task choice.
+    FuzzyGreedy,
+    /// The full walk with the policy replaced by a random neighbour.
+    FuzzyRandom,
+    /// The full walk aiming at the goal itself (no navigation field, so no progress choice:
+    /// it reads the field).
+    NoField,
+    /// The full walk without the look-ahead's safety override (arrival and progress choices
+    /// kept).
+    NoLookahead,
+    /// The full walk without the progress choice.
+    NoProgress,
+}
+
+impl Configuration {
+    pub const ALL: [Configuration; 9] = [
+        Configuration::PaperFuzzyRl,
+        Configuration::PureRl,
+        Configuration::FuzzyRl,
+        Configuration::PureRlAssisted,
+        Configuration::FuzzyGreedy,
+        Configuration::FuzzyRandom,
+        Configuration::NoField,
+        Configuration::NoLookahead,
+        Configuration::NoProgress,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Configuration::PaperFuzzyRl => "paper-fuzzy-rl",
+            Configuration::PureRl => "pure-rl",
+            Configuration::FuzzyRl => "fuzzy-rl",
+            Configuration::PureRlAssisted => "pure-rl-assisted",
+            Configuration::FuzzyGreedy => "fuzzy-greedy",
+            Configuration::FuzzyRandom => "fuzzy-random",
+            Configuration::NoField => "no-field",
+            Configuration::NoLookahead => "no-lookahead",
+            Configuration::NoProgress => "no-progress",
+        }
+    }
+
+    pub fn from_name(name: &str) -> crate::Result<Configuration> {
+        match Configuration::ALL.iter().find(|c| c.name() == name) {
+            Some(c) => Ok(*c),
+            None => crate::bail!(
+                "unknown configuration {name:?} ({})",
+                Configuration::ALL.map(Configuration::name).join(", ")
+            ),
+        }
+    }
+
+    /// The paper's own systems (the rest are Stride's).
+    pub fn is_paper(self) -> bool {
+        matches!(self, Configuration::PaperFuzzyRl | Configuration::PureRl)
+    }
+
+    /// What the row is, in words.
+    pub fn description(self) -> &'static str {
+        match self {
+            Configuration::PaperFuzzyRl => "the paper's fuzzy + RL as described: goal angle to the goal, no look-ahead, no progress or arrival choice, no field",
+            Configuration::PureRl => "the paper's pure-RL planner",
+            Configuration::FuzzyRl => "Stride's full walk: fuzzy planner + policy, field waypoint, look-ahead, progress and arrival choices",
+            Configuration::PureRlAssisted => "pure RL given the full walk's help: field waypoint as its goal, the same safety, progress and arrival choices",
+            Configuration::FuzzyGreedy => "the full walk, the policy replaced by the greedy task choice",
+            Configuration::FuzzyRandom => "the full walk, the policy replaced by a random neighbour",
+            Configuration::NoField => "the full walk aiming at the goal itself (no field, so no progress choice either)",
+            Configuration::NoLookahead => "the full walk without the look-ahead's safety override",
+            Configuration::NoProgress => "the full walk without the progress choice",
+        }
+    }
+
+    /// The walk's settings for this configuration, from the full walk's `base`.
+    pub fn settings(self, base: SimSettings) -> SimSettings {
+        match self {
+            Configuration::PaperFuzzyRl => SimSettings {
+                guidance: Guidance::Direct,
+                lookahead_depth: 0,
+                obstacle_distance_scale: 1.0,
+                planning_margin_m: 0.5,
+                ..base
+            },
+            Configuration::NoField => SimSettings {
+                guidance: Guidance::Direct,
+                ..base
+            },
+            Configuration::NoLookahead => SimSettings {
+                safety_override: false,
+                ..base
+            },
+            Configuration::NoProgress => SimSettings {
+                progress_after_s: f64::INFINITY,
+                ..base
+            },
+            _ => base,
+        }
+    }
+
+    /// Who chooses the intervals; `pure` is the pure-RL planner trained for the density.
+    pub fn chooser(self, pure: &Arc<PureRlPlanner>) -> Chooser {
+        match self {
+            Configuration::PureRl => Chooser::PureRl(Arc::clone(pure)),
+            Configuration::PureRlAssisted => Chooser::PureRlAssisted(Arc::clone(pure)),
+            Configuration::FuzzyGreedy => Chooser::FuzzyGreedy,
+            Configuration::FuzzyRandom => Chooser::FuzzyRandom,
+            _ => Chooser::FuzzyPolicy,
+        }
+    }
+
+    /// Whether the pure-RL planner chooses.
+    pub fn is_pure_rl(self) -> bool {
+        matches!(self, Configuration::PureRl | Configuration::PureRlAssisted)
+    }
 }
 
 /// Walks the fuzzy + RL character through one scene.
@@ -55,7 +191,7 @@ pub fn run_fuzzy_rl(
     planner: &FuzzyPlanner,
     settings: SimSettings,
 ) -> crate::Result<RunResult> {
-    run(scene, character, planner, None, settings)
+    run_with(scene, character, planner, Chooser::FuzzyPolicy, settings)
 }
 
 /// Walks the character through one scene with the pure-RL baseline choosing the intervals.
@@ -65,20 +201,25 @@ pub fn run_pure_rl(
     pure: &Arc<PureRlPlanner>,
     settings: SimSettings,
 ) -> crate::Result<RunResult> {
-    run(scene, character, &FuzzyPlanner::default(), Some(pure), settings)
+    run_with(
+        scene,
+        character,
+        &FuzzyPlanner::default(),
+        Chooser::PureRl(Arc::clone(pure)),
+        settings,
+    )
 }
 
-fn run(
+/// Walks the character through one scene with `chooser` choosing the intervals.
+pub fn run_with(
     scene: &Scene,
     character: &Arc<Character>,
     planner: &FuzzyPlanner,
-    pure: Option<&Arc<PureRlPlanner>>,
+    chooser: Chooser,
     settings: SimSettings,
 ) -> crate::Result<RunResult> {
     let mut world = World::new(scene.clone(), Arc::clone(character), planner, settings)?;
-    if let Some(p) = pure {
-        world.use_pure_rl(Arc::clone(p));
-    }
+    world.use_chooser(chooser);
     while !world.finished() {
         world.step();
     }
@@ -104,6 +245,7 @@ fn run(
         collisions: m.collisions,
         foot_skate_mm_per_frame: m.foot_skate_mm_per_frame(),
         transition_cost: m.mean_transition_cost(),
+        decisions: agent.reasons,
         trajectory: agent.trajectory.clone(),
     })
 }
@@ -115,36 +257,112 @@ pub fn layouts(density: Density, runs: usize, seed: u64) -> Vec<Scene> {
         .collect()
 }
 
-pub fn summarize(results: &[RunResult]) -> Summary {
-    let n = results.len();
-    let count = |o: Outcome| results.iter().filter(|r| r.outcome == o).count();
-    let ok: Vec<&RunResult> = results
-        .iter()
-        .filter(|r| r.outcome == Outcome::Reached && r.collisions == 0)
-        .collect();
-    let mean = |v: Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
-    let all_mean = |f: fn(&RunResult) -> f64| {
-        if n == 0 {
-            0.0
-        } else {
-            results.iter().map(f).sum::<f64>() / n as f64
+/// The Wilson score interval (95%) of `successes` out of `n`: `[low, high]`.
+pub fn wilson_ci95(successes: usize, n: usize) -> [f64; 2] {
+    if n == 0 {
+        return [0.0, 1.0];
+    }
+    let z = 1.959_963_984_540_054_f64;
+    let n = n as f64;
+    let p = successes as f64 / n;
+    let z2 = z * z;
+    let denominator = 1.0 + z2 / n;
+    let centre = (p + z2 / (2.0 * n)) / denominator;
+    let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / denominator;
+    // Exact at the ends (the formula leaves a rounding error of 1e-18 there).
+    let low = if successes == 0 { 0.0 } else { (centre - half).max(0.0) };
+    let high = if successes as f64 == n { 1.0 } else { (centre + half).min(1.0) };
+    [low, high]
+}
+
+/// Means over a set of runs (the successful runs of some layouts): time, path-length ratio,
+/// foot-skate and transition cost; `None` over no run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Means {
+    pub layouts: usize,
+    pub mean_time_s: Option<f64>,
+    pub path_length_ratio: Option<f64>,
+    pub foot_skate_mm_per_frame: Option<f64>,
+    pub transition_cost: Option<f64>,
+}
+
+impl Means {
+    pub fn over<'a>(runs: impl Iterator<Item = &'a RunResult>) -> Means {
+        let runs: Vec<&RunResult> = runs.collect();
+        let mean = |v: Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+        Means {
+            layouts: runs.len(),
+            mean_time_s: mean(runs.iter().map(|r| r.time_s).collect()),
+            path_length_ratio: mean(runs.iter().filter_map(|r| r.path_length_ratio).collect()),
+            foot_skate_mm_per_frame: mean(runs.iter().map(|r| r.foot_skate_mm_per_frame).collect()),
+            transition_cost: mean(runs.iter().map(|r| r.transition_cost).collect()),
         }
-    };
-    Summary {
-        runs: n,
-        success_rate: if n == 0 { 0.0 } else { ok.len() as f64 / n as f64 },
-        collisions: count(Outcome::Collision),
-        stuck: count(Outcome::Stuck),
-        timeouts: count(Outcome::Timeout),
-        mean_time_s: mean(ok.iter().map(|r| r.time_s).collect()),
-        path_length_ratio: mean(ok.iter().filter_map(|r| r.path_length_ratio).collect()),
-        foot_skate_mm_per_frame: all_mean(|r| r.foot_skate_mm_per_frame),
-        transition_cost: all_mean(|r| r.transition_cost),
+    }
+
+    /// Over the successful runs of `results` at the layouts `at` (indices).
+    pub fn at(results: &[RunResult], at: &[usize]) -> Means {
+        Means::over(at.iter().map(|&k| &results[k]).filter(|r| r.succeeded()))
     }
 }
 
-/// Trajectories of two planners over one layout as an SVG picture (like the paper's Fig. 2):
-/// obstacles grey, fuzzy + RL blue, pure RL orange, start and goal marked.
+/// Aggregates over the runs of one configuration in one density.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    pub runs: usize,
+    /// Reached the goal without any collision, fraction of runs.
+    pub success_rate: f64,
+    /// Wilson 95% interval of `success_rate`.
+    pub success_ci95: [f64; 2],
+    /// Runs that ended in a collision.
+    pub collisions: usize,
+    pub stuck: usize,
+    pub timeouts: usize,
+    /// Over the compared layouts (those every compared configuration succeeded on, see
+    /// [`common_successes`]) that this one succeeded on too: all of them for a compared one.
+    pub common: Means,
+    /// Over this configuration's own successful runs.
+    pub own: Means,
+    /// The fraction of all decisions each [`Reason`] settled, by [`Reason::index`].
+    pub decisions: [f64; Reason::COUNT],
+}
+
+/// The layouts (indices) every one of `results` (one run list per configuration, over the same
+/// layouts) succeeded on.
+pub fn common_successes(results: &[&[RunResult]]) -> Vec<usize> {
+    let n = results.iter().map(|r| r.len()).min().unwrap_or(0);
+    (0..n)
+        .filter(|&k| results.iter().all(|r| r[k].succeeded()))
+        .collect()
+}
+
+/// `results`' summary, its time and motion-quality means over the layouts `common`.
+pub fn summarize(results: &[RunResult], common: &[usize]) -> Summary {
+    let n = results.len();
+    let count = |o: Outcome| results.iter().filter(|r| r.outcome == o).count();
+    let ok = results.iter().filter(|r| r.succeeded()).count();
+    let mut decisions = [0u64; Reason::COUNT];
+    for r in results {
+        for (total, d) in decisions.iter_mut().zip(r.decisions) {
+            *total += u64::from(d);
+        }
+    }
+    let all: u64 = decisions.iter().sum();
+    Summary {
+        runs: n,
+        success_rate: if n == 0 { 0.0 } else { ok as f64 / n as f64 },
+        success_ci95: wilson_ci95(ok, n),
+        collisions: count(Outcome::Collision),
+        stuck: count(Outcome::Stuck),
+        timeouts: count(Outcome::Timeout),
+        common: Means::at(results, common),
+        own: Means::over(results.iter().filter(|r| r.succeeded())),
+        decisions: decisions.map(|d| if all == 0 { 0.0 } else { d as f64 / all as f64 }),
+    }
+}
+
+/// Trajectories of up to three configurations over one layout as an SVG picture (like the
+/// paper's Fig. 2): obstacles grey, the runs blue, orange and purple in turn, start and goal
+/// marked.
 pub fn trajectory_svg(scene: &Scene, runs: &[(&str, &RunResult)]) -> String {
     use std::fmt::Write as _;
     let (mut lo, mut hi) = (
@@ -188,7 +406,7 @@ pub fn trajectory_svg(scene: &Scene, runs: &[(&str, &RunResult)]) -> String {
             points.join(" ")
         );
     }
-    for ((name, r), colour) in runs.iter().zip(["#1f77b4", "#ff7f0e", "#2ca02c"]) {
+    for ((name, r), colour) in runs.iter().zip(["#1f77b4", "#ff7f0e", "#9467bd"]) {
         let points: Vec<String> = r
             .trajectory
             .iter()
@@ -213,4 +431,44 @@ pub fn trajectory_svg(scene: &Scene, runs: &[(&str, &RunResult)]) -> String {
     }
     out.push_str("</svg>\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_wilson_interval_holds_the_rate_and_stays_inside_0_1() {
+        // Wilson (1927) at 95%: 99 of 100 gives [0.9455, 0.9982]; 0 of 100 gives [0, 0.0370].
+        let [lo, hi] = wilson_ci95(99, 100);
+        assert!(
+            (lo - 0.9455).abs() < 1e-4 && (hi - 0.9982).abs() < 1e-4,
+            "{lo} {hi}"
+        );
+        let [lo, hi] = wilson_ci95(0, 100);
+        assert!(lo == 0.0 && (hi - 0.0370).abs() < 1e-4, "{lo} {hi}");
+        assert_eq!(wilson_ci95(0, 0), [0.0, 1.0]);
+    }
+
+    #[test]
+    fn configurations_are_named_and_the_paper_rows_are_the_papers() {
+        for c in Configuration::ALL {
+            assert_eq!(Configuration::from_name(c.name()).unwrap(), c);
+        }
+        assert!(Configuration::from_name("fuzzy").is_err());
+        let paper = Configuration::PaperFuzzyRl.settings(SimSettings::default());
+        assert_eq!(
+            (
+                paper.guidance,
+                paper.lookahead_depth,
+                paper.obstacle_distance_scale,
+                paper.planning_margin_m
+            ),
+            (Guidance::Direct, 0, 1.0, 0.5)
+        );
+        assert_eq!(
+            Configuration::FuzzyRl.settings(SimSettings::default()),
+            SimSettings::default()
+        );
+    }
 }

@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use glam::DVec2;
 
+use super::agent::Reason;
 use super::lookahead::{GroundPose, Margins};
 use super::perceive::{predicted_velocity, AGENT_MARGIN_M, AGENT_PREDICTION_S};
 use super::world::World;
@@ -30,7 +31,16 @@ impl World {
     /// goal along its navigation field (without a field: the clear neighbour nearest the
     /// command, `state`), asking less clearance ([`RELAXED_MARGINS_M`]) before giving up;
     /// else, with every way blocked, the one whose own step keeps the most clearance.
-    pub(super) fn keep_clear(&mut self, i: usize, ended: usize, preferred: usize, state: TaskState) -> usize {
+    /// Says which rule settled it ([`Reason`]: `Policy` when `preferred` was kept as clear,
+    /// `Arrival`, `Progress` or `Safety`); the reason only labels the choice, it never
+    /// changes it.
+    pub(super) fn keep_clear(
+        &mut self,
+        i: usize,
+        ended: usize,
+        preferred: usize,
+        state: TaskState,
+    ) -> (usize, Reason) {
         let character = Arc::clone(&self.character);
         let look = character.lookahead();
         let settings = self.settings;
@@ -144,11 +154,19 @@ impl World {
         let dithering =
             field.is_some() && self.time - self.agents[i].last_progress_time > settings.progress_after_s;
         let open = near.is_empty() && others.is_empty();
-        let choice = if let Some(id) = arrival {
-            id
-        } else if !dithering && (open || keeps(preferred, margin)) {
-            preferred
+        // Without the safety check (an ablation) the policy's choice is kept whenever it
+        // is not dithering, clear or not.
+        let check = settings.safety_override;
+        let (choice, reason) = if let Some(id) = arrival {
+            (id, Reason::Arrival)
+        } else if !dithering && (open || !check || keeps(preferred, margin)) {
+            (preferred, Reason::Policy)
         } else {
+            let reason = if dithering {
+                Reason::Progress
+            } else {
+                Reason::Safety
+            };
             let db = &character.db;
             // The neighbours that keep the way back open, the policy's choice first, then
             // nearest the command. (Not by the policy's Q-values: near its best action they
@@ -210,7 +228,7 @@ impl World {
                     None => candidates[1..].iter().copied().find(|&id| keeps(id, margin)),
                 }
             };
-            std::iter::once(margin)
+            let choice = std::iter::once(margin)
                 .chain(RELAXED_MARGINS_M.iter().map(|&m| margin.at_most(m)))
                 .find_map(choose)
                 .unwrap_or_else(|| {
@@ -231,9 +249,10 @@ impl World {
                             }
                         })
                         .1
-                })
+                });
+            (choice, reason)
         };
         self.near_buffer = near;
-        choice
+        (choice, reason)
     }
 }

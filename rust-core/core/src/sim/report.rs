@@ -69,7 +69,8 @@ impl World {
     }
 
     /// The animation controller's last choice: the interval it left, its K neighbours with
-    /// their weights (eq. 3) and Q-values, and the one chosen; `null` before the first.
+    /// their weights (eq. 3) and Q-values, the one the chooser picked, the one played and the
+    /// reason they differ; `null` before the first.
     pub(super) fn write_decision_report(&self, a: &Agent, w: &mut JsonWriter) {
         let Some(d) = a.last_decision else {
             w.null();
@@ -77,7 +78,11 @@ impl World {
         };
         w.begin_object();
         w.field("from", &d.from);
+        // What the chooser picked, what was played and why they differ (`policy` when the
+        // pick is played).
+        w.field("policy_choice", &d.policy_choice);
         w.field("chosen", &d.chosen);
+        w.field("reason", &d.reason.name());
         w.field("speed_error_mps", &d.state.speed_error_mps);
         w.field("heading_error_deg", &d.state.heading_error_deg);
         w.key("neighbors");

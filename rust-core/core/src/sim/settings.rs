@@ -60,6 +60,9 @@ pub struct SimSettings {
     /// check: a way out of a pocket often starts with turns on the spot that lead nowhere
     /// within three intervals, and a shallow search turned left, then right, for ever).
     pub progress_depth: u32,
+    /// The look-ahead replaces a policy choice that runs into something (true). Off, only the
+    /// arrival and progress choices remain (an ablation: `stride experiment`'s `no-lookahead`).
+    pub safety_override: bool,
 }
 
 impl Default for SimSettings {
@@ -94,6 +97,7 @@ impl Default for SimSettings {
             },
             progress_after_s: 3.0,
             progress_depth: 5,
+            safety_override: true,
         }
     }
 }

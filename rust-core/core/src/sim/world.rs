@@ -23,9 +23,14 @@ use crate::planner::fuzzy_planner::{Command, FuzzyPlanner};
 use crate::planner::pure_rl::planner::PureRlPlanner;
 use crate::scene::document::Scene;
 use crate::scene::outcome::Outcome;
+use crate::scene::rng::Rng;
 use crate::sim::perceive::agent_reach;
 
-pub use super::agent::{Agent, Decision};
+/// Mixed into the scene's seed for `Chooser::FuzzyRandom`'s generator, so its draws are not the
+/// layout generator's.
+const RANDOM_CHOOSER_LABEL: u64 = 0x5EED_C405_E000_0001;
+
+pub use super::agent::{Agent, Decision, Reason};
 pub use super::decision::Chooser;
 pub use super::scene_change::SceneChange;
 pub use super::settings::{Guidance, SimSettings, STEP_S};
@@ -56,6 +61,9 @@ pub struct World {
     pub(super) path_buffer: Vec<DVec2>,
     /// Who chooses the next interval (`sim/decision.rs`).
     pub(super) chooser: Chooser,
+    /// The generator of `Chooser::FuzzyRandom`'s draws, seeded from the scene's seed (no
+    /// other chooser draws from it).
+    pub(super) rng: Rng,
     /// The planner and settings the world was built with, to build it again from an edited
     /// scene ([`World::apply_scene`]).
     planner: FuzzyPlanner,
@@ -131,6 +139,7 @@ impl World {
                 Agent::new(position, heading_deg, goal, planner, &character)
             })
             .collect();
+        let scene_seed = scene.seed;
         let mut world = World {
             scene,
             character,
@@ -148,6 +157,7 @@ impl World {
             near_buffer: Vec::new(),
             path_buffer: Vec::new(),
             chooser: Chooser::default(),
+            rng: Rng::new(scene_seed ^ RANDOM_CHOOSER_LABEL),
             planner: template,
             base_settings,
         };
@@ -309,6 +319,15 @@ impl World {
     /// comparison): its own state of goal and nearby obstacles instead of the fuzzy command.
     pub fn use_pure_rl(&mut self, planner: Arc<PureRlPlanner>) {
         self.chooser = Chooser::PureRl(planner);
+    }
+
+    /// Lets `chooser` choose every agent's intervals from now on (`sim/decision.rs`).
+    pub fn use_chooser(&mut self, chooser: Chooser) {
+        self.chooser = chooser;
+    }
+
+    pub fn chooser(&self) -> &Chooser {
+        &self.chooser
     }
 
     /// Replaces the static obstacles while the agents keep walking (the page's editor).

@@ -472,3 +472,53 @@ fn an_edited_scene_says_what_it_changed() {
     );
     assert_eq!(point.time(), 0.0);
 }
+
+/// Every chooser counts each decision under one reason, the report says what was picked and
+/// what was played, and the random chooser's draws come from the scene's seed (the same walk
+/// every time, another walk for another seed).
+#[stride_test]
+fn every_decision_has_one_reason_and_the_random_chooser_is_seeded() {
+    let character = default_character();
+    let scene = r#"{"version":1,"seed":7,"agent":{"position":[0,0],"heading_deg":0},"goal":[9,1],
+        "obstacles":[{"shape":"cylinder","center":[4.5,0.5],"radius":0.8}]}"#;
+    let run = |chooser: Chooser, scene: &str| {
+        let mut world = World::new(
+            Scene::from_json(scene).unwrap(),
+            Arc::clone(&character),
+            &FuzzyPlanner::default(),
+            SimSettings::default(),
+        )
+        .unwrap();
+        world.use_chooser(chooser);
+        while !world.finished() {
+            world.step();
+        }
+        world
+    };
+    for chooser in [Chooser::FuzzyPolicy, Chooser::FuzzyGreedy, Chooser::FuzzyRandom] {
+        let world = run(chooser.clone(), scene);
+        let agent = &world.agents()[0];
+        let counted: u32 = agent.reasons.iter().sum();
+        assert_eq!(counted, agent.metrics.transitions, "{chooser:?}");
+        let d = agent.last_decision().expect("decided");
+        assert_eq!(
+            d.policy_choice == d.chosen,
+            d.reason == Reason::Policy,
+            "{chooser:?} {d:?}"
+        );
+        let report: serde_json::Value = serde_json::from_str(&world.report(0).unwrap()).unwrap();
+        assert_eq!(report["decision"]["policy_choice"], d.policy_choice);
+        assert_eq!(report["decision"]["reason"], d.reason.name());
+        assert_eq!(
+            agent.trajectory,
+            run(chooser.clone(), scene).agents()[0].trajectory,
+            "{chooser:?}: the same walk"
+        );
+    }
+    let other = scene.replace(r#""seed":7"#, r#""seed":8"#);
+    assert_ne!(
+        run(Chooser::FuzzyRandom, scene).agents()[0].trajectory,
+        run(Chooser::FuzzyRandom, &other).agents()[0].trajectory,
+        "another seed, other draws"
+    );
+}
