@@ -9,7 +9,7 @@ use stride_core::sim::character::Character;
 
 use super::args::{Args, CliError, CliResult};
 
-const CHARACTER_GLB: &[u8] = include_bytes!("../../../../public/models/character.glb");
+pub const CHARACTER_GLB: &[u8] = include_bytes!("../../../../public/models/character.glb");
 const DEFAULT_DB_JSON: &str = include_str!("../../../../public/motion/default-db.json");
 const DEFAULT_POLICY_JSON: &str = include_str!("../../../../public/policies/default-policy.json");
 

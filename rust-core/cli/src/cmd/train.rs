@@ -15,16 +15,33 @@ use super::args::{read_text, Args, CliError, CliResult};
 
 const USAGE: &str =
     "usage: stride train DB.json -o POLICY.json [--seed S] [--episodes N] [--algorithm sarsa|q]
-                    [--beta B] [--delta D] [--quiet]
+                    [--beta B] [--delta D] [--closed-loop N [--source FILE] [--closed-loop-seed S]] [--quiet]
+  --algorithm A         sarsa (default: equation (5) bootstraps from the action taken next) or q
+                        (from the best action; the shipped default policy's)
   --beta B, --delta D   the weights of equation (4): similarity weight and task success
-                        (defaults 1 and gamma / ((1 - gamma) K))";
+                        (defaults 1 and gamma / ((1 - gamma) K))
+  --episodes N          sampled-task episodes (100000; 0 to learn in the walk only)
+  --closed-loop N       then N walks over generated layouts (seeds 3000000…, the densities in
+                        turn) in the real simulation: the fuzzy planner's commands, the
+                        controller's look-ahead, equation (5) along the transitions played
+  --source FILE         the clips DB.json was built from (default: the built-in character)";
 /// Progress-bar updates over a run.
 const PROGRESS_STEPS: u32 = 100;
 
 pub fn run(args: &[String]) -> CliResult {
     let args = Args::parse(
         args,
-        &["-o", "--seed", "--episodes", "--algorithm", "--beta", "--delta"],
+        &[
+            "-o",
+            "--seed",
+            "--episodes",
+            "--algorithm",
+            "--beta",
+            "--delta",
+            "--closed-loop",
+            "--closed-loop-seed",
+            "--source",
+        ],
         &["--quiet", "--help"],
     )?;
     if args.has("--help") {
@@ -55,6 +72,9 @@ pub fn run(args: &[String]) -> CliResult {
             return Err(CliError::Usage(format!("{flag} must be a number at least 0")));
         }
     }
+    let closed_loop: u32 = args.parsed("--closed-loop", 0)?;
+    let closed_loop_seed: u64 =
+        args.parsed("--closed-loop-seed", stride_core::sim::closed_loop::TRAINING_SEED)?;
     let db = load_db(db_path)?;
     let mut hp = Hyperparameters::defaults_for_k(db.k);
     hp.beta = beta.unwrap_or(hp.beta);
@@ -75,6 +95,17 @@ pub fn run(args: &[String]) -> CliResult {
     if show_progress {
         eprintln!();
     }
+    let closed = if closed_loop > 0 {
+        Some(walk_and_learn(
+            &args,
+            db_path,
+            &mut trainer,
+            closed_loop,
+            closed_loop_seed,
+        )?)
+    } else {
+        None
+    };
     let seconds = started.elapsed().as_secs_f64();
     let policy = trainer.to_policy();
     write_text(Path::new(out), &policy.to_json())?;
@@ -99,12 +130,56 @@ pub fn run(args: &[String]) -> CliResult {
             p.mean_reward, p.heading_error_deg, p.speed_error_mps
         );
     }
+    if let Some(c) = closed {
+        let _ = writeln!(
+            out_stream,
+            "closed loop: {} walks from layout seed {closed_loop_seed} ({} reached the goal), {} decisions learned from",
+            c.episodes, c.reached, c.decisions
+        );
+    }
     let _ = writeln!(
         out_stream,
         "policy -> {out}\nlearning curve -> {}",
         curve_path.display()
     );
     Ok(())
+}
+
+/// The closed-loop part of `stride train`: the character from DB.json and `--source` (the
+/// built-in character's clips by default), then `episodes` walks (`sim::closed_loop`).
+fn walk_and_learn(
+    args: &Args,
+    db_path: &str,
+    trainer: &mut Trainer,
+    episodes: u32,
+    first_seed: u64,
+) -> CliResult<stride_core::sim::closed_loop::ClosedLoopSummary> {
+    use stride_core::policy::lookup::PolicyLookup;
+    use stride_core::sim::character::Character;
+    use stride_core::sim::closed_loop::{train_closed_loop, ClosedLoopConfig};
+    let source = match args.value("--source") {
+        Some(path) => {
+            std::fs::read(path).map_err(|e| CliError::Failed(format!("cannot read {path}: {e}")))?
+        }
+        None => super::defaults::CHARACTER_GLB.to_vec(),
+    };
+    let db = MotionDb::load(&read_text(db_path)?, &source)
+        .map_err(|e| CliError::Failed(format!("{db_path} with its clips: {e}")))?;
+    let policy = PolicyLookup::new(&trainer.to_policy(), &db).map_err(|e| CliError::Failed(e.to_string()))?;
+    let character =
+        std::sync::Arc::new(Character::new(db, policy).map_err(|e| CliError::Failed(e.to_string()))?);
+    let config = ClosedLoopConfig {
+        episodes,
+        first_seed,
+        ..ClosedLoopConfig::default()
+    };
+    train_closed_loop(
+        &character,
+        trainer,
+        config,
+        stride_core::sim::world::SimSettings::default(),
+    )
+    .map_err(|e| CliError::Failed(format!("closed-loop training: {e}")))
 }
 
 /// Reads and checks a `stride-motion-db` document.

@@ -1,6 +1,9 @@
 //! The shipped default policy (`public/policies/default-policy.json`) must be what
-//! `stride train public/motion/default-db.json` produces today (docs/policy.md says how to
-//! regenerate it). Native only: it reads files.
+//! `stride train public/motion/default-db.json --algorithm q` produces today (docs/policy.md
+//! says how to regenerate it): the defaults but for the algorithm (SARSA is the default since
+//! issue #16; the shipped policy, which every published walk figure was measured with, stays
+//! Q-learning until a policy is shown better on the development range). Native only: it reads
+//! files.
 
 #[cfg(all(test, not(target_family = "wasm")))]
 mod tests {
@@ -8,12 +11,12 @@ mod tests {
 
     use crate::motion::database::MotionDb;
     use crate::policy::evaluation::{EvalConfig, EvalReport};
-    use crate::policy::hyperparameters::Hyperparameters;
+    use crate::policy::hyperparameters::{Algorithm, Hyperparameters};
     use crate::policy::lookup::PolicyLookup;
     use crate::policy::policy_file::PolicyFile;
     use crate::policy::trainer::Trainer;
 
-    const REGENERATE: &str = "regenerate it with `stride train public/motion/default-db.json -o public/policies/default-policy.json` (docs/policy.md)";
+    const REGENERATE: &str = "regenerate it with `stride train public/motion/default-db.json --algorithm q -o public/policies/default-policy.json` (docs/policy.md)";
 
     #[test]
     fn default_policy_is_current_and_beats_the_baselines() {
@@ -26,7 +29,10 @@ mod tests {
         let policy_text = std::fs::read_to_string(root.join("public/policies/default-policy.json"))
             .unwrap_or_else(|e| panic!("public/policies/default-policy.json: {e}; {REGENERATE}"));
         let policy = PolicyFile::from_json(&policy_text, &db).unwrap_or_else(|e| panic!("{e}; {REGENERATE}"));
-        let defaults = Hyperparameters::defaults_for_k(db.k);
+        let defaults = Hyperparameters {
+            algorithm: Algorithm::Q,
+            ..Hyperparameters::defaults_for_k(db.k)
+        };
         assert_eq!(
             policy.hyperparameters, defaults,
             "the default policy was not trained with the defaults; {REGENERATE}"

@@ -130,7 +130,9 @@ impl Hyperparameters {
         let gamma = 0.8;
         let k = k.max(1) as f64;
         Self {
-            algorithm: Algorithm::Q,
+            // The paper's equation (5) as the paper names it (the shipped default policy was
+            // trained with `Algorithm::Q`: docs/policy.md).
+            algorithm: Algorithm::Sarsa,
             seed: 1,
             episodes: 100_000,
             steps_per_episode: 48,

@@ -268,6 +268,50 @@ impl Trainer {
         }
     }
 
+    /// Closed-loop learning (`sim::closed_loop`): equation (5) along the decisions one walk
+    /// actually made, in order. Each is `(interval, state, action, after)`: the interval that
+    /// ended, the task state the fuzzy planner's command made, the index of the neighbour the
+    /// controller played (whoever chose it: policy, exploration or an override) and the task
+    /// state after it ([`TaskState::after`] the played interval). The reward is equation (4)
+    /// of that move; each decision bootstraps from the next one's state and played action
+    /// (SARSA) or its best action (Q-learning); the walk's last decision, with nothing after
+    /// it, is not updated. Returns the decisions learned from.
+    pub fn learn_played(&mut self, played: &[(usize, TaskState, usize, TaskState)]) -> usize {
+        let mut learned = 0;
+        for pair in played.windows(2) {
+            let (interval, state, action, after) = pair[0];
+            let (next_interval, next_state, next_action, _) = pair[1];
+            let from = &self.db.intervals[interval];
+            let (Some(nb), false) = (
+                from.neighbors.get(action).copied(),
+                self.db.intervals[next_interval].neighbors.is_empty(),
+            ) else {
+                continue;
+            };
+            let t = task_success(state, after, self.scales);
+            let r = reward(self.hp.beta, nb.weight, self.hp.delta, t);
+            let sample = self.sample(interval, state);
+            let next_sample = self.sample(next_interval, next_state);
+            let next_value = bootstrap_value(
+                self.hp.algorithm,
+                self.tables.q(next_interval, next_sample),
+                next_action,
+            );
+            self.update(
+                Pending {
+                    interval,
+                    sample,
+                    action,
+                    reward: r,
+                },
+                next_value,
+            );
+            self.steps_done += 1;
+            learned += 1;
+        }
+        learned
+    }
+
     fn close_block(&mut self) {
         let b = self.block;
         let n = b.steps.max(1) as f64;

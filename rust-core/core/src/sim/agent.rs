@@ -52,6 +52,9 @@ pub struct Agent {
     /// How many of this agent's decisions each [`Reason`] settled (indexed by
     /// [`Reason::index`]): how often the chooser's own pick was the interval played.
     pub reasons: [u32; Reason::COUNT],
+    /// With `Chooser::Learning`: every decision played, `(interval ended, task state, index
+    /// of the neighbour played, task state after it)`, for the closed-loop learner.
+    pub played: Vec<(usize, TaskState, usize, TaskState)>,
 }
 
 /// The animation controller's last choice: from which interval, in which task state, what
@@ -150,6 +153,7 @@ impl Agent {
             decisions: Vec::new(),
             last_decision: None,
             reasons: [0; Reason::COUNT],
+            played: Vec::new(),
         }
     }
 

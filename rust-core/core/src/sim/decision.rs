@@ -12,6 +12,7 @@ use super::character::Character;
 use super::settings::Guidance;
 use super::world::World;
 use crate::planner::pure_rl::planner::PureRlPlanner;
+use crate::policy::lookup::PolicyLookup;
 use crate::policy::mdp::TaskState;
 
 /// Who chooses the next interval.
@@ -29,9 +30,20 @@ pub enum Chooser {
     FuzzyRandom,
     /// The paper's pure-RL baseline: its state grows with the obstacles it sees.
     PureRl(Arc<PureRlPlanner>),
+    /// As `FuzzyPolicy` with a policy being learned in the walk (`sim::closed_loop`): its
+    /// choice, or with probability `epsilon` a random neighbour; every decision played is
+    /// logged for the learner.
+    Learning(Arc<Learner>),
     /// The pure-RL baseline given the full walk's help: the field's waypoint as its goal, its
     /// choice through the same dead-end, safety, progress and arrival choices.
     PureRlAssisted(Arc<PureRlPlanner>),
+}
+
+/// The policy a closed-loop episode walks with, and its exploration.
+#[derive(Debug, Clone)]
+pub struct Learner {
+    pub policy: PolicyLookup,
+    pub epsilon: f64,
 }
 
 impl Chooser {
@@ -43,9 +55,11 @@ impl Chooser {
 }
 
 /// Which chooser picks among the neighbours in [`World::checked_choice`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 enum Pick {
     Policy,
+    /// The policy's choice, or with this probability a random neighbour.
+    Explore(f64),
     Greedy,
     Random,
     /// Already picked (pure RL): kept as it is.
@@ -81,10 +95,11 @@ impl World {
                 };
                 self.checked_choice(i, current, state, Pick::Given(pick), &character)
             }
-            Chooser::FuzzyPolicy | Chooser::FuzzyGreedy | Chooser::FuzzyRandom => {
-                let pick = match self.chooser {
+            Chooser::FuzzyPolicy | Chooser::FuzzyGreedy | Chooser::FuzzyRandom | Chooser::Learning(_) => {
+                let pick = match &self.chooser {
                     Chooser::FuzzyGreedy => Pick::Greedy,
                     Chooser::FuzzyRandom => Pick::Random,
+                    Chooser::Learning(l) => Pick::Explore(l.epsilon),
                     _ => Pick::Policy,
                 };
                 self.command(i, &character);
@@ -144,7 +159,12 @@ impl World {
         let settings = self.settings;
         let db = &character.db;
         let interval = &db.intervals[current];
-        let policy_state = character.policy.nearest_state(current, state);
+        let learner = match &self.chooser {
+            Chooser::Learning(l) => Some(Arc::clone(l)),
+            _ => None,
+        };
+        let policy = learner.as_ref().map_or(&character.policy, |l| &l.policy);
+        let policy_state = policy.nearest_state(current, state);
         let scales = character.policy.task_scales();
         let error = |id: usize| {
             state
@@ -153,10 +173,15 @@ impl World {
         };
         let fallback = || interval.neighbors.first().map(|n| n.id).unwrap_or(current);
         let policy_choice = match pick {
-            Pick::Policy => character
-                .policy
-                .choose_next(current, state)
-                .unwrap_or_else(fallback),
+            Pick::Policy => policy.choose_next(current, state).unwrap_or_else(fallback),
+            Pick::Explore(epsilon) => {
+                let k = interval.neighbors.len();
+                if k > 0 && self.rng.next_f64() < epsilon {
+                    interval.neighbors[self.rng.below(k)].id
+                } else {
+                    policy.choose_next(current, state).unwrap_or_else(fallback)
+                }
+            }
             // The database's nearest-first order breaks ties.
             Pick::Greedy => interval
                 .neighbors
@@ -184,7 +209,7 @@ impl World {
         if !character.can_return(character.continuation(next)) {
             let q = |k: usize| {
                 policy_state
-                    .and_then(|s| character.policy.q_value(s, k))
+                    .and_then(|s| policy.q_value(s, k))
                     .unwrap_or(f64::NEG_INFINITY)
             };
             let open = interval
@@ -192,7 +217,7 @@ impl World {
                 .iter()
                 .enumerate()
                 .filter(|(_, n)| character.can_return(character.continuation(n.id)));
-            let best = if pick == Pick::Policy {
+            let best = if matches!(pick, Pick::Policy | Pick::Explore(_)) {
                 open.max_by(|(a, _), (b, _)| q(*a).total_cmp(&q(*b)))
             } else {
                 open.min_by(|(_, a), (_, b)| error(a.id).total_cmp(&error(b.id)))
@@ -214,6 +239,12 @@ impl World {
         }
         let agent = &mut self.agents[i];
         agent.reasons[reason.index()] += 1;
+        if learner.is_some() {
+            if let Some(action) = interval.neighbors.iter().position(|n| n.id == next) {
+                let after = state.after(interval, &db.intervals[character.continuation(next)]);
+                agent.played.push((current, state, action, after));
+            }
+        }
         agent.last_decision = Some(Decision {
             from: current,
             state,

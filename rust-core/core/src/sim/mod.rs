@@ -6,6 +6,7 @@ pub mod agent_grid;
 pub mod animation_player;
 pub mod character;
 pub mod clip_track;
+pub mod closed_loop;
 pub mod crowd_bench;
 pub mod decision;
 pub mod experiment;
