@@ -10,6 +10,7 @@ use std::time::Instant;
 use stride_core::motion::database::MotionDb;
 use stride_core::policy::hyperparameters::{Algorithm, Hyperparameters};
 use stride_core::policy::trainer::Trainer;
+use stride_core::sim::closed_loop::ClosedLoopConfig;
 
 use super::args::{read_text, Args, CliError, CliResult};
 
@@ -24,6 +25,8 @@ const USAGE: &str =
   --closed-loop N       then N walks over generated layouts (seeds 3000000…, the densities in
                         turn) in the real simulation: the fuzzy planner's commands, the
                         controller's look-ahead, equation (5) along the transitions played
+  --skate-weight W      in the closed loop, take W per mm/frame of the foot-skate measured over
+                        the interval played off each decision's reward (0)
   --source FILE         the clips DB.json was built from (default: the built-in character)";
 /// Progress-bar updates over a run.
 const PROGRESS_STEPS: u32 = 100;
@@ -40,6 +43,7 @@ pub fn run(args: &[String]) -> CliResult {
             "--delta",
             "--closed-loop",
             "--closed-loop-seed",
+            "--skate-weight",
             "--source",
         ],
         &["--quiet", "--help"],
@@ -75,6 +79,12 @@ pub fn run(args: &[String]) -> CliResult {
     let closed_loop: u32 = args.parsed("--closed-loop", 0)?;
     let closed_loop_seed: u64 =
         args.parsed("--closed-loop-seed", stride_core::sim::closed_loop::TRAINING_SEED)?;
+    let skate_weight: f64 = args.parsed("--skate-weight", 0.0)?;
+    if !(skate_weight.is_finite() && skate_weight >= 0.0) {
+        return Err(CliError::Usage(
+            "--skate-weight must be a number at least 0".into(),
+        ));
+    }
     let db = load_db(db_path)?;
     let mut hp = Hyperparameters::defaults_for_k(db.k);
     hp.beta = beta.unwrap_or(hp.beta);
@@ -100,8 +110,12 @@ pub fn run(args: &[String]) -> CliResult {
             &args,
             db_path,
             &mut trainer,
-            closed_loop,
-            closed_loop_seed,
+            ClosedLoopConfig {
+                episodes: closed_loop,
+                first_seed: closed_loop_seed,
+                skate_weight,
+                ..ClosedLoopConfig::default()
+            },
         )?)
     } else {
         None
@@ -151,12 +165,11 @@ fn walk_and_learn(
     args: &Args,
     db_path: &str,
     trainer: &mut Trainer,
-    episodes: u32,
-    first_seed: u64,
+    config: ClosedLoopConfig,
 ) -> CliResult<stride_core::sim::closed_loop::ClosedLoopSummary> {
     use stride_core::policy::lookup::PolicyLookup;
     use stride_core::sim::character::Character;
-    use stride_core::sim::closed_loop::{train_closed_loop, ClosedLoopConfig};
+    use stride_core::sim::closed_loop::train_closed_loop;
     let source = match args.value("--source") {
         Some(path) => {
             std::fs::read(path).map_err(|e| CliError::Failed(format!("cannot read {path}: {e}")))?
@@ -168,11 +181,6 @@ fn walk_and_learn(
     let policy = PolicyLookup::new(&trainer.to_policy(), &db).map_err(|e| CliError::Failed(e.to_string()))?;
     let character =
         std::sync::Arc::new(Character::new(db, policy).map_err(|e| CliError::Failed(e.to_string()))?);
-    let config = ClosedLoopConfig {
-        episodes,
-        first_seed,
-        ..ClosedLoopConfig::default()
-    };
     train_closed_loop(
         &character,
         trainer,

@@ -276,9 +276,16 @@ impl Trainer {
     /// of that move; each decision bootstraps from the next one's state and played action
     /// (SARSA) or its best action (Q-learning); the walk's last decision, with nothing after
     /// it, is not updated. Returns the decisions learned from.
-    pub fn learn_played(&mut self, played: &[(usize, TaskState, usize, TaskState)]) -> usize {
+    ///
+    /// `penalty[t]`, when given, is taken off decision `t`'s reward (the closed loop's measured
+    /// foot-skate, weighted).
+    pub fn learn_played(
+        &mut self,
+        played: &[(usize, TaskState, usize, TaskState)],
+        penalty: &[f64],
+    ) -> usize {
         let mut learned = 0;
-        for pair in played.windows(2) {
+        for (t, pair) in played.windows(2).enumerate() {
             let (interval, state, action, after) = pair[0];
             let (next_interval, next_state, next_action, _) = pair[1];
             let from = &self.db.intervals[interval];
@@ -288,8 +295,9 @@ impl Trainer {
             ) else {
                 continue;
             };
-            let t = task_success(state, after, self.scales);
-            let r = reward(self.hp.beta, nb.weight, self.hp.delta, t);
+            let task = task_success(state, after, self.scales);
+            let r =
+                reward(self.hp.beta, nb.weight, self.hp.delta, task) - penalty.get(t).copied().unwrap_or(0.0);
             let sample = self.sample(interval, state);
             let next_sample = self.sample(next_interval, next_state);
             let next_value = bootstrap_value(

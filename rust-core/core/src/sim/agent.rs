@@ -55,6 +55,12 @@ pub struct Agent {
     /// With `Chooser::Learning`: every decision played, `(interval ended, task state, index
     /// of the neighbour played, task state after it)`, for the closed-loop learner.
     pub played: Vec<(usize, TaskState, usize, TaskState)>,
+    /// With `Chooser::Learning` and feet measured: the foot-skate of each decision in
+    /// `played` over the interval it played, mm/frame (the last one's is filled in by
+    /// [`Agent::close_played`]).
+    pub played_skate: Vec<f64>,
+    /// `(skate_sum_m, skate_samples)` at the last logged decision.
+    pub(super) skate_mark: (f64, u64),
 }
 
 /// The animation controller's last choice: from which interval, in which task state, what
@@ -154,7 +160,25 @@ impl Agent {
             last_decision: None,
             reasons: [0; Reason::COUNT],
             played: Vec::new(),
+            played_skate: Vec::new(),
+            skate_mark: (0.0, 0),
         }
+    }
+
+    /// Ends the foot-skate measure of the decision last logged in `played` (at a new decision,
+    /// or when the walk is over).
+    pub fn close_played(&mut self) {
+        if self.played_skate.len() < self.played.len() {
+            let (sum, samples) = (self.metrics.skate_sum_m, self.metrics.skate_samples);
+            let n = samples.saturating_sub(self.skate_mark.1);
+            let skate = if n == 0 {
+                0.0
+            } else {
+                1000.0 * (sum - self.skate_mark.0) / n as f64
+            };
+            self.played_skate.push(skate);
+        }
+        self.skate_mark = (self.metrics.skate_sum_m, self.metrics.skate_samples);
     }
 
     pub fn outcome(&self) -> Option<Outcome> {

@@ -35,6 +35,9 @@ pub struct ClosedLoopConfig {
     pub epsilon: [f64; 2],
     /// The walks are cut at this length, s (a walk stuck in a corner teaches little more).
     pub time_limit_s: f64,
+    /// Taken off a decision's reward per mm/frame of foot-skate measured over the interval
+    /// it played (0: equation (4) as it is, and the feet are not measured).
+    pub skate_weight: f64,
 }
 
 impl Default for ClosedLoopConfig {
@@ -44,6 +47,7 @@ impl Default for ClosedLoopConfig {
             first_seed: TRAINING_SEED,
             epsilon: [0.1, 0.0],
             time_limit_s: 60.0,
+            skate_weight: 0.0,
         }
     }
 }
@@ -68,7 +72,7 @@ pub fn train_closed_loop(
 ) -> crate::Result<ClosedLoopSummary> {
     let settings = SimSettings {
         time_limit_s: config.time_limit_s,
-        measure_feet: false,
+        measure_feet: config.skate_weight > 0.0,
         trajectory_every: 0,
         ..settings
     };
@@ -88,12 +92,22 @@ pub fn train_closed_loop(
         while !world.finished() {
             world.step();
         }
-        let agent = &world.agents()[0];
+        let agent = &mut world.agents_mut()[0];
+        agent.close_played();
         summary.episodes += 1;
         if agent.outcome() == Some(Outcome::Reached) {
             summary.reached += 1;
         }
-        summary.decisions += trainer.learn_played(&agent.played) as u64;
+        let penalty: Vec<f64> = if config.skate_weight > 0.0 {
+            agent
+                .played_skate
+                .iter()
+                .map(|s| config.skate_weight * s)
+                .collect()
+        } else {
+            Vec::new()
+        };
+        summary.decisions += trainer.learn_played(&agent.played, &penalty) as u64;
     }
     Ok(summary)
 }

@@ -242,6 +242,7 @@ impl World {
         if learner.is_some() {
             if let Some(action) = interval.neighbors.iter().position(|n| n.id == next) {
                 let after = state.after(interval, &db.intervals[character.continuation(next)]);
+                agent.close_played();
                 agent.played.push((current, state, action, after));
             }
         }

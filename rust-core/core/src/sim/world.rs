@@ -185,6 +185,11 @@ impl World {
         &self.agents
     }
 
+    /// For readers that take what an agent logged (`sim::closed_loop`).
+    pub(super) fn agents_mut(&mut self) -> &mut [Agent] {
+        &mut self.agents
+    }
+
     pub fn obstacles(&self) -> &[Shape] {
         &self.obstacles
     }
