@@ -110,6 +110,8 @@ pub fn run(args: &[String]) -> CliResult {
             .map_err(|e| CliError::Usage(format!("--pure-rl-episodes {v}: {e}")))?;
     }
 
+    // Before anything is written (the report's own files would make the tree look dirty).
+    let commit = git_commit();
     let started_all = Instant::now();
     // Pure RL is trained per environment, as the paper says such planners must be.
     let mut trained = Vec::new();
@@ -288,7 +290,6 @@ pub fn run(args: &[String]) -> CliResult {
         tables.push((density, summaries, common.len(), pair));
     }
     let command = format!("stride experiment {args_text}");
-    let commit = git_commit();
     let results = serde_json::json!({
         "format": "stride-experiment",
         "version": RESULTS_VERSION,
@@ -304,7 +305,15 @@ pub fn run(args: &[String]) -> CliResult {
         serde_json::to_string_pretty(&results).unwrap_or_default() + "\n",
     )
     .map_err(|e| CliError::Failed(format!("cannot write {path}: {e}")))?;
-    let report = report(&tables, &command, commit.as_deref(), runs, first_seed, seed);
+    let report = report(
+        &tables,
+        &cross,
+        &command,
+        commit.as_deref(),
+        runs,
+        first_seed,
+        seed,
+    );
     let path = format!("{dir}/report.md");
     std::fs::write(&path, report).map_err(|e| CliError::Failed(format!("cannot write {path}: {e}")))?;
     eprintln!("walked in {walk_seconds:.1} s");
@@ -407,6 +416,7 @@ type Table = (
 
 fn report(
     tables: &[Table],
+    cross: &serde_json::Map<String, serde_json::Value>,
     command: &str,
     commit: Option<&str>,
     runs: usize,
@@ -555,7 +565,32 @@ fn report(
     }
     let _ = writeln!(
         out,
-        "\nFuzzy + RL is trained once (`stride train`) and runs unchanged in every environment; pure RL is trained per environment. Success intervals: Wilson 95% over {runs} layouts (a {:.0}-point-wide interval at 50%).\n",
+        "\nFoot-skate is not in equation (4)'s reward: the policy learns cheaper switches (lower transition cost), not planted feet, and where it skates more than the greedy task choice that is why. `docs/policy.md` (\"Training in the walk\") measures a policy trained in the walk with a foot-skate term.\n"
+    );
+    if !cross.is_empty() {
+        let _ = writeln!(
+            out,
+            "## Pure RL trained in one environment, run in the others (success rate)\n"
+        );
+        let names: Vec<&str> = tables.iter().map(|(d, ..)| d.name()).collect();
+        let _ = writeln!(out, "| trained on | {} |", names.join(" | "));
+        let _ = writeln!(out, "|---|{}", "---|".repeat(names.len()));
+        for (trained_on, row) in cross {
+            let cells: Vec<String> = names
+                .iter()
+                .map(|n| {
+                    row.get(*n)
+                        .and_then(|v| v.as_f64())
+                        .map_or("-".into(), |v| format!("{:.0}%", 100.0 * v))
+                })
+                .collect();
+            let _ = writeln!(out, "| {trained_on} | {} |", cells.join(" | "));
+        }
+        let _ = writeln!(out);
+    }
+    let _ = writeln!(
+        out,
+        "Fuzzy + RL is trained once (`stride train`) and runs unchanged in every environment; pure RL is trained per environment. Success intervals: Wilson 95% over {runs} layouts (a {:.0}-point-wide interval at 50%).\n",
         100.0 * (wilson_ci95(runs / 2, runs)[1] - wilson_ci95(runs / 2, runs)[0])
     );
     for (density, ..) in tables {
