@@ -563,10 +563,18 @@ fn report(
         }
         let _ = writeln!(out, "- {}: {}.", density.name(), verdicts.join("; "));
     }
-    let _ = writeln!(
+    let skate_missed = tables.iter().any(|(_, _, _, pair)| {
+        pair.as_ref().is_some_and(|(_, a, b)| {
+            matches!((a.foot_skate_mm_per_frame, b.foot_skate_mm_per_frame), (Some(x), Some(y)) if x >= y)
+        })
+    });
+    let _ = writeln!(out);
+    if skate_missed {
+        let _ = writeln!(
         out,
-        "\nFoot-skate is not in equation (4)'s reward: the policy learns cheaper switches (lower transition cost), not planted feet, and where it skates more than the greedy task choice that is why. `docs/policy.md` (\"Training in the walk\") measures a policy trained in the walk with a foot-skate term.\n"
+        "Foot-skate is not in equation (4)'s reward: the policy learns cheaper switches (lower transition cost), not planted feet, and where it skates more than the greedy task choice that is why. `docs/policy.md` (\"Training in the walk\") measures a policy trained in the walk with a foot-skate term.\n"
     );
+    }
     if !cross.is_empty() {
         let _ = writeln!(
             out,
