@@ -1,9 +1,12 @@
 //! The decision at the end of an interval: what plays next. Every way of choosing goes through
 //! [`World::decide`]: the paper's system (the fuzzy planner's command, then the learned policy
-//! among the ended interval's K neighbours, then the look-ahead that keeps the walk clear) or
-//! the pure-RL baseline (its own state and Q-table, no planner). Both end in the same
-//! bookkeeping ([`World::play_transition`]): the transition's equation (2) cost, the count, the
-//! cross-fade into the chosen interval's continuation.
+//! among the ended interval's K neighbours, then the look-ahead that keeps the walk clear), the
+//! same with the policy replaced (the greedy task choice, a seeded random neighbour, a policy
+//! being learned in the walk), the pure-RL baseline (its own state and Q-table, no planner) or
+//! pure RL given the full walk's help. Every decision but the plain pure-RL baseline's records
+//! the chooser's own pick, the interval played and the [`Reason`] they differ; all end in the
+//! same bookkeeping ([`World::play_transition`]): the transition's equation (2) cost, the count,
+//! the cross-fade into the chosen interval's continuation.
 
 use std::sync::Arc;
 
