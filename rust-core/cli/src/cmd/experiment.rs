@@ -19,7 +19,7 @@ use super::defaults::{load_character, CHARACTER_FLAGS};
 const USAGE: &str =
     "usage: stride experiment [--runs N] [--seed S] [--density D] [--pure-rl-episodes N] -o DIR
        [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance field|direct|route] [--time-limit S]
-       [--stop-margin M] [--progress-after S]
+       [--stop-margin M] [--progress-after S] [--foot-lock on|off]
        (the walk's tuning flags as in `stride sim --help`)";
 
 /// The fuzzy + RL state: the playing interval, the speed error and the heading error.

@@ -15,7 +15,7 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
                   [--db DB.json --source FILE --policy POLICY.json]
                   [--pure-rl PLANNER.json | --train-density sparse|semi-cluttered|cluttered]
                   [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance field|direct|route]
-                  [--stop-margin M] [--progress-after S]
+                  [--stop-margin M] [--progress-after S] [--foot-lock on|off]
   --planner pure-rl       the paper's baseline: a planner from `stride train-pure-rl` (--pure-rl),
                           or one trained now on --train-density (default sparse, a few seconds)
   --lookahead N           intervals the animation controller looks ahead (0: the paper's as is; 3)
@@ -26,7 +26,9 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
                           corner of the shortest route to it (route)
   --stop-margin M         clearance a look-ahead sequence that ends standing must keep, m (0.2)
   --progress-after S      seconds without progress after which the animation controller chooses
-                          by the navigation field instead of the policy (3; `inf`: never)";
+                          by the navigation field instead of the policy (3; `inf`: never)
+  --foot-lock on|off      hold planted feet where they landed in the drawn pose by leg IK (on);
+                          foot-skate is measured on the drawn pose";
 
 pub fn run(args: &[String]) -> CliResult {
     let mut value_flags = vec!["--planner", "--pure-rl", "--train-density"];
@@ -180,6 +182,15 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
             ..defaults.lookahead_margins
         },
         progress_after_s: args.parsed("--progress-after", defaults.progress_after_s)?,
+        foot_lock: match args.value("--foot-lock") {
+            None | Some("on") => true,
+            Some("off") => false,
+            Some(other) => {
+                return Err(CliError::Usage(format!(
+                    "--foot-lock {other}: expected on or off"
+                )))
+            }
+        },
         guidance: match args.value("--guidance") {
             Some(name) => {
                 Guidance::from_name(name).map_err(|e| CliError::Usage(format!("--guidance: {e}")))?
@@ -222,7 +233,7 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
 }
 
 /// Value flags read by [`sim_settings`].
-pub const WALK_FLAGS: [&str; 7] = [
+pub const WALK_FLAGS: [&str; 8] = [
     "--time-limit",
     "--lookahead",
     "--distance-scale",
@@ -230,6 +241,7 @@ pub const WALK_FLAGS: [&str; 7] = [
     "--guidance",
     "--stop-margin",
     "--progress-after",
+    "--foot-lock",
 ];
 
 #[cfg(test)]
@@ -250,6 +262,8 @@ mod tests {
             SimSettings::default().lookahead_margins.moving_m
         );
         assert!(s.progress_after_s.is_infinite());
+        assert!(!settings(&["--foot-lock", "off"]).unwrap().foot_lock);
+        assert!(settings(&["--foot-lock", "on"]).unwrap().foot_lock);
         assert_eq!(settings(&[]).unwrap(), SimSettings::default());
         for bad in [
             &["--stop-margin", "-1"][..],
@@ -257,6 +271,7 @@ mod tests {
             &["--progress-after", "-2"],
             &["--progress-after", "soon"],
             &["--lookahead", "9"],
+            &["--foot-lock", "yes"],
         ] {
             let e = settings(bad).expect_err("refused");
             assert!(matches!(e, CliError::Usage(_)), "{bad:?}: {e:?}");

@@ -22,4 +22,5 @@ pub mod skeleton;
 pub mod source;
 pub mod synth;
 pub mod synthetic_db;
+pub mod two_bone_ik;
 pub mod types;

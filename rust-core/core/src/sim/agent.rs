@@ -7,6 +7,7 @@ use glam::DVec2;
 
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
+use super::foot_lock::FootLock;
 use super::foot_skate::FootSkate;
 use super::route::Route;
 use crate::geometry::nav_field::NavField;
@@ -44,6 +45,8 @@ pub struct Agent {
     pub(super) best_goal_distance: f64,
     pub(super) last_progress_time: f64,
     pub(super) feet: FootSkate,
+    /// Where the planted feet are held in the drawn pose (`sim/foot_lock.rs`).
+    pub(super) foot_lock: FootLock,
     pub trajectory: Vec<[f64; 4]>,
     /// Every decision `[t, x, y, heading_deg, command turn_deg, command speed_mps, chosen
     /// interval, its speed m/s, its turn rate deg/s]`, kept while trajectories are recorded.
@@ -90,6 +93,7 @@ impl Agent {
             best_goal_distance: f64::INFINITY,
             last_progress_time: 0.0,
             feet: FootSkate::default(),
+            foot_lock: FootLock::default(),
             trajectory: Vec::new(),
             decisions: Vec::new(),
             last_decision: None,

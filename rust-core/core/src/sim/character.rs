@@ -134,6 +134,11 @@ impl Character {
         self.db.skeleton.len()
     }
 
+    /// The joints from the hips (exclusive) down to foot `side` (0 left, 1 right, inclusive).
+    pub fn foot_chain(&self, side: usize) -> &[usize] {
+        self.foot_chains.get(side).map_or(&[][..], |c| &c[..])
+    }
+
     /// Positions of the two feet in the character's root frame (x left, y up, z forward) for a
     /// pose given as hips offset plus local rotations (slot 0 = hips relative to the root).
     pub fn feet_in_root_frame(&self, hips_offset: Vec3, rotations: &[Quat]) -> [Vec3; 2] {

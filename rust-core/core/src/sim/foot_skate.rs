@@ -1,5 +1,5 @@
-//! Foot-skate of a walking agent, measured every step: how far each planted foot moved since
-//! the step before (the sum and count go to [`AgentMetrics`]).
+//! Foot-skate of a walking agent, measured every step on the pose that is drawn: how far each
+//! planted foot moved since the step before (the sum and count go to [`AgentMetrics`]).
 //!
 //! A foot's position is needed only at the steps where it is planted and at the step before
 //! each of those, and forward kinematics of the legs is most of the measurement's cost. So a
@@ -8,6 +8,11 @@
 //! is posed then from that record. Posing a record gives the very bits posing at the time
 //! would have (the pose is a function of the player's state alone), so the sums are those of
 //! posing both legs every step.
+//!
+//! With foot locking on (`sim/foot_lock.rs`), the lock gives the ground positions of the feet
+//! it turns (planted, or being released), as the drawn pose has them; those are used for the
+//! steps they are given, and the animation's everywhere else (where the lock draws the foot as
+//! animated).
 
 use glam::DVec2;
 
@@ -48,20 +53,23 @@ impl Moment {
 pub struct FootSkate {
     /// The previous measured step (none before the first, and after a restart).
     previous: Option<Moment>,
-    /// The feet posed at the previous step (those that were planted).
+    /// The feet posed at the previous step (those that were planted or drawn by the lock).
     previous_feet: [Option<DVec2>; 2],
 }
 
 impl FootSkate {
     /// Measures the step just taken: the agent stands at `position` facing the heading whose
-    /// sine and cosine are `heading_sincos`, with `player` in its new state. Adds the slide of every foot planted now to `metrics` (left,
-    /// then right); nothing at the first step.
+    /// sine and cosine are `heading_sincos`, with `player` in its new state; `drawn` are the
+    /// ground positions of the feet the foot lock turned this step (`None`: drawn as animated).
+    /// Adds the slide of every foot planted now to `metrics` (left, then right); nothing at the
+    /// first step.
     pub fn step(
         &mut self,
         character: &Character,
         player: &AnimationPlayer,
         position: DVec2,
         heading_sincos: (f64, f64),
+        drawn: [Option<DVec2>; 2],
         metrics: &mut AgentMetrics,
     ) {
         let now = Moment {
@@ -69,13 +77,22 @@ impl FootSkate {
             position,
             heading_sincos,
         };
-        let mut feet_now = [None; 2];
+        let mut feet_now = drawn;
         if let Some(previous) = &self.previous {
             let planted = player.contacts(&character.db, &character.tracks);
             let landed = [0, 1].map(|side| planted[side] && self.previous_feet[side].is_none());
             let landed_from = previous.feet(character, landed);
-            feet_now = now.feet(character, planted);
+            let animated = now.feet(
+                character,
+                [0, 1].map(|side| planted[side] && drawn[side].is_none()),
+            );
             for side in 0..2 {
+                feet_now[side] = drawn[side].or(animated[side]);
+            }
+            for side in 0..2 {
+                if !planted[side] {
+                    continue;
+                }
                 if let (Some(after), Some(before)) =
                     (feet_now[side], self.previous_feet[side].or(landed_from[side]))
                 {
@@ -125,7 +142,14 @@ mod tests {
                 player.start(character.continuation(next));
                 decisions += 1;
             }
-            lazy.step(&character, &player, position, libm::sincos(heading), &mut metrics);
+            lazy.step(
+                &character,
+                &player,
+                position,
+                libm::sincos(heading),
+                [None; 2],
+                &mut metrics,
+            );
 
             let offset = player.pose(db, tracks, &mut rotations);
             let (sin, cos) = libm::sincos(heading);

@@ -10,6 +10,7 @@ pub mod crowd_bench;
 pub mod decision;
 pub mod experiment;
 pub mod field_aim;
+pub mod foot_lock;
 pub mod foot_skate;
 pub mod guidance;
 mod keep_clear;

@@ -20,6 +20,9 @@ pub struct SimSettings {
     pub stuck_progress_m: f64,
     /// Measure foot-skate (forward kinematics of both legs every step).
     pub measure_feet: bool,
+    /// Hold planted feet where they landed in the drawn pose, by two-bone leg IK
+    /// (`sim/foot_lock.rs`); foot-skate is measured on that pose. Off: the animation as blended.
+    pub foot_lock: bool,
     /// Record `[t, x, y, heading_deg]` of every agent every `trajectory_every` steps (0: never).
     pub trajectory_every: u32,
     /// Added to the agent's radius in what the planner perceives, m: a character turns far
@@ -72,6 +75,7 @@ impl Default for SimSettings {
             stuck_after_s: 15.0,
             stuck_progress_m: 0.5,
             measure_feet: true,
+            foot_lock: true,
             trajectory_every: 6,
             planning_margin_m: 0.0,
             obstacle_distance_scale: 2.0,

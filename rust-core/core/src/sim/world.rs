@@ -14,6 +14,7 @@ use glam::{DVec2, Quat, Vec3};
 use super::agent_grid::AgentGrid;
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
+use super::foot_lock::FootLock;
 use super::foot_skate::FootSkate;
 use crate::geometry::angles::wrap_pi;
 use crate::geometry::perception::PerceptionSettings;
@@ -251,6 +252,7 @@ impl World {
         a.planner.reset();
         a.outcome = None;
         a.feet = FootSkate::default();
+        a.foot_lock = FootLock::default();
         a.last_decision = None;
         a.command = Command::default();
         self.set_goal(i, goal);
@@ -414,22 +416,33 @@ impl World {
         self.finish_step(i, dt);
     }
 
-    /// Steps 4 and 5 of [`Self::step_agent`]: foot-skate and the outcome.
+    /// Steps 4 and 5 of [`Self::step_agent`]: the feet and the outcome.
     fn finish_step(&mut self, i: usize, dt: f64) {
         let settings = self.settings;
         let character = &*self.character;
         let agent = &mut self.agents[i];
 
-        // 4. Feet: how far a planted foot slid this step.
-        if settings.measure_feet {
+        // 4. Feet: where the drawn pose holds the planted feet (`sim/foot_lock.rs`), and how
+        //    far a planted foot of that pose slid this step.
+        if settings.foot_lock || settings.measure_feet {
             let heading_sincos = agent.heading_sincos();
-            agent.feet.step(
-                character,
-                &agent.player,
-                agent.position,
-                heading_sincos,
-                &mut agent.metrics,
-            );
+            let drawn = if settings.foot_lock {
+                agent
+                    .foot_lock
+                    .step(character, &agent.player, agent.position, heading_sincos, dt)
+            } else {
+                [None; 2]
+            };
+            if settings.measure_feet {
+                agent.feet.step(
+                    character,
+                    &agent.player,
+                    agent.position,
+                    heading_sincos,
+                    drawn,
+                    &mut agent.metrics,
+                );
+            }
         }
 
         // 5. Outcome.
@@ -461,7 +474,8 @@ impl World {
 
     /// The pose of agent `i` for drawing: writes the hips offset (root frame: x left, y up,
     /// z forward) into `hips` and every joint's local rotation into `rotations` (slot 0: the
-    /// hips relative to the root frame).
+    /// hips relative to the root frame). With foot locking on, the legs of planted feet are
+    /// turned as the last step decided (`sim/foot_lock.rs`).
     pub fn pose(&self, i: usize, hips: &mut Vec3, rotations: &mut [Quat]) -> bool {
         let Some(a) = self.agents.get(i) else { return false };
         if rotations.len() < self.character.joint_count() {
@@ -470,6 +484,9 @@ impl World {
         *hips = a
             .player
             .pose(&self.character.db, &self.character.tracks, rotations);
+        if self.settings.foot_lock {
+            a.foot_lock.apply(&self.character, *hips, rotations);
+        }
         true
     }
 }

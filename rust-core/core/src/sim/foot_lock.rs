@@ -1,0 +1,605 @@
+//! Foot locking: a planted foot stays where it landed for the length of its contact, in the pose
+//! that is drawn, the way motion-matching demos and game engines' foot-placement nodes do it.
+//!
+//! The rule, per foot, from the blended player's contacts (so it holds through cross-fades):
+//! - **Contact begins**: the foot is anchored at the ground point (x, z) where it is drawn at
+//!   that step: its animated position, or, when it is still being released from a contact just
+//!   before, the point the release had carried it to (so the drawn foot does not jump).
+//! - **Planted**: the leg's two-bone IK (`motion::two_bone_ik`: thigh and shin, bone lengths
+//!   kept, the knee in the plane it bends in in the animation) brings the ankle to the anchor
+//!   over the ground; its height is the animation's (heel and toe roll stay as animated). A
+//!   target out of the leg's reach is approached with the leg straight, and the foot then
+//!   slides as far as the straight leg's end really moves.
+//! - **Contact ends**: the target glides from the anchor back to the animated foot over
+//!   [`RELEASE_S`] (smoothstep), then the leg is the animation's again.
+//! - **Foot orientation**: the foot keeps its animated orientation in the character's root
+//!   frame (the shin turns under it, the foot does not), so the toes roll and point as the
+//!   clip has them; the ankle, not the toe, is what is pinned.
+//!
+//! The world's step ([`FootLock::step`]) updates the anchors and keeps each leg's target for the
+//! step in the root frame; [`FootLock::apply`] turns a full pose with those targets. Both go
+//! through [`LegPose::turn`] with the same inputs, so the feet the step measures
+//! (`sim/foot_skate.rs`) are the drawn pose's feet to the bit. A foot whose leg chain has fewer
+//! than three joints from the hips (no thigh and shin to turn) is left as animated.
+
+use glam::{DQuat, DVec2, DVec3, Quat, Vec3};
+
+use super::animation_player::AnimationPlayer;
+use super::character::Character;
+use crate::motion::skeleton::Joint;
+use crate::motion::two_bone_ik;
+
+/// How long a foot takes to return from its anchor to the animation after its contact ends, s
+/// (7 steps of 1/60 s: long enough that the swing does not pop, short enough that the lifting
+/// foot leaves the ground with the animation).
+pub const RELEASE_S: f64 = 0.12;
+
+/// Where one foot is in its contact cycle.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+enum Phase {
+    /// Drawn as animated.
+    #[default]
+    Free,
+    /// Held at the anchor.
+    Planted,
+    /// Gliding back to the animation, `elapsed` seconds after its contact ended.
+    Releasing { elapsed: f64 },
+}
+
+/// One foot's lock: its phase and its anchor (world ground point).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Foot {
+    phase: Phase,
+    anchor: DVec2,
+}
+
+/// What one leg is turned to at one step, in the root frame (x left, y up, z forward): the
+/// anchor's ground point and how far the target has returned to the animated foot (0: at the
+/// anchor, 1: the animation's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegTarget {
+    pub anchor: DVec2,
+    pub release: f64,
+}
+
+/// A per-agent foot lock.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FootLock {
+    feet: [Foot; 2],
+    /// The targets of the step last taken (`None`: that leg as animated).
+    targets: [Option<LegTarget>; 2],
+}
+
+/// The root-frame point of world ground point `p` for an agent at `position` facing the heading
+/// whose sine and cosine are `(sin, cos)`: `(x left, z forward)`.
+fn to_root(p: DVec2, position: DVec2, (sin, cos): (f64, f64)) -> DVec2 {
+    let d = p - position;
+    DVec2::new(d.x * -sin + d.y * cos, d.x * cos + d.y * sin)
+}
+
+/// The world ground point of root-frame `(x, z)`, as `sim/foot_skate.rs` places feet.
+fn to_world(x: f32, z: f32, position: DVec2, (sin, cos): (f64, f64)) -> DVec2 {
+    let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
+    position + forward * f64::from(z) + left * f64::from(x)
+}
+
+/// Smoothstep of `elapsed / RELEASE_S`: how far a release has returned to the animation.
+fn release_weight(elapsed: f64) -> f64 {
+    let x = (elapsed / RELEASE_S).clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+/// One leg of a pose, by forward kinematics from the hips (root frame): the hip, knee and ankle
+/// joints' positions, the world rotation above the thigh, and the thigh's and shin's local and
+/// world rotations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegPose {
+    pub hip: Vec3,
+    pub knee: Vec3,
+    pub ankle: Vec3,
+    above: Quat,
+    world_thigh: Quat,
+    world_shin: Quat,
+    shin_bind: Vec3,
+    foot_bind: Vec3,
+}
+
+/// A leg turned by [`LegPose::turn`]: the thigh's and shin's new local rotations, the ankle in
+/// the pose with them (root frame), and the shin's world rotation before and after.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnedLeg {
+    pub thigh: Quat,
+    pub shin: Quat,
+    pub ankle: Vec3,
+    world_shin: DQuat,
+    new_world_shin: DQuat,
+}
+
+impl TurnedLeg {
+    /// The foot's local rotation that keeps its animated orientation in the root frame, from
+    /// its animated local rotation.
+    pub fn foot(&self, animated: Quat) -> Quat {
+        (self.new_world_shin.inverse() * self.world_shin * animated.as_dquat())
+            .normalize()
+            .as_quat()
+    }
+}
+
+impl LegPose {
+    /// The leg `chain` (joints from the hips, exclusive, to the foot, inclusive) of a pose
+    /// given by its hips `(offset, rotation)` and its joints' local rotations (`local`, asked
+    /// for the chain's joints above the foot). `None` for a chain of fewer than three joints.
+    /// The same operations as [`Character::feet_in_root_frame`]: `ankle` is what it gives.
+    pub fn new(
+        joints: &[Joint],
+        chain: &[usize],
+        hips: (Vec3, Quat),
+        local: impl Fn(usize) -> Quat,
+    ) -> Option<LegPose> {
+        let n = chain.len();
+        if n < 3 {
+            return None;
+        }
+        let (thigh, shin, foot) = (chain[n - 3], chain[n - 2], chain[n - 1]);
+        let (mut position, mut rotation) = hips;
+        for &j in &chain[..n - 3] {
+            position += rotation * joints[j].bind_translation;
+            rotation *= local(j);
+        }
+        let hip = position + rotation * joints[thigh].bind_translation;
+        let world_thigh = rotation * local(thigh);
+        let (shin_bind, foot_bind) = (joints[shin].bind_translation, joints[foot].bind_translation);
+        let knee = hip + world_thigh * shin_bind;
+        let world_shin = world_thigh * local(shin);
+        Some(LegPose {
+            hip,
+            knee,
+            ankle: knee + world_shin * foot_bind,
+            above: rotation,
+            world_thigh,
+            world_shin,
+            shin_bind,
+            foot_bind,
+        })
+    }
+
+    /// The leg turned by two-bone IK towards `target` (the ankle's height stays the
+    /// animation's).
+    pub fn turn(&self, target: LegTarget) -> TurnedLeg {
+        let (a, b, c) = (self.hip.as_dvec3(), self.knee.as_dvec3(), self.ankle.as_dvec3());
+        let (anchor, r) = (target.anchor, target.release);
+        let goal = DVec3::new(
+            anchor.x + (c.x - anchor.x) * r,
+            c.y,
+            anchor.y + (c.z - anchor.y) * r,
+        );
+        let turn = two_bone_ik::solve(a, b, c, goal, DVec3::Z);
+        let world_shin = self.world_shin.as_dquat();
+        let new_world_thigh = turn.upper * self.world_thigh.as_dquat();
+        let new_world_shin = turn.lower * turn.upper * world_shin;
+        let thigh = (self.above.as_dquat().inverse() * new_world_thigh)
+            .normalize()
+            .as_quat();
+        let shin = (new_world_thigh.inverse() * new_world_shin).normalize().as_quat();
+        // The ankle as the pose's forward kinematics will place it with the new rotations.
+        let world_thigh = self.above * thigh;
+        let knee = self.hip + world_thigh * self.shin_bind;
+        let ankle = knee + (world_thigh * shin) * self.foot_bind;
+        TurnedLeg {
+            thigh,
+            shin,
+            ankle,
+            world_shin,
+            new_world_shin,
+        }
+    }
+}
+
+impl FootLock {
+    /// The targets of the step last taken, `[left, right]`.
+    pub fn targets(&self) -> [Option<LegTarget>; 2] {
+        self.targets
+    }
+
+    /// Updates the lock after the step just taken (`player` in its new state, the agent at
+    /// `position` facing the heading whose sine and cosine are `heading_sincos`) and returns
+    /// the ground positions of the feet it turns this step (`None`: drawn as animated).
+    pub fn step(
+        &mut self,
+        character: &Character,
+        player: &AnimationPlayer,
+        position: DVec2,
+        heading_sincos: (f64, f64),
+        dt: f64,
+    ) -> [Option<DVec2>; 2] {
+        let planted = player.contacts(&character.db, &character.tracks);
+        // Phases first: which legs are turned this step, and with what release.
+        let mut landing = [false; 2];
+        for side in 0..2 {
+            let foot = &mut self.feet[side];
+            foot.phase = match (foot.phase, planted[side]) {
+                (Phase::Planted, true) => Phase::Planted,
+                (phase, true) => {
+                    landing[side] = true;
+                    phase
+                }
+                (Phase::Planted, false) => Phase::Releasing { elapsed: dt },
+                (Phase::Releasing { elapsed }, false) if elapsed + dt < RELEASE_S => Phase::Releasing {
+                    elapsed: elapsed + dt,
+                },
+                (_, false) => Phase::Free,
+            };
+        }
+        self.targets = [None; 2];
+        if self.feet.iter().all(|f| f.phase == Phase::Free) && !landing.contains(&true) {
+            return [None; 2];
+        }
+        let sample = player.sample(&character.db, &character.tracks);
+        let hips = sample.hips();
+        let joints = &character.db.skeleton.joints;
+        let mut drawn = [None; 2];
+        for side in 0..2 {
+            let foot = self.feet[side];
+            let release = match foot.phase {
+                _ if landing[side] => 0.0,
+                Phase::Free => continue,
+                Phase::Planted => 0.0,
+                Phase::Releasing { elapsed } => release_weight(elapsed),
+            };
+            let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
+            let Some(leg) = LegPose::new(joints, character.foot_chain(side), hips, local) else {
+                self.feet[side].phase = Phase::Free;
+                continue;
+            };
+            if landing[side] {
+                // Anchored where the foot is drawn now: the animated ankle, or the point a
+                // release under way has carried it to.
+                let animated = to_world(leg.ankle.x, leg.ankle.z, position, heading_sincos);
+                let anchor = match foot.phase {
+                    Phase::Releasing { elapsed } => {
+                        foot.anchor + (animated - foot.anchor) * release_weight(elapsed + dt)
+                    }
+                    _ => animated,
+                };
+                self.feet[side] = Foot {
+                    phase: Phase::Planted,
+                    anchor,
+                };
+            }
+            let target = LegTarget {
+                anchor: to_root(self.feet[side].anchor, position, heading_sincos),
+                release,
+            };
+            let turned = leg.turn(target);
+            self.targets[side] = Some(target);
+            drawn[side] = Some(to_world(turned.ankle.x, turned.ankle.z, position, heading_sincos));
+        }
+        drawn
+    }
+
+    /// Turns the legs of a full pose (hips offset, local rotations with slot 0 the hips
+    /// relative to the root frame) as the step last taken decided.
+    pub fn apply(&self, character: &Character, hips_offset: Vec3, rotations: &mut [Quat]) {
+        let joints = &character.db.skeleton.joints;
+        for side in 0..2 {
+            let Some(target) = self.targets[side] else {
+                continue;
+            };
+            let chain = character.foot_chain(side);
+            if chain.iter().any(|&j| j >= rotations.len()) || rotations.is_empty() {
+                continue;
+            }
+            let hips = (hips_offset, rotations[0]);
+            let Some(leg) = LegPose::new(joints, chain, hips, |j| rotations[j]) else {
+                continue;
+            };
+            let turned = leg.turn(target);
+            let n = chain.len();
+            let foot = chain[n - 1];
+            rotations[foot] = turned.foot(rotations[foot]);
+            rotations[chain[n - 3]] = turned.thigh;
+            rotations[chain[n - 2]] = turned.shin;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::outcome::AgentMetrics;
+    use crate::sim::foot_skate::FootSkate;
+    use crate::test_support::default_character;
+    use stride_test::stride_test;
+
+    /// One step of a walk through the motion graph (each interval followed by the continuation
+    /// of one of its neighbours in turn, cross-faded as the world does).
+    struct Walk {
+        character: std::sync::Arc<Character>,
+        player: AnimationPlayer,
+        position: DVec2,
+        heading: f64,
+        decisions: usize,
+        lock: FootLock,
+        rotations: Vec<Quat>,
+    }
+
+    impl Walk {
+        fn new() -> Walk {
+            let character = default_character();
+            let player = AnimationPlayer::new(character.start_interval(), character.db.transition_time);
+            let rotations = vec![Quat::IDENTITY; character.joint_count()];
+            Walk {
+                character,
+                player,
+                position: DVec2::new(1.0, -2.0),
+                heading: 0.3,
+                decisions: 0,
+                lock: FootLock::default(),
+                rotations,
+            }
+        }
+
+        /// Steps, and returns the feet the lock turned.
+        fn step(&mut self) -> [Option<DVec2>; 2] {
+            let dt = 1.0 / 60.0;
+            let (db, tracks) = (&self.character.db, &self.character.tracks);
+            let played = self.player.step(db, tracks, dt);
+            let (sin, cos) = libm::sincos(self.heading);
+            self.position += played.root.on_ground(sin, cos);
+            self.heading += played.root.yaw;
+            if played.interval_ended {
+                let neighbors = &db.intervals[self.player.current().interval].neighbors;
+                let next = neighbors
+                    .get(self.decisions % neighbors.len().max(1))
+                    .map_or(0, |n| n.id);
+                self.player.start(self.character.continuation(next));
+                self.decisions += 1;
+            }
+            self.lock.step(
+                &self.character,
+                &self.player,
+                self.position,
+                libm::sincos(self.heading),
+                dt,
+            )
+        }
+
+        /// The drawn pose's feet on the ground (world), and its hips offset.
+        fn drawn_feet(&mut self) -> ([DVec2; 2], Vec3) {
+            let (db, tracks) = (&self.character.db, &self.character.tracks);
+            let hips = self.player.pose(db, tracks, &mut self.rotations);
+            self.lock.apply(&self.character, hips, &mut self.rotations);
+            let sincos = libm::sincos(self.heading);
+            let feet = self
+                .character
+                .feet_in_root_frame(hips, &self.rotations)
+                .map(|f| to_world(f.x, f.z, self.position, sincos));
+            (feet, hips)
+        }
+
+        fn planted(&self) -> [bool; 2] {
+            self.player.contacts(&self.character.db, &self.character.tracks)
+        }
+    }
+
+    #[stride_test]
+    fn a_planted_foot_stays_within_a_millimetre_of_its_anchor_through_cross_fades() {
+        // Every planted step whose anchor the leg can reach keeps the drawn ankle within 1 mm
+        // of where it landed; contacts that span a cross-fade are counted. (Beyond reach the
+        // leg is straight and the foot slides: measured, not hidden.)
+        let mut walk = Walk::new();
+        let mut anchors: [Option<DVec2>; 2] = [None; 2];
+        let mut faded = [false; 2];
+        let mut reachable = [true; 2];
+        let (mut contacts, mut held_through_fades, mut out_of_reach_steps) = (0_usize, 0_usize, 0_usize);
+        let mut worst_in_reach = 0.0_f64;
+        let c = std::sync::Arc::clone(&walk.character);
+        let mut animated = vec![Quat::IDENTITY; c.joint_count()];
+        for _ in 0..1500 {
+            walk.step();
+            let (feet, _) = walk.drawn_feet();
+            let planted = walk.planted();
+            let fading = walk.player.fading().is_some();
+            let hips = walk.player.pose(&c.db, &c.tracks, &mut animated);
+            for side in 0..2 {
+                if !planted[side] {
+                    if anchors[side].take().is_some() {
+                        contacts += 1;
+                        held_through_fades += usize::from(faded[side] && reachable[side]);
+                    }
+                    (faded[side], reachable[side]) = (false, true);
+                    continue;
+                }
+                let anchor = *anchors[side].get_or_insert(feet[side]);
+                faded[side] |= fading;
+                let leg = LegPose::new(
+                    &c.db.skeleton.joints,
+                    c.foot_chain(side),
+                    (hips, animated[0]),
+                    |j| animated[j],
+                )
+                .unwrap();
+                let target = walk.lock.targets()[side].expect("a planted foot is locked");
+                let goal = Vec3::new(target.anchor.x as f32, leg.ankle.y, target.anchor.y as f32);
+                let reach = (leg.knee - leg.hip).length() + (leg.ankle - leg.knee).length();
+                let drift = (feet[side] - anchor).length();
+                if (goal - leg.hip).length() < reach - 1e-4 {
+                    worst_in_reach = worst_in_reach.max(drift);
+                } else {
+                    reachable[side] = false;
+                    out_of_reach_steps += 1;
+                }
+            }
+        }
+        assert!(
+            contacts > 40 && held_through_fades > 15,
+            "{contacts} contacts, {held_through_fades} held through a cross-fade"
+        );
+        assert!(
+            worst_in_reach <= 1e-3,
+            "worst drift within reach {worst_in_reach} m"
+        );
+        assert!(out_of_reach_steps > 0, "the walk should try the reach too");
+    }
+
+    #[stride_test]
+    fn the_measured_feet_are_the_drawn_pose_s_to_the_bit() {
+        // The foot-skate measurement fed by the lock against posing the drawn skeleton whole
+        // at every step and keeping both feet.
+        let mut walk = Walk::new();
+        let mut lazy = FootSkate::default();
+        let mut metrics = AgentMetrics::new();
+        let (mut reference_sum, mut reference_samples) = (0.0_f64, 0_u64);
+        let mut previous: Option<[DVec2; 2]> = None;
+        for _ in 0..1500 {
+            let drawn = walk.step();
+            let sincos = libm::sincos(walk.heading);
+            lazy.step(
+                &walk.character,
+                &walk.player,
+                walk.position,
+                sincos,
+                drawn,
+                &mut metrics,
+            );
+            let (feet, _) = walk.drawn_feet();
+            let planted = walk.planted();
+            for side in 0..2 {
+                if let Some(d) = drawn[side] {
+                    assert_eq!(d, feet[side]);
+                }
+            }
+            if let Some(previous) = previous {
+                for side in (0..2).filter(|&s| planted[s]) {
+                    reference_sum += (feet[side] - previous[side]).length();
+                    reference_samples += 1;
+                }
+            }
+            previous = Some(feet);
+        }
+        assert_eq!(metrics.skate_samples, reference_samples);
+        assert_eq!(metrics.skate_sum_m.to_bits(), reference_sum.to_bits());
+        let mm_per_frame = reference_sum / reference_samples as f64 * 1000.0;
+        assert!(mm_per_frame < 2.0, "{mm_per_frame} mm/frame");
+    }
+
+    #[stride_test]
+    fn the_turned_leg_keeps_its_bone_lengths_and_the_foot_its_orientation() {
+        let character = default_character();
+        let joints = &character.db.skeleton.joints;
+        let mut walk = Walk::new();
+        let mut turned = 0;
+        for _ in 0..600 {
+            walk.step();
+            let (db, tracks) = (&character.db, &character.tracks);
+            let mut animated = vec![Quat::IDENTITY; character.joint_count()];
+            let hips = walk.player.pose(db, tracks, &mut animated);
+            let mut drawn = animated.clone();
+            walk.lock.apply(&character, hips, &mut drawn);
+            for side in 0..2 {
+                if walk.lock.targets()[side].is_none() {
+                    continue;
+                }
+                turned += 1;
+                let chain = character.foot_chain(side);
+                // World positions and rotations down the chain, both poses.
+                let fk = |rotations: &[Quat]| {
+                    let (mut p, mut r) = (hips, rotations[0]);
+                    let mut out = Vec::new();
+                    for &j in chain {
+                        p += r * joints[j].bind_translation;
+                        r *= rotations[j];
+                        out.push((p, r));
+                    }
+                    out
+                };
+                let (a, d) = (fk(&animated), fk(&drawn));
+                for k in 1..chain.len() {
+                    let bone = |v: &[(Vec3, Quat)]| (v[k].0 - v[k - 1].0).length();
+                    assert!(
+                        (bone(&a) - bone(&d)).abs() < 1e-5,
+                        "bone {k}: {} vs {}",
+                        bone(&a),
+                        bone(&d)
+                    );
+                }
+                let (foot_a, foot_d) = (a.last().unwrap().1, d.last().unwrap().1);
+                assert!(foot_a.dot(foot_d).abs() > 1.0 - 1e-6, "{foot_a} vs {foot_d}");
+                assert!(drawn
+                    .iter()
+                    .all(|q| q.is_finite() && (q.length() - 1.0).abs() < 1e-5));
+            }
+        }
+        assert!(turned > 300, "{turned}");
+    }
+
+    #[stride_test]
+    fn a_target_out_of_reach_straightens_the_leg_without_nan() {
+        let character = default_character();
+        let (db, tracks) = (&character.db, &character.tracks);
+        let joints = &db.skeleton.joints;
+        let player = AnimationPlayer::new(character.start_interval(), db.transition_time);
+        let mut rotations = vec![Quat::IDENTITY; character.joint_count()];
+        let hips = player.pose(db, tracks, &mut rotations);
+        let chain = character.foot_chain(0);
+        let leg = LegPose::new(joints, chain, (hips, rotations[0]), |j| rotations[j]).unwrap();
+        let reach = f64::from((leg.knee - leg.hip).length() + (leg.ankle - leg.knee).length());
+        for anchor in [DVec2::new(3.0, 2.0), DVec2::new(0.0, -1.5), DVec2::new(1e6, -1e6)] {
+            let turned = leg.turn(LegTarget { anchor, release: 0.0 });
+            assert!(turned.thigh.is_finite() && turned.shin.is_finite() && turned.ankle.is_finite());
+            let span = f64::from((turned.ankle - leg.hip).length());
+            assert!((span - reach).abs() < 1e-4, "{span} vs {reach}");
+            // Towards the target over the ground.
+            let to = DVec2::new(
+                f64::from(turned.ankle.x - leg.hip.x),
+                f64::from(turned.ankle.z - leg.hip.z),
+            );
+            let want = anchor - DVec2::new(f64::from(leg.hip.x), f64::from(leg.hip.z));
+            assert!(to.normalize().dot(want.normalize()) > 0.999, "{to} vs {want}");
+        }
+        // The chain's own ankle as the target turns (almost) nothing.
+        let at = DVec2::new(f64::from(leg.ankle.x), f64::from(leg.ankle.z));
+        let same = leg.turn(LegTarget {
+            anchor: at,
+            release: 0.0,
+        });
+        assert!((same.ankle - leg.ankle).length() < 1e-5);
+        assert!(same.thigh.angle_between(rotations[chain[chain.len() - 3]]) < 1e-3);
+    }
+
+    #[stride_test]
+    fn the_same_walk_gives_the_same_pose_bits_twice() {
+        use crate::planner::fuzzy_planner::FuzzyPlanner;
+        use crate::scene::document::Scene;
+        use crate::sim::world::{SimSettings, World};
+        let character = default_character();
+        let scene = Scene::from_json(include_str!("../../../../public/scenes/semi-cluttered.json")).unwrap();
+        let world = || {
+            World::new(
+                scene.clone(),
+                std::sync::Arc::clone(&character),
+                &FuzzyPlanner::default(),
+                SimSettings::default(),
+            )
+            .unwrap()
+        };
+        let (mut a, mut b) = (world(), world());
+        let n = character.joint_count();
+        let (mut ra, mut rb) = (vec![Quat::IDENTITY; n], vec![Quat::IDENTITY; n]);
+        let (mut ha, mut hb) = (Vec3::ZERO, Vec3::ZERO);
+        let mut locked = 0;
+        for _ in 0..300 {
+            a.step();
+            b.step();
+            assert!(a.pose(0, &mut ha, &mut ra) && b.pose(0, &mut hb, &mut rb));
+            let bits = |h: Vec3, r: &[Quat]| {
+                let mut v: Vec<u32> = h.to_array().map(f32::to_bits).to_vec();
+                v.extend(r.iter().flat_map(|q| q.to_array().map(f32::to_bits)));
+                v
+            };
+            assert_eq!(bits(ha, &ra), bits(hb, &rb));
+            locked += a.agents()[0].foot_lock.targets().iter().flatten().count();
+        }
+        assert!(locked > 100, "{locked}");
+    }
+}
