@@ -61,22 +61,34 @@ pub fn rotation_arc(from: DVec3, to: DVec3) -> DQuat {
     DQuat::from_xyzw(c.x, c.y, c.z, 1.0 + dot).normalize()
 }
 
-/// Solves the chain `hip -> knee -> end` for `target`. `forward` (a unit vector) is where a
-/// knee bends when the chain is straight. A target out of reach is approached along the
-/// hip-target line with the leg straight (`end` then short of `target`); a degenerate chain
-/// (a bone of no length, a target on the hip) is left as it is.
-pub fn solve(hip: DVec3, knee: DVec3, end: DVec3, target: DVec3, forward: DVec3) -> TwoBoneTurn {
-    let (upper_bone, lower_bone) = (knee - hip, end - knee);
-    let (upper_len, lower_len) = (upper_bone.length(), lower_bone.length());
+/// Where the chain's end goes for `target`, and the unit direction and distance from the hip
+/// that put it there (`None` for a degenerate chain: a bone of no length, a target on the hip):
+/// the target itself when the leg reaches it, else the point of the hip-target line at full
+/// extension (or full folding). [`solve`]'s `end` is exactly this.
+pub fn reach(hip: DVec3, knee: DVec3, end: DVec3, target: DVec3) -> Option<(DVec3, DVec3, f64)> {
+    let (upper_len, lower_len) = ((knee - hip).length(), (end - knee).length());
     let to_target = target - hip;
     let distance = to_target.length();
     if upper_len < EPS || lower_len < EPS || distance < EPS {
-        return TwoBoneTurn::none(knee, end);
+        return None;
     }
     let along = to_target / distance;
     let reach_max = upper_len + lower_len - REACH_MARGIN_M;
     let reach_min = ((upper_len - lower_len).abs() + REACH_MARGIN_M).min(reach_max);
     let d = distance.clamp(reach_min, reach_max);
+    Some((hip + along * d, along, d))
+}
+
+/// Solves the chain `hip -> knee -> end` for `target`. `forward` (a unit vector) is where a
+/// knee bends when the chain is straight. A target out of reach is approached along the
+/// hip-target line with the leg straight (`end` then short of `target`); a degenerate chain
+/// (a bone of no length, a target on the hip) is left as it is.
+pub fn solve(hip: DVec3, knee: DVec3, end: DVec3, target: DVec3, forward: DVec3) -> TwoBoneTurn {
+    let Some((new_end, along, d)) = reach(hip, knee, end, target) else {
+        return TwoBoneTurn::none(knee, end);
+    };
+    let (upper_bone, lower_bone) = (knee - hip, end - knee);
+    let (upper_len, lower_len) = (upper_bone.length(), lower_bone.length());
     let cos_hip =
         ((upper_len * upper_len + d * d - lower_len * lower_len) / (2.0 * upper_len * d)).clamp(-1.0, 1.0);
     let sin_hip = (1.0 - cos_hip * cos_hip).max(0.0).sqrt();
@@ -95,7 +107,6 @@ pub fn solve(hip: DVec3, knee: DVec3, end: DVec3, target: DVec3, forward: DVec3)
         along.any_orthonormal_vector()
     };
     let new_knee = hip + (along * cos_hip + bend * sin_hip) * upper_len;
-    let new_end = hip + along * d;
     let upper = rotation_arc(upper_bone / upper_len, (new_knee - hip) / upper_len);
     // The lower bone as the upper turn carries it, then onto the new end.
     let carried = upper * lower_bone;

@@ -17,10 +17,12 @@
 //!   clip has them; the ankle, not the toe, is what is pinned.
 //!
 //! The world's step ([`FootLock::step`]) updates the anchors and keeps each leg's target for the
-//! step in the root frame; [`FootLock::apply`] turns a full pose with those targets. Both go
-//! through [`LegPose::turn`] with the same inputs, so the feet the step measures
-//! (`sim/foot_skate.rs`) are the drawn pose's feet to the bit. A foot whose leg chain has fewer
-//! than three joints from the hips (no thigh and shin to turn) is left as animated.
+//! step in the root frame; [`FootLock::apply`] turns a full pose with those targets. Both pose
+//! the leg the same way ([`LegPose`], the same bits), and the feet the step gives the foot-skate
+//! measurement (`sim/foot_skate.rs`) are the IK's end for that leg and target: the drawn pose's
+//! ankle to within a micrometre (its forward kinematics runs through `f32` rotations), at the
+//! cost of no rotations. A foot whose leg chain has fewer than three joints from the hips (no
+//! thigh and shin to turn) is left as animated.
 
 use glam::{DQuat, DVec2, DVec3, Quat, Vec3};
 
@@ -163,17 +165,31 @@ impl LegPose {
         })
     }
 
+    /// Where `target` asks the ankle to be: over the target's ground point at the animated
+    /// ankle's height.
+    fn goal(&self, target: LegTarget) -> DVec3 {
+        let c = self.ankle.as_dvec3();
+        let (anchor, r) = (target.anchor, target.release);
+        DVec3::new(
+            anchor.x + (c.x - anchor.x) * r,
+            c.y,
+            anchor.y + (c.z - anchor.y) * r,
+        )
+    }
+
+    /// Where the ankle of [`Self::turn`] is, root frame: the IK's end, without the rotations
+    /// (the drawn pose's forward kinematics, through `f32` rotations, puts it within a
+    /// micrometre of this).
+    pub fn reached_ankle(&self, target: LegTarget) -> DVec3 {
+        let (a, b, c) = (self.hip.as_dvec3(), self.knee.as_dvec3(), self.ankle.as_dvec3());
+        two_bone_ik::reach(a, b, c, self.goal(target)).map_or(c, |(end, _, _)| end)
+    }
+
     /// The leg turned by two-bone IK towards `target` (the ankle's height stays the
     /// animation's).
     pub fn turn(&self, target: LegTarget) -> TurnedLeg {
         let (a, b, c) = (self.hip.as_dvec3(), self.knee.as_dvec3(), self.ankle.as_dvec3());
-        let (anchor, r) = (target.anchor, target.release);
-        let goal = DVec3::new(
-            anchor.x + (c.x - anchor.x) * r,
-            c.y,
-            anchor.y + (c.z - anchor.y) * r,
-        );
-        let turn = two_bone_ik::solve(a, b, c, goal, DVec3::Z);
+        let turn = two_bone_ik::solve(a, b, c, self.goal(target), DVec3::Z);
         let world_shin = self.world_shin.as_dquat();
         let new_world_thigh = turn.upper * self.world_thigh.as_dquat();
         let new_world_shin = turn.lower * turn.upper * world_shin;
@@ -202,8 +218,9 @@ impl FootLock {
     }
 
     /// Updates the lock after the step just taken (`player` in its new state, the agent at
-    /// `position` facing the heading whose sine and cosine are `heading_sincos`) and returns
-    /// the ground positions of the feet it turns this step (`None`: drawn as animated).
+    /// `position` facing the heading whose sine and cosine are `heading_sincos`). With `measure`,
+    /// returns the ground positions of the feet it turns this step (`None`: drawn as animated),
+    /// for the foot-skate measurement; without, poses a leg only when its foot lands.
     pub fn step(
         &mut self,
         character: &Character,
@@ -211,6 +228,7 @@ impl FootLock {
         position: DVec2,
         heading_sincos: (f64, f64),
         dt: f64,
+        measure: bool,
     ) -> [Option<DVec2>; 2] {
         let planted = player.contacts(&character.db, &character.tracks);
         // Phases first: which legs are turned this step, and with what release.
@@ -231,13 +249,8 @@ impl FootLock {
             };
         }
         self.targets = [None; 2];
-        if self.feet.iter().all(|f| f.phase == Phase::Free) && !landing.contains(&true) {
-            return [None; 2];
-        }
-        let sample = player.sample(&character.db, &character.tracks);
-        let hips = sample.hips();
-        let joints = &character.db.skeleton.joints;
         let mut drawn = [None; 2];
+        let mut posed = None;
         for side in 0..2 {
             let foot = self.feet[side];
             let release = match foot.phase {
@@ -246,8 +259,21 @@ impl FootLock {
                 Phase::Planted => 0.0,
                 Phase::Releasing { elapsed } => release_weight(elapsed),
             };
+            if !(measure || landing[side]) {
+                // A leg that was posed when it landed (so it can be turned): only its target.
+                self.targets[side] = Some(LegTarget {
+                    anchor: to_root(foot.anchor, position, heading_sincos),
+                    release,
+                });
+                continue;
+            }
+            let (sample, hips) = *posed.get_or_insert_with(|| {
+                let sample = player.sample(&character.db, &character.tracks);
+                (sample, sample.hips())
+            });
             let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
-            let Some(leg) = LegPose::new(joints, character.foot_chain(side), hips, local) else {
+            let chain = character.foot_chain(side);
+            let Some(leg) = LegPose::new(&character.db.skeleton.joints, chain, hips, local) else {
                 self.feet[side].phase = Phase::Free;
                 continue;
             };
@@ -270,9 +296,13 @@ impl FootLock {
                 anchor: to_root(self.feet[side].anchor, position, heading_sincos),
                 release,
             };
-            let turned = leg.turn(target);
             self.targets[side] = Some(target);
-            drawn[side] = Some(to_world(turned.ankle.x, turned.ankle.z, position, heading_sincos));
+            if measure {
+                let ankle = leg.reached_ankle(target);
+                let (sin, cos) = heading_sincos;
+                let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
+                drawn[side] = Some(position + forward * ankle.z + left * ankle.x);
+            }
         }
         drawn
     }
@@ -361,6 +391,7 @@ mod tests {
                 self.position,
                 libm::sincos(self.heading),
                 dt,
+                true,
             )
         }
 
@@ -443,9 +474,10 @@ mod tests {
     }
 
     #[stride_test]
-    fn the_measured_feet_are_the_drawn_pose_s_to_the_bit() {
+    fn the_measured_feet_are_the_drawn_pose_s() {
         // The foot-skate measurement fed by the lock against posing the drawn skeleton whole
-        // at every step and keeping both feet.
+        // at every step and keeping both feet: the same feet within a micrometre (the IK's end
+        // against its forward kinematics through f32 rotations), the same samples.
         let mut walk = Walk::new();
         let mut lazy = FootSkate::default();
         let mut metrics = AgentMetrics::new();
@@ -466,7 +498,7 @@ mod tests {
             let planted = walk.planted();
             for side in 0..2 {
                 if let Some(d) = drawn[side] {
-                    assert_eq!(d, feet[side]);
+                    assert!((d - feet[side]).length() < 1e-6, "{d} vs {}", feet[side]);
                 }
             }
             if let Some(previous) = previous {
@@ -478,7 +510,12 @@ mod tests {
             previous = Some(feet);
         }
         assert_eq!(metrics.skate_samples, reference_samples);
-        assert_eq!(metrics.skate_sum_m.to_bits(), reference_sum.to_bits());
+        let mean_difference = (metrics.skate_sum_m - reference_sum).abs() / reference_samples as f64;
+        assert!(
+            mean_difference < 1e-6,
+            "{} vs {reference_sum}",
+            metrics.skate_sum_m
+        );
         let mm_per_frame = reference_sum / reference_samples as f64 * 1000.0;
         assert!(mm_per_frame < 2.0, "{mm_per_frame} mm/frame");
     }

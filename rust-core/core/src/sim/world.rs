@@ -427,9 +427,14 @@ impl World {
         if settings.foot_lock || settings.measure_feet {
             let heading_sincos = agent.heading_sincos();
             let drawn = if settings.foot_lock {
-                agent
-                    .foot_lock
-                    .step(character, &agent.player, agent.position, heading_sincos, dt)
+                agent.foot_lock.step(
+                    character,
+                    &agent.player,
+                    agent.position,
+                    heading_sincos,
+                    dt,
+                    settings.measure_feet,
+                )
             } else {
                 [None; 2]
             };
