@@ -2,9 +2,11 @@
 //! that is drawn, the way motion-matching demos and game engines' foot-placement nodes do it.
 //!
 //! The rule, per foot, from the blended player's contacts (so it holds through cross-fades):
-//! - **Contact begins**: the foot is anchored at the ground point (x, z) where it is drawn at
-//!   that step: its animated position, or, when it is still being released from a contact just
-//!   before, the point the release had carried it to (so the drawn foot does not jump).
+//! - **Contact begins**: the foot is anchored at the ground point (x, z) where it was drawn at
+//!   the step before, the last one it was not planted (as animated, or, when it was still being
+//!   released from a contact just before, where the release had carried it): it touched down
+//!   between those two steps, and the drawn foot does not move in the step it lands (the
+//!   contact detector lets a landing foot still move up to 0.54 m/s, `docs/motion.md`).
 //! - **Planted**: the leg's two-bone IK (`motion::two_bone_ik`: thigh and shin, bone lengths
 //!   kept, the knee in the plane it bends in in the animation) brings the ankle to the anchor
 //!   over the ground; its height is the animation's (heel and toe roll stay as animated). A
@@ -70,6 +72,39 @@ pub struct FootLock {
     feet: [Foot; 2],
     /// The targets of the step last taken (`None`: that leg as animated).
     targets: [Option<LegTarget>; 2],
+    /// The step before, to pose a foot as it was drawn then when it lands now.
+    previous: Option<Moment>,
+}
+
+/// One step as the lock drew it: enough to pose a leg of it afterwards.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Moment {
+    player: AnimationPlayer,
+    position: DVec2,
+    heading_sincos: (f64, f64),
+    targets: [Option<LegTarget>; 2],
+}
+
+impl Moment {
+    /// Where foot `side` was drawn at this step (world ground point): the IK's end when the
+    /// leg was turned, the animated ankle otherwise.
+    fn drawn_foot(&self, character: &Character, side: usize) -> Option<DVec2> {
+        let sample = self.player.sample(&character.db, &character.tracks);
+        let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
+        let chain = character.foot_chain(side);
+        let leg = LegPose::new(&character.db.skeleton.joints, chain, sample.hips(), local)?;
+        let ankle = match self.targets[side] {
+            Some(target) => leg.reached_ankle(target),
+            None => leg.ankle.as_dvec3(),
+        };
+        Some(ground(ankle, self.position, self.heading_sincos))
+    }
+}
+
+/// The world ground point of root-frame point `p` (`f64`).
+fn ground(p: DVec3, position: DVec2, (sin, cos): (f64, f64)) -> DVec2 {
+    let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
+    position + forward * p.z + left * p.x
 }
 
 /// The root-frame point of world ground point `p` for an agent at `position` facing the heading
@@ -278,15 +313,12 @@ impl FootLock {
                 continue;
             };
             if landing[side] {
-                // Anchored where the foot is drawn now: the animated ankle, or the point a
-                // release under way has carried it to.
-                let animated = to_world(leg.ankle.x, leg.ankle.z, position, heading_sincos);
-                let anchor = match foot.phase {
-                    Phase::Releasing { elapsed } => {
-                        foot.anchor + (animated - foot.anchor) * release_weight(elapsed + dt)
-                    }
-                    _ => animated,
-                };
+                // Anchored where the foot was drawn at the step before, the last it was not
+                // planted (as animated, or where a release under way had carried it): it
+                // touched down between the two.
+                let before = self.previous.and_then(|m| m.drawn_foot(character, side));
+                let anchor =
+                    before.unwrap_or_else(|| to_world(leg.ankle.x, leg.ankle.z, position, heading_sincos));
                 self.feet[side] = Foot {
                     phase: Phase::Planted,
                     anchor,
@@ -298,12 +330,15 @@ impl FootLock {
             };
             self.targets[side] = Some(target);
             if measure {
-                let ankle = leg.reached_ankle(target);
-                let (sin, cos) = heading_sincos;
-                let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
-                drawn[side] = Some(position + forward * ankle.z + left * ankle.x);
+                drawn[side] = Some(ground(leg.reached_ankle(target), position, heading_sincos));
             }
         }
+        self.previous = Some(Moment {
+            player: *player,
+            position,
+            heading_sincos,
+            targets: self.targets,
+        });
         drawn
     }
 
