@@ -38,6 +38,14 @@ use crate::motion::two_bone_ik;
 /// foot leaves the ground with the animation).
 pub const RELEASE_S: f64 = 0.12;
 
+/// The hips come down at most this fraction of a leg's length (thigh + shin) so that a
+/// planted leg reaches its anchor (a pelvis offset, as engines' foot-placement nodes have;
+/// the root's path does not change). Beyond it the leg straightens and the foot slides.
+pub const HIPS_DROP_MAX: f64 = 0.1;
+
+/// A leg the hips come down for keeps this much short of full extension, m.
+const REACH_SLACK_M: f64 = 1e-4;
+
 /// Where one foot is in its contact cycle.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 enum Phase {
@@ -91,14 +99,54 @@ impl Moment {
     fn drawn_foot(&self, character: &Character, side: usize) -> Option<DVec2> {
         let sample = self.player.sample(&character.db, &character.tracks);
         let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
-        let chain = character.foot_chain(side);
-        let leg = LegPose::new(&character.db.skeleton.joints, chain, sample.hips(), local)?;
-        let ankle = match self.targets[side] {
-            Some(target) => leg.reached_ankle(target),
-            None => leg.ankle.as_dvec3(),
+        let hips = sample.hips();
+        let (legs, drop) = lock_legs(character, hips, local, self.targets);
+        let ankle = match legs[side] {
+            Some((leg, target)) => leg.reached_ankle(target, drop),
+            None => {
+                let chain = character.foot_chain(side);
+                LegPose::new(&character.db.skeleton.joints, chain, hips, local)?
+                    .ankle
+                    .as_dvec3()
+            }
         };
         Some(ground(ankle, self.position, self.heading_sincos))
     }
+}
+
+/// The target of a leg drawn as animated (the goal is the animated ankle itself): what a free
+/// leg is turned to while the hips are lowered, so that its foot keeps its place.
+const ANIMATED: LegTarget = LegTarget {
+    anchor: DVec2::ZERO,
+    release: 1.0,
+};
+
+/// The legs of a pose (hips and local rotations) as the lock draws them with `targets`: each
+/// turned leg posed with its target (a free one too, to the animation, when the hips come
+/// down), and how far the hips come down, m (the most any turned leg needs,
+/// [`LegPose::drop_needed`]).
+fn lock_legs(
+    character: &Character,
+    hips: (Vec3, Quat),
+    local: impl Fn(usize) -> Quat + Copy,
+    targets: [Option<LegTarget>; 2],
+) -> ([Option<(LegPose, LegTarget)>; 2], f64) {
+    let joints = &character.db.skeleton.joints;
+    let pose = |side: usize| LegPose::new(joints, character.foot_chain(side), hips, local);
+    let mut legs = [0, 1].map(|side| targets[side].and_then(|t| pose(side).map(|leg| (leg, t))));
+    let drop = legs
+        .iter()
+        .flatten()
+        .map(|(leg, t)| leg.drop_needed(*t))
+        .fold(0.0, f64::max);
+    if drop > 0.0 {
+        for (side, leg) in legs.iter_mut().enumerate() {
+            if leg.is_none() {
+                *leg = pose(side).map(|l| (l, ANIMATED));
+            }
+        }
+    }
+    (legs, drop)
 }
 
 /// The world ground point of root-frame point `p` (`f64`).
@@ -212,18 +260,50 @@ impl LegPose {
         )
     }
 
+    /// Thigh and shin, end to end, m.
+    fn length(&self) -> f64 {
+        f64::from((self.knee - self.hip).length()) + f64::from((self.ankle - self.knee).length())
+    }
+
+    /// How far the hips must come down for this leg to reach `target` with the knee a little
+    /// bent ([`REACH_SLACK_M`]), m: 0 when it reaches, at most [`HIPS_DROP_MAX`] of the leg's
+    /// length (further, the foot slides).
+    pub fn drop_needed(&self, target: LegTarget) -> f64 {
+        let (goal, hip, length) = (self.goal(target), self.hip.as_dvec3(), self.length());
+        let r = length - REACH_SLACK_M;
+        let most = HIPS_DROP_MAX * length;
+        let (dx, dz) = (goal.x - hip.x, goal.z - hip.z);
+        let across = dx * dx + dz * dz;
+        let need = if across < r * r {
+            (hip.y - goal.y) - (r * r - across).sqrt()
+        } else {
+            most
+        };
+        need.clamp(0.0, most)
+    }
+
+    /// The chain's joints with the hips `drop` metres lower.
+    fn lowered(&self, drop: f64) -> (DVec3, DVec3, DVec3) {
+        let down = DVec3::new(0.0, drop, 0.0);
+        (
+            self.hip.as_dvec3() - down,
+            self.knee.as_dvec3() - down,
+            self.ankle.as_dvec3() - down,
+        )
+    }
+
     /// Where the ankle of [`Self::turn`] is, root frame: the IK's end, without the rotations
     /// (the drawn pose's forward kinematics, through `f32` rotations, puts it within a
     /// micrometre of this).
-    pub fn reached_ankle(&self, target: LegTarget) -> DVec3 {
-        let (a, b, c) = (self.hip.as_dvec3(), self.knee.as_dvec3(), self.ankle.as_dvec3());
+    pub fn reached_ankle(&self, target: LegTarget, drop: f64) -> DVec3 {
+        let (a, b, c) = self.lowered(drop);
         two_bone_ik::reach(a, b, c, self.goal(target)).map_or(c, |(end, _, _)| end)
     }
 
     /// The leg turned by two-bone IK towards `target` (the ankle's height stays the
-    /// animation's).
-    pub fn turn(&self, target: LegTarget) -> TurnedLeg {
-        let (a, b, c) = (self.hip.as_dvec3(), self.knee.as_dvec3(), self.ankle.as_dvec3());
+    /// animation's) with the hips `drop` metres lower.
+    pub fn turn(&self, target: LegTarget, drop: f64) -> TurnedLeg {
+        let (a, b, c) = self.lowered(drop);
         let turn = two_bone_ik::solve(a, b, c, self.goal(target), DVec3::Z);
         let world_shin = self.world_shin.as_dquat();
         let new_world_thigh = turn.upper * self.world_thigh.as_dquat();
@@ -234,7 +314,7 @@ impl LegPose {
         let shin = (new_world_thigh.inverse() * new_world_shin).normalize().as_quat();
         // The ankle as the pose's forward kinematics will place it with the new rotations.
         let world_thigh = self.above * thigh;
-        let knee = self.hip + world_thigh * self.shin_bind;
+        let knee = (self.hip - Vec3::new(0.0, drop as f32, 0.0)) + world_thigh * self.shin_bind;
         let ankle = knee + (world_thigh * shin) * self.foot_bind;
         TurnedLeg {
             thigh,
@@ -283,9 +363,7 @@ impl FootLock {
                 (_, false) => Phase::Free,
             };
         }
-        self.targets = [None; 2];
-        let mut drawn = [None; 2];
-        let mut posed = None;
+        let mut targets = [None; 2];
         for side in 0..2 {
             let foot = self.feet[side];
             let release = match foot.phase {
@@ -294,44 +372,43 @@ impl FootLock {
                 Phase::Planted => 0.0,
                 Phase::Releasing { elapsed } => release_weight(elapsed),
             };
-            if !(measure || landing[side]) {
-                // A leg that was posed when it landed (so it can be turned): only its target.
-                self.targets[side] = Some(LegTarget {
-                    anchor: to_root(foot.anchor, position, heading_sincos),
-                    release,
-                });
-                continue;
-            }
-            let (sample, hips) = *posed.get_or_insert_with(|| {
-                let sample = player.sample(&character.db, &character.tracks);
-                (sample, sample.hips())
-            });
-            let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
-            let chain = character.foot_chain(side);
-            let Some(leg) = LegPose::new(&character.db.skeleton.joints, chain, hips, local) else {
+            if character.foot_chain(side).len() < 3 {
                 self.feet[side].phase = Phase::Free;
                 continue;
-            };
+            }
             if landing[side] {
                 // Anchored where the foot was drawn at the step before, the last it was not
                 // planted (as animated, or where a release under way had carried it): it
-                // touched down between the two.
-                let before = self.previous.and_then(|m| m.drawn_foot(character, side));
-                let anchor =
-                    before.unwrap_or_else(|| to_world(leg.ankle.x, leg.ankle.z, position, heading_sincos));
+                // touched down between the two. (At a walk's first step, where it is.)
+                let anchor = self
+                    .previous
+                    .and_then(|m| m.drawn_foot(character, side))
+                    .or_else(|| {
+                        let sample = player.sample(&character.db, &character.tracks);
+                        let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
+                        let chain = character.foot_chain(side);
+                        let leg = LegPose::new(&character.db.skeleton.joints, chain, sample.hips(), local)?;
+                        Some(to_world(leg.ankle.x, leg.ankle.z, position, heading_sincos))
+                    });
+                let Some(anchor) = anchor else { continue };
                 self.feet[side] = Foot {
                     phase: Phase::Planted,
                     anchor,
                 };
             }
-            let target = LegTarget {
+            targets[side] = Some(LegTarget {
                 anchor: to_root(self.feet[side].anchor, position, heading_sincos),
                 release,
-            };
-            self.targets[side] = Some(target);
-            if measure {
-                drawn[side] = Some(ground(leg.reached_ankle(target), position, heading_sincos));
-            }
+            });
+        }
+        self.targets = targets;
+        let mut drawn = [None; 2];
+        if measure && targets.iter().any(Option::is_some) {
+            let sample = player.sample(&character.db, &character.tracks);
+            let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
+            let (legs, drop) = lock_legs(character, sample.hips(), local, targets);
+            drawn = legs
+                .map(|leg| leg.map(|(leg, t)| ground(leg.reached_ankle(t, drop), position, heading_sincos)));
         }
         self.previous = Some(Moment {
             player: *player,
@@ -343,28 +420,28 @@ impl FootLock {
     }
 
     /// Turns the legs of a full pose (hips offset, local rotations with slot 0 the hips
-    /// relative to the root frame) as the step last taken decided.
-    pub fn apply(&self, character: &Character, hips_offset: Vec3, rotations: &mut [Quat]) {
-        let joints = &character.db.skeleton.joints;
-        for side in 0..2 {
-            let Some(target) = self.targets[side] else {
-                continue;
-            };
+    /// relative to the root frame) as the step last taken decided, lowering the hips where a
+    /// planted leg needs it.
+    pub fn apply(&self, character: &Character, hips_offset: &mut Vec3, rotations: &mut [Quat]) {
+        if self.targets.iter().all(Option::is_none)
+            || rotations.len() < character.joint_count()
+            || rotations.is_empty()
+        {
+            return;
+        }
+        let hips = (*hips_offset, rotations[0]);
+        let (legs, drop) = lock_legs(character, hips, |j| rotations[j], self.targets);
+        for (side, leg) in legs.iter().enumerate() {
+            let Some((leg, target)) = leg else { continue };
+            let turned = leg.turn(*target, drop);
             let chain = character.foot_chain(side);
-            if chain.iter().any(|&j| j >= rotations.len()) || rotations.is_empty() {
-                continue;
-            }
-            let hips = (hips_offset, rotations[0]);
-            let Some(leg) = LegPose::new(joints, chain, hips, |j| rotations[j]) else {
-                continue;
-            };
-            let turned = leg.turn(target);
             let n = chain.len();
             let foot = chain[n - 1];
             rotations[foot] = turned.foot(rotations[foot]);
             rotations[chain[n - 3]] = turned.thigh;
             rotations[chain[n - 2]] = turned.shin;
         }
+        hips_offset.y -= drop as f32;
     }
 }
 
@@ -433,8 +510,8 @@ mod tests {
         /// The drawn pose's feet on the ground (world), and its hips offset.
         fn drawn_feet(&mut self) -> ([DVec2; 2], Vec3) {
             let (db, tracks) = (&self.character.db, &self.character.tracks);
-            let hips = self.player.pose(db, tracks, &mut self.rotations);
-            self.lock.apply(&self.character, hips, &mut self.rotations);
+            let mut hips = self.player.pose(db, tracks, &mut self.rotations);
+            self.lock.apply(&self.character, &mut hips, &mut self.rotations);
             let sincos = libm::sincos(self.heading);
             let feet = self
                 .character
@@ -567,7 +644,8 @@ mod tests {
             let mut animated = vec![Quat::IDENTITY; character.joint_count()];
             let hips = walk.player.pose(db, tracks, &mut animated);
             let mut drawn = animated.clone();
-            walk.lock.apply(&character, hips, &mut drawn);
+            let mut drawn_hips = hips;
+            walk.lock.apply(&character, &mut drawn_hips, &mut drawn);
             for side in 0..2 {
                 if walk.lock.targets()[side].is_none() {
                     continue;
@@ -575,7 +653,7 @@ mod tests {
                 turned += 1;
                 let chain = character.foot_chain(side);
                 // World positions and rotations down the chain, both poses.
-                let fk = |rotations: &[Quat]| {
+                let fk = |hips: Vec3, rotations: &[Quat]| {
                     let (mut p, mut r) = (hips, rotations[0]);
                     let mut out = Vec::new();
                     for &j in chain {
@@ -585,7 +663,7 @@ mod tests {
                     }
                     out
                 };
-                let (a, d) = (fk(&animated), fk(&drawn));
+                let (a, d) = (fk(hips, &animated), fk(drawn_hips, &drawn));
                 for k in 1..chain.len() {
                     let bone = |v: &[(Vec3, Quat)]| (v[k].0 - v[k - 1].0).length();
                     assert!(
@@ -617,7 +695,7 @@ mod tests {
         let leg = LegPose::new(joints, chain, (hips, rotations[0]), |j| rotations[j]).unwrap();
         let reach = f64::from((leg.knee - leg.hip).length() + (leg.ankle - leg.knee).length());
         for anchor in [DVec2::new(3.0, 2.0), DVec2::new(0.0, -1.5), DVec2::new(1e6, -1e6)] {
-            let turned = leg.turn(LegTarget { anchor, release: 0.0 });
+            let turned = leg.turn(LegTarget { anchor, release: 0.0 }, 0.0);
             assert!(turned.thigh.is_finite() && turned.shin.is_finite() && turned.ankle.is_finite());
             let span = f64::from((turned.ankle - leg.hip).length());
             assert!((span - reach).abs() < 1e-4, "{span} vs {reach}");
@@ -629,12 +707,32 @@ mod tests {
             let want = anchor - DVec2::new(f64::from(leg.hip.x), f64::from(leg.hip.z));
             assert!(to.normalize().dot(want.normalize()) > 0.999, "{to} vs {want}");
         }
+        // A target just beyond reach is reached with the hips lowered, by no more than the most.
+        let hip_ground = DVec2::new(f64::from(leg.hip.x), f64::from(leg.hip.z));
+        let height = f64::from(leg.hip.y - leg.ankle.y);
+        let across = (reach * reach - height * height).max(0.0).sqrt() + 0.03;
+        let beyond = LegTarget {
+            anchor: hip_ground + DVec2::new(0.0, across),
+            release: 0.0,
+        };
+        let drop = leg.drop_needed(beyond);
+        assert!(drop > 0.0 && drop <= HIPS_DROP_MAX * reach + 1e-9, "{drop}");
+        let reached = leg.reached_ankle(beyond, drop);
+        assert!(
+            (DVec2::new(reached.x, reached.z) - beyond.anchor).length() < 1e-6,
+            "{reached}"
+        );
+        let lowered = leg.turn(beyond, drop);
+        assert!((lowered.ankle.as_dvec3() - reached).length() < 1e-5);
         // The chain's own ankle as the target turns (almost) nothing.
         let at = DVec2::new(f64::from(leg.ankle.x), f64::from(leg.ankle.z));
-        let same = leg.turn(LegTarget {
-            anchor: at,
-            release: 0.0,
-        });
+        let same = leg.turn(
+            LegTarget {
+                anchor: at,
+                release: 0.0,
+            },
+            0.0,
+        );
         assert!((same.ankle - leg.ankle).length() < 1e-5);
         assert!(same.thigh.angle_between(rotations[chain[chain.len() - 3]]) < 1e-3);
     }

@@ -490,7 +490,7 @@ impl World {
             .player
             .pose(&self.character.db, &self.character.tracks, rotations);
         if self.settings.foot_lock {
-            a.foot_lock.apply(&self.character, *hips, rotations);
+            a.foot_lock.apply(&self.character, hips, rotations);
         }
         true
     }
