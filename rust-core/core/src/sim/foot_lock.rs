@@ -32,6 +32,7 @@ use super::animation_player::AnimationPlayer;
 use super::character::Character;
 use crate::motion::skeleton::Joint;
 use crate::motion::two_bone_ik;
+use crate::scene::outcome::AgentMetrics;
 
 /// How long a foot takes to return from its anchor to the animation after its contact ends, s
 /// (7 steps of 1/60 s: long enough that the swing does not pop, short enough that the lifting
@@ -82,6 +83,8 @@ pub struct FootLock {
     targets: [Option<LegTarget>; 2],
     /// The step before, to pose a foot as it was drawn then when it lands now.
     previous: Option<Moment>,
+    /// The turned feet at the step before (world ground points), while measuring.
+    previous_drawn: [Option<DVec2>; 2],
 }
 
 /// One step as the lock drew it: enough to pose a leg of it afterwards.
@@ -100,7 +103,7 @@ impl Moment {
         let sample = self.player.sample(&character.db, &character.tracks);
         let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
         let hips = sample.hips();
-        let (legs, drop) = lock_legs(character, hips, local, self.targets);
+        let (legs, drop) = lock_legs(character, hips, local, self.targets, true);
         let ankle = match legs[side] {
             Some((leg, target)) => leg.reached_ankle(target, drop),
             None => {
@@ -122,14 +125,15 @@ const ANIMATED: LegTarget = LegTarget {
 };
 
 /// The legs of a pose (hips and local rotations) as the lock draws them with `targets`: each
-/// turned leg posed with its target (a free one too, to the animation, when the hips come
-/// down), and how far the hips come down, m (the most any turned leg needs,
+/// turned leg posed with its target (with `free`, a free one too, to the animation, when the
+/// hips come down), and how far the hips come down, m (the most any turned leg needs,
 /// [`LegPose::drop_needed`]).
 fn lock_legs(
     character: &Character,
     hips: (Vec3, Quat),
     local: impl Fn(usize) -> Quat + Copy,
     targets: [Option<LegTarget>; 2],
+    free: bool,
 ) -> ([Option<(LegPose, LegTarget)>; 2], f64) {
     let joints = &character.db.skeleton.joints;
     let pose = |side: usize| LegPose::new(joints, character.foot_chain(side), hips, local);
@@ -139,7 +143,7 @@ fn lock_legs(
         .flatten()
         .map(|(leg, t)| leg.drop_needed(*t))
         .fold(0.0, f64::max);
-    if drop > 0.0 {
+    if free && drop > 0.0 {
         for (side, leg) in legs.iter_mut().enumerate() {
             if leg.is_none() {
                 *leg = pose(side).map(|l| (l, ANIMATED));
@@ -326,6 +330,12 @@ impl LegPose {
     }
 }
 
+/// Whether the lock can turn both legs of `character` (each chain has a thigh and a shin): then
+/// it measures foot-skate itself ([`FootLock::step`]).
+pub fn turns_both_legs(character: &Character) -> bool {
+    (0..2).all(|side| character.foot_chain(side).len() >= 3)
+}
+
 impl FootLock {
     /// The targets of the step last taken, `[left, right]`.
     pub fn targets(&self) -> [Option<LegTarget>; 2] {
@@ -333,17 +343,20 @@ impl FootLock {
     }
 
     /// Updates the lock after the step just taken (`player` in its new state, the agent at
-    /// `position` facing the heading whose sine and cosine are `heading_sincos`). With `measure`,
-    /// returns the ground positions of the feet it turns this step (`None`: drawn as animated),
-    /// for the foot-skate measurement; without, poses a leg only when its foot lands.
+    /// `position` facing the heading whose sine and cosine are `heading_sincos`). With
+    /// `measure`, returns the ground positions of the feet it turns this step (`None`: drawn
+    /// as animated) and, given `metrics`, adds the slide of every planted foot it turns (from
+    /// the step before; nothing at the first) to them; without `measure`, poses a leg only when
+    /// its foot lands. (For a rig whose legs cannot all be turned, `sim/foot_skate.rs` measures
+    /// instead, from the returned feet.)
     pub fn step(
         &mut self,
         character: &Character,
         player: &AnimationPlayer,
-        position: DVec2,
-        heading_sincos: (f64, f64),
+        (position, heading_sincos): (DVec2, (f64, f64)),
         dt: f64,
         measure: bool,
+        metrics: Option<&mut AgentMetrics>,
     ) -> [Option<DVec2>; 2] {
         let planted = player.contacts(&character.db, &character.tracks);
         // Phases first: which legs are turned this step, and with what release.
@@ -406,10 +419,26 @@ impl FootLock {
         if measure && targets.iter().any(Option::is_some) {
             let sample = player.sample(&character.db, &character.tracks);
             let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
-            let (legs, drop) = lock_legs(character, sample.hips(), local, targets);
+            let (legs, drop) = lock_legs(character, sample.hips(), local, targets, false);
             drawn = legs
                 .map(|leg| leg.map(|(leg, t)| ground(leg.reached_ankle(t, drop), position, heading_sincos)));
         }
+        if let (Some(metrics), true) = (metrics, self.previous.is_some()) {
+            // The slide of every planted foot since the step before; a landing foot was drawn
+            // at its anchor then.
+            for side in (0..2).filter(|&side| planted[side]) {
+                let before = if landing[side] {
+                    Some(self.feet[side].anchor)
+                } else {
+                    self.previous_drawn[side]
+                };
+                if let (Some(now), Some(before)) = (drawn[side], before) {
+                    metrics.skate_sum_m += (now - before).length();
+                    metrics.skate_samples += 1;
+                }
+            }
+        }
+        self.previous_drawn = drawn;
         self.previous = Some(Moment {
             player: *player,
             position,
@@ -430,7 +459,7 @@ impl FootLock {
             return;
         }
         let hips = (*hips_offset, rotations[0]);
-        let (legs, drop) = lock_legs(character, hips, |j| rotations[j], self.targets);
+        let (legs, drop) = lock_legs(character, hips, |j| rotations[j], self.targets, true);
         for (side, leg) in legs.iter().enumerate() {
             let Some((leg, target)) = leg else { continue };
             let turned = leg.turn(*target, drop);
@@ -463,6 +492,7 @@ mod tests {
         decisions: usize,
         lock: FootLock,
         rotations: Vec<Quat>,
+        metrics: AgentMetrics,
     }
 
     impl Walk {
@@ -478,6 +508,7 @@ mod tests {
                 decisions: 0,
                 lock: FootLock::default(),
                 rotations,
+                metrics: AgentMetrics::new(),
             }
         }
 
@@ -500,10 +531,10 @@ mod tests {
             self.lock.step(
                 &self.character,
                 &self.player,
-                self.position,
-                libm::sincos(self.heading),
+                (self.position, libm::sincos(self.heading)),
                 dt,
                 true,
+                Some(&mut self.metrics),
             )
         }
 
@@ -587,25 +618,14 @@ mod tests {
 
     #[stride_test]
     fn the_measured_feet_are_the_drawn_pose_s() {
-        // The foot-skate measurement fed by the lock against posing the drawn skeleton whole
-        // at every step and keeping both feet: the same feet within a micrometre (the IK's end
-        // against its forward kinematics through f32 rotations), the same samples.
+        // The lock's foot-skate measurement against posing the drawn skeleton whole at every
+        // step and keeping both feet: the same feet within a micrometre (the IK's end against
+        // its forward kinematics through f32 rotations), the same samples.
         let mut walk = Walk::new();
-        let mut lazy = FootSkate::default();
-        let mut metrics = AgentMetrics::new();
         let (mut reference_sum, mut reference_samples) = (0.0_f64, 0_u64);
         let mut previous: Option<[DVec2; 2]> = None;
         for _ in 0..1500 {
             let drawn = walk.step();
-            let sincos = libm::sincos(walk.heading);
-            lazy.step(
-                &walk.character,
-                &walk.player,
-                walk.position,
-                sincos,
-                drawn,
-                &mut metrics,
-            );
             let (feet, _) = walk.drawn_feet();
             let planted = walk.planted();
             for side in 0..2 {
@@ -621,6 +641,7 @@ mod tests {
             }
             previous = Some(feet);
         }
+        let metrics = &walk.metrics;
         assert_eq!(metrics.skate_samples, reference_samples);
         let mean_difference = (metrics.skate_sum_m - reference_sum).abs() / reference_samples as f64;
         assert!(
@@ -630,6 +651,26 @@ mod tests {
         );
         let mm_per_frame = reference_sum / reference_samples as f64 * 1000.0;
         assert!(mm_per_frame < 2.0, "{mm_per_frame} mm/frame");
+        // The foot-skate measurement of a rig the lock cannot turn whole, fed the turned feet,
+        // measures the same.
+        let mut walk = Walk::new();
+        let mut lazy = FootSkate::default();
+        let mut lazy_metrics = AgentMetrics::new();
+        for _ in 0..1500 {
+            let drawn = walk.step();
+            let sincos = libm::sincos(walk.heading);
+            lazy.step(
+                &walk.character,
+                &walk.player,
+                walk.position,
+                sincos,
+                drawn,
+                &mut lazy_metrics,
+            );
+        }
+        assert_eq!(lazy_metrics.skate_samples, walk.metrics.skate_samples);
+        let difference = (lazy_metrics.skate_sum_m - walk.metrics.skate_sum_m).abs();
+        assert!(difference / reference_samples as f64 <= 1e-6, "{difference}");
     }
 
     #[stride_test]

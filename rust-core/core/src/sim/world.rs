@@ -14,7 +14,7 @@ use glam::{DVec2, Quat, Vec3};
 use super::agent_grid::AgentGrid;
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
-use super::foot_lock::FootLock;
+use super::foot_lock::{turns_both_legs, FootLock};
 use super::foot_skate::FootSkate;
 use crate::geometry::angles::wrap_pi;
 use crate::geometry::perception::PerceptionSettings;
@@ -424,30 +424,39 @@ impl World {
 
         // 4. Feet: where the drawn pose holds the planted feet (`sim/foot_lock.rs`), and how
         //    far a planted foot of that pose slid this step.
-        if settings.foot_lock || settings.measure_feet {
-            let heading_sincos = agent.heading_sincos();
-            let drawn = if settings.foot_lock {
-                agent.foot_lock.step(
+        let heading_sincos = agent.heading_sincos();
+        if settings.foot_lock {
+            let measure = settings.measure_feet;
+            let own = measure && turns_both_legs(character);
+            let drawn = agent.foot_lock.step(
+                character,
+                &agent.player,
+                (agent.position, heading_sincos),
+                dt,
+                measure,
+                own.then_some(&mut agent.metrics),
+            );
+            if measure && !own {
+                let (player, position) = (&agent.player, agent.position);
+                (agent.feet).step(
                     character,
-                    &agent.player,
-                    agent.position,
-                    heading_sincos,
-                    dt,
-                    settings.measure_feet,
-                )
-            } else {
-                [None; 2]
-            };
-            if settings.measure_feet {
-                agent.feet.step(
-                    character,
-                    &agent.player,
-                    agent.position,
+                    player,
+                    position,
                     heading_sincos,
                     drawn,
                     &mut agent.metrics,
                 );
             }
+        } else if settings.measure_feet {
+            let (player, position) = (&agent.player, agent.position);
+            (agent.feet).step(
+                character,
+                player,
+                position,
+                heading_sincos,
+                [None; 2],
+                &mut agent.metrics,
+            );
         }
 
         // 5. Outcome.
