@@ -61,18 +61,18 @@ pub fn rotation_arc(from: DVec3, to: DVec3) -> DQuat {
     DQuat::from_xyzw(c.x, c.y, c.z, 1.0 + dot).normalize()
 }
 
-/// Where the chain's end goes for `target`, and the unit direction and distance from the hip
-/// that put it there (`None` for a degenerate chain: a bone of no length, a target on the hip):
-/// the target itself when the leg reaches it, else the point of the hip-target line at full
-/// extension (or full folding). [`solve`]'s `end` is exactly this.
-pub fn reach(hip: DVec3, knee: DVec3, end: DVec3, target: DVec3) -> Option<(DVec3, DVec3, f64)> {
-    let (upper_len, lower_len) = ((knee - hip).length(), (end - knee).length());
+/// Where the end of a chain from `hip` with bones `lengths` (upper, lower) goes for `target`,
+/// and the unit direction and distance from the hip that put it there (`None` for a degenerate
+/// chain: a bone of no length, a target on the hip): the target itself when the leg reaches
+/// it, else the point of the hip-target line at full extension (or full folding).
+/// [`solve_with`]'s `end` is exactly this.
+pub fn reach(hip: DVec3, target: DVec3, (upper_len, lower_len): (f64, f64)) -> Option<(DVec3, DVec3, f64)> {
     let to_target = target - hip;
     let distance = to_target.length();
     if upper_len < EPS || lower_len < EPS || distance < EPS {
         return None;
     }
-    let along = to_target / distance;
+    let along = to_target * (1.0 / distance);
     let reach_max = upper_len + lower_len - REACH_MARGIN_M;
     let reach_min = ((upper_len - lower_len).abs() + REACH_MARGIN_M).min(reach_max);
     let d = distance.clamp(reach_min, reach_max);
@@ -84,11 +84,25 @@ pub fn reach(hip: DVec3, knee: DVec3, end: DVec3, target: DVec3) -> Option<(DVec
 /// hip-target line with the leg straight (`end` then short of `target`); a degenerate chain
 /// (a bone of no length, a target on the hip) is left as it is.
 pub fn solve(hip: DVec3, knee: DVec3, end: DVec3, target: DVec3, forward: DVec3) -> TwoBoneTurn {
-    let Some((new_end, along, d)) = reach(hip, knee, end, target) else {
+    let lengths = ((knee - hip).length(), (end - knee).length());
+    solve_with(hip, knee, end, target, forward, lengths)
+}
+
+/// [`solve`] with the bones' `lengths` (upper, lower) given (the rig's: they are the joints'
+/// distances to rounding).
+pub fn solve_with(
+    hip: DVec3,
+    knee: DVec3,
+    end: DVec3,
+    target: DVec3,
+    forward: DVec3,
+    lengths: (f64, f64),
+) -> TwoBoneTurn {
+    let Some((new_end, along, d)) = reach(hip, target, lengths) else {
         return TwoBoneTurn::none(knee, end);
     };
     let (upper_bone, lower_bone) = (knee - hip, end - knee);
-    let (upper_len, lower_len) = (upper_bone.length(), lower_bone.length());
+    let (upper_len, lower_len) = lengths;
     let cos_hip =
         ((upper_len * upper_len + d * d - lower_len * lower_len) / (2.0 * upper_len * d)).clamp(-1.0, 1.0);
     let sin_hip = (1.0 - cos_hip * cos_hip).max(0.0).sqrt();

@@ -9,9 +9,11 @@
 //!   contact detector lets a landing foot still move up to 0.54 m/s, `docs/motion.md`).
 //! - **Planted**: the leg's two-bone IK (`motion::two_bone_ik`: thigh and shin, bone lengths
 //!   kept, the knee in the plane it bends in in the animation) brings the ankle to the anchor
-//!   over the ground; its height is the animation's (heel and toe roll stay as animated). A
-//!   target out of the leg's reach is approached with the leg straight, and the foot then
-//!   slides as far as the straight leg's end really moves.
+//!   over the ground; its height is the animation's (heel and toe roll stay as animated). Where
+//!   the leg cannot reach, the hips come down (at most [`HIPS_DROP_MAX`] of the leg's length;
+//!   free legs are then turned to their animated ankles so the swing foot keeps its place).
+//!   Beyond that the leg straightens towards the anchor, and the foot slides as far as the
+//!   straight leg's end really moves.
 //! - **Contact ends**: the target glides from the anchor back to the animated foot over
 //!   [`RELEASE_S`] (smoothstep), then the leg is the animation's again.
 //! - **Foot orientation**: the foot keeps its animated orientation in the character's root
@@ -20,11 +22,11 @@
 //!
 //! The world's step ([`FootLock::step`]) updates the anchors and keeps each leg's target for the
 //! step in the root frame; [`FootLock::apply`] turns a full pose with those targets. Both pose
-//! the leg the same way ([`LegPose`], the same bits), and the feet the step gives the foot-skate
-//! measurement (`sim/foot_skate.rs`) are the IK's end for that leg and target: the drawn pose's
-//! ankle to within a micrometre (its forward kinematics runs through `f32` rotations), at the
-//! cost of no rotations. A foot whose leg chain has fewer than three joints from the hips (no
-//! thigh and shin to turn) is left as animated.
+//! the legs the same way ([`LegPose`], the same bits), and the feet the step measures foot-skate
+//! on are the IK's ends for those legs and targets: the drawn pose's ankles to within a
+//! micrometre (its forward kinematics runs through `f32` rotations), at the cost of no
+//! rotations. A foot whose leg chain has fewer than three joints from the hips (no thigh and
+//! shin to turn) is left as animated, and `sim/foot_skate.rs` measures such a rig.
 
 use glam::{DQuat, DVec2, DVec3, Quat, Vec3};
 
@@ -191,6 +193,8 @@ pub struct LegPose {
     world_shin: Quat,
     shin_bind: Vec3,
     foot_bind: Vec3,
+    /// Thigh and shin lengths, m.
+    lengths: (f64, f64),
 }
 
 /// A leg turned by [`LegPose::turn`]: the thigh's and shin's new local rotations, the ankle in
@@ -240,15 +244,18 @@ impl LegPose {
         let (shin_bind, foot_bind) = (joints[shin].bind_translation, joints[foot].bind_translation);
         let knee = hip + world_thigh * shin_bind;
         let world_shin = world_thigh * local(shin);
+        let ankle = knee + world_shin * foot_bind;
+        let (a, b, c) = (hip.as_dvec3(), knee.as_dvec3(), ankle.as_dvec3());
         Some(LegPose {
             hip,
             knee,
-            ankle: knee + world_shin * foot_bind,
+            ankle,
             above: rotation,
             world_thigh,
             world_shin,
             shin_bind,
             foot_bind,
+            lengths: ((b - a).length(), (c - b).length()),
         })
     }
 
@@ -266,7 +273,7 @@ impl LegPose {
 
     /// Thigh and shin, end to end, m.
     fn length(&self) -> f64 {
-        f64::from((self.knee - self.hip).length()) + f64::from((self.ankle - self.knee).length())
+        self.lengths.0 + self.lengths.1
     }
 
     /// How far the hips must come down for this leg to reach `target` with the knee a little
@@ -300,15 +307,15 @@ impl LegPose {
     /// (the drawn pose's forward kinematics, through `f32` rotations, puts it within a
     /// micrometre of this).
     pub fn reached_ankle(&self, target: LegTarget, drop: f64) -> DVec3 {
-        let (a, b, c) = self.lowered(drop);
-        two_bone_ik::reach(a, b, c, self.goal(target)).map_or(c, |(end, _, _)| end)
+        let (a, _, c) = self.lowered(drop);
+        two_bone_ik::reach(a, self.goal(target), self.lengths).map_or(c, |(end, _, _)| end)
     }
 
     /// The leg turned by two-bone IK towards `target` (the ankle's height stays the
     /// animation's) with the hips `drop` metres lower.
     pub fn turn(&self, target: LegTarget, drop: f64) -> TurnedLeg {
         let (a, b, c) = self.lowered(drop);
-        let turn = two_bone_ik::solve(a, b, c, self.goal(target), DVec3::Z);
+        let turn = two_bone_ik::solve_with(a, b, c, self.goal(target), DVec3::Z, self.lengths);
         let world_shin = self.world_shin.as_dquat();
         let new_world_thigh = turn.upper * self.world_thigh.as_dquat();
         let new_world_shin = turn.lower * turn.upper * world_shin;
