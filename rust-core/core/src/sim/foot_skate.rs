@@ -9,10 +9,10 @@
 //! would have (the pose is a function of the player's state alone), so the sums are those of
 //! posing both legs every step.
 //!
-//! With foot locking on (`sim/foot_lock.rs`), the lock gives the ground positions of the feet
-//! it turns (planted, or being released), as the drawn pose has them; those are used for the
-//! steps they are given, and the animation's everywhere else (where the lock draws the foot as
-//! animated).
+//! With foot locking on (`sim/foot_lock.rs`) the lock measures the feet it turns itself; this
+//! measures a rig whose legs the lock cannot all turn, given the ground positions of the feet
+//! the lock did turn (as the drawn pose has them) for the steps it turned them, and the
+//! animation's everywhere else (where the lock draws the foot as animated).
 
 use glam::DVec2;
 
