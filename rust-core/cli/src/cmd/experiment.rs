@@ -24,7 +24,7 @@ const USAGE: &str = "\
 usage: stride experiment -o DIR [--range development|report | --seed S] [--runs N] [--density D]
        [--config NAME,NAME,…] [--jobs N] [--pure-rl-episodes N]
        [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance field|direct|route]
-       [--time-limit S] [--stop-margin M] [--progress-after S]
+       [--time-limit S] [--stop-margin M] [--progress-after S] [--foot-lock on|off]
   --range R     development: --seed 1 (layouts 1000001…, where the settings were tuned);
                 report: --seed 500000 (layouts 1500000…, no setting chosen on them)
   --config      the configurations to run (default all): paper-fuzzy-rl, pure-rl, fuzzy-rl,

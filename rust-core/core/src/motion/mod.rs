@@ -24,4 +24,5 @@ pub mod source;
 pub mod synth;
 pub mod synthesize;
 pub mod synthetic_db;
+pub mod two_bone_ik;
 pub mod types;
