@@ -194,6 +194,7 @@ fn build(imported: &ImportedMotion) {
             file: "131_02-maya.bvh".into(),
             kind: SourceKind::Bvh,
             fps: FPS,
+            files: Vec::new(),
         },
         &BuildOptions::default(),
     )

@@ -60,6 +60,15 @@ impl Args {
             .and_then(|(_, v)| v.as_deref())
     }
 
+    /// Every value given for a flag that may be repeated (`--source A --source B`), in order.
+    pub fn values(&self, flag: &str) -> Vec<&str> {
+        self.options
+            .iter()
+            .filter(|(f, _)| f == flag)
+            .filter_map(|(_, v)| v.as_deref())
+            .collect()
+    }
+
     /// A flag's value parsed as `T`, or `default` when absent.
     pub fn parsed<T: std::str::FromStr>(&self, flag: &str, default: T) -> CliResult<T>
     where

@@ -12,7 +12,7 @@ use stride_core::sim::crowd_bench::{CrowdBench, CrowdBenchConfig, CrowdBenchRepo
 use super::args::{Args, CliError, CliResult};
 use super::defaults::{load_character, CHARACTER_FLAGS};
 
-const USAGE: &str = "usage: stride bench sim [--agents N] [--obstacles M] [--steps S] [--seed X] [--feet on|off|both] [--rounds R] [--warmup W] [--json] [--db DB.json --source FILE --policy POLICY.json]";
+const USAGE: &str = "usage: stride bench sim [--agents N] [--obstacles M] [--steps S] [--seed X] [--feet on|off|both] [--rounds R] [--warmup W] [--json] [--db DB.json --source FILE|DIR ... --policy POLICY.json]";
 
 pub fn run(args: &[String]) -> CliResult {
     let mut value_flags = vec![

@@ -8,6 +8,7 @@ use stride_core::policy::lookup::PolicyLookup;
 use stride_core::sim::character::Character;
 
 use super::args::{Args, CliError, CliResult};
+use super::sources::Sources;
 
 pub const CHARACTER_GLB: &[u8] = include_bytes!("../../../../public/models/character.glb");
 const DEFAULT_DB_JSON: &str = include_str!("../../../../public/motion/default-db.json");
@@ -17,25 +18,26 @@ const DEFAULT_POLICY_JSON: &str = include_str!("../../../../public/policies/defa
 pub const CHARACTER_FLAGS: [&str; 3] = ["--db", "--source", "--policy"];
 
 /// Loads the character from `--db DB.json --source FILE --policy POLICY.json`, each defaulting
-/// to the built-in one.
+/// to the built-in one; `--source` may be given several times, or name a folder, for a database
+/// built from a set of files.
 pub fn load_character(args: &Args) -> CliResult<Arc<Character>> {
     let db_json = match args.value("--db") {
         Some(path) => super::args::read_text(path)?,
         None => DEFAULT_DB_JSON.to_string(),
     };
-    let source = match args.value("--source") {
-        Some(path) => {
-            std::fs::read(path).map_err(|e| CliError::Failed(format!("cannot read {path}: {e}")))?
+    let sources = args.values("--source");
+    let db = match (args.value("--db"), sources.is_empty()) {
+        (Some(_), true) => return Err(CliError::Usage(
+            "--db needs --source (the glTF/BVH file or files the database was built from, or their folder)"
+                .into(),
+        )),
+        (None, true) => MotionDb::load(&db_json, CHARACTER_GLB),
+        (_, false) => {
+            let read = Sources::read(&sources)?;
+            MotionDb::load_set(&db_json, &read.as_files())
         }
-        None if args.value("--db").is_some() => {
-            return Err(CliError::Usage(
-                "--db needs --source (the glTF/BVH file the database was built from)".into(),
-            ))
-        }
-        None => CHARACTER_GLB.to_vec(),
-    };
-    let db =
-        MotionDb::load(&db_json, &source).map_err(|e| CliError::Failed(format!("motion database: {e}")))?;
+    }
+    .map_err(|e| CliError::Failed(format!("motion database: {e}")))?;
     let policy_json = match args.value("--policy") {
         Some(path) => super::args::read_text(path)?,
         None if args.value("--db").is_some() => {

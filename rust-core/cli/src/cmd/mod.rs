@@ -14,6 +14,7 @@ pub mod planner_eval;
 pub mod plot_curve;
 pub mod scene_gen;
 pub mod sim;
+pub mod sources;
 pub mod train;
 pub mod train_pure_rl;
 

@@ -13,15 +13,17 @@ use stride_core::motion::similarity::DEFAULT_SAMPLES;
 use stride_core::motion::source::{SourceKind, DEFAULT_FPS};
 
 use super::args::{read_text, Args, CliError, CliResult};
+use super::sources::Sources;
 
 const USAGE: &str = "\
 usage:
-    stride motion build INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] [--no-synthesis] -o DB.json
-    stride motion inspect INPUT.glb|.gltf|.bvh [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] [--no-synthesis] [--measures]
+    stride motion build INPUT.glb|.gltf|.bvh|DIR ... [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] [--no-synthesis] -o DB.json
+    stride motion inspect INPUT.glb|.gltf|.bvh|DIR ... [--manifest M.json] [--k 6] [--samples 8] [--all-neighbors] [--no-synthesis] [--measures]
         (--all-neighbors: the paper's plain K nearest; by default at most one neighbour per clip;
          --no-synthesis: no turning variants of straight cycles for the turn rates the set lacks;
-         --measures: what each clip's class was measured from)
-    stride motion inspect DB.json --source INPUT.glb
+         --measures: what each clip's class was measured from;
+         several inputs, or a folder of them, make one database of one skeleton)
+    stride motion inspect DB.json --source INPUT.glb|DIR [--source ...]
     stride motion bench-knn INPUT.glb|.gltf|.bvh [--intervals 5000] [--samples 8] [--k 6] [--threads 2] [--repeat 3] [--check]";
 
 pub fn run(args: &[String]) -> CliResult {
@@ -63,10 +65,8 @@ fn options(args: &Args) -> CliResult<BuildOptions> {
     })
 }
 
-fn build_db(path: &str, args: &Args) -> CliResult<(MotionDb, stride_core::motion::build::BuildReport)> {
-    let bytes = read_bytes(path)?;
-    let base = Path::new(path).parent();
-    Ok(MotionDb::build_from_bytes(&bytes, path, base, &options(args)?)?)
+fn build_db(inputs: &Sources, args: &Args) -> CliResult<(MotionDb, stride_core::motion::build::BuildReport)> {
+    Ok(MotionDb::build_from_files(&inputs.as_files(), &options(args)?)?)
 }
 
 fn build(args: &[String]) -> CliResult {
@@ -75,10 +75,11 @@ fn build(args: &[String]) -> CliResult {
         &["--manifest", "--k", "--samples", "-o"],
         &["--all-neighbors", "--no-synthesis"],
     )?;
-    let ([input], Some(out)) = (args.positional.as_slice(), args.value("-o")) else {
+    let (false, Some(out)) = (args.positional.is_empty(), args.value("-o")) else {
         return Err(CliError::Usage(USAGE.into()));
     };
-    let (db, report) = build_db(input, &args)?;
+    let inputs = Sources::read(&args.positional.iter().map(String::as_str).collect::<Vec<_>>())?;
+    let (db, report) = build_db(&inputs, &args)?;
     std::fs::write(out, db.to_json() + "\n")
         .map_err(|e| CliError::Failed(format!("cannot write {out}: {e}")))?;
     let used = report.clips.iter().filter(|c| c.intervals > 0).count();
@@ -115,34 +116,48 @@ fn inspect(args: &[String]) -> CliResult {
         &["--manifest", "--k", "--samples", "--source"],
         &["--all-neighbors", "--no-synthesis", "--measures"],
     )?;
-    let [input] = args.positional.as_slice() else {
-        return Err(CliError::Usage(USAGE.into()));
-    };
-    let (db, report) = if input.to_ascii_lowercase().ends_with(".json") {
-        let Some(source) = args.value("--source") else {
-            return Err(CliError::Usage(
-                "inspecting a database needs --source FILE (its glTF/BVH file)".into(),
-            ));
-        };
-        let mut db =
-            MotionDb::from_json(&read_text(input)?).map_err(|e| CliError::Failed(format!("{input}: {e}")))?;
-        db.attach_source(&read_bytes(source)?, Path::new(source).parent())?;
-        (db, None)
-    } else {
-        match build_db(input, &args) {
-            Ok((db, report)) => (db, Some(report)),
-            Err(e) => {
-                // No database (no locomotion at all): still say what every clip is.
-                let bytes = read_bytes(input)?;
-                if let Ok(r) = MotionDb::survey(&bytes, input, Path::new(input).parent(), &options(&args)?) {
-                    print!("{}", clip_table(&r, args.has("--measures")));
-                }
-                return Err(e);
+    let positional: Vec<&str> = args.positional.iter().map(String::as_str).collect();
+    let (db, report) = if let [input] = positional.as_slice() {
+        if input.to_ascii_lowercase().ends_with(".json") {
+            let sources = args.values("--source");
+            if sources.is_empty() {
+                return Err(CliError::Usage(
+                    "inspecting a database needs --source FILE (its glTF/BVH file, repeated for a set, or their folder)"
+                        .into(),
+                ));
             }
+            let mut db = MotionDb::from_json(&read_text(input)?)
+                .map_err(|e| CliError::Failed(format!("{input}: {e}")))?;
+            db.attach_sources(&Sources::read(&sources)?.as_files())?;
+            (db, None)
+        } else {
+            built_or_surveyed(&positional, &args)?
         }
+    } else if positional.is_empty() {
+        return Err(CliError::Usage(USAGE.into()));
+    } else {
+        built_or_surveyed(&positional, &args)?
     };
     print!("{}", summary(&db, report.as_ref(), args.has("--measures"))?);
     Ok(())
+}
+
+/// The database of `inputs`, or, when no clip gives intervals (no locomotion at all), what
+/// every clip is, then the build's error.
+fn built_or_surveyed(
+    inputs: &[&str],
+    args: &Args,
+) -> CliResult<(MotionDb, Option<stride_core::motion::build::BuildReport>)> {
+    let sources = Sources::read(inputs)?;
+    match build_db(&sources, args) {
+        Ok((db, report)) => Ok((db, Some(report))),
+        Err(e) => {
+            if let Ok(r) = MotionDb::survey_files(&sources.as_files(), &options(args)?) {
+                print!("{}", clip_table(&r, args.has("--measures")));
+            }
+            Err(e)
+        }
+    }
 }
 
 fn summary(
@@ -156,7 +171,9 @@ fn summary(
     let _ = writeln!(
         s,
         "source: {} ({:?}, resampled at {} fps)",
-        db.source.file, db.source.kind, db.source.fps
+        db.source.file_names().join(", "),
+        db.source.kind,
+        db.source.fps
     );
     let _ = writeln!(s, "skeleton: {} joints: {}", names.len(), names.join(", "));
     if let Some(r) = report {

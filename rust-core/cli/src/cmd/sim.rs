@@ -12,7 +12,7 @@ use super::defaults::{load_character, CHARACTER_FLAGS};
 
 const USAGE: &str = "\
 usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit S]
-                  [--db DB.json --source FILE --policy POLICY.json]
+                  [--db DB.json --source FILE|DIR ... --policy POLICY.json]
                   [--pure-rl PLANNER.json | --train-density sparse|semi-cluttered|cluttered]
                   [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance field|direct|route]
                   [--stop-margin M] [--progress-after S] [--foot-lock on|off]

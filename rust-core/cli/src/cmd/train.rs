@@ -27,7 +27,8 @@ const USAGE: &str =
                         controller's look-ahead, equation (5) along the transitions played
   --skate-weight W      in the closed loop, take W per mm/frame of the foot-skate measured over
                         the interval played off each decision's reward (0)
-  --source FILE         the clips DB.json was built from (default: the built-in character)";
+  --source FILE|DIR     the clips DB.json was built from, repeated for a set of files or a folder
+                        (default: the built-in character)";
 /// Progress-bar updates over a run.
 const PROGRESS_STEPS: u32 = 100;
 
@@ -170,14 +171,14 @@ fn walk_and_learn(
     use stride_core::policy::lookup::PolicyLookup;
     use stride_core::sim::character::Character;
     use stride_core::sim::closed_loop::train_closed_loop;
-    let source = match args.value("--source") {
-        Some(path) => {
-            std::fs::read(path).map_err(|e| CliError::Failed(format!("cannot read {path}: {e}")))?
-        }
-        None => super::defaults::CHARACTER_GLB.to_vec(),
-    };
-    let db = MotionDb::load(&read_text(db_path)?, &source)
-        .map_err(|e| CliError::Failed(format!("{db_path} with its clips: {e}")))?;
+    let sources = args.values("--source");
+    let text = read_text(db_path)?;
+    let db = if sources.is_empty() {
+        MotionDb::load(&text, super::defaults::CHARACTER_GLB)
+    } else {
+        MotionDb::load_set(&text, &super::sources::Sources::read(&sources)?.as_files())
+    }
+    .map_err(|e| CliError::Failed(format!("{db_path} with its clips: {e}")))?;
     let policy = PolicyLookup::new(&trainer.to_policy(), &db).map_err(|e| CliError::Failed(e.to_string()))?;
     let character =
         std::sync::Arc::new(Character::new(db, policy).map_err(|e| CliError::Failed(e.to_string()))?);

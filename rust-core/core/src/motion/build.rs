@@ -19,7 +19,7 @@ use super::skeleton::Skeleton;
 use super::source::{ImportedMotion, SourceKind, DEFAULT_FPS};
 use super::synthesize::{is_straight_cycle, mean_motion, missing_rates, turn_warp, Synthesized};
 use super::types::{Interval, Travel};
-use crate::io::import::import;
+use crate::io::import::{file_name, import, import_set, SourceFile};
 
 /// Options of [`MotionDb::build`].
 #[derive(Debug, Clone, PartialEq)]
@@ -204,20 +204,53 @@ impl MotionDb {
         base_dir: Option<&std::path::Path>,
         options: &BuildOptions,
     ) -> crate::Result<(MotionDb, BuildReport)> {
-        let kind = SourceKind::from_path(file)?;
+        let one = SourceFile {
+            name: file,
+            bytes,
+            base_dir,
+        };
+        MotionDb::build_from_files(&[one], options)
+    }
+
+    /// Imports a set of files of one skeleton ([`import_set`]) and builds one database of all
+    /// their clips; the database names every file, and loading it needs them all.
+    pub fn build_from_files(
+        files: &[SourceFile<'_>],
+        options: &BuildOptions,
+    ) -> crate::Result<(MotionDb, BuildReport)> {
+        let Some(first) = files.first() else {
+            crate::bail!("no source file given");
+        };
+        let kind = SourceKind::from_path(first.name)?;
         let fps = options.manifest.fps.map_or(DEFAULT_FPS, |f| f as f32);
-        let imported = import(bytes, kind, base_dir, fps).map_err(|e| e.context(file))?;
-        let name = file.rsplit(['/', '\\']).next().unwrap_or(file).to_string();
-        MotionDb::build(
-            &imported,
-            SourceInfo {
-                file: name,
-                kind,
-                fps,
-            },
-            options,
-        )
-        .map_err(|e| e.context(file))
+        let names: Vec<String> = files.iter().map(|f| file_name(f.name).to_string()).collect();
+        if let Some((i, dup)) = names.iter().enumerate().find(|(i, n)| names[..*i].contains(n)) {
+            crate::bail!(
+                "{dup}: given twice (as file {} and {} of the set)",
+                names.iter().position(|n| n == dup).unwrap_or(0) + 1,
+                i + 1
+            );
+        }
+        let imported = import_set(files, fps)?;
+        let place = if files.len() == 1 {
+            first.name.to_string()
+        } else {
+            names.join(", ")
+        };
+        let source = SourceInfo {
+            file: names[0].clone(),
+            kind,
+            fps,
+            files: if names.len() > 1 { names } else { Vec::new() },
+        };
+        MotionDb::build(&imported, source, options).map_err(|e| e.context(&place))
+    }
+
+    /// [`MotionDb::survey`] of a set of files.
+    pub fn survey_files(files: &[SourceFile<'_>], options: &BuildOptions) -> crate::Result<BuildReport> {
+        let fps = options.manifest.fps.map_or(DEFAULT_FPS, |f| f as f32);
+        let imported = import_set(files, fps)?;
+        MotionDb::survey_imported(&imported, &options.manifest)
     }
 }
 

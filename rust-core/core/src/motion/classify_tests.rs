@@ -301,6 +301,7 @@ fn build(manifest: Manifest) -> (MotionDb, BuildReport) {
         file: "walker.glb".into(),
         kind: SourceKind::Glb,
         fps: FPS,
+        files: Vec::new(),
     };
     MotionDb::build(
         &library(),

@@ -16,9 +16,9 @@ use super::prepare::prepare;
 use super::root_motion::RootMotionSource;
 use super::similarity::{StartFrame, DEFAULT_ROOT_WEIGHT, DEFAULT_SAMPLES};
 use super::skeleton::Skeleton;
-use super::source::{SourceKind, DEFAULT_FPS};
+use super::source::{ImportedMotion, SourceKind, DEFAULT_FPS};
 use super::synthesize::{turn_warp, Synthesized};
-use crate::io::import::import;
+use crate::io::import::{file_name, import, import_set, SourceFile};
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
 use crate::io::json_writer::{JsonWriter, ToJson};
@@ -45,6 +45,21 @@ pub struct SourceInfo {
     pub kind: SourceKind,
     /// Resampling rate of the clips, frames per second.
     pub fps: f32,
+    /// Every file of a set built from several (`file` is the first), in the order their clips
+    /// follow; empty for a database of one file.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub files: Vec<String>,
+}
+
+impl SourceInfo {
+    /// The names of the files the clips come from, in order.
+    pub fn file_names(&self) -> Vec<&str> {
+        if self.files.is_empty() {
+            vec![self.file.as_str()]
+        } else {
+            self.files.iter().map(String::as_str).collect()
+        }
+    }
 }
 
 /// What the database knows about a clip without its samples.
@@ -106,6 +121,7 @@ impl FromJson for SourceInfo {
             file: o.field("file")?,
             kind: o.field("kind")?,
             fps: o.field("fps")?,
+            files: o.field_or_default("files")?,
         })
     }
 }
@@ -156,6 +172,7 @@ impl Default for SourceInfo {
             file: String::new(),
             kind: SourceKind::Glb,
             fps: DEFAULT_FPS,
+            files: Vec::new(),
         }
     }
 }
@@ -371,10 +388,60 @@ impl MotionDb {
     }
 
     /// Re-imports the source file (same frame rate and manifest as the build) and attaches the
-    /// clip samples and per-frame analysis. Fails if the file does not match the database.
+    /// clip samples and per-frame analysis. Fails if the file does not match the database. A
+    /// database built from several files needs [`MotionDb::attach_sources`].
     pub fn attach_source(&mut self, bytes: &[u8], base_dir: Option<&std::path::Path>) -> crate::Result<()> {
+        if !self.source.files.is_empty() {
+            crate::bail!(
+                "the database was built from {} files ({}): give every one of them",
+                self.source.files.len(),
+                self.source.files.join(", ")
+            );
+        }
         let imported = import(bytes, self.source.kind, base_dir, self.source.fps)
             .map_err(|e| e.context(&self.source.file))?;
+        self.attach_imported(&imported)
+    }
+
+    /// [`MotionDb::attach_source`] for a database of one file or of several: each file the
+    /// database names is found among `files` by its file name (order does not matter); one file
+    /// given for a one-file database is taken whatever its name.
+    pub fn attach_sources(&mut self, files: &[SourceFile<'_>]) -> crate::Result<()> {
+        if self.source.files.is_empty() {
+            let [one] = files else {
+                crate::bail!(
+                    "the database was built from one file ({}), {} given",
+                    self.source.file,
+                    files.len()
+                );
+            };
+            return self.attach_source(one.bytes, one.base_dir);
+        }
+        let mut ordered = Vec::with_capacity(self.source.files.len());
+        for want in &self.source.files {
+            let Some(f) = files.iter().find(|f| file_name(f.name) == want.as_str()) else {
+                crate::bail!(
+                    "{want}: one of the database's source files ({}) is not among those given",
+                    self.source.files.join(", ")
+                );
+            };
+            ordered.push(*f);
+        }
+        if let Some(extra) = files
+            .iter()
+            .find(|f| !self.source.files.iter().any(|w| w.as_str() == file_name(f.name)))
+        {
+            crate::bail!(
+                "{}: not one of the database's source files ({})",
+                file_name(extra.name),
+                self.source.files.join(", ")
+            );
+        }
+        let imported = import_set(&ordered, self.source.fps)?;
+        self.attach_imported(&imported)
+    }
+
+    fn attach_imported(&mut self, imported: &ImportedMotion) -> crate::Result<()> {
         if imported.skeleton.len() != self.skeleton.len()
             || imported
                 .skeleton
@@ -386,7 +453,7 @@ impl MotionDb {
             crate::bail!("{}: its skeleton differs from the database's", self.source.file);
         }
         let map = HumanoidMap::find(&imported.skeleton)?;
-        let (prepared, _) = prepare(&imported, &self.manifest, &map);
+        let (prepared, _) = prepare(imported, &self.manifest, &map);
         let mut clips = Vec::with_capacity(self.clip_info.len());
         let mut analyses = Vec::with_capacity(self.clip_info.len());
         for info in &self.clip_info {
@@ -432,6 +499,13 @@ impl MotionDb {
     pub fn load(json: &str, source_bytes: &[u8]) -> crate::Result<MotionDb> {
         let mut db = MotionDb::from_json(json)?;
         db.attach_source(source_bytes, None)?;
+        Ok(db)
+    }
+
+    /// Parses a database and attaches its source files in one go ([`MotionDb::attach_sources`]).
+    pub fn load_set(json: &str, files: &[SourceFile<'_>]) -> crate::Result<MotionDb> {
+        let mut db = MotionDb::from_json(json)?;
+        db.attach_sources(files)?;
         Ok(db)
     }
 
@@ -574,6 +648,9 @@ impl ToJson for SourceInfo {
         w.field("file", &self.file);
         w.field("kind", &self.kind);
         w.field("fps", &self.fps);
+        if !self.files.is_empty() {
+            w.field("files", &self.files);
+        }
         w.end_object();
     }
 }
