@@ -144,6 +144,11 @@ fn scenes_are_written_as_serde_json_writes_them() {
         sector_half_angle_deg: None,
         sensing_range: Some(4.0),
         engine_fll: Some("Engine: \"x\"\n\tInputVariable: a\n".to_string()),
+        system: Some(crate::scene::planner_choice::PlannerSystem::Paper),
+        navigation_field: Some(true),
+        lookahead: None,
+        progress_choice: Some(false),
+        chooser: Some(crate::scene::planner_choice::ChooserKind::Greedy),
     });
     assert_as_serde(&scene);
     scene.planner = Some(PlannerSettings::default());

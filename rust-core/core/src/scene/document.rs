@@ -10,6 +10,7 @@ use serde_json::Value;
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{elements, variant_index, FromJson, JsonObject};
 use crate::io::json_writer::{JsonWriter, ToJson};
+use crate::scene::planner_choice::{ChooserKind, PlannerChoice, PlannerSystem};
 
 pub const SCENE_VERSION: u32 = 1;
 /// Most obstacles a scene may hold (the page and the CLI stay responsive below this).
@@ -88,6 +89,32 @@ pub struct PlannerSettings {
     /// An FLL engine to use instead of the shipped `layered_nav.fll` (the text itself).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub engine_fll: Option<String>,
+    /// Which planner walks ([`PlannerChoice`]): `stride` (absent) or `paper`; the helpers
+    /// below default to on for `stride`, off for `paper`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub system: Option<PlannerSystem>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub navigation_field: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lookahead: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub progress_choice: Option<bool>,
+    /// `policy` (absent), `greedy` or `random`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chooser: Option<ChooserKind>,
+}
+
+impl PlannerSettings {
+    /// The planner choice these settings say (absent fields: the system's defaults).
+    pub fn choice(&self) -> PlannerChoice {
+        PlannerChoice::resolve(
+            self.system,
+            self.navigation_field,
+            self.lookahead,
+            self.progress_choice,
+            self.chooser,
+        )
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -115,6 +142,11 @@ impl Scene {
 
     pub fn to_json(&self) -> String {
         JsonWriter::to_string(self)
+    }
+
+    /// Which planner walks this scene: `planner`'s choice, Stride's walk without one.
+    pub fn planner_choice(&self) -> PlannerChoice {
+        self.planner.as_ref().map_or_else(PlannerChoice::default, PlannerSettings::choice)
     }
 
     /// Pretty-printed JSON (the preset scene files).
@@ -332,6 +364,11 @@ impl FromJson for PlannerSettings {
                 "sector_half_angle_deg",
                 "sensing_range",
                 "engine_fll",
+                "system",
+                "navigation_field",
+                "lookahead",
+                "progress_choice",
+                "chooser",
             ],
         )?;
         Ok(PlannerSettings {
@@ -339,6 +376,11 @@ impl FromJson for PlannerSettings {
             sector_half_angle_deg: o.field_or_default("sector_half_angle_deg")?,
             sensing_range: o.field_or_default("sensing_range")?,
             engine_fll: o.field_or_default("engine_fll")?,
+            system: o.field_or_default("system")?,
+            navigation_field: o.field_or_default("navigation_field")?,
+            lookahead: o.field_or_default("lookahead")?,
+            progress_choice: o.field_or_default("progress_choice")?,
+            chooser: o.field_or_default("chooser")?,
         })
     }
 }
@@ -398,6 +440,11 @@ impl ToJson for PlannerSettings {
         w.field_if_some("sector_half_angle_deg", &self.sector_half_angle_deg);
         w.field_if_some("sensing_range", &self.sensing_range);
         w.field_if_some("engine_fll", &self.engine_fll);
+        w.field_if_some("system", &self.system);
+        w.field_if_some("navigation_field", &self.navigation_field);
+        w.field_if_some("lookahead", &self.lookahead);
+        w.field_if_some("progress_choice", &self.progress_choice);
+        w.field_if_some("chooser", &self.chooser);
         w.end_object();
     }
 }
@@ -448,6 +495,82 @@ mod tests {
         assert_eq!(scene.agents[0].goal, [1.0, 3.0]);
         assert_eq!(scene.planner.as_ref().unwrap().agent_radius, Some(0.35));
         assert_eq!(Scene::from_json(&scene.to_json()).unwrap(), scene);
+    }
+
+    #[stride_test]
+    fn the_planner_choice_round_trips_and_absent_is_strides_walk() {
+        use crate::scene::planner_choice::{ChooserKind, PlannerChoice, PlannerSystem};
+        let scene = Scene::from_json(ISSUE_EXAMPLE).unwrap();
+        assert_eq!(scene.planner_choice(), PlannerChoice::system(PlannerSystem::Stride));
+        assert!(scene.planner_choice().navigation_field && scene.planner_choice().lookahead);
+        let text = r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],
+            "planner":{"sensing_range":8,"system":"paper","progress_choice":true,"chooser":"random"}}"#;
+        let scene = Scene::from_json(text).unwrap();
+        assert_eq!(
+            scene.planner_choice(),
+            PlannerChoice {
+                system: PlannerSystem::Paper,
+                navigation_field: false,
+                lookahead: false,
+                progress_choice: true,
+                chooser: ChooserKind::Random,
+            }
+        );
+        let written = scene.to_json();
+        assert!(
+            written.contains(r#""system":"paper","progress_choice":true,"chooser":"random""#),
+            "{written}"
+        );
+        assert_eq!(Scene::from_json(&written).unwrap(), scene);
+        // Every combination reads back as it was written.
+        for system in PlannerSystem::ALL {
+            for chooser in ChooserKind::ALL {
+                for bits in 0..8u8 {
+                    let mut scene = Scene::from_json(ISSUE_EXAMPLE).unwrap();
+                    scene.planner = Some(PlannerSettings {
+                        system: Some(system),
+                        navigation_field: Some(bits & 1 != 0),
+                        lookahead: Some(bits & 2 != 0),
+                        progress_choice: Some(bits & 4 != 0),
+                        chooser: Some(chooser),
+                        ..PlannerSettings::default()
+                    });
+                    let again = Scene::from_json(&scene.to_json()).unwrap();
+                    assert_eq!(again, scene);
+                    assert_eq!(again.planner_choice().chooser, chooser);
+                    assert_eq!(again.planner_choice().lookahead, bits & 2 != 0);
+                }
+            }
+        }
+    }
+
+    #[stride_test]
+    fn a_bad_planner_choice_is_refused_naming_the_place() {
+        let with = |planner: &str| {
+            error_of(&format!(
+                r#"{{"version":1,"agent":{{"position":[0,0]}},"goal":[5,0],"planner":{planner}}}"#
+            ))
+        };
+        assert_eq!(
+            with(r#"{"chooser":"best"}"#),
+            r#"scene.planner.chooser: "best" must be one of policy, greedy, random"#
+        );
+        assert_eq!(
+            with(r#"{"system":"fuzzy"}"#),
+            r#"scene.planner.system: "fuzzy" must be one of stride, paper"#
+        );
+        assert_eq!(
+            with(r#"{"chooser":3}"#),
+            "scene.planner.chooser: expected a string, found a number"
+        );
+        let e = with(r#"{"lookahead":"yes"}"#);
+        assert!(e.starts_with("scene.planner.lookahead: expected true or false"), "{e}");
+        let e = with(r#"{"navigation_field":1}"#);
+        assert!(e.starts_with("scene.planner.navigation_field:"), "{e}");
+        let e = with(r#"{"progress":true}"#);
+        assert!(e.starts_with("scene.planner: unknown field `progress`"), "{e}");
+        let long = with(&format!(r#"{{"chooser":"{}"}}"#, "x".repeat(10_000)));
+        assert!(long.len() < 200, "{long}");
     }
 
     #[stride_test]

@@ -6,4 +6,5 @@
 pub mod document;
 pub mod generator;
 pub mod outcome;
+pub mod planner_choice;
 pub mod rng;

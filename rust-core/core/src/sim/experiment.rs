@@ -12,7 +12,6 @@ use serde::Serialize;
 use super::agent::Reason;
 use super::character::Character;
 use super::decision::Chooser;
-use super::settings::Guidance;
 use super::world::{SimSettings, World};
 use crate::geometry::visibility::shortest_path_length;
 use crate::planner::fuzzy_planner::FuzzyPlanner;
@@ -20,6 +19,7 @@ use crate::planner::pure_rl::planner::PureRlPlanner;
 use crate::scene::document::Scene;
 use crate::scene::generator::{generate, Density};
 use crate::scene::outcome::Outcome;
+use crate::scene::planner_choice::{ChooserKind, PlannerChoice, PlannerSystem};
 
 /// The first seed of the development range: `stride experiment --seed 1` walks layouts
 /// `1_000_001…` (the layouts every walk setting of `SimSettings::default()` was chosen on,
@@ -141,40 +141,49 @@ impl Configuration {
         }
     }
 
-    /// The walk's settings for this configuration, from the full walk's `base`.
+    /// The planner choice this row is (the page's planner panel offers the same, through the
+    /// same mapping, `sim::planner_choice`); `None` for the pure-RL rows.
+    pub fn choice(self) -> Option<PlannerChoice> {
+        let stride = PlannerChoice::default();
+        Some(match self {
+            Configuration::PaperFuzzyRl => PlannerChoice::system(PlannerSystem::Paper),
+            Configuration::PureRl | Configuration::PureRlAssisted => return None,
+            Configuration::FuzzyRl => stride,
+            Configuration::FuzzyGreedy => PlannerChoice {
+                chooser: ChooserKind::Greedy,
+                ..stride
+            },
+            Configuration::FuzzyRandom => PlannerChoice {
+                chooser: ChooserKind::Random,
+                ..stride
+            },
+            Configuration::NoField => PlannerChoice {
+                navigation_field: false,
+                ..stride
+            },
+            Configuration::NoLookahead => PlannerChoice {
+                lookahead: false,
+                ..stride
+            },
+            Configuration::NoProgress => PlannerChoice {
+                progress_choice: false,
+                ..stride
+            },
+        })
+    }
+
+    /// The walk's settings for this configuration, from the full walk's `base` (its
+    /// [`Configuration::choice`]'s; the pure-RL rows walk with `base`).
     pub fn settings(self, base: SimSettings) -> SimSettings {
-        match self {
-            Configuration::PaperFuzzyRl => SimSettings {
-                guidance: Guidance::Direct,
-                lookahead_depth: 0,
-                obstacle_distance_scale: 1.0,
-                planning_margin_m: 0.5,
-                ..base
-            },
-            Configuration::NoField => SimSettings {
-                guidance: Guidance::Direct,
-                ..base
-            },
-            Configuration::NoLookahead => SimSettings {
-                safety_override: false,
-                ..base
-            },
-            Configuration::NoProgress => SimSettings {
-                progress_after_s: f64::INFINITY,
-                ..base
-            },
-            _ => base,
-        }
+        self.choice().map_or(base, |c| c.settings(base))
     }
 
     /// Who chooses the intervals; `pure` is the pure-RL planner trained for the density.
     pub fn chooser(self, pure: &Arc<PureRlPlanner>) -> Chooser {
-        match self {
-            Configuration::PureRl => Chooser::PureRl(Arc::clone(pure)),
-            Configuration::PureRlAssisted => Chooser::PureRlAssisted(Arc::clone(pure)),
-            Configuration::FuzzyGreedy => Chooser::FuzzyGreedy,
-            Configuration::FuzzyRandom => Chooser::FuzzyRandom,
-            _ => Chooser::FuzzyPolicy,
+        match (self, self.choice()) {
+            (Configuration::PureRl, _) => Chooser::PureRl(Arc::clone(pure)),
+            (_, Some(choice)) => choice.chooser(),
+            _ => Chooser::PureRlAssisted(Arc::clone(pure)),
         }
     }
 
@@ -457,6 +466,8 @@ mod tests {
         assert!(lo == 0.0 && (hi - 0.0370).abs() < 1e-4, "{lo} {hi}");
         assert_eq!(wilson_ci95(0, 0), [0.0, 1.0]);
     }
+
+    use super::super::settings::Guidance;
 
     #[test]
     fn configurations_are_named_and_the_paper_rows_are_the_papers() {

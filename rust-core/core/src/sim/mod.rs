@@ -17,6 +17,7 @@ pub mod guidance;
 mod keep_clear;
 pub mod lookahead;
 mod perceive;
+pub mod planner_choice;
 pub mod point_agent_world;
 mod report;
 pub mod route;

@@ -82,6 +82,9 @@ impl World {
         let template = planner.clone();
         let base_settings = settings;
         scene.validate()?;
+        // The scene's planner choice (Stride's walk without one, which keeps `settings`).
+        let choice = scene.planner_choice();
+        let settings = choice.settings(settings);
         let obstacles = scene
             .obstacles
             .iter()
@@ -157,7 +160,7 @@ impl World {
             next_field_rebuild_s: 0.0,
             near_buffer: Vec::new(),
             path_buffer: Vec::new(),
-            chooser: Chooser::default(),
+            chooser: choice.chooser(),
             rng: Rng::new(scene_seed ^ RANDOM_CHOOSER_LABEL),
             planner: template,
             base_settings,
@@ -294,7 +297,11 @@ impl World {
                 &self.planner,
                 self.base_settings,
             )?;
-            world.chooser = self.chooser.clone();
+            // The scene's chooser, unless one no scene selects walks (pure RL, a policy
+            // being learned): that one walks on.
+            if super::planner_choice::chooser_kind(&self.chooser).is_none() {
+                world.chooser = self.chooser.clone();
+            }
             *self = world;
             return Ok(SceneChange::Restart);
         }

@@ -4,7 +4,23 @@ use stride_core::scene::document::Scene;
 
 use crate::support::{case_count, json_mutant, repo_file, run_cases, text, within_limit};
 
+/// The shipped scenes, and the cluttered one with a planner choice (`planner`'s system,
+/// helpers and chooser).
 fn seeds() -> Vec<(String, serde_json::Value)> {
+    let mut seeds = shipped();
+    let mut chosen = seeds[2].1.clone();
+    chosen["planner"] = serde_json::json!({
+        "system": "paper",
+        "navigation_field": true,
+        "lookahead": false,
+        "progress_choice": true,
+        "chooser": "greedy",
+    });
+    seeds.push(("cluttered.json with a planner choice".to_string(), chosen));
+    seeds
+}
+
+fn shipped() -> Vec<(String, serde_json::Value)> {
     ["sparse", "semi-cluttered", "cluttered"]
         .iter()
         .map(|name| {
