@@ -13,6 +13,7 @@ import { wireFuzzyPanel } from './ui/fuzzy-panel';
 import { wirePolicyPanel } from './ui/policy-panel';
 import { wireCharacter } from './ui/character-panel';
 import { wirePlannerPanel } from './ui/planner-panel';
+import { wireControllerPanel } from './ui/controller-panel';
 
 /** The core is the one judge of a scene: building a World from it throws an Error naming the field. */
 const validateWithCore: SceneValidator = (json) => new World(json).dispose();
@@ -67,6 +68,7 @@ async function start(): Promise<void> {
   wirePolicyPanel(app.policyState);
   wireCharacter(app);
   wirePlannerPanel(app);
+  wireControllerPanel(app);
   // Reachable from the console (and the end-to-end tests) as `stride`.
   (globalThis as { stride?: App }).stride = app;
   app.start();

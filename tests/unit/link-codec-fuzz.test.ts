@@ -20,9 +20,14 @@ import fc from 'fast-check';
 import { LinkError, MAX_LINK_CHARS, MAX_SCENE_JSON_DEPTH, bytesToBase64url, decodeScene } from '../../web/share/link-codec';
 
 const KINDS = ['link-too-long', 'not-base64url', 'not-deflate', 'json-too-large', 'not-utf8', 'not-json', 'invalid-scene'];
-const SEEDS = ['sparse', 'semi-cluttered', 'cluttered'].map(
-  (name) => JSON.parse(readFileSync(new URL(`../../public/scenes/${name}.json`, import.meta.url), 'utf8')) as unknown,
+const SHIPPED = ['sparse', 'semi-cluttered', 'cluttered'].map(
+  (name) => JSON.parse(readFileSync(new URL(`../../public/scenes/${name}.json`, import.meta.url), 'utf8')) as Record<string, unknown>,
 );
+/** The shipped scenes, and the cluttered one with a planner choice (the `planner` field's system, helpers and chooser). */
+const SEEDS: unknown[] = [
+  ...SHIPPED,
+  { ...SHIPPED[2], planner: { system: 'paper', navigation_field: true, lookahead: false, progress_choice: true, chooser: 'greedy' } },
+];
 const CASES = Number(process.env.STRIDE_FUZZ_CASES ?? 10_000);
 const CASE_LIMIT_MS = 1000;
 const DEEP = 10_000;

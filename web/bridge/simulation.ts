@@ -31,6 +31,36 @@ export function trainPureRl(dbJson: string, density: string, episodes: number, s
   return rawTrainPureRl(dbJson, density, episodes, seed);
 }
 
+/** One interval of a walking character's database, as the controller panel names it. */
+export interface IntervalSummary {
+  clip: string;
+  speed: number;
+  turnRate: number;
+}
+
+/** Why the interval played is not the chooser's pick (`policy`: it is), `Decision::reason` in the core. */
+export type DecisionReason = 'policy' | 'safety' | 'progress' | 'arrival' | 'dead_end';
+
+/**
+ * The animation controller's last decision (`RawSimulation.decision`): the how-manyth it is, the
+ * interval that ended, the chooser's own pick, the interval played and why they differ.
+ */
+export interface ControllerDecision {
+  count: number;
+  from: number;
+  pick: number;
+  played: number;
+  reason: DecisionReason;
+}
+
+/** The controller's last choice among the ended interval's neighbours (`RawSimulation.controllerState`). */
+export interface ControllerState {
+  playing: number;
+  /** The interval played at the last decision (undefined before the first). */
+  chosen: number | undefined;
+  neighbours: { id: number; weight: number; q: number | undefined }[];
+}
+
 /** A character the core can walk: its motion database (clips attached) and its policy. */
 export class WalkingCharacter {
   #raw: RawCharacter | undefined;
@@ -47,6 +77,13 @@ export class WalkingCharacter {
 
   get jointNames(): string[] {
     return this.raw.jointNames();
+  }
+
+  /** Interval `id` of its database: its clip's name, speed (m/s) and turn rate (deg/s); undefined past the end. */
+  interval(id: number): IntervalSummary | undefined {
+    const v = this.raw.intervalInfo(id);
+    if (v.length < 5) return undefined;
+    return { clip: this.raw.clipName(v[0]!) ?? `clip ${v[0]}`, speed: v[3]!, turnRate: v[4]! };
   }
 
   /** Its motion database as a `stride-motion-db` document (to train a pure-RL planner for it). */
@@ -145,6 +182,23 @@ export class Simulation {
   /** Nearest surface point of each obstacle agent `i` perceived, `[x, y]` pairs. */
   perceivedPoints(i = 0): Float64Array {
     return this.#live().perceivedPoints(i);
+  }
+
+  /** Agent `i`'s last decision: the chooser's pick, the interval played and why they differ. */
+  decision(i = 0): ControllerDecision | undefined {
+    return (JSON.parse(this.#live().decision(i)) as ControllerDecision | null) ?? undefined;
+  }
+
+  /** Agent `i`'s playing interval and the neighbours of the last decision with their weights and Q-values. */
+  controllerState(i = 0): ControllerState | undefined {
+    const v = this.#live().controllerState(i);
+    if (v.length < 3) return undefined;
+    const k = v[2]!;
+    const neighbours = Array.from({ length: k }, (_, j) => {
+      const q = v[3 + 2 * k + j]!;
+      return { id: v[3 + j]!, weight: v[3 + k + j]!, q: Number.isNaN(q) ? undefined : q };
+    });
+    return { playing: v[0]!, chosen: Number.isNaN(v[1]!) ? undefined : v[1]!, neighbours };
   }
 
   /** `[index, min x, min y, max x, max y]` of the obstacle agent `i` avoids, or empty. */

@@ -17,12 +17,26 @@ export interface AgentSpecDoc {
   goal: Point;
 }
 
-/** Optional planner settings; absent fields take the planner's defaults. */
+/** Which planner system walks: Stride's walk (absent) or the paper's system as described. */
+export type PlannerSystemName = 'stride' | 'paper';
+/** Who picks the interval among the neighbours: the learned policy (absent), the greedy task choice, a random one. */
+export type ChooserName = 'policy' | 'greedy' | 'random';
+
+/**
+ * Optional planner settings; absent fields take the planner's defaults. `system` to `chooser`
+ * are the planner choice (`scene/planner_choice.rs`): the helpers default to on for `stride`,
+ * off for `paper`.
+ */
 export interface PlannerSettingsDoc {
   agent_radius?: number;
   sector_half_angle_deg?: number;
   sensing_range?: number;
   engine_fll?: string;
+  system?: PlannerSystemName;
+  navigation_field?: boolean;
+  lookahead?: boolean;
+  progress_choice?: boolean;
+  chooser?: ChooserName;
 }
 
 export interface SceneDoc {

@@ -1,5 +1,7 @@
 /**
- * Planner selection (fuzzy+RL | pure-RL | compare) and the crowd control. The pure-RL baseline
+ * Planner selection (fuzzy+RL | pure-RL | compare), the fuzzy+RL walk's planner choice (the
+ * paper's system as described or Stride's walk, each helper, the chooser: the scene document's
+ * `planner` choice, so share links carry it) and the crowd control. The pure-RL baseline
  * is trained per density (`stride train-pure-rl`, see docs/pure-rl.md): one small pretrained
  * planner per density ships in `public/planners/`, fetched when first needed and checked by the
  * core against the walking character's database; when none fits (another character, a rebuilt
@@ -12,6 +14,8 @@ import { PureRlPlanner, type WalkingCharacter } from '../bridge/simulation';
 import { withCrowd, MAX_CROWD } from '../scene-doc/crowd-layout';
 import type { SceneDoc } from '../share/scene-doc';
 import { DENSITIES } from './presets';
+import { describeChoice, plannerChoiceOf, systemDefaults, withPlannerChoice, type PlannerChoice } from '../scene-doc/planner-choice';
+import type { ChooserName, PlannerSystemName } from '../share/scene-doc';
 import { trainPureRlInWorker } from '../policy/pure-rl-training';
 import type { PlannerMode } from '../sim/planner-mode';
 import { messageOf, showError } from './status';
@@ -103,7 +107,46 @@ function describe(app: PlannerHost, planners: PureRlPlanners): string {
   return app.plannerMode === 'compare' ? `Compare: fuzzy+RL (the character) and ${what} (the orange ghost) on the same scene.` : `${what}.`;
 }
 
+/**
+ * The planner choice: the scene's `planner` fields, shown by the controls and changed by them.
+ * A change starts the walk again (the core builds it anew with the choice's settings, the same
+ * mapping as `stride experiment`'s configurations); a new scene (preset, link, file) brings its own.
+ */
+function wirePlannerChoice(app: PlannerHost): void {
+  const system = byId<HTMLSelectElement>('planner-system');
+  const chooser = byId<HTMLSelectElement>('planner-chooser');
+  const field = byId<HTMLInputElement>('planner-field');
+  const lookahead = byId<HTMLInputElement>('planner-lookahead');
+  const progress = byId<HTMLInputElement>('planner-progress');
+  const note = byId('planner-choice-note');
+  const show = (c: PlannerChoice): void => {
+    system.value = c.system;
+    chooser.value = c.chooser;
+    field.checked = c.navigation_field;
+    lookahead.checked = c.lookahead;
+    progress.checked = c.progress_choice;
+    note.textContent = describeChoice(c);
+  };
+  const choose = (c: PlannerChoice): void => {
+    if (!app.setScene(withPlannerChoice(app.doc, c), { restart: true })) show(plannerChoiceOf(app.doc));
+    else show(c);
+  };
+  const fromControls = (): PlannerChoice => ({
+    system: system.value as PlannerSystemName,
+    navigation_field: field.checked,
+    lookahead: lookahead.checked,
+    progress_choice: progress.checked,
+    chooser: chooser.value as ChooserName,
+  });
+  // Another system brings its own helpers (the chooser stays).
+  system.addEventListener('change', () => choose({ ...systemDefaults(system.value as PlannerSystemName), chooser: chooser.value as ChooserName }));
+  for (const control of [chooser, field, lookahead, progress]) control.addEventListener('change', () => choose(fromControls()));
+  show(plannerChoiceOf(app.doc));
+  app.afterSceneRestart.push(() => show(plannerChoiceOf(app.doc)));
+}
+
 export function wirePlannerPanel(app: PlannerHost): void {
+  wirePlannerChoice(app);
   const mode = byId<HTMLSelectElement>('planner-mode');
   const density = byId<HTMLSelectElement>('planner-density');
   const note = byId('planner-note');

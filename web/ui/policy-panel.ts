@@ -128,7 +128,7 @@ function wireTraining(policies: PolicyState): void {
     });
     const whole = (id: string): number => Math.max(0, Math.floor(Number(byId<HTMLInputElement>(id).value) || 0));
     // Episodes 0: the core's default (what `stride train` uses).
-    const request: TrainRequest = { type: 'train', dbJson, seed: whole('train-seed'), episodes: whole('train-episodes'), algorithm: 'q' };
+    const request: TrainRequest = { type: 'train', dbJson, seed: whole('train-seed'), episodes: whole('train-episodes'), algorithm: byId<HTMLSelectElement>('train-algorithm').value === 'q' ? 'q' : 'sarsa' };
     worker.postMessage(request);
   });
 }

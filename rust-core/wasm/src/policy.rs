@@ -79,7 +79,7 @@ pub struct RawTrainer(Trainer);
 
 #[wasm_bindgen]
 impl RawTrainer {
-    /// `algorithm` is `"q"` (the paper's max target, the default) or `"sarsa"`; `episodes` 0
+    /// `algorithm` is `"sarsa"` (the paper's eq. 5, the core's default) or `"q"` (the max target); `episodes` 0
     /// means the default number.
     #[wasm_bindgen(constructor)]
     pub fn new(db_json: &str, seed: u64, episodes: u32, algorithm: &str) -> Result<RawTrainer, JsError> {

@@ -174,6 +174,29 @@ impl RawSimulation {
         Float64Array::from(v.as_slice())
     }
 
+    /// The animation controller's last decision as JSON, `null` before the first:
+    /// `{"count", "from", "pick", "played", "reason"}`: how many decisions the agent has made,
+    /// the interval that ended, the chooser's own pick, the interval played and why they
+    /// differ (`policy` when they do not; `safety`, `progress`, `arrival`, `dead_end`).
+    pub fn decision(&self, agent: usize) -> String {
+        let Some((a, d)) = self
+            .world
+            .agents()
+            .get(agent)
+            .and_then(|a| Some((a, a.last_decision()?)))
+        else {
+            return "null".to_string();
+        };
+        let count: u32 = a.reasons.iter().sum();
+        format!(
+            r#"{{"count":{count},"from":{},"pick":{},"played":{},"reason":"{}"}}"#,
+            d.from,
+            d.policy_choice,
+            d.chosen,
+            d.reason.name()
+        )
+    }
+
     /// `{time_s, distance_m, transitions, foot_skate_mm_per_frame, …}` of agent `i` as JSON.
     pub fn metrics(&self, agent: usize) -> String {
         self.world.report(agent).unwrap_or_else(|| "null".to_string())

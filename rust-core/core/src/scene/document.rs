@@ -146,7 +146,9 @@ impl Scene {
 
     /// Which planner walks this scene: `planner`'s choice, Stride's walk without one.
     pub fn planner_choice(&self) -> PlannerChoice {
-        self.planner.as_ref().map_or_else(PlannerChoice::default, PlannerSettings::choice)
+        self.planner
+            .as_ref()
+            .map_or_else(PlannerChoice::default, PlannerSettings::choice)
     }
 
     /// Pretty-printed JSON (the preset scene files).
@@ -501,7 +503,10 @@ mod tests {
     fn the_planner_choice_round_trips_and_absent_is_strides_walk() {
         use crate::scene::planner_choice::{ChooserKind, PlannerChoice, PlannerSystem};
         let scene = Scene::from_json(ISSUE_EXAMPLE).unwrap();
-        assert_eq!(scene.planner_choice(), PlannerChoice::system(PlannerSystem::Stride));
+        assert_eq!(
+            scene.planner_choice(),
+            PlannerChoice::system(PlannerSystem::Stride)
+        );
         assert!(scene.planner_choice().navigation_field && scene.planner_choice().lookahead);
         let text = r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],
             "planner":{"sensing_range":8,"system":"paper","progress_choice":true,"chooser":"random"}}"#;
@@ -564,7 +569,10 @@ mod tests {
             "scene.planner.chooser: expected a string, found a number"
         );
         let e = with(r#"{"lookahead":"yes"}"#);
-        assert!(e.starts_with("scene.planner.lookahead: expected true or false"), "{e}");
+        assert!(
+            e.starts_with("scene.planner.lookahead: expected true or false"),
+            "{e}"
+        );
         let e = with(r#"{"navigation_field":1}"#);
         assert!(e.starts_with("scene.planner.navigation_field:"), "{e}");
         let e = with(r#"{"progress":true}"#);

@@ -120,10 +120,9 @@ mod tests {
             };
             choices += 1;
             // The page's way: the choice written into a scene's `planner` field, read back.
-            let mut scene = Scene::from_json(
-                r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],"obstacles":[]}"#,
-            )
-            .unwrap();
+            let mut scene =
+                Scene::from_json(r#"{"version":1,"agent":{"position":[0,0]},"goal":[5,0],"obstacles":[]}"#)
+                    .unwrap();
             scene.planner = Some(PlannerSettings {
                 system: Some(choice.system),
                 navigation_field: Some(choice.navigation_field),
@@ -135,7 +134,12 @@ mod tests {
             let read = Scene::from_json(&scene.to_json()).unwrap().planner_choice();
             assert_eq!(read, choice, "{}", c.name());
             assert_eq!(read.settings(base), as_before(c, base), "{}", c.name());
-            assert_eq!(chooser_kind(&read.chooser()), Some(choice.chooser), "{}", c.name());
+            assert_eq!(
+                chooser_kind(&read.chooser()),
+                Some(choice.chooser),
+                "{}",
+                c.name()
+            );
         }
         assert_eq!(choices, 7);
         // The two systems as the page offers them are the experiment's two rows.
