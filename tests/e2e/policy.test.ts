@@ -95,4 +95,29 @@ describe('policies in the page', () => {
     expect(errors).toEqual([]);
     await page.close();
   }, 150_000);
+  it('trains with SARSA (the paper\'s eq. 5) unless Q-learning is chosen', async (ctx) => {
+    if (!HAVE_DB) {
+      console.log('skipped: public/motion/default-db.json is absent');
+      ctx.skip();
+      return;
+    }
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    await page.locator('summary', { hasText: 'Policy and training' }).click();
+    expect(await page.locator('#train-algorithm').inputValue()).toBe('sarsa');
+    const trainedWith = async (): Promise<unknown> => {
+      await page.locator('#train-episodes').fill('500');
+      await page.locator('#train').click();
+      await expect.poll(async () => page.locator('#train-download').isDisabled(), { timeout: 120_000 }).toBe(false);
+      const [file] = await Promise.all([page.waitForEvent('download'), page.locator('#train-download').click()]);
+      const text = readFileSync(await file.path());
+      return (JSON.parse(text.toString('utf8')) as { hyperparameters?: { algorithm?: unknown } }).hyperparameters?.algorithm;
+    };
+    expect(await trainedWith()).toBe('sarsa');
+    await page.selectOption('#train-algorithm', 'q');
+    await expect.poll(async () => page.locator('#train').isDisabled(), { timeout: 10_000 }).toBe(false);
+    expect(await trainedWith()).toBe('q');
+    expect(errors).toEqual([]);
+    await page.close();
+  }, 300_000);
 });
