@@ -39,14 +39,16 @@ describe('controller panel decisions', () => {
     panel.update({ playing: { id: 7, clip: 'turn_left', speed: 1.0, turnRate: 30 }, neighbours, chosen: 4, pick: 4, reason: 'policy' });
     expect(root.querySelector('p.decision')!.textContent).toBe('pick #4 walk, played as picked');
 
-    panel.logDecision({ count: 1, time: 0.5, pick: '#4 walk', played: '#4 walk', reason: 'policy' });
-    panel.logDecision({ count: 1, time: 0.6, pick: '#4 walk', played: '#4 walk', reason: 'policy' });
-    panel.logDecision({ count: 2, time: 1.0, pick: '#4 walk', played: '#7 turn_left', reason: 'safety' });
+    const walk = { id: 4, clip: 'walk' };
+    panel.logDecision({ count: 1, time: 0.5, pick: walk, played: walk, reason: 'policy' });
+    panel.logDecision({ count: 1, time: 0.6, pick: walk, played: walk, reason: 'policy' });
+    panel.logDecision({ count: 2, time: 1.0, pick: walk, played: { id: 7, clip: 'turn_left' }, reason: 'safety' });
     const rows = [...root.querySelectorAll<HTMLTableRowElement>('table.decisions tr[data-reason]')];
     expect(rows.map((r) => r.dataset.reason)).toEqual(['safety', 'policy']);
-    expect([...rows[0]!.querySelectorAll('td')].map((td) => td.textContent)).toEqual(['1.0 s', '#4 walk', '#7 turn_left', 'safety']);
+    expect([...rows[0]!.querySelectorAll('td')].map((td) => td.textContent)).toEqual(['1.0', '#4', '#7', 'safety']);
+    expect(rows[0]!.cells[2]!.title).toBe('turn_left');
     expect(rows[1]!.lastElementChild!.textContent).toBe('—');
-    for (let k = 3; k < 20; k++) panel.logDecision({ count: k, time: k, pick: 'a', played: 'a', reason: 'policy' });
+    for (let k = 3; k < 20; k++) panel.logDecision({ count: k, time: k, pick: walk, played: walk, reason: 'policy' });
     expect(root.querySelectorAll('table.decisions tr[data-reason]')).toHaveLength(8);
   });
 });

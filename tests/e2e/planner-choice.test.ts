@@ -76,6 +76,7 @@ describe('the planner choice', () => {
     expect(await panel(page)).toEqual({ system: 'paper', chooser: 'policy', field: false, lookahead: false, progress: false });
     const paper = await walk(page);
     expect(farthest(stride, paper)).toBeGreaterThan(0.2);
+    console.log(`Stride's walk at 10 s: (${stride[9]!.slice(0, 2).map((v) => v.toFixed(2)).join(', ')}); the paper's: (${paper[9]!.slice(0, 2).map((v) => v.toFixed(2)).join(', ')}); at most ${farthest(stride, paper).toFixed(2)} m apart`);
     await expect.poll(async () => (await sceneInAddressBar(page))?.planner, { timeout: 10_000 }).toEqual({ system: 'paper' });
 
     // A helper and the chooser, switched on the same scene, go into the link too.
@@ -134,8 +135,8 @@ describe('the planner choice', () => {
     await page.evaluate(() => ((globalThis as unknown as { stride: { clock: { paused: boolean } } }).stride.clock.paused = true));
     const [, pick, played, reason] = await overridden.locator('td').allTextContents();
     expect(['safety', 'progress', 'arrival', 'dead_end']).toContain(reason);
-    expect(pick).toMatch(/^#\d+ /);
-    expect(played).toMatch(/^#\d+ /);
+    expect(pick).toMatch(/^#\d+$/);
+    expect(played).toMatch(/^#\d+$/);
     expect(played).not.toBe(pick);
     expect(await page.locator('#controller-panel p').first().textContent()).toMatch(/^playing #\d+ /);
     expect(await page.locator('#controller-panel tr.chosen').count()).toBe(1);

@@ -18,12 +18,18 @@ export interface ControllerView {
   reason?: DecisionReason | undefined;
 }
 
+/** An interval as the log names it: `#id`, its clip in the cell's tooltip. */
+export interface IntervalLabel {
+  id: number;
+  clip: string;
+}
+
 /** One decision in the panel's log. */
 export interface DecisionRow {
   count: number;
   time: number;
-  pick: string;
-  played: string;
+  pick: IntervalLabel;
+  played: IntervalLabel;
   reason: DecisionReason;
 }
 
@@ -94,9 +100,11 @@ export class ControllerPanel {
   logDecision(row: DecisionRow): void {
     if (this.#rows[0]?.count === row.count) return;
     this.#rows = [row, ...this.#rows].slice(0, DECISION_LOG_ROWS);
-    const head = cells(document.createElement('tr'), ['t', 'pick', 'played', 'reason'], 'th');
+    const head = cells(document.createElement('tr'), ['t (s)', 'pick', 'played', 'reason'], 'th');
     const rows = this.#rows.map((r) => {
-      const tr = cells(document.createElement('tr'), [`${r.time.toFixed(1)} s`, r.pick, r.played, r.reason === 'policy' ? '—' : r.reason]);
+      const tr = cells(document.createElement('tr'), [r.time.toFixed(1), `#${r.pick.id}`, `#${r.played.id}`, r.reason === 'policy' ? '—' : r.reason]);
+      tr.cells[1]!.title = r.pick.clip;
+      tr.cells[2]!.title = r.played.clip;
       tr.dataset.reason = r.reason;
       if (r.reason !== 'policy') tr.title = REASON_TEXT[r.reason];
       return tr;
@@ -146,7 +154,7 @@ export function wireControllerPanel(app: ControllerHost): void {
     last = d.count;
     const state = sim.controllerState(0);
     if (!state) return;
-    const label = (id: number): string => `#${id} ${interval(character, id).clip}`;
+    const label = (id: number): IntervalLabel => ({ id, clip: interval(character, id).clip });
     const playing = interval(character, state.playing);
     panel.update({
       playing: { id: state.playing, ...playing },
