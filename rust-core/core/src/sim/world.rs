@@ -33,6 +33,7 @@ const RANDOM_CHOOSER_LABEL: u64 = 0x5EED_C405_E000_0001;
 
 pub use super::agent::{Agent, Decision, Reason};
 pub use super::decision::Chooser;
+use super::planner_choice::chooser_kind;
 pub use super::scene_change::SceneChange;
 pub use super::settings::{Guidance, SimSettings, STEP_S};
 
@@ -73,18 +74,35 @@ pub struct World {
 
 impl World {
     /// Builds the world; `planner` is cloned for every agent (each keeps its own hysteresis).
+    /// The scene's planner choice (`scene.planner`: Stride's walk without one, which keeps
+    /// `settings`) gives the chooser and the walk's settings (`sim/planner_choice.rs`).
     pub fn new(
         scene: Scene,
         character: Arc<Character>,
         planner: &FuzzyPlanner,
         settings: SimSettings,
     ) -> crate::Result<World> {
+        let chooser = scene.planner_choice().chooser();
+        World::with_chooser(scene, character, planner, settings, chooser)
+    }
+
+    /// As [`World::new`] with `chooser` choosing. A chooser no scene selects (pure RL, a
+    /// policy being learned) walks with `settings` as they are: the scene's planner choice is
+    /// the fuzzy + RL walk's (as in `stride experiment`, whose pure-RL rows take the base).
+    fn with_chooser(
+        scene: Scene,
+        character: Arc<Character>,
+        planner: &FuzzyPlanner,
+        settings: SimSettings,
+        chooser: Chooser,
+    ) -> crate::Result<World> {
         let template = planner.clone();
         let base_settings = settings;
         scene.validate()?;
-        // The scene's planner choice (Stride's walk without one, which keeps `settings`).
-        let choice = scene.planner_choice();
-        let settings = choice.settings(settings);
+        let settings = match chooser_kind(&chooser) {
+            Some(_) => scene.planner_choice().settings(settings),
+            None => settings,
+        };
         let obstacles = scene
             .obstacles
             .iter()
@@ -160,7 +178,7 @@ impl World {
             next_field_rebuild_s: 0.0,
             near_buffer: Vec::new(),
             path_buffer: Vec::new(),
-            chooser: choice.chooser(),
+            chooser,
             rng: Rng::new(scene_seed ^ RANDOM_CHOOSER_LABEL),
             planner: template,
             base_settings,
@@ -291,18 +309,19 @@ impl World {
             || scene.version != old.version
             || scene.planner != old.planner
         {
-            let mut world = World::new(
+            // The scene's chooser, unless one no scene selects walks (pure RL, a policy
+            // being learned): that one walks on.
+            let chooser = match chooser_kind(&self.chooser) {
+                Some(_) => scene.planner_choice().chooser(),
+                None => self.chooser.clone(),
+            };
+            *self = World::with_chooser(
                 scene.clone(),
                 Arc::clone(&self.character),
                 &self.planner,
                 self.base_settings,
+                chooser,
             )?;
-            // The scene's chooser, unless one no scene selects walks (pure RL, a policy
-            // being learned): that one walks on.
-            if super::planner_choice::chooser_kind(&self.chooser).is_none() {
-                world.chooser = self.chooser.clone();
-            }
-            *self = world;
             return Ok(SceneChange::Restart);
         }
         let obstacles_changed = scene.obstacles != old.obstacles;
@@ -332,11 +351,29 @@ impl World {
     /// Lets the pure-RL baseline choose every agent's intervals from now on (the paper's
     /// comparison): its own state of goal and nearby obstacles instead of the fuzzy command.
     pub fn use_pure_rl(&mut self, planner: Arc<PureRlPlanner>) {
-        self.chooser = Chooser::PureRl(planner);
+        self.use_chooser(Chooser::PureRl(planner));
     }
 
-    /// Lets `chooser` choose every agent's intervals from now on (`sim/decision.rs`).
+    /// Lets `chooser` choose every agent's intervals from now on (`sim/decision.rs`). When the
+    /// scene's planner choice changes the walk's settings and `chooser` is one no scene
+    /// selects (pure RL, a policy being learned) where the world's was (or the other way
+    /// round), the walk starts again with the settings of the new chooser
+    /// ([`World::with_chooser`]).
     pub fn use_chooser(&mut self, chooser: Chooser) {
+        let settings_change = chooser_kind(&chooser).is_some() != chooser_kind(&self.chooser).is_some()
+            && self.scene.planner_choice().settings(self.base_settings) != self.base_settings;
+        if settings_change {
+            if let Ok(world) = World::with_chooser(
+                self.scene.clone(),
+                Arc::clone(&self.character),
+                &self.planner,
+                self.base_settings,
+                chooser.clone(),
+            ) {
+                *self = world;
+                return;
+            }
+        }
         self.chooser = chooser;
     }
 

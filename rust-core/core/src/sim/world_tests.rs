@@ -522,3 +522,45 @@ fn every_decision_has_one_reason_and_the_random_chooser_is_seeded() {
         "another seed, other draws"
     );
 }
+
+#[stride_test]
+fn the_scenes_planner_choice_walks_fuzzy_rl_and_pure_rl_keeps_the_base_settings() {
+    use crate::planner::pure_rl::{planner::PureRlPlanner, PureRlConfig};
+    use crate::scene::generator::Density;
+    use crate::sim::experiment::Configuration;
+    let character = default_character();
+    let text = r#"{"version":1,"agent":{"position":[0,0]},"goal":[6,0],
+        "planner":{"system":"paper","chooser":"greedy"}}"#;
+    let scene = Scene::from_json(text).unwrap();
+    let base = SimSettings::default();
+    let paper = Configuration::PaperFuzzyRl.settings(base);
+    let mut world = World::new(
+        scene.clone(),
+        Arc::clone(&character),
+        &FuzzyPlanner::default(),
+        base,
+    )
+    .unwrap();
+    assert_eq!(*world.settings(), paper);
+    assert!(matches!(world.chooser(), Chooser::FuzzyGreedy));
+    for _ in 0..30 {
+        world.step();
+    }
+    // Pure RL walks as `stride experiment`'s pure-rl row does: with the base settings, anew.
+    let pure = PureRlPlanner::untrained(&character.db, Density::Sparse, &PureRlConfig::default()).unwrap();
+    world.use_pure_rl(Arc::new(pure));
+    assert_eq!((*world.settings(), world.time()), (base, 0.0));
+    let mut moved = scene.clone();
+    moved.agent.position = [0.5, 0.0];
+    assert_eq!(world.apply_scene(&moved).unwrap(), SceneChange::Restart);
+    assert!(matches!(world.chooser(), Chooser::PureRl(_)));
+    assert_eq!(*world.settings(), base);
+    world.use_chooser(Chooser::FuzzyPolicy);
+    assert_eq!(*world.settings(), paper);
+    // Another choice on a fuzzy + RL walk: the walk starts again with its settings and chooser.
+    let mut stride = moved.clone();
+    stride.planner = None;
+    assert_eq!(world.apply_scene(&stride).unwrap(), SceneChange::Restart);
+    assert_eq!(*world.settings(), base);
+    assert!(matches!(world.chooser(), Chooser::FuzzyPolicy));
+}
