@@ -37,22 +37,27 @@ characters=(
   "RobotExpressive|$shared/threejs-robotexpressive/RobotExpressive.glb"
   "CesiumMan|$shared/khronos-cesiumman/CesiumMan.glb"
   "Quaternius cyberpunk|$shared/quaternius-cyberpunk-cc0/Character.glb"
-  "CMU 131_02 (BVH)|$shared/cmu-mocap-131-start-walk-stop/131_02.bvh"
+  "KayKit MovementBasic + MovementAdvanced (one set)|$shared/kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb $shared/kaykit-character-animations-cc0/Rig_Medium_MovementAdvanced.glb"
+  "CMU 131 (BVH set: 131_01 + 131_02)|$shared/cmu-mocap-131-start-walk-stop"
 )
 
 echo "| character | intervals (synthesized) | fuzzy + RL reached: sparse / semi / cluttered | path-length ratio | foot-skate mm/frame | pure RL reached |"
 # (path-length ratio and foot-skate over the layouts fuzzy + RL reached)
 echo "|---|---|---|---|---|---|"
 for entry in "${characters[@]}"; do
-  name=${entry%%|*} source=${entry#*|} tag=$(echo "$name" | tr -c 'A-Za-z0-9' _)
+  name=${entry%%|*} tag=$(echo "$name" | tr -c 'A-Za-z0-9' _)
+  # One file, a folder, or several files of one skeleton (space-separated; no spaces in paths).
+  read -r -a source <<< "${entry#*|}"
+  source_flags=()
+  for f in "${source[@]}"; do source_flags+=(--source "$f"); done
   db=$work/$tag-db.json policy=$work/$tag-policy.json out=$work/$tag-exp
-  if ! "$stride" motion build "$source" "${build_flags[@]}" -o "$db" > "$work/$tag.log" 2>&1; then
+  if ! "$stride" motion build "${source[@]}" "${build_flags[@]}" -o "$db" > "$work/$tag.log" 2>&1; then
     echo "| $name | no database: $(tail -1 "$work/$tag.log") | | | | |"
     continue
   fi
   "$stride" train "$db" -o "$policy" >> "$work/$tag.log" 2>&1
   "$stride" experiment --runs "$runs" --seed "$seed" --config fuzzy-rl,pure-rl --foot-lock "$lock" \
-    --db "$db" --source "$source" --policy "$policy" -o "$out" >> "$work/$tag.log" 2>&1
+    --db "$db" "${source_flags[@]}" --policy "$policy" -o "$out" >> "$work/$tag.log" 2>&1
   node -e '
     const [dbPath, resultsPath, name] = process.argv.slice(1);
     const db = JSON.parse(require("fs").readFileSync(dbPath, "utf8"));
