@@ -18,7 +18,7 @@ pub use fuzzy::RawEngine;
 pub use motion::RawMotionDb;
 pub use policy::{RawPolicy, RawTrainer};
 pub use pure_rl::{train_pure_rl, RawPureRlPlanner};
-pub use simulation::{generate_scene, RawSimulation};
+pub use simulation::{check_planner_engine, default_planner_engine, generate_scene, RawSimulation};
 pub use world::RawWorld;
 
 use wasm_bindgen::prelude::*;

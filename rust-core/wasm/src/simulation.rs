@@ -34,7 +34,7 @@ impl RawSimulation {
     ) -> Result<RawSimulation, JsError> {
         let scene = Scene::from_json(scene_json).map_err(js_error)?;
         let planner = match engine_fll {
-            Some(text) => FuzzyPlanner::new(&text).map_err(|e| js_error(e.context("planner engine")))?,
+            Some(text) => FuzzyPlanner::new(&text).map_err(js_error)?,
             None => FuzzyPlanner::default(),
         };
         let settings = SimSettings {
@@ -187,6 +187,17 @@ impl RawSimulation {
         self.poses.poses(&self.world, i..i + 1)
     }
 
+    /// Replaces the fuzzy planner's FLL engine of every agent from its next decision on,
+    /// without restarting the walk (`World::set_planner`); restarts keep it. A broken engine
+    /// (the message names its line) or one lacking the planner's variables (the message names
+    /// them) throws and the engine in force stays.
+    #[wasm_bindgen(js_name = setEngine)]
+    pub fn set_engine(&mut self, engine_fll: &str) -> Result<(), JsError> {
+        let planner = FuzzyPlanner::new(engine_fll).map_err(js_error)?;
+        self.world.set_planner(&planner);
+        Ok(())
+    }
+
     #[wasm_bindgen(js_name = setGoal)]
     pub fn set_goal(&mut self, i: usize, x: f64, y: f64) {
         self.world.set_goal(i, [x, y]);
@@ -291,4 +302,18 @@ impl RawSimulation {
 pub fn generate_scene(density: &str, seed: u64) -> Result<String, JsError> {
     let density = stride_core::scene::generator::Density::from_name(density).map_err(js_error)?;
     Ok(stride_core::scene::generator::generate(density, seed).to_json())
+}
+
+/// Checks an FLL engine as the fuzzy planner would take it (`FuzzyPlanner::new`): throws the
+/// core's message (the line of a fault, or the variables the planner reads that it lacks).
+#[wasm_bindgen(js_name = checkPlannerEngine)]
+pub fn check_planner_engine(engine_fll: &str) -> Result<(), JsError> {
+    FuzzyPlanner::new(engine_fll).map(|_| ()).map_err(js_error)
+}
+
+/// The shipped engine (`public/engines/layered_nav.fll`, embedded in the core): what a
+/// simulation built without an engine walks with.
+#[wasm_bindgen(js_name = defaultPlannerEngine)]
+pub fn default_planner_engine() -> String {
+    stride_core::planner::DEFAULT_ENGINE_FLL.to_string()
 }

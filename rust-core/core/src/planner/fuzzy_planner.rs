@@ -128,41 +128,101 @@ impl Default for FuzzyPlanner {
     }
 }
 
-fn input(engine: &Engine, name: &str) -> crate::Result<usize> {
-    engine
-        .input_index(name)
-        .ok_or_else(|| crate::Error::new(format!("planner engine: no input variable `{name}`")))
+/// The inputs the planner feeds, in the order it reads them.
+pub const PLANNER_INPUTS: [&str; 3] = ["goal_angle", "obstacle_distance", "obstacle_bearing"];
+
+/// `names` as the message lists them: `` `a` ``, `` `a` and `b` ``, `` `a`, `b` and `c` ``.
+fn listed(names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    match quoted.split_last() {
+        None => String::new(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+    }
+}
+
+/// The plural of `word` when there are `n`.
+fn counted(n: usize, word: &str) -> String {
+    if n == 1 {
+        word.to_string()
+    } else {
+        format!("{word}s")
+    }
 }
 
 impl FuzzyPlanner {
     /// A planner from FLL text. The engine needs inputs `goal_angle` (deg), `obstacle_distance`
     /// (clearance, m) and `obstacle_bearing` (deg), and either outputs `goal_turn`,
     /// `avoid_turn`, `mask` and `speed` (layers blended by the planner) or `turn` and `speed`.
+    /// An engine that lacks any of them is refused with a message naming every one missing
+    /// (`planner engine: no input variables `goal_angle` and `obstacle_bearing`; no output
+    /// variable `speed``); a broken FLL text with the reader's message, which names the line.
     pub fn new(engine_fll: &str) -> crate::Result<FuzzyPlanner> {
         let engine = Engine::from_fll(engine_fll).map_err(|e| e.context("planner engine"))?;
-        let goal_angle = input(&engine, "goal_angle")?;
-        let obstacle_distance = input(&engine, "obstacle_distance")?;
-        let obstacle_bearing = input(&engine, "obstacle_bearing")?;
+        let mut missing = Vec::new();
+        let inputs: Vec<Option<usize>> = PLANNER_INPUTS.iter().map(|n| engine.input_index(n)).collect();
+        let absent: Vec<&str> = (PLANNER_INPUTS.iter().zip(&inputs))
+            .filter(|(_, i)| i.is_none())
+            .map(|(n, _)| *n)
+            .collect();
+        if !absent.is_empty() {
+            missing.push(format!(
+                "no input {} {}",
+                counted(absent.len(), "variable"),
+                listed(&absent)
+            ));
+        }
         let out = |name: &str| engine.output_index(name);
-        let outputs = match (
-            out("goal_turn"),
-            out("avoid_turn"),
-            out("mask"),
-            out("turn"),
-            out("speed"),
-        ) {
-            (Some(goal_turn), Some(avoid_turn), Some(mask), _, Some(speed)) => Outputs::Layered {
+        let layered = (out("goal_turn"), out("avoid_turn"), out("mask"));
+        let (turn, speed) = (out("turn"), out("speed"));
+        let outputs = match (layered, turn, speed) {
+            ((Some(goal_turn), Some(avoid_turn), Some(mask)), _, Some(speed)) => Some(Outputs::Layered {
                 goal_turn,
                 avoid_turn,
                 mask,
                 speed,
-            },
-            (_, _, _, Some(turn), Some(speed)) => Outputs::Single { turn, speed },
-            (_, _, _, _, None) => crate::bail!("planner engine: no output variable `speed`"),
-            _ => crate::bail!(
-                "planner engine: needs output variables `goal_turn`, `avoid_turn` and `mask`, or `turn`"
-            ),
+            }),
+            (_, Some(turn), Some(speed)) => Some(Outputs::Single { turn, speed }),
+            _ => {
+                let mut absent = Vec::new();
+                if speed.is_none() {
+                    absent.push("speed");
+                }
+                let has_turn = turn.is_some() || matches!(layered, (Some(_), Some(_), Some(_)));
+                if !has_turn {
+                    // The layered outputs the engine lacks (`turn` would stand for all three).
+                    let have = [layered.0, layered.1, layered.2];
+                    let names = ["goal_turn", "avoid_turn", "mask"];
+                    absent.extend(
+                        (names.iter().zip(have))
+                            .filter(|(_, i)| i.is_none())
+                            .map(|(n, _)| *n),
+                    );
+                }
+                let alternative = if has_turn {
+                    ""
+                } else {
+                    " (or `turn` instead of `goal_turn`, `avoid_turn` and `mask`)"
+                };
+                missing.push(format!(
+                    "no output {} {}{alternative}",
+                    counted(absent.len(), "variable"),
+                    listed(&absent)
+                ));
+                None
+            }
         };
+        let (Some(outputs), [Some(goal_angle), Some(obstacle_distance), Some(obstacle_bearing)]) =
+            (outputs, inputs.as_slice())
+        else {
+            crate::bail!(
+                "planner engine: {}; the planner reads inputs {} and outputs `goal_turn`, `avoid_turn`, `mask` and `speed` (or `turn` and `speed`)",
+                missing.join("; "),
+                listed(&PLANNER_INPUTS)
+            );
+        };
+        let (goal_angle, obstacle_distance, obstacle_bearing) =
+            (*goal_angle, *obstacle_distance, *obstacle_bearing);
         Ok(FuzzyPlanner {
             engine,
             goal_angle,
@@ -174,6 +234,18 @@ impl FuzzyPlanner {
             escape: TrapEscape::default(),
             trace: PlanTrace::default(),
         })
+    }
+
+    /// This planner with `other`'s engine and settings, keeping its own walk so far: the
+    /// dead-ahead commitment, the wall follower and the last trace (an engine edited while an
+    /// agent walks takes over at its next decision, not from a fresh start).
+    pub fn with_engine_of(&self, other: &FuzzyPlanner) -> FuzzyPlanner {
+        FuzzyPlanner {
+            tie_break: self.tie_break.clone(),
+            escape: self.escape.clone(),
+            trace: self.trace,
+            ..other.clone()
+        }
     }
 
     /// Forgets the hysteresis and the progress monitor (call when the goal changes).
@@ -353,5 +425,81 @@ fn finite_or(v: f64, fallback: f64) -> f64 {
         v
     } else {
         fallback
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use stride_test::stride_test;
+
+    fn message(fll: &str) -> String {
+        match FuzzyPlanner::new(fll) {
+            Ok(_) => panic!("the engine was accepted"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[stride_test]
+    fn an_engine_without_the_variables_the_planner_reads_is_refused_naming_them() {
+        let renamed = DEFAULT_ENGINE_FLL
+            .replace("goal_angle", "goal_bearing")
+            .replace("obstacle_bearing", "obstacle_side")
+            .replace("speed", "pace");
+        let m = message(&renamed);
+        assert!(
+            m.contains("no input variables `goal_angle` and `obstacle_bearing`"),
+            "{m}"
+        );
+        assert!(m.contains("no output variable `speed`"), "{m}");
+        let inputs_clause = m.split(';').next().unwrap();
+        assert!(!inputs_clause.contains("obstacle_distance"), "{m}");
+
+        let no_mask = DEFAULT_ENGINE_FLL.replace("mask", "blend");
+        let m = message(&no_mask);
+        assert!(m.contains("no output variable `mask` (or `turn`"), "{m}");
+        assert!(!m.contains("no input"), "{m}");
+
+        // `turn` and `speed` suffice.
+        let single = "Engine: single\nInputVariable: goal_angle\n  range: -180 180\n  term: z Triangle -10 0 10\n\
+            InputVariable: obstacle_distance\n  range: 0 10\n  term: far Triangle 0 10 20\n\
+            InputVariable: obstacle_bearing\n  range: -180 180\n  term: z Triangle -10 0 10\n\
+            OutputVariable: turn\n  range: -90 90\n  aggregation: Maximum\n  defuzzifier: Centroid 100\n  term: s Triangle -8 0 8\n\
+            OutputVariable: speed\n  range: 0 6\n  aggregation: Maximum\n  defuzzifier: Centroid 100\n  term: w Triangle 1 1.3 1.7\n\
+            RuleBlock: r\n  implication: Minimum\n  activation: General\n  rule: if goal_angle is z then turn is s\n  rule: if obstacle_distance is far then speed is w\n";
+        if let Err(e) = FuzzyPlanner::new(single) {
+            panic!("{e}");
+        }
+        let m = message(&single.replace("obstacle_distance", "clearance"));
+        assert!(m.contains("no input variable `obstacle_distance`"), "{m}");
+    }
+
+    #[stride_test]
+    fn a_broken_engine_is_refused_with_the_line_of_the_fault() {
+        let broken = DEFAULT_ENGINE_FLL.replacen(
+            "term: zero      Triangle  -10.000 0.000 10.000",
+            "term: zero      Triangle  -10.000 zero 10.000",
+            1,
+        );
+        let line = 1 + DEFAULT_ENGINE_FLL
+            .lines()
+            .position(|l| l.contains("term: zero      Triangle"))
+            .unwrap();
+        let m = message(&broken);
+        assert!(m.starts_with("planner engine: "), "{m}");
+        assert!(m.contains(&format!("line {line}:")), "{m}");
+    }
+
+    #[stride_test]
+    fn with_engine_of_keeps_the_walk_and_takes_the_engine_and_settings() {
+        let mut walking = FuzzyPlanner::default();
+        walking.config.side_weight = 0.25;
+        let mut other =
+            FuzzyPlanner::new(&DEFAULT_ENGINE_FLL.replace("2.500 3.200 3.900", "0.5 0.9 1.3")).unwrap();
+        other.config.side_weight = 0.75;
+        let taken = walking.with_engine_of(&other);
+        assert_eq!(taken.config.side_weight, 0.75);
+        assert_eq!(taken.engine().to_fll(), other.engine().to_fll());
+        assert_eq!(taken.trace(), walking.trace());
     }
 }

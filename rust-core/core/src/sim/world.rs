@@ -129,13 +129,7 @@ impl World {
         let agents = starts
             .into_iter()
             .map(|(position, heading_deg, goal)| {
-                let mut planner = planner.clone();
-                planner.config.obstacle_distance_scale = settings.obstacle_distance_scale;
-                if settings.guidance == Guidance::Field {
-                    // The field has no pockets to escape from, and the escape's progress
-                    // monitor would watch the aim point, which moves ahead with the agent.
-                    planner.config.disable_escape = true;
-                }
+                let mut planner = agent_planner(planner, &settings);
                 planner.reset();
                 Agent::new(position, heading_deg, goal, planner, &character)
             })
@@ -320,6 +314,23 @@ impl World {
         } else {
             SceneChange::Unchanged
         })
+    }
+
+    /// Gives every agent `planner`'s engine and settings from its next decision on, without
+    /// restarting the walk: each keeps where it is, what it plays and its planner's hysteresis
+    /// (the dead-ahead commitment, the wall follower). The world keeps `planner` too, so a
+    /// restart by [`World::apply_scene`] walks with it. The same engine again changes nothing.
+    pub fn set_planner(&mut self, planner: &FuzzyPlanner) {
+        let configured = agent_planner(planner, &self.settings);
+        for a in &mut self.agents {
+            a.planner = a.planner.with_engine_of(&configured);
+        }
+        self.planner = planner.clone();
+    }
+
+    /// The planner the world was built with (or last given by [`World::set_planner`]).
+    pub fn planner(&self) -> &FuzzyPlanner {
+        &self.planner
     }
 
     /// Lets the pure-RL baseline choose every agent's intervals from now on (the paper's
@@ -527,4 +538,16 @@ impl World {
         }
         true
     }
+}
+
+/// `planner` set up for an agent of a world with `settings` (each agent gets its own copy).
+fn agent_planner(planner: &FuzzyPlanner, settings: &SimSettings) -> FuzzyPlanner {
+    let mut planner = planner.clone();
+    planner.config.obstacle_distance_scale = settings.obstacle_distance_scale;
+    if settings.guidance == Guidance::Field {
+        // The field has no pockets to escape from, and the escape's progress monitor would
+        // watch the aim point, which moves ahead with the agent.
+        planner.config.disable_escape = true;
+    }
+    planner
 }

@@ -522,3 +522,112 @@ fn every_decision_has_one_reason_and_the_random_chooser_is_seeded() {
         "another seed, other draws"
     );
 }
+
+/// The shipped engine with the speed layer's `run` term moved down to walking speeds: the same
+/// variables, another walk.
+fn slower_engine() -> FuzzyPlanner {
+    let edited = crate::planner::DEFAULT_ENGINE_FLL.replace(
+        "term: run    Triangle  2.500 3.200 3.900",
+        "term: run    Triangle  0.500 0.900 1.300",
+    );
+    assert_ne!(
+        edited,
+        crate::planner::DEFAULT_ENGINE_FLL,
+        "the term to edit is in the engine"
+    );
+    FuzzyPlanner::new(&edited).unwrap()
+}
+
+/// Agent positions after each of `steps` steps, with `change` applied to the world before step
+/// `at` (a crowd of two among obstacles, so the planner's every layer is at work).
+fn positions_with(steps: usize, at: usize, change: impl Fn(&mut World)) -> Vec<[f64; 4]> {
+    let character = default_character();
+    let scene = Scene::from_json(
+        r#"{"version":1,"seed":3,"agent":{"position":[0,0]},"goal":[12,2],
+        "obstacles":[{"shape":"cylinder","center":[5,1],"radius":0.7},
+                     {"shape":"box","center":[9,2.5],"size":[1,2],"rotation_deg":30}],
+        "agents":[{"position":[0,4],"goal":[12,-1]}]}"#,
+    )
+    .unwrap();
+    let mut world = World::new(
+        scene,
+        Arc::clone(&character),
+        &FuzzyPlanner::default(),
+        SimSettings::default(),
+    )
+    .unwrap();
+    let mut out = Vec::new();
+    for step in 0..steps {
+        if step == at {
+            change(&mut world);
+        }
+        world.step();
+        let (a, b) = (&world.agents()[0], &world.agents()[1]);
+        out.push([a.position.x, a.position.y, b.position.x, b.position.y]);
+    }
+    out
+}
+
+#[stride_test]
+fn an_engine_set_during_the_walk_steers_from_the_next_decision_and_the_same_engine_changes_nothing() {
+    let (steps, at) = (480, 120);
+    let unchanged = positions_with(steps, at, |_| {});
+    let same = positions_with(steps, at, |w| w.set_planner(&FuzzyPlanner::default()));
+    assert_eq!(
+        unchanged, same,
+        "the same engine again: the same walk, bit for bit"
+    );
+    let edited = positions_with(steps, at, |w| {
+        let time = w.time();
+        let position = w.agents()[0].position;
+        w.set_planner(&slower_engine());
+        assert_eq!(w.time(), time, "the walk is not restarted");
+        assert_eq!(w.agents()[0].position, position);
+    });
+    assert_eq!(
+        unchanged[..at],
+        edited[..at],
+        "before the change the walks are the same"
+    );
+    assert_ne!(unchanged[at..], edited[at..], "after it the edited engine steers");
+}
+
+#[stride_test]
+fn a_restart_walks_with_the_engine_set_last() {
+    let character = default_character();
+    let scene = Scene::from_json(
+        r#"{"version":1,"agent":{"position":[0,0]},"goal":[10,1],
+        "obstacles":[{"shape":"cylinder","center":[5,0.5],"radius":0.6}]}"#,
+    )
+    .unwrap();
+    let build = |planner: &FuzzyPlanner| {
+        World::new(
+            scene.clone(),
+            Arc::clone(&character),
+            planner,
+            SimSettings::default(),
+        )
+        .unwrap()
+    };
+    let mut edited_from_start = build(&slower_engine());
+    let mut world = build(&FuzzyPlanner::default());
+    for _ in 0..90 {
+        world.step();
+    }
+    world.set_planner(&slower_engine());
+    let mut reseeded = scene.clone();
+    reseeded.seed += 1;
+    assert_eq!(world.apply_scene(&reseeded).unwrap(), SceneChange::Restart);
+    let mut again = scene.clone();
+    again.seed = scene.seed;
+    assert_eq!(world.apply_scene(&again).unwrap(), SceneChange::Restart);
+    for _ in 0..300 {
+        world.step();
+        edited_from_start.step();
+    }
+    assert_eq!(
+        world.agents()[0].trajectory,
+        edited_from_start.agents()[0].trajectory,
+        "after a restart the world walks with the edited engine"
+    );
+}
