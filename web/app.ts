@@ -85,9 +85,10 @@ export class App {
   #ghostPose = new PoseBuffer();
   #readouts: WalkReadouts;
 
-  constructor(initial: SceneDoc) {
+  /** `engine`: the fuzzy planner's FLL engine to walk with (undefined: the shipped one). */
+  constructor(initial: SceneDoc, engine?: string) {
     const viewport = byId('viewport');
-    this.session = new SimSession(initial);
+    this.session = new SimSession(initial, undefined, undefined, engine);
     this.stage = new Stage(viewport);
     this.rig = new CameraRig(this.stage.camera, this.stage.renderer.domElement);
     this.#editor = new PointerEditor(
@@ -110,7 +111,7 @@ export class App {
     this.ghostRoot.visible = this.ghostTrail.line.visible = false;
     this.#frameScene(initial);
     new ResizeObserver(() => this.stage.resize(viewport.clientWidth, viewport.clientHeight)).observe(viewport);
-    this.address.schedule(initial);
+    this.address.setEngine(engine, initial);
     this.#wireButtons();
     window.addEventListener('keydown', (e) => {
       const action = actionForKey(e);
@@ -153,10 +154,10 @@ export class App {
     try {
       if (options.restart) {
         // Both walks are built before either replaces the old one, so a refusal changes nothing.
-        const session = new SimSession(next, this.session.character, this.session.pureRl);
+        const session = new SimSession(next, this.session.character, this.session.pureRl, this.engine);
         let compare: SimSession | undefined;
         try {
-          compare = this.compare && new SimSession(next, this.compare.character, this.compare.pureRl);
+          compare = this.compare && new SimSession(next, this.compare.character, this.compare.pureRl, this.engine);
         } catch (e) {
           session.dispose();
           throw e;
@@ -182,6 +183,29 @@ export class App {
     this.address.schedule(next);
     if (options.restart) for (const f of this.afterSceneRestart) f();
     return true;
+  }
+
+  /** The fuzzy planner's FLL engine in force (undefined: the shipped one). */
+  get engine(): string | undefined {
+    return this.session.engine;
+  }
+
+  /**
+   * Makes `fll` the fuzzy planner's engine (undefined: the shipped one): every walk steers with
+   * it from its next decision on, without restarting; restarts, crowds and scene changes keep
+   * it, and the share link carries it. Throws the core's Error (the line of a fault, or the
+   * variables it lacks) and the engine in force stays.
+   */
+  setEngine(fll: string | undefined): void {
+    const before = this.engine;
+    this.session.setEngine(fll); // throws before anything changes
+    try {
+      this.compare?.setEngine(fll);
+    } catch (e) {
+      this.session.setEngine(before);
+      throw e;
+    }
+    this.address.setEngine(fll, this.doc);
   }
 
   perform(action: Action): void {
@@ -294,7 +318,7 @@ export class App {
    */
   useWalkingCharacter(walking: WalkingCharacter | undefined, figure: Character | undefined): void {
     // A pure-RL planner belongs to one motion database: another character walks with fuzzy+RL.
-    const session = new SimSession(this.doc, walking);
+    const session = new SimSession(this.doc, walking, undefined, this.engine);
     this.session.dispose();
     this.session = session;
     this.compare?.dispose();
@@ -333,10 +357,10 @@ export class App {
     if (mode !== 'fuzzy' && (!character || !planner)) {
       throw new Error('the pure-RL baseline needs the walking character and a trained planner');
     }
-    const main = new SimSession(this.doc, character, mode === 'pure-rl' ? planner : undefined);
+    const main = new SimSession(this.doc, character, mode === 'pure-rl' ? planner : undefined, this.engine);
     let compare: SimSession | undefined;
     try {
-      compare = mode === 'compare' ? new SimSession(this.doc, character, planner) : undefined;
+      compare = mode === 'compare' ? new SimSession(this.doc, character, planner, this.engine) : undefined;
     } catch (e) {
       main.dispose();
       throw e;

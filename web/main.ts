@@ -5,11 +5,13 @@
 import { loadCore, World } from './bridge/core';
 import { App } from './app';
 import { byId } from './ui/dom';
-import { decodeScene, sceneValueOfHash, type SceneValidator } from './share/link-codec';
+import { decodeShared, sceneValueOfHash, type EngineValidator, type SceneValidator, type SharedWalk } from './share/link-codec';
+import { checkPlannerEngine, defaultPlannerEngine } from './bridge/simulation';
+import type { EngineEditor } from './ui/engine-editor';
 import { DEFAULT_SCENE, type SceneDoc } from './share/scene-doc';
 import { messageOf, setStatus, showError } from './ui/status';
 import { wirePresets } from './ui/presets';
-import { wireFuzzyPanel } from './ui/fuzzy-panel';
+import { showEngineInPanel, wireFuzzyPanel } from './ui/fuzzy-panel';
 import { wirePolicyPanel } from './ui/policy-panel';
 import { wireCharacter } from './ui/character-panel';
 import { wirePlannerPanel } from './ui/planner-panel';
@@ -17,16 +19,51 @@ import { wirePlannerPanel } from './ui/planner-panel';
 /** The core is the one judge of a scene: building a World from it throws an Error naming the field. */
 const validateWithCore: SceneValidator = (json) => new World(json).dispose();
 
-/** The scene of the address bar's `#scene=`, or the default one (with the banner saying why). */
-async function sceneFromAddress(): Promise<SceneDoc> {
+/** The core is the one judge of an engine too: the planner's own check (the line, or the missing variables). */
+const validateEngineWithCore: EngineValidator = (fll) => checkPlannerEngine(fll);
+
+/** A link's engine that was refused: the banner says why, and the shipped engine walks. */
+function reportEngine(shared: SharedWalk): void {
+  if (shared.engineError) showError(`${shared.engineError.message}. Walking with the shipped engine instead.`);
+}
+
+/**
+ * The scene and engine of the address bar's `#scene=`, or the default scene (with the banner
+ * saying why); a bad engine in a good link keeps the scene and walks with the shipped engine.
+ */
+async function walkFromAddress(): Promise<{ scene: SceneDoc; engine: string | undefined }> {
   const value = sceneValueOfHash(location.hash);
-  if (value === undefined) return DEFAULT_SCENE;
+  if (value === undefined) return { scene: DEFAULT_SCENE, engine: undefined };
   try {
-    return await decodeScene(value, validateWithCore);
+    const shared = await decodeShared(value, validateWithCore, validateEngineWithCore);
+    reportEngine(shared);
+    return shared;
   } catch (e) {
     showError(`${messageOf(e)}. Showing the default scene instead.`);
-    return DEFAULT_SCENE;
+    return { scene: DEFAULT_SCENE, engine: undefined };
   }
+}
+
+/**
+ * The FLL editor: it applies to the app's walks and re-plots the membership plots. Its module
+ * (and CodeMirror) loads once the page runs, in a chunk of its own.
+ */
+function wireEngineEditor(app: App): Promise<EngineEditor> {
+  const editor = import('./ui/engine-editor').then(({ EngineEditor }) => {
+    const made = new EngineEditor(app, defaultPlannerEngine(), (fll) => showEngineInPanel(fll));
+    // Reachable from the console (and the end-to-end tests).
+    (globalThis as { strideEngineEditor?: EngineEditor }).strideEngineEditor = made;
+    return made;
+  });
+  editor.catch((e: unknown) => {
+    byId('engine-note').textContent = `The engine editor could not load: ${messageOf(e)}`;
+  });
+  const note = byId('share-note');
+  app.address.onEngineLeftOut = (leftOut) => {
+    if (leftOut) note.textContent = 'the edited engine is too large to share: the link holds the scene only';
+    else if (note.textContent?.startsWith('the edited engine is too large')) note.textContent = '';
+  };
+  return editor;
 }
 
 /** The "Copy link" button: writes the link now and copies it. */
@@ -45,25 +82,39 @@ function wireShareButton(app: App): void {
 }
 
 /** A link pasted into the address bar of the open page loads like a fresh one. */
-function wireHashChange(app: App): void {
+function wireHashChange(app: App, editor: Promise<EngineEditor>): void {
   window.addEventListener('hashchange', async () => {
     const value = sceneValueOfHash(location.hash);
     if (value === undefined || value === app.address.lastValue) return;
+    let shared: SharedWalk;
     try {
-      app.setScene(await decodeScene(value, validateWithCore), { restart: true, frame: true });
+      shared = await decodeShared(value, validateWithCore, validateEngineWithCore);
     } catch (e) {
       showError(`${messageOf(e)}. The current scene stays.`);
+      return;
     }
+    // The engine first, so that the restarted walk steers with it from its first decision.
+    try {
+      app.setEngine(shared.engine);
+    } catch (e) {
+      showError(`The shared engine was refused: ${messageOf(e)}. The current engine stays.`);
+      return;
+    }
+    void editor.then((e) => e.showInForce());
+    showEngineInPanel(shared.engine ?? defaultPlannerEngine());
+    if (app.setScene(shared.scene, { restart: true, frame: true })) reportEngine(shared);
   });
 }
 
 async function start(): Promise<void> {
   await loadCore();
-  const app = new App(await sceneFromAddress());
+  const { scene, engine } = await walkFromAddress();
+  const app = new App(scene, engine);
   wireShareButton(app);
-  wireHashChange(app);
+  const editor = wireEngineEditor(app);
+  wireHashChange(app, editor);
   wirePresets(app);
-  wireFuzzyPanel();
+  wireFuzzyPanel(engine === undefined ? undefined : Promise.resolve(engine));
   wirePolicyPanel(app.policyState);
   wireCharacter(app);
   wirePlannerPanel(app);

@@ -1,7 +1,10 @@
 /**
  * Fuzz run of the share-link decoder (`decodeScene`): 10,000 links made from structure-aware
  * mutations of the shipped scenes (public/scenes/*.json) must each decode to a scene or be
- * refused with a `LinkError` naming its stage, each within 1 s.
+ * refused with a `LinkError` naming its stage, each within 1 s. One seed also carries an edited
+ * FLL engine (`planner.engine_fll`), whose text is mutated line-wise too (lines cut, dropped,
+ * repeated, numbers made huge or NaN, junk): `decodeShared` must then give the scene with the
+ * engine, or the scene with an `invalid-engine` LinkError from the core's own planner check.
  *
  * A case edits the scene's value tree (numbers made huge, negative, NaN-as-string or 1e308,
  * arrays emptied or made huge, values nested 10,000 deep, wrong types, keys dropped or added),
@@ -17,12 +20,21 @@ import { readFileSync } from 'node:fs';
 import { deflateRawSync } from 'node:zlib';
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { LinkError, MAX_LINK_CHARS, MAX_SCENE_JSON_DEPTH, bytesToBase64url, decodeScene } from '../../web/share/link-codec';
+import { LinkError, MAX_LINK_CHARS, MAX_SCENE_JSON_DEPTH, bytesToBase64url, decodeScene, decodeShared } from '../../web/share/link-codec';
+import { checkPlannerEngine, initSync } from '../../web/wasm-pkg/stride_wasm.js';
+
+// The core (built by scripts/build-wasm.sh) checks the engines, as in the page.
+initSync({ module: readFileSync(new URL('../../web/wasm-pkg/stride_wasm_bg.wasm', import.meta.url)) });
 
 const KINDS = ['link-too-long', 'not-base64url', 'not-deflate', 'json-too-large', 'not-utf8', 'not-json', 'invalid-scene'];
-const SEEDS = ['sparse', 'semi-cluttered', 'cluttered'].map(
-  (name) => JSON.parse(readFileSync(new URL(`../../public/scenes/${name}.json`, import.meta.url), 'utf8')) as unknown,
+const SHIPPED_FLL = readFileSync(new URL('../../public/engines/layered_nav.fll', import.meta.url), 'utf8');
+const EDITED_FLL = SHIPPED_FLL.replace('term: run    Triangle  2.500 3.200 3.900', 'term: run    Triangle  0.500 0.900 1.300');
+const SCENES = ['sparse', 'semi-cluttered', 'cluttered'].map(
+  (name) => JSON.parse(readFileSync(new URL(`../../public/scenes/${name}.json`, import.meta.url), 'utf8')) as Record<string, unknown>,
 );
+/** The shipped scenes, and the first again with an edited engine. */
+const SEEDS = [...SCENES, { ...SCENES[0]!, planner: { engine_fll: EDITED_FLL } }];
+const ENGINE_SEED = SEEDS.length - 1;
 const CASES = Number(process.env.STRIDE_FUZZ_CASES ?? 10_000);
 const CASE_LIMIT_MS = 1000;
 const DEEP = 10_000;
@@ -146,6 +158,44 @@ function edit(root: Json, path: number[], kind: number, pick: number): { root: J
   }
 }
 
+/** What a line-wise edit of an engine puts in: numbers, names and junk the FLL reader must refuse or take. */
+const FLL_WORDS = ['1e308', '-1e308', 'NaN', 'nan', 'inf', '-0', '1e999', '', 'Engine:', 'term:', 'rule: if', 'Centroid 0', 'Centroid 1000000000', '\u0000', 'é'.repeat(50), '#'];
+
+/** A line-wise edit of an engine's FLL text. */
+function editFll(fll: string, kind: number, at: number, pick: number): { fll: string; what: string } {
+  const lines = fll.split('\n');
+  const i = at % lines.length;
+  const word = FLL_WORDS[pick % FLL_WORDS.length]!;
+  switch (kind % 7) {
+    case 0:
+      return { fll: lines.slice(0, i).join('\n'), what: `engine cut after line ${i}` };
+    case 1:
+      lines.splice(i, 1);
+      return { fll: lines.join('\n'), what: `engine line ${i + 1} dropped` };
+    case 2: {
+      const n = [2, 100, 2_000][pick % 3]!;
+      lines.splice(i, 0, ...Array.from({ length: n }, () => lines[i]!));
+      return { fll: lines.join('\n'), what: `engine line ${i + 1} repeated ${n} times` };
+    }
+    case 3: {
+      const words = lines[i]!.split(/(\s+)/);
+      const w = (pick >> 4) % Math.max(1, words.length);
+      words[w] = word;
+      lines[i] = words.join('');
+      return { fll: lines.join('\n'), what: `engine line ${i + 1} word ${w} -> ${JSON.stringify(word)}` };
+    }
+    case 4:
+      lines[i] = lines[i]!.replace(/-?\d+\.\d+/g, word);
+      return { fll: lines.join('\n'), what: `engine line ${i + 1} numbers -> ${JSON.stringify(word)}` };
+    case 5: {
+      const c = fll.length === 0 ? 0 : (at * 7919) % fll.length;
+      return { fll: fll.slice(0, c) + word + fll.slice(c + 1), what: `engine character ${c} -> ${JSON.stringify(word)}` };
+    }
+    default:
+      return { fll: lines.map((l) => l.replace(/\b(goal_angle|obstacle_distance|speed|mask)\b/g, `$1${pick % 3}`)).join('\n'), what: 'engine variables renamed' };
+  }
+}
+
 /** A raw edit of the DEFLATE bytes or of the link text. */
 function raw(link: string, bytes: Uint8Array, kind: number, at: number, value: number): { link: string; what: string } {
   switch (kind % 6) {
@@ -183,12 +233,15 @@ const caseArb = fc.record({
   seed: fc.nat({ max: SEEDS.length - 1 }),
   edits: fc.array(editArb, { minLength: 0, maxLength: 3 }),
   raw: fc.option(fc.record({ kind: fc.nat(), at: fc.nat(), value: fc.nat() }), { freq: 4 }),
+  fll: fc.array(fc.record({ kind: fc.nat(), at: fc.nat(), pick: fc.nat() }), { maxLength: 3 }),
 });
 
 describe('share-link decoder fuzz', () => {
-  it(`decodes ${CASES} mutated links to a scene or a LinkError, each within 1 s`, async () => {
+  it(`decodes ${CASES} mutated links to a scene (and its engine) or a LinkError, each within 1 s`, async () => {
     const seed = process.env.PROPTEST_RNG_SEED === undefined ? undefined : Number(process.env.PROPTEST_RNG_SEED);
     let decoded = 0;
+    let engines = 0;
+    let enginesRefused = 0;
     let slowest = 0;
     let decoding = 0;
     const started = performance.now();
@@ -196,6 +249,15 @@ describe('share-link decoder fuzz', () => {
       fc.asyncProperty(caseArb, async (c) => {
         let root = clone(SEEDS[c.seed]);
         const what: string[] = [`seed ${c.seed}`];
+        if (c.seed === ENGINE_SEED) {
+          let fll = EDITED_FLL;
+          for (const e of c.fll) {
+            const r = editFll(fll, e.kind, e.at, e.pick);
+            fll = r.fll;
+            what.push(r.what);
+          }
+          (root as { planner: { engine_fll: string } }).planner.engine_fll = fll;
+        }
         for (const e of c.edits) {
           const r = edit(root, e.path, e.kind, e.pick);
           root = r.root;
@@ -211,8 +273,13 @@ describe('share-link decoder fuzz', () => {
         const t0 = performance.now();
         let error: unknown;
         let scene: unknown;
+        let engineError: unknown;
+        let engine: unknown;
         try {
-          scene = await decodeScene(link);
+          if (c.seed === ENGINE_SEED) {
+            const shared = await decodeShared(link, undefined, checkPlannerEngine);
+            ({ scene, engine, engineError } = shared);
+          } else scene = await decodeScene(link);
         } catch (e) {
           error = e;
         }
@@ -222,6 +289,12 @@ describe('share-link decoder fuzz', () => {
         // Checked by hand, and `expect` called only to report a failure: it costs more than a case.
         const where = (): string => what.join('; ');
         if (ms >= CASE_LIMIT_MS) expect.fail(`${where()}: took ${ms.toFixed(0)} ms`);
+        if (engineError !== undefined) {
+          enginesRefused++;
+          if (!(engineError instanceof LinkError) || engineError.kind !== 'invalid-engine' || engineError.message.length < 30) {
+            expect.fail(`${where()}: a refused engine without a LinkError and a message: ${String(engineError)}`);
+          }
+        } else if (typeof engine === 'string') engines++;
         if (error === undefined) {
           decoded++;
           // What decodes is a plain JSON object the page can copy.
@@ -236,8 +309,11 @@ describe('share-link decoder fuzz', () => {
     );
     const s = ((performance.now() - started) / 1000).toFixed(2);
     console.log(
-      `share links: ${CASES} cases in ${s} s, ${(decoding / 1000).toFixed(2)} s decoding (${decoded} decoded; slowest ${slowest.toFixed(1)} ms)`,
+      `share links: ${CASES} cases in ${s} s, ${(decoding / 1000).toFixed(2)} s decoding (${decoded} decoded, ${engines} with an engine taken, ${enginesRefused} engines refused; slowest ${slowest.toFixed(1)} ms)`,
     );
+    // Both ways out of the engine check are reached.
+    expect(engines).toBeGreaterThan(0);
+    expect(enginesRefused).toBeGreaterThan(0);
     // The mutations leave some links valid: the run reaches the scene reader, not only the layers.
     expect(decoded).toBeGreaterThan(CASES / 50);
   }, 120_000);

@@ -9,6 +9,8 @@ import {
   RawCharacter,
   RawPureRlPlanner,
   RawSimulation,
+  checkPlannerEngine as rawCheckPlannerEngine,
+  defaultPlannerEngine as rawDefaultPlannerEngine,
   generateScene as rawGenerateScene,
   trainPureRl as rawTrainPureRl,
 } from '../wasm-pkg/stride_wasm.js';
@@ -29,6 +31,20 @@ export function generateScene(density: string, seed: bigint): string {
  */
 export function trainPureRl(dbJson: string, density: string, episodes: number, seed: bigint): string {
   return rawTrainPureRl(dbJson, density, episodes, seed);
+}
+
+/**
+ * Checks an FLL engine as the fuzzy planner takes it: throws the core's Error for a broken one
+ * (its message names the line: `planner engine: line 12: …`) or one lacking the variables the
+ * planner reads (the message names them).
+ */
+export function checkPlannerEngine(fll: string): void {
+  rawCheckPlannerEngine(fll);
+}
+
+/** The shipped engine the core walks with when given none (`public/engines/layered_nav.fll`). */
+export function defaultPlannerEngine(): string {
+  return rawDefaultPlannerEngine();
 }
 
 /** A character the core can walk: its motion database (clips attached) and its policy. */
@@ -98,11 +114,12 @@ export class Simulation {
   #raw: RawSimulation | undefined;
 
   /**
-   * Throws the core's Error naming the field for a bad scene. With `pureRl` the baseline
-   * chooses the intervals instead of the fuzzy planner and the policy.
+   * Throws the core's Error naming the field for a bad scene (or the line for a bad engine).
+   * `engineFll` is the fuzzy planner's FLL engine (undefined: the shipped one). With `pureRl`
+   * the baseline chooses the intervals instead of the fuzzy planner and the policy.
    */
-  constructor(sceneJson: string, character: WalkingCharacter, pureRl?: PureRlPlanner) {
-    this.#raw = new RawSimulation(sceneJson, character.raw, undefined);
+  constructor(sceneJson: string, character: WalkingCharacter, pureRl?: PureRlPlanner, engineFll?: string) {
+    this.#raw = new RawSimulation(sceneJson, character.raw, engineFll);
     if (pureRl) {
       try {
         this.#raw.usePureRl(pureRl.raw);
@@ -184,6 +201,15 @@ export class Simulation {
    */
   setScene(sceneJson: string): SceneChange {
     return sceneChangeOf(this.#live().setScene(sceneJson));
+  }
+
+  /**
+   * Gives every agent the FLL engine `fll` from its next decision on, without restarting the
+   * walk; restarts keep it. Throws the core's Error (the line of a fault, or the missing
+   * variables) and the engine in force stays.
+   */
+  setEngine(fll: string): void {
+    this.#live().setEngine(fll);
   }
 
   /** Agent `i`'s pose, read into `into` (as its only pose, index 0). */

@@ -6,7 +6,7 @@
  * cannot make the page allocate without bound. Every failure is a `LinkError` whose `kind` says
  * which stage refused the link and whose message says it in words.
  */
-import { readSceneShape, type SceneDoc } from './scene-doc';
+import { readSceneShape, splitEngine, withEngine, type SceneDoc } from './scene-doc';
 
 export const FRAGMENT_KEY = 'scene';
 /** Longest `#scene=` value accepted, characters (about 48 KB of compressed data). */
@@ -27,7 +27,8 @@ export type LinkErrorKind =
   | 'json-too-large'
   | 'not-utf8'
   | 'not-json'
-  | 'invalid-scene';
+  | 'invalid-scene'
+  | 'invalid-engine';
 
 export class LinkError extends Error {
   override name = 'LinkError';
@@ -38,6 +39,15 @@ export class LinkError extends Error {
     super(message);
   }
 }
+
+/**
+ * Longest FLL engine a link may carry, characters: the shipped one is about 8,000; an engine
+ * this long still fits the link once compressed only if it repeats itself a lot.
+ */
+export const MAX_ENGINE_FLL_CHARS = 256 * 1024;
+
+/** Checks an FLL engine for real (the core's planner), throwing an Error naming the line. */
+export type EngineValidator = (fll: string) => void;
 
 /** Checks a parsed scene for real (the core: `new World(json)`), throwing an Error naming the field. */
 export type SceneValidator = (json: string) => void;
@@ -175,4 +185,62 @@ export function sceneValueOfHash(hash: string): string | undefined {
 export function withSceneFragment(url: string, value: string): string {
   const base = url.split('#', 1)[0] ?? url;
   return `${base}#${FRAGMENT_KEY}=${value}`;
+}
+
+// ---- scene and engine <-> fragment value ----------------------------------------------------
+
+/** A shared link's scene, and the edited engine it carried (undefined: the shipped one). */
+export interface SharedWalk {
+  scene: SceneDoc;
+  engine: string | undefined;
+  /** Why the link's engine was refused (the scene stands, with the shipped engine). */
+  engineError: LinkError | undefined;
+}
+
+/**
+ * The scene and engine of a `#scene=` value: the scene as `decodeScene` reads it (throwing
+ * `LinkError` only), then its `planner.engine_fll`, checked by `validateEngine`. A bad engine
+ * does not refuse the link: the scene is kept, the engine left out and `engineError` says why.
+ */
+export async function decodeShared(value: string, validate?: SceneValidator, validateEngine?: EngineValidator): Promise<SharedWalk> {
+  const { scene, engine } = splitEngine(await decodeScene(value, validate));
+  if (engine === undefined) return { scene, engine: undefined, engineError: undefined };
+  const refuse = (why: string): SharedWalk => ({
+    scene,
+    engine: undefined,
+    engineError: new LinkError('invalid-engine', `the shared engine is not valid: ${why}`),
+  });
+  if (typeof engine !== 'string') return refuse(`scene.planner.engine_fll: expected FLL text, found ${typeof engine}`);
+  if (engine.length > MAX_ENGINE_FLL_CHARS) {
+    return refuse(`it is ${engine.length} characters long, more than the ${MAX_ENGINE_FLL_CHARS} accepted`);
+  }
+  try {
+    validateEngine?.(engine);
+  } catch (e) {
+    return refuse(e instanceof Error ? e.message : String(e));
+  }
+  return { scene, engine, engineError: undefined };
+}
+
+/** What `encodeShared` wrote: the `#scene=` value, and whether the engine had to be left out. */
+export interface EncodedWalk {
+  value: string;
+  /** The engine made the link longer than a link may be: the link holds the scene only. */
+  engineLeftOut: boolean;
+}
+
+/**
+ * The `#scene=` value of a scene and the engine to carry (undefined: the shipped one, which a
+ * link never carries). An engine that would make the link longer than `MAX_LINK_CHARS`, or
+ * inflate past `MAX_SCENE_JSON_BYTES`, is left out and `engineLeftOut` says so.
+ */
+export async function encodeShared(doc: SceneDoc, engine: string | undefined): Promise<EncodedWalk> {
+  if (engine !== undefined) {
+    const json = new TextEncoder().encode(JSON.stringify(withEngine(doc, engine)));
+    if (json.byteLength <= MAX_SCENE_JSON_BYTES && engine.length <= MAX_ENGINE_FLL_CHARS) {
+      const value = bytesToBase64url(await deflateRaw(json));
+      if (value.length <= MAX_LINK_CHARS) return { value, engineLeftOut: false };
+    }
+  }
+  return { value: await encodeScene(withEngine(doc, undefined)), engineLeftOut: engine !== undefined };
 }

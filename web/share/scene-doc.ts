@@ -142,3 +142,25 @@ export function readSceneShape(value: unknown): SceneDoc {
   if (value.planner !== undefined && !isObject(value.planner)) fail('scene.planner', `expected an object, found ${describe(value.planner)}`);
   return value as unknown as SceneDoc;
 }
+
+/**
+ * `doc` carrying the fuzzy planner's FLL engine `fll` in `planner.engine_fll` (what a share link
+ * holds when the engine was edited), or without one when `fll` is undefined.
+ */
+export function withEngine(doc: SceneDoc, fll: string | undefined): SceneDoc {
+  const planner: PlannerSettingsDoc = { ...doc.planner };
+  delete planner.engine_fll;
+  const next: SceneDoc = { ...doc };
+  if (fll !== undefined) next.planner = { ...planner, engine_fll: fll };
+  else if (Object.keys(planner).length > 0) next.planner = planner;
+  else delete next.planner;
+  return next;
+}
+
+/**
+ * A scene as the page keeps it, and the engine it carried: the page holds the engine apart
+ * from the scene (an edited engine steers the walk under way, an edited scene may restart it).
+ */
+export function splitEngine(doc: SceneDoc): { scene: SceneDoc; engine: unknown } {
+  return { scene: withEngine(doc, undefined), engine: doc.planner?.engine_fll };
+}

@@ -6,7 +6,7 @@
  * (`setScene`) and this keeps the page's own bookkeeping (the clock, agent 0's leg) in step.
  */
 import { World, type AgentState, type SceneChange } from '../bridge/core';
-import { Simulation, type PureRlPlanner, type SimOutcome, type WalkingCharacter } from '../bridge/simulation';
+import { checkPlannerEngine, defaultPlannerEngine, Simulation, type PureRlPlanner, type SimOutcome, type WalkingCharacter } from '../bridge/simulation';
 import { cloneScene, type SceneDoc } from '../share/scene-doc';
 
 export type Outcome = SimOutcome;
@@ -33,10 +33,14 @@ export class SimSession {
   /** When agent 0's walk ended (reached, collision, stuck), s; undefined while it walks. */
   #endedAt: number | undefined;
 
-  /** Throws the core's Error (naming the field) if the scene is invalid. */
-  constructor(doc: SceneDoc, character?: WalkingCharacter, pureRl?: PureRlPlanner) {
+  /** The fuzzy planner's FLL engine (undefined: the shipped one); kept by restarts. */
+  #engine: string | undefined;
+
+  /** Throws the core's Error (naming the field, or the engine's line) if the scene or engine is invalid. */
+  constructor(doc: SceneDoc, character?: WalkingCharacter, pureRl?: PureRlPlanner, engineFll?: string) {
     this.character = character;
     this.pureRl = character ? pureRl : undefined;
+    this.#engine = engineFll;
     this.#world = this.#build(doc);
     this.#doc = cloneScene(doc);
     this.#leg = { from: [...doc.agent.position], walkedBefore: 0 };
@@ -44,7 +48,26 @@ export class SimSession {
 
   #build(doc: SceneDoc): World | Simulation {
     const json = JSON.stringify(doc);
-    return this.character ? new Simulation(json, this.character, this.pureRl) : new World(json);
+    return this.character ? new Simulation(json, this.character, this.pureRl, this.#engine) : new World(json);
+  }
+
+  /** The fuzzy planner's FLL engine in force (undefined: the shipped one). */
+  get engine(): string | undefined {
+    return this.#engine;
+  }
+
+  /**
+   * Makes `fll` the fuzzy planner's engine (undefined: the shipped one) from the next decision
+   * on, without restarting the walk. Throws the core's Error (the line of a fault, or the
+   * variables it lacks) and the engine in force stays.
+   */
+  setEngine(fll: string | undefined): void {
+    const sim = this.simulation;
+    if (fll === undefined) {
+      if (sim) sim.setEngine(defaultPlannerEngine());
+    } else if (sim) sim.setEngine(fll);
+    else checkPlannerEngine(fll); // the point agent has no planner: the engine waits for the character
+    this.#engine = fll;
   }
 
   /** `fuzzy+RL`, `pure-RL` or `point agent` (before a character is ready). */

@@ -53,23 +53,38 @@ function showFiredRules(list: HTMLElement, engine: FuzzyEngine): void {
   );
 }
 
-export function wireFuzzyPanel(): void {
+/** Bumped by each engine shown, so that a slower load cannot draw over a newer engine. */
+let shown = 0;
+
+/** Draws the engine `fll` (the one in force after an edit) in the panel, at once. */
+export function showEngineInPanel(fll: string): void {
+  shown++;
+  drawEngine(fll);
+}
+
+function drawEngine(fll: string): void {
+  const engine = new FuzzyEngine(fll);
+  const plots = new MembershipPlots(byId('membership-plots'), engine.shape);
+  // Start the explorer in the middle of each input's range.
+  const values = engine.inputs.map((v) => (v.min + v.max) / 2);
+  const rules = byId('fired-rules');
+  const redraw = (): void => {
+    engine.evaluate(values);
+    plots.update(engine.frame());
+    showFiredRules(rules, engine);
+  };
+  byId('engine-inputs').replaceChildren(...inputSliders(engine, values, redraw));
+  byId('plots-note').textContent = `Engine ${engine.shape.name}, evaluated by the core. Inputs set by the sliders until the simulation binding reports the planner's own.`;
+  redraw();
+}
+
+/** Draws `engineText` (the shipped engine unless a link carried another) once it is there. */
+export function wireFuzzyPanel(engineText: Promise<string> = loadEngineText()): void {
   const note = byId('plots-note');
-  loadEngineText()
+  const at = shown;
+  engineText
     .then((fll) => {
-      const engine = new FuzzyEngine(fll);
-      const plots = new MembershipPlots(byId('membership-plots'), engine.shape);
-      // Start the explorer in the middle of each input's range.
-      const values = engine.inputs.map((v) => (v.min + v.max) / 2);
-      const rules = byId('fired-rules');
-      const redraw = (): void => {
-        engine.evaluate(values);
-        plots.update(engine.frame());
-        showFiredRules(rules, engine);
-      };
-      byId('engine-inputs').replaceChildren(...inputSliders(engine, values, redraw));
-      note.textContent = `Engine ${engine.shape.name}, evaluated by the core. Inputs set by the sliders until the simulation binding reports the planner's own.`;
-      redraw();
+      if (at === shown) drawEngine(fll);
     })
     .catch((e: unknown) => {
       note.textContent = `Membership plots unavailable: ${messageOf(e)}`;
