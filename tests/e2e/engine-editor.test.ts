@@ -13,8 +13,8 @@ import { decodeScene, encodeScene, sceneValueOfHash, withSceneFragment } from '.
 import { DEFAULT_SCENE } from '../../web/share/scene-doc';
 
 const SHIPPED = readFileSync(new URL('../../public/engines/layered_nav.fll', import.meta.url), 'utf8');
-/** The speed layer's `run` term moved down to walking speeds. */
-const EDITED = SHIPPED.replace('term: run    Triangle  2.500 3.200 3.900', 'term: run    Triangle  0.500 0.900 1.300');
+/** The speed layer's `walk` term moved down to a stroll (0.5 m/s instead of 1.3 m/s). */
+const EDITED = SHIPPED.replace('term: walk   Triangle  0.900 1.300 1.700', 'term: walk   Triangle  0.300 0.500 0.700');
 const BROKEN_TERM = 'term: zero      Triangle  -10.000 0.000 10.000';
 const BROKEN = EDITED.replace(BROKEN_TERM, 'term: zero      Triangle  -10.000 zero 10.000');
 const BROKEN_LINE = 1 + EDITED.split('\n').findIndex((l) => l.includes(BROKEN_TERM));
@@ -30,6 +30,7 @@ afterAll(async () => {
 });
 
 interface Hooks {
+  strideEngineEditor: { text: string };
   stride: {
     clock: { paused: boolean };
     session: { reset(): void; step(dt: number): void; time: number; simulation?: { agentStates(): Float64Array } };
@@ -37,11 +38,22 @@ interface Hooks {
   };
 }
 
-/** Pauses the page's clock (its frames then step nothing). */
+/** Waits for the editor's chunk, then pauses the page's clock (its frames then step nothing). */
+async function ready(page: Page): Promise<void> {
+  await waitForApp(page);
+  await page.waitForFunction(() => 'strideEngineEditor' in globalThis, undefined, { timeout: 20_000 });
+  await page.evaluate(() => {
+    (globalThis as unknown as Hooks).stride.clock.paused = true;
+  });
+}
+
 const pause = (page: Page): Promise<void> =>
   page.evaluate(() => {
     (globalThis as unknown as Hooks).stride.clock.paused = true;
   });
+
+/** The text in the editor. */
+const editorText = (page: Page): Promise<string> => page.evaluate(() => (globalThis as unknown as Hooks).strideEngineEditor.text);
 
 /**
  * The walk of the page's scene from its start: every agent's `[x, y, heading]` after 12 s of
@@ -58,8 +70,10 @@ const walk = (page: Page): Promise<number[]> =>
 /** The speed plot's drawing (its term curves change with the engine). */
 const speedPlot = (page: Page): Promise<string> => page.locator('[data-variable="speed"] svg').innerHTML();
 
+/** Types `fll` into the editor (replacing its text) and presses apply. */
 async function applyText(page: Page, fll: string): Promise<void> {
-  await page.getByTestId('engine-editor').fill(fll);
+  await page.locator('[data-testid="engine-editor"] .cm-content').fill(fll);
+  expect(await editorText(page)).toBe(fll);
   await page.locator('#engine-apply').click();
 }
 
@@ -70,9 +84,8 @@ describe('the engine editor', () => {
 
   it('an edited term changes the walk from the next decision and re-plots the plots', async () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
-    await waitForApp(page);
-    await pause(page);
-    expect(await page.getByTestId('engine-editor').inputValue()).toBe(SHIPPED);
+    await ready(page);
+    expect(await editorText(page)).toBe(SHIPPED);
     await expect.poll(() => page.locator('[data-variable="speed"]').count(), { timeout: 10_000 }).toBe(1);
     const plotBefore = await speedPlot(page);
     shipped = await walk(page);
@@ -85,6 +98,7 @@ describe('the engine editor', () => {
     expect(await page.getByTestId('engine-note').textContent()).toMatch(/edited engine layered_nav in force/);
     expect(await speedPlot(page), 'the plots show the edited term').not.toBe(plotBefore);
     editedWalk = await walk(page);
+    expect(EDITED).not.toBe(SHIPPED);
     expect(editedWalk.length).toBe(shipped.length);
     const moved = Math.hypot(editedWalk[0]! - shipped[0]!, editedWalk[1]! - shipped[1]!);
     console.log(`after 12 s: shipped engine at (${shipped[0]!.toFixed(2)}, ${shipped[1]!.toFixed(2)}), edited at (${editedWalk[0]!.toFixed(2)}, ${editedWalk[1]!.toFixed(2)}): ${moved.toFixed(2)} m apart`);
@@ -101,17 +115,17 @@ describe('the engine editor', () => {
 
   it('a broken engine names its line in the banner and the editor, and the walk goes on with the engine in force', async () => {
     const { page, errors } = await openPage(browser, link);
-    await waitForApp(page);
-    await pause(page);
-    expect(await page.getByTestId('engine-editor').inputValue()).toBe(EDITED);
+    await ready(page);
+    expect(await editorText(page)).toBe(EDITED);
     await applyText(page, BROKEN);
     const banner = page.getByTestId('error-banner');
     expect(await banner.isHidden()).toBe(false);
     const message = (await banner.textContent()) ?? '';
     expect(message).toContain(`line ${BROKEN_LINE}:`);
     expect(message).toMatch(/The engine in force stays/);
-    expect(await page.locator('.code-area').getAttribute('data-fault-line')).toBe(String(BROKEN_LINE));
-    expect(await page.locator('#engine-gutter .fault').textContent()).toBe(String(BROKEN_LINE));
+    expect(await page.getByTestId('engine-editor').getAttribute('data-fault-line')).toBe(String(BROKEN_LINE));
+    expect(await page.locator('[data-testid="engine-editor"] .cm-gutterElement.cm-fault-gutter').textContent()).toBe(String(BROKEN_LINE));
+    expect(await page.locator('[data-testid="engine-editor"] .cm-line.cm-fault-line').textContent()).toContain('-10.000 zero 10.000');
     // The walk goes on (the clock running again moves it) with the edited engine still in force.
     await page.evaluate(() => {
       (globalThis as unknown as Hooks).stride.clock.paused = false;
@@ -130,13 +144,28 @@ describe('the engine editor', () => {
 
   it('a share link with an edited engine reproduces the walk on another page load', async () => {
     const { page, errors } = await openPage(browser, link);
-    await waitForApp(page);
-    await pause(page);
+    await ready(page);
     expect(await walk(page)).toEqual(editedWalk);
     expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
+    // A new scene document (as a preset or a crowd gives) restarts the walk with the engine kept.
+    await page.evaluate(() => {
+      const app = (globalThis as unknown as { stride: { doc: unknown; setScene(d: unknown, o: unknown): boolean } }).stride;
+      app.setScene(JSON.parse(JSON.stringify(app.doc)), { restart: true });
+    });
+    expect(await walk(page)).toEqual(editedWalk);
+    // Saved to an .fll file: the engine in force.
+    const [saved] = await Promise.all([page.waitForEvent('download'), page.locator('#engine-save').click()]);
+    expect(saved.suggestedFilename()).toBe('layered_nav.fll');
+    expect(readFileSync((await saved.path())!, 'utf8')).toBe(EDITED);
     // Back to the shipped engine: the link carries none.
     await page.locator('#engine-default').click();
     expect(await walk(page)).toEqual(shipped);
+    // Loaded from an .fll file: in force at once.
+    await page.getByTestId('engine-file').setInputFiles({ name: 'slow.fll', mimeType: 'text/plain', buffer: Buffer.from(EDITED) });
+    await expect.poll(() => editorText(page)).toBe(EDITED);
+    await expect.poll(() => page.getByTestId('engine-note').textContent()).toMatch(/edited engine layered_nav in force/);
+    expect(await walk(page)).toEqual(editedWalk);
+    await page.locator('#engine-default').click();
     const plain = await page.evaluate(() => (globalThis as unknown as Hooks).stride.address.flush());
     expect((await decodeScene(sceneValueOfHash(new URL(plain).hash)!)).planner).toBeUndefined();
     expect(errors).toEqual([]);
@@ -147,12 +176,11 @@ describe('the engine editor', () => {
     const bad = 'Engine: bad\nInputVariable: goal_angle\n  range: left right\n';
     const value = await encodeScene({ ...DEFAULT_SCENE, planner: { engine_fll: bad } });
     const { page, errors } = await openPage(browser, withSceneFragment(inject('pageUrl'), value));
-    await waitForApp(page);
-    await pause(page);
+    await ready(page);
     const banner = page.getByTestId('error-banner');
     expect(await banner.isHidden()).toBe(false);
     expect(await banner.textContent()).toMatch(/the shared engine is not valid: planner engine: line 3: .*Walking with the shipped engine instead/);
-    expect(await page.getByTestId('engine-editor').inputValue()).toBe(SHIPPED);
+    expect(await editorText(page)).toBe(SHIPPED);
     expect(await walk(page)).toEqual(shipped);
     expect(errors).toEqual([]);
     await page.close();
