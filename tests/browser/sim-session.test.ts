@@ -5,6 +5,7 @@ import { SimSession } from '../../web/sim/session';
 import { DEFAULT_SCENE } from '../../web/share/scene-doc';
 import { addObstacle, makeObstacle, moveHandle } from '../../web/scene-doc/scene-edits';
 import { withCrowd } from '../../web/scene-doc/crowd-layout';
+import { defaultPlannerEngine } from '../../web/bridge/simulation';
 
 beforeAll(async () => {
   await loadCore();
@@ -15,6 +16,22 @@ function walked(session: SimSession, seconds: number): void {
 }
 
 describe('SimSession', () => {
+  it('takes an engine the planner can read and refuses a broken one with its line, keeping the one in force', () => {
+    const s = new SimSession(DEFAULT_SCENE);
+    expect(s.engine).toBeUndefined();
+    const edited = defaultPlannerEngine().replace('term: walk   Triangle  0.900 1.300 1.700', 'term: walk   Triangle  0.300 0.500 0.700');
+    s.setEngine(edited);
+    expect(s.engine).toBe(edited);
+    expect(() => s.setEngine('Engine: x\nInputVariable: goal_angle\n  range: 0 z\n')).toThrow(/planner engine: line 3: /);
+    expect(() => s.setEngine(edited.replaceAll('goal_angle', 'heading'))).toThrow(/no input variable `goal_angle`/);
+    expect(s.engine).toBe(edited);
+    s.reset();
+    expect(s.engine, 'a restart keeps the engine').toBe(edited);
+    s.setEngine(undefined);
+    expect(s.engine).toBeUndefined();
+    s.dispose();
+  });
+
   it('gives a moved goal to the running world', () => {
     const s = new SimSession(DEFAULT_SCENE);
     walked(s, 2);
