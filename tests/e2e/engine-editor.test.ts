@@ -165,6 +165,25 @@ describe('the engine editor', () => {
     await expect.poll(() => editorText(page)).toBe(EDITED);
     await expect.poll(() => page.getByTestId('engine-note').textContent()).toMatch(/edited engine layered_nav in force/);
     expect(await walk(page)).toEqual(editedWalk);
+    // An engine too large for a link (a long comment of noise does not compress) is in force,
+    // but the link holds the scene only, and the page says so.
+    let x = 0x9e3779b9;
+    const noise = Array.from({ length: 120_000 }, () => {
+      x ^= x << 13;
+      x ^= x >>> 17;
+      x ^= x << 5;
+      return String.fromCharCode(65 + ((x >>> 0) % 26));
+    }).join('');
+    await page.evaluate((fll) => {
+      const editor = (globalThis as unknown as { strideEngineEditor: { view: { dispatch(t: unknown): void; state: { doc: { length: number } } }; apply(): boolean } })
+        .strideEngineEditor;
+      editor.view.dispatch({ changes: { from: 0, to: editor.view.state.doc.length, insert: fll } });
+      if (!editor.apply()) throw new Error('the large engine was refused');
+    }, `${EDITED}# ${noise}\n`);
+    const large = await page.evaluate(() => (globalThis as unknown as Hooks).stride.address.flush());
+    expect(new URL(large).hash.length).toBeLessThan(64 * 1024);
+    expect((await decodeScene(sceneValueOfHash(new URL(large).hash)!)).planner).toBeUndefined();
+    await expect.poll(() => page.locator('#share-note').textContent()).toMatch(/the edited engine is too large to share/);
     await page.locator('#engine-default').click();
     const plain = await page.evaluate(() => (globalThis as unknown as Hooks).stride.address.flush());
     expect((await decodeScene(sceneValueOfHash(new URL(plain).hash)!)).planner).toBeUndefined();
