@@ -201,6 +201,13 @@ describe('the engine editor', () => {
     expect(await banner.textContent()).toMatch(/the shared engine is not valid: planner engine: line 3: .*Walking with the shipped engine instead/);
     expect(await editorText(page)).toBe(SHIPPED);
     expect(await walk(page)).toEqual(shipped);
+    // A link with an edited engine pasted into the open page puts the engine in force.
+    await page.evaluate((hash) => {
+      location.hash = hash;
+    }, new URL(link).hash);
+    await expect.poll(() => editorText(page), { timeout: 10_000 }).toBe(EDITED);
+    await pause(page);
+    expect(await walk(page)).toEqual(editedWalk);
     expect(errors).toEqual([]);
     await page.close();
   });

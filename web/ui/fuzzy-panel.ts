@@ -62,8 +62,13 @@ export function showEngineInPanel(fll: string): void {
   drawEngine(fll);
 }
 
+/** The engine drawn (freed when another replaces it). */
+let drawn: FuzzyEngine | undefined;
+
 function drawEngine(fll: string): void {
   const engine = new FuzzyEngine(fll);
+  drawn?.dispose();
+  drawn = engine;
   const plots = new MembershipPlots(byId('membership-plots'), engine.shape);
   // Start the explorer in the middle of each input's range.
   const values = engine.inputs.map((v) => (v.min + v.max) / 2);
