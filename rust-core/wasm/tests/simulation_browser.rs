@@ -113,3 +113,36 @@ fn the_shipped_pure_rl_baseline_walks_the_character_and_a_broken_one_is_refused(
     assert!(planner.fallback_rate() <= 1.0);
     assert!(RawPureRlPlanner::new(r#"{"format":"stride-pure-rl","version":1,"table":["#, &c).is_err());
 }
+
+#[wasm_bindgen_test]
+fn an_engine_set_during_the_walk_steers_it_and_a_bad_one_is_refused_keeping_the_one_in_force() {
+    let c = character();
+    let scene = r#"{"version":1,"agent":{"position":[0,0]},"goal":[12,3],
+        "obstacles":[{"shape":"cylinder","center":[5,2.5],"radius":0.6}]}"#;
+    let shipped = stride_wasm::default_planner_engine();
+    let edited = shipped.replace(
+        "term: walk   Triangle  0.900 1.300 1.700",
+        "term: walk   Triangle  0.300 0.500 0.700",
+    );
+    assert_ne!(edited, shipped);
+    let walk = |change: &dyn Fn(&mut RawSimulation)| {
+        let mut sim = RawSimulation::new(scene, &c, None).unwrap();
+        sim.step_fixed(60);
+        change(&mut sim);
+        assert!(sim.time() > 0.99, "not restarted");
+        sim.step_fixed(480);
+        sim.agent_states().to_vec()
+    };
+    let unchanged = walk(&|_| {});
+    let refused = walk(&|sim| {
+        assert!(sim
+            .set_engine("Engine: x\nInputVariable: goal_angle\n  range: 0 z\n")
+            .is_err());
+        assert!(sim.set_engine(&edited.replace("speed", "pace")).is_err());
+        assert!(stride_wasm::check_planner_engine(&edited.replace("mask", "blend")).is_err());
+    });
+    assert_eq!(refused, unchanged, "a refused engine leaves the one in force");
+    let steered = walk(&|sim| sim.set_engine(&edited).unwrap());
+    assert_ne!(steered, unchanged, "the edited engine steers");
+    assert!(stride_wasm::check_planner_engine(&edited).is_ok());
+}
