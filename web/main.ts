@@ -73,7 +73,7 @@ function wireShareButton(app: App): void {
     const url = await app.address.flush();
     try {
       await navigator.clipboard.writeText(url);
-      note.textContent = 'link copied';
+      note.textContent = app.address.engineLeftOut ? 'link copied: the scene only, the edited engine is too large to share' : 'link copied';
     } catch {
       note.textContent = 'copy it from the address bar';
     }

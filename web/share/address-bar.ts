@@ -13,6 +13,8 @@ export class AddressBar {
   #engine: string | undefined;
   /** Told after each write whether the engine had to be left out of the link (too large). */
   onEngineLeftOut: (leftOut: boolean) => void = () => undefined;
+  /** Whether the link last written left the edited engine out (too large to share). */
+  engineLeftOut = false;
   #written: Promise<string> = Promise.resolve(location.href);
   /** Encodings finish out of order; only the newest one may write the address bar. */
   #sequence = 0;
@@ -49,6 +51,7 @@ export class AddressBar {
         if (sequence !== this.#sequence) return url; // a newer scene is being written
         this.lastValue = value;
         history.replaceState(history.state, '', url);
+        this.engineLeftOut = engineLeftOut;
         this.onEngineLeftOut(engineLeftOut);
         return url;
       });
