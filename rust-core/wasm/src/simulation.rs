@@ -136,6 +136,44 @@ impl RawSimulation {
         Float64Array::from(v.as_slice())
     }
 
+    /// The engine's outputs as the planner's last evaluation left them, in FLL order (the
+    /// defuzzified values before the planner blends and limits them).
+    #[wasm_bindgen(js_name = plannerOutputs)]
+    pub fn planner_outputs(&self, agent: usize) -> Float64Array {
+        let v = self.world.agents().get(agent).map_or_else(Vec::new, |a| {
+            let engine = a.planner().engine();
+            (0..engine.output_count()).map(|k| engine.output(k)).collect()
+        });
+        Float64Array::from(v.as_slice())
+    }
+
+    /// The planner's last decision as it used it: `[decided_at_s, goal_turn_deg,
+    /// avoid_turn_deg, mask, layer_speed_mps, turn_deg, speed_mps, wall_following,
+    /// clearance_m]`. `decided_at_s` is the simulation time of the evaluation (NaN before the
+    /// first, and always with the pure-RL baseline); `goal_turn`, `avoid_turn` and `mask` are
+    /// the layers' outputs as the planner read them (NaN for a single-turn engine);
+    /// `turn_deg`/`speed_mps` the command after the masking, the wall-following escape and the
+    /// speed limits; `wall_following` 1 when the escape overrode the layers; `clearance_m` the
+    /// obstacle's clearance before the planner's distance scaling. Empty for no such agent.
+    #[wasm_bindgen(js_name = plannerDecision)]
+    pub fn planner_decision(&self, agent: usize) -> Float64Array {
+        let v = self.world.agents().get(agent).map_or_else(Vec::new, |a| {
+            let t = a.planner().trace();
+            vec![
+                a.planned_at_s(),
+                t.goal_turn_deg,
+                t.avoid_turn_deg,
+                t.mask,
+                t.layer_speed_mps,
+                a.command().turn_deg,
+                a.command().speed_mps,
+                if t.wall_following { 1.0 } else { 0.0 },
+                t.obstacle_distance,
+            ]
+        });
+        Float64Array::from(v.as_slice())
+    }
+
     /// Nearest surface point of each obstacle the agent perceived at its last decision,
     /// `[x, y]` pairs.
     #[wasm_bindgen(js_name = perceivedPoints)]

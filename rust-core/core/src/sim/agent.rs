@@ -40,6 +40,9 @@ pub struct Agent {
     /// on the way to it with field or route guidance.
     pub(super) aim: DVec2,
     pub(super) command: Command,
+    /// The simulation time of the planner's last decision (its last engine evaluation), s;
+    /// NaN before the first one (and for the pure-RL baseline, which has no fuzzy planner).
+    pub(super) planned_at_s: f64,
     pub(super) outcome: Option<Outcome>,
     pub metrics: AgentMetrics,
     pub(super) best_goal_distance: f64,
@@ -153,6 +156,7 @@ impl Agent {
             perception: Perception::default(),
             aim: goal,
             command: Command::default(),
+            planned_at_s: f64::NAN,
             outcome: None,
             metrics: AgentMetrics::new(),
             best_goal_distance: f64::INFINITY,
@@ -199,6 +203,11 @@ impl Agent {
 
     pub fn planner(&self) -> &FuzzyPlanner {
         &self.planner
+    }
+
+    /// When the planner last decided (evaluated its engine), simulation s; NaN before it has.
+    pub fn planned_at_s(&self) -> f64 {
+        self.planned_at_s
     }
 
     pub fn perception(&self) -> &Perception {

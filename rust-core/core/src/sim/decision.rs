@@ -125,6 +125,7 @@ impl World {
         let guidance = self.settings.guidance;
         let agent = &mut self.agents[i];
         agent.command = agent.planner.plan(&agent.perception);
+        agent.planned_at_s = self.time;
         agent.command.speed_mps = super::speed_limits::reachable_speed(
             agent.command.speed_mps,
             agent.perception.goal_distance,

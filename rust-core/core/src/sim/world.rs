@@ -270,6 +270,7 @@ impl World {
         a.foot_lock = FootLock::default();
         a.last_decision = None;
         a.command = Command::default();
+        a.planned_at_s = f64::NAN;
         self.set_goal(i, goal);
     }
 

@@ -522,3 +522,66 @@ fn every_decision_has_one_reason_and_the_random_chooser_is_seeded() {
         "another seed, other draws"
     );
 }
+
+#[stride_test]
+fn the_planner_says_when_it_decided_and_its_engine_replays_that_decision() {
+    let character = default_character();
+    let scene = Scene::from_json(
+        r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[10,2],
+            "obstacles":[{"shape":"cylinder","center":[4,0.5],"radius":0.5}]}"#,
+    )
+    .unwrap();
+    let mut world = World::new(
+        scene,
+        Arc::clone(&character),
+        &FuzzyPlanner::default(),
+        SimSettings::default(),
+    )
+    .unwrap();
+    assert!(
+        world.agents()[0].planned_at_s().is_nan(),
+        "no decision before the first step"
+    );
+    let mut times = Vec::new();
+    let mut replayed = 0;
+    let mut replay =
+        crate::fuzzy::Engine::from_fll(crate::planner::fuzzy_planner::DEFAULT_ENGINE_FLL).unwrap();
+    while !world.finished() && world.time() < 8.0 {
+        world.step();
+        let a = &world.agents()[0];
+        let t = a.planned_at_s();
+        if !t.is_nan() && times.last() != Some(&t) {
+            assert!(
+                t <= world.time() && t.is_finite(),
+                "decided at {t}, now {}",
+                world.time()
+            );
+            times.push(t);
+            // The engine's inputs as fed give the engine's outputs as left: what a page
+            // evaluating the same FLL on them shows is the core's decision.
+            let engine = a.planner().engine();
+            for k in 0..engine.input_count() {
+                replay.set_input(k, engine.input_value(k));
+            }
+            replay.process();
+            for o in 0..engine.output_count() {
+                assert_eq!(
+                    replay.output(o).to_bits(),
+                    engine.output(o).to_bits(),
+                    "output {o} at {t}"
+                );
+            }
+            let trace = a.planner().trace();
+            let mask = replay.output(engine.output_index("mask").unwrap());
+            let mask = if mask.is_finite() {
+                mask.clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            assert_eq!(trace.mask.to_bits(), mask.to_bits());
+            replayed += 1;
+        }
+    }
+    assert!(replayed > 5, "decisions seen: {times:?}");
+    assert!(times.windows(2).all(|w| w[0] < w[1]), "{times:?}");
+}
