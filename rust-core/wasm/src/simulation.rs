@@ -104,6 +104,16 @@ impl RawSimulation {
         }
     }
 
+    /// When agent `i`'s walk ended (reached, collision, stuck, timeout), simulation s: the
+    /// same at every speed and frame rate of the page. NaN while it walks.
+    #[wasm_bindgen(js_name = endedAt)]
+    pub fn ended_at(&self, agent: usize) -> f64 {
+        self.world
+            .agents()
+            .get(agent)
+            .map_or(f64::NAN, |a| a.ended_at_s())
+    }
+
     #[wasm_bindgen(js_name = jointNames)]
     pub fn joint_names(&self) -> Vec<String> {
         self.world

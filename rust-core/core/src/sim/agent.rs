@@ -44,6 +44,8 @@ pub struct Agent {
     /// NaN before the first one (and for the pure-RL baseline, which has no fuzzy planner).
     pub(super) planned_at_s: f64,
     pub(super) outcome: Option<Outcome>,
+    /// The simulation time at the end of the step that gave `outcome`, s; NaN while walking.
+    pub(super) ended_at_s: f64,
     pub metrics: AgentMetrics,
     pub(super) best_goal_distance: f64,
     pub(super) last_progress_time: f64,
@@ -158,6 +160,7 @@ impl Agent {
             command: Command::default(),
             planned_at_s: f64::NAN,
             outcome: None,
+            ended_at_s: f64::NAN,
             metrics: AgentMetrics::new(),
             best_goal_distance: f64::INFINITY,
             last_progress_time: 0.0,
@@ -203,6 +206,12 @@ impl Agent {
 
     pub fn planner(&self) -> &FuzzyPlanner {
         &self.planner
+    }
+
+    /// When the walk ended (the end of the step that gave the outcome), simulation s; NaN
+    /// while it walks.
+    pub fn ended_at_s(&self) -> f64 {
+        self.ended_at_s
     }
 
     /// When the planner last decided (evaluated its engine), simulation s; NaN before it has.

@@ -383,6 +383,15 @@ impl World {
         }
         self.time += dt;
         self.steps += 1;
+        // When each walk ended, in the core's own time (the page reports it the same at any
+        // speed or frame rate); an outcome taken back by an edit takes the time back too.
+        for a in &mut self.agents {
+            if a.outcome.is_none() {
+                a.ended_at_s = f64::NAN;
+            } else if a.ended_at_s.is_nan() {
+                a.ended_at_s = self.time;
+            }
+        }
         if self.settings.trajectory_every > 0
             && self
                 .steps

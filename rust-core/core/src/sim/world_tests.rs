@@ -585,3 +585,36 @@ fn the_planner_says_when_it_decided_and_its_engine_replays_that_decision() {
     assert!(replayed > 5, "decisions seen: {times:?}");
     assert!(times.windows(2).all(|w| w[0] < w[1]), "{times:?}");
 }
+
+#[stride_test]
+fn a_walk_says_when_it_ended_in_its_own_time() {
+    let character = default_character();
+    let scene = r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[6,1]}"#;
+    let scene = Scene::from_json(scene).unwrap();
+    let mut world = World::new(scene, character, &FuzzyPlanner::default(), SimSettings::default()).unwrap();
+    let mut seen_end = f64::NAN;
+    while !world.finished() {
+        assert!(
+            world.agents()[0].ended_at_s().is_nan(),
+            "walking at {}",
+            world.time()
+        );
+        world.step();
+        seen_end = world.time();
+    }
+    assert_eq!(
+        world.agents()[0].ended_at_s(),
+        seen_end,
+        "the end of the step that gave the outcome"
+    );
+    // Stepping on does not move it.
+    for _ in 0..30 {
+        world.step();
+    }
+    assert_eq!(world.agents()[0].ended_at_s(), seen_end);
+    // A moved goal sets the agent off again: no end until it has one.
+    world.set_goal(0, [0.0, 0.0]);
+    assert!(world.agents()[0].outcome().is_none());
+    world.step();
+    assert!(world.agents()[0].outcome().is_some() || world.agents()[0].ended_at_s().is_nan());
+}
