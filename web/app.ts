@@ -17,6 +17,7 @@ import { SimClock } from './ui/sim-clock';
 import { Stage } from './scene/stage';
 import { CameraRig } from './scene/camera-rig';
 import { PointerEditor } from './scene/pointer-editor';
+import { SelectionRing } from './scene/selection-ring';
 import { QualityGovernor } from './scene/quality';
 import { groundToThree, headingToYaw } from './scene/ground-plane';
 import {
@@ -42,9 +43,13 @@ import { clearError, messageOf, setStatus, showError } from './ui/status';
 import { CharacterState } from './ui/character-panel';
 import type { SceneOptions } from './ui/scene-host';
 import { byId, onClick } from './ui/dom';
+import type { FuzzyPanel } from './ui/fuzzy-panel';
 
 /** Rotation step of the rotate buttons and keys, degrees. */
 const ROTATE_STEP_DEG = 15;
+/** A press picks the agent whose middle (this high, m) is nearest on screen within this, px. */
+const AGENT_PICK_HEIGHT_M = 0.9;
+const AGENT_PICK_PX = 40;
 
 export class App {
   readonly clock = new SimClock();
@@ -60,6 +65,10 @@ export class App {
   compare: SimSession | undefined;
   readonly crowd = new CrowdFigures();
   readonly overlays = new PlannerOverlays();
+  /** The ring round the agent whose planner the fuzzy panel shows. */
+  readonly selection = new SelectionRing();
+  /** The fuzzy planner panel (`main.ts` sets it); `fuzzyPanel.setEngine(fll)` re-plots on another engine. */
+  fuzzyPanel: FuzzyPanel | undefined;
   /** Where the compare mode's ghost stands. */
   readonly ghostRoot = new Group();
   readonly ghostTrail = new Trail(4000, GHOST_COLOR);
@@ -84,6 +93,8 @@ export class App {
   #poses = new PoseBuffer();
   #ghostPose = new PoseBuffer();
   #readouts: WalkReadouts;
+  #selectedAgent = 0;
+  #pickAt = new Vector3();
 
   constructor(initial: SceneDoc) {
     const viewport = byId('viewport');
@@ -95,18 +106,22 @@ export class App {
       this.stage.camera,
       () => [...this.stage.pickables(), ...this.crowd.pickables()],
       {
-        onPick: (h) => this.#select(h?.kind === 'obstacle' ? h.index : undefined),
+        onPick: (h, x, y) => {
+          this.#select(h?.kind === 'obstacle' ? h.index : undefined);
+          const agent = h ? undefined : this.#agentAt(x, y);
+          if (agent !== undefined) this.selectAgent(agent);
+        },
         onDrag: (h, to) => this.#drag(h, to),
         onDrop: () => void this.address.flush(),
       },
       (enabled) => (this.rig.controls.enabled = enabled),
     );
-    this.metrics = new MetricsPanel(byId('metrics'), 'not measured by this build of the core yet');
+    this.metrics = new MetricsPanel(byId('metrics'), 'not measured for this walk: the point agent, which walks while the character loads, has no steps or feet');
     this.#readouts = new WalkReadouts(this.metrics);
     this.help = new HelpOverlay(byId('help'), byId<HTMLTableElement>('help-keys'));
     this.applyQuality();
     this.stage.showScene(initial);
-    this.stage.scene.add(this.crowd.group, this.overlays.group, this.ghostRoot, this.ghostTrail.line);
+    this.stage.scene.add(this.crowd.group, this.overlays.group, this.ghostRoot, this.ghostTrail.line, this.selection.mesh);
     this.ghostRoot.visible = this.ghostTrail.line.visible = false;
     this.#frameScene(initial);
     new ResizeObserver(() => this.stage.resize(viewport.clientWidth, viewport.clientHeight)).observe(viewport);
@@ -129,14 +144,62 @@ export class App {
    * `agent-goal` is the goal marker of crowd agent `index` (`agents[index]`), `obstacle` the middle
    * of the top of obstacle `index` as drawn.
    */
-  screenOf(what: 'goal' | 'start' | 'agent' | 'agent-goal' | 'obstacle', index = 0): [number, number] {
+  screenOf(what: 'goal' | 'start' | 'agent' | 'agent-goal' | 'obstacle' | 'walker', index = 0): [number, number] {
     const object = what === 'goal' ? this.stage.goal : what === 'start' ? this.stage.start : this.stage.agentRoot;
     const at =
-      what === 'agent-goal' ? this.crowd.goalMarker(index) : what === 'obstacle' ? this.#obstacleTop(index) : object.getWorldPosition(new Vector3());
+      what === 'agent-goal'
+        ? this.crowd.goalMarker(index)
+        : what === 'obstacle'
+          ? this.#obstacleTop(index)
+          : what === 'walker'
+            ? this.#walkerMiddle(index, new Vector3())
+            : object.getWorldPosition(new Vector3());
     if (!at) return [NaN, NaN];
+    return this.#toClient(at);
+  }
+
+  #toClient(at: Vector3): [number, number] {
     const p = at.project(this.stage.camera);
     const r = this.stage.renderer.domElement.getBoundingClientRect();
     return [r.left + ((p.x + 1) / 2) * r.width, r.top + ((1 - p.y) / 2) * r.height];
+  }
+
+  /** Where agent `index` of the simulation is, at the height a press picks it by. */
+  #walkerMiddle(index: number, out: Vector3): Vector3 | undefined {
+    const states = this.session.simulation?.agentStates();
+    const x = states?.[3 * index];
+    const y = states?.[3 * index + 1];
+    return x === undefined || y === undefined ? undefined : groundToThree(x, y, AGENT_PICK_HEIGHT_M, out);
+  }
+
+  /** The agent nearest the client point on screen, if one is within `AGENT_PICK_PX`. */
+  #agentAt(clientX: number, clientY: number): number | undefined {
+    const count = this.session.simulation?.agentCount ?? 0;
+    let best: number | undefined;
+    let bestPx = AGENT_PICK_PX;
+    for (let i = 0; i < count; i++) {
+      const at = this.#walkerMiddle(i, this.#pickAt);
+      if (!at) continue;
+      const [x, y] = this.#toClient(at);
+      const px = Math.hypot(x - clientX, y - clientY);
+      if (px < bestPx) {
+        best = i;
+        bestPx = px;
+      }
+    }
+    return best;
+  }
+
+  /** The agent whose planner the fuzzy panel shows (0: the character; 1..: the crowd's). */
+  get selectedAgent(): number {
+    return this.#selectedAgent;
+  }
+
+  /** Shows agent `index`'s planner in the fuzzy panel and rings it in the scene. */
+  selectAgent(index: number): void {
+    const count = this.session.simulation?.agentCount ?? 1;
+    this.#selectedAgent = Number.isInteger(index) && index >= 0 && index < count ? index : 0;
+    this.fuzzyPanel?.update();
   }
 
   #obstacleTop(index: number): Vector3 | undefined {
@@ -260,6 +323,7 @@ export class App {
     this.stage.placeAgent(a.x, a.y, a.headingDeg);
     this.#poseFigures(states);
     this.#placeGhost();
+    this.selection.place(states, this.#selectedAgent);
     this.#updateOverlays([a.x, a.y, a.headingDeg]);
     if (this.#showTrail) this.stage.trail.push(a.x, a.y);
     for (const f of this.afterStep) f();
@@ -290,7 +354,7 @@ export class App {
 
   /**
    * Walks `figure` with the full simulation from now on (the same scene, restarted): the core
-   * poses it each frame. `undefined` goes back to the thin-slice point agent.
+   * poses it each frame. `undefined` goes back to the point agent walking straight to the goal.
    */
   useWalkingCharacter(walking: WalkingCharacter | undefined, figure: Character | undefined): void {
     // A pure-RL planner belongs to one motion database: another character walks with fuzzy+RL.
@@ -372,6 +436,7 @@ export class App {
   #syncCrowd(): void {
     const agents = this.session.simulation ? (this.doc.agents ?? []) : [];
     this.crowd.resize(agents.length, agents.map((a) => a.goal));
+    if (this.#selectedAgent > agents.length) this.#selectedAgent = 0;
   }
 
   /** The crowd's outcomes in words: `crowd of 12: 7 walking, 4 reached, 1 collision`. */

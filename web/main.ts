@@ -63,7 +63,9 @@ async function start(): Promise<void> {
   wireShareButton(app);
   wireHashChange(app);
   wirePresets(app);
-  wireFuzzyPanel();
+  const fuzzy = wireFuzzyPanel(app);
+  app.fuzzyPanel = fuzzy;
+  app.afterStep.push(() => fuzzy.update());
   wirePolicyPanel(app.policyState);
   wireCharacter(app);
   wirePlannerPanel(app);

@@ -1,9 +1,9 @@
 /**
  * The full simulation binding (agents walking with the fuzzy planner and the animation
  * controller): `Simulation` over `RawSimulation`, `WalkingCharacter` over `RawCharacter`, typed
- * by the generated bindings (`rust-core/wasm/src/simulation.rs`, `pure_rl.rs`). The page falls
- * back to `World` (the thin-slice point agent) until a character is ready to walk. All numbers
- * are the core's: metres, seconds, degrees, ground plane `[x, y]`.
+ * by the generated bindings (`rust-core/wasm/src/simulation.rs`, `pure_rl.rs`). While a
+ * character loads, the page walks `World`'s point agent straight to the goal. All numbers are
+ * the core's: metres, seconds, degrees, ground plane `[x, y]`.
  */
 import {
   RawCharacter,
@@ -29,6 +29,23 @@ export function generateScene(density: string, seed: bigint): string {
  */
 export function trainPureRl(dbJson: string, density: string, episodes: number, seed: bigint): string {
   return rawTrainPureRl(dbJson, density, episodes, seed);
+}
+
+/** An agent's planner decision as the core used it (`RawSimulation.plannerDecision`). */
+export interface PlannerDecision {
+  /** Simulation time of the engine evaluation, s (NaN: the planner has not decided). */
+  decidedAt: number;
+  /** The layers' outputs as the planner read them (NaN for an engine with a single turn). */
+  goalTurnDeg: number;
+  avoidTurnDeg: number;
+  mask: number;
+  layerSpeedMps: number;
+  /** The command after masking, the wall-following escape and the speed limits. */
+  turnDeg: number;
+  speedMps: number;
+  wallFollowing: boolean;
+  /** Clearance to the avoided obstacle before the planner's distance scaling, m. */
+  clearanceM: number;
 }
 
 /** A character the core can walk: its motion database (clips attached) and its policy. */
@@ -140,6 +157,43 @@ export class Simulation {
   /** `[desired_turn_deg, desired_speed_mps]` of the planner's last command to agent `i`. */
   command(i = 0): Float64Array {
     return this.#live().command(i);
+  }
+
+  /** Agent `i`'s planner engine inputs as last fed, in FLL order. */
+  plannerInputs(i = 0): Float64Array {
+    return this.#live().plannerInputs(i);
+  }
+
+  /** Agent `i`'s planner engine outputs as its last evaluation left them, in FLL order. */
+  plannerOutputs(i = 0): Float64Array {
+    return this.#live().plannerOutputs(i);
+  }
+
+  /** Agent `i`'s last planner decision (undefined: no such agent). */
+  plannerDecision(i = 0): PlannerDecision | undefined {
+    const d = this.#live().plannerDecision(i);
+    if (d.length < 9) return undefined;
+    return {
+      decidedAt: d[0]!,
+      goalTurnDeg: d[1]!,
+      avoidTurnDeg: d[2]!,
+      mask: d[3]!,
+      layerSpeedMps: d[4]!,
+      turnDeg: d[5]!,
+      speedMps: d[6]!,
+      wallFollowing: d[7] === 1,
+      clearanceM: d[8]!,
+    };
+  }
+
+  /** The simulation time of agent `i`'s last planner decision, s (NaN: it has not decided). */
+  plannerDecidedAt(i = 0): number {
+    return this.#live().plannerDecidedAt(i);
+  }
+
+  /** When agent `i`'s walk ended, simulation s (NaN while it walks). */
+  endedAt(i = 0): number {
+    return this.#live().endedAt(i);
   }
 
   /** Nearest surface point of each obstacle agent `i` perceived, `[x, y]` pairs. */

@@ -2,10 +2,13 @@
  * The membership-function plots: one SVG per variable of the fuzzy engine, with the term curves,
  * each term's degree shaded, the current input value (or the defuzzified output) as a line, and
  * for outputs the aggregated set. Built once per engine shape, then only attributes change.
- * Text goes in with `textContent` only.
+ * Term labels are measured and placed so that none overprints another (`label-layout.ts`).
+ * Each plot's `<figure>` carries the value it marks (`data-value`) and its terms' degrees
+ * (`data-degrees`), full precision. Text goes in with `textContent` only.
  */
 import type { Curve, EngineFrame, EngineShape, VariableShape } from './fuzzy-view';
 import { maskingWeight } from './fuzzy-view';
+import { placeLabels, shortForms } from './label-layout';
 
 const SVG = 'http://www.w3.org/2000/svg';
 const W = 300;
@@ -14,6 +17,13 @@ const PAD_X = 6;
 const PAD = PAD_X;
 const TOP = 16;
 const BOTTOM = 16;
+/** Rows of term labels, their spacing and how far a label may move off its peak (plot units). */
+const LABEL_ROWS = 3;
+const LABEL_ROW_STEP = 13;
+const LABEL_GAP = 4;
+const LABEL_SLACK = 40;
+/** Width of a 10 px label per character when it cannot be measured (not rendered). */
+const CHAR_WIDTH_ESTIMATE = 6;
 const TERM_COLOURS = ['#4fb3ff', '#ff9f43', '#3ddc84', '#ff6b9a', '#c39bff', '#ffd166', '#6ee7e7', '#f27b5b'];
 
 function el<K extends keyof SVGElementTagNameMap>(name: K, attrs: Record<string, string | number>, parent?: Element): SVGElementTagNameMap[K] {
@@ -37,6 +47,8 @@ class VariablePlot {
   #aggregate: SVGPathElement;
   #valueLine: SVGLineElement;
   #valueText: SVGTextElement;
+  #labels: SVGTextElement[] = [];
+  #svg: SVGSVGElement;
 
   constructor(readonly variable: VariableShape) {
     const span = variable.max - variable.min || 1;
@@ -62,12 +74,41 @@ class VariablePlot {
         this.#shades.push(el('path', { class: 'shade', fill: colour, d: '' }, svg));
         el('path', { class: 'term', stroke: colour, d: this.#line(term.curve) }, svg);
       }
-      // Labels alternate between two rows so neighbouring terms do not overprint each other.
-      const x = this.#xScale(term.constant ?? peakOf(term.curve));
-      const anchor = x < PAD + 30 ? 'start' : x > W - PAD - 30 ? 'end' : 'middle';
-      el('text', { x: Math.max(PAD, Math.min(W - PAD, x)), y: TOP + 9 + (i % 2) * 10, class: 'term-name', fill: colour, 'text-anchor': anchor }, svg).textContent = term.name;
+      const label = el('text', { x: 0, y: TOP + 9, class: 'term-name', fill: colour }, svg);
+      label.textContent = term.name;
+      this.#labels.push(label);
     });
+    this.#svg = svg;
     this.#valueLine = el('line', { x1: 0, x2: 0, y1: TOP - 4, y2: this.#yScale(0), class: 'value-line', visibility: 'hidden' }, svg);
+  }
+
+  /**
+   * Places the term labels where none overprints another (measured when the plot is in the
+   * page, estimated when it is not rendered); a label that fits nowhere is shortened, or left
+   * out with its name kept as the tooltip of its curve.
+   */
+  layoutLabels(): void {
+    const measure = (label: SVGTextElement, text: string): number => {
+      label.textContent = text;
+      const measured = label.getComputedTextLength();
+      return measured > 0 ? measured : text.length * CHAR_WIDTH_ESTIMATE;
+    };
+    const requests = this.variable.terms.map((term, i) => ({
+      anchor: this.#xScale(term.constant ?? peakOf(term.curve)),
+      forms: shortForms(term.name).map((text) => ({ text, width: measure(this.#labels[i]!, text) })),
+    }));
+    const placed = placeLabels(requests, { min: PAD, max: W - PAD, rows: LABEL_ROWS, gap: LABEL_GAP, slack: LABEL_SLACK });
+    placed.forEach((p, i) => {
+      const label = this.#labels[i]!;
+      const name = this.variable.terms[i]!.name;
+      label.textContent = p.text ?? name;
+      label.setAttribute('x', p.left.toFixed(1));
+      label.setAttribute('y', String(TOP + 9 + Math.max(0, p.row) * LABEL_ROW_STEP));
+      label.setAttribute('visibility', p.text === undefined ? 'hidden' : 'visible');
+      label.dataset.term = name;
+      if (p.text !== name) el('title', {}, label).textContent = name;
+    });
+    this.#svg.dataset.labelsHidden = String(placed.filter((p) => p.text === undefined).length);
   }
 
   #line(curve: Curve): string {
@@ -106,13 +147,18 @@ class VariablePlot {
       this.#valueLine.setAttribute('x2', x);
     }
     this.#valueText.textContent = `= ${fmt(frame.value)}`;
+    this.root.dataset.value = String(frame.value);
+    this.root.dataset.degrees = Array.from(frame.degrees, String).join(' ');
   }
 }
 
+/** The middle of the curve's highest stretch (a trapezoid's plateau, a triangle's peak). */
 function peakOf(curve: Curve): number {
   let best = 0;
   for (let i = 1; i < curve.ys.length; i++) if (curve.ys[i]! > curve.ys[best]!) best = i;
-  return curve.xs[best] ?? 0;
+  let last = best;
+  while (last + 1 < curve.ys.length && curve.ys[last + 1] === curve.ys[best]) last++;
+  return ((curve.xs[best] ?? 0) + (curve.xs[last] ?? 0)) / 2;
 }
 
 /** All the plots of one engine, in a container (`data-testid="membership-plots"`). */
@@ -147,7 +193,13 @@ export class MembershipPlots {
       const plot = new VariablePlot(variable);
       this.#plots.push(plot);
       container.appendChild(plot.root);
+      plot.layoutLabels();
     }
+  }
+
+  /** Places every plot's term labels again (after the plots were shown for the first time). */
+  layoutLabels(): void {
+    for (const plot of this.#plots) plot.layoutLabels();
   }
 
   update(frame: EngineFrame): void {

@@ -10,8 +10,11 @@ import { threeToGround } from './ground-plane';
 import { boundsOf } from './obstacle-instances';
 
 export interface PointerEditorEvents {
-  /** The pointer pressed on a handle (selection). */
-  onPick(handle: Handle | undefined): void;
+  /**
+   * The pointer pressed on a handle, or on none (`undefined`: then the press may pick an agent
+   * at the client point, and the orbit controls get it too).
+   */
+  onPick(handle: Handle | undefined, clientX: number, clientY: number): void;
   /** The handle moves to a ground point (called as the pointer moves). */
   onDrag(handle: Handle, to: Point): void;
   /** The drag ended. */
@@ -77,7 +80,7 @@ export class PointerEditor {
     this.#aim(e.clientX, e.clientY);
     const hits = this.#raycaster.intersectObjects(this.pickables(), true);
     const handle = hits.length > 0 ? handleOf(hits[0]!.object, hits[0]!.instanceId) : undefined;
-    this.events.onPick(handle);
+    this.events.onPick(handle, e.clientX, e.clientY);
     if (!handle) return;
     const at = this.groundPoint(e.clientX, e.clientY);
     const { object: anchor, instanceId } = hits[0]!;

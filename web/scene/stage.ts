@@ -71,12 +71,12 @@ export class Stage {
   readonly camera: PerspectiveCamera;
   readonly scene = new Scene();
   readonly ground: Mesh;
-  /** Where the figure stands; the placeholder or the character hangs below it. */
+  /** Where the figure stands; the point agent's cone or the character hangs below it. */
   readonly agentRoot = new Group();
   readonly trail = new Trail();
   readonly goal = new Group();
   readonly start = new Group();
-  #placeholder: Group;
+  #pointFigure: Group;
   /** Polygon obstacles, one mesh each (each has a geometry of its own). */
   #obstacles = new Group();
   /** Boxes and cylinders: one instanced mesh per shape, unit-sized. */
@@ -154,13 +154,13 @@ export class Stage {
     this.start.add(pad, arrow, pickDisk(0.6));
     this.start.userData.handle = { kind: 'start' } satisfies Handle;
 
-    this.#placeholder = new Group();
+    this.#pointFigure = new Group();
     const body = this.#mesh(new ConeGeometry(0.3, 1.7, 16), 'agent');
     body.position.y = 0.85;
     const nose = this.#mesh(new BoxGeometry(0.1, 0.1, 0.4), 'agent');
     nose.position.set(0, 1.3, 0.3);
-    this.#placeholder.add(body, nose);
-    this.agentRoot.add(this.#placeholder);
+    this.#pointFigure.add(body, nose);
+    this.agentRoot.add(this.#pointFigure);
     this.scene.add(this.goal, this.start, this.agentRoot);
 
     this.#selection = new Box3Helper(new Box3(), 0xffe08a);
@@ -185,10 +185,10 @@ export class Stage {
     return mesh;
   }
 
-  /** Replaces the placeholder figure with a character (or puts the placeholder back). */
+  /** Replaces the point agent's cone with a character (or puts the cone back). */
   setFigure(figure: Object3D | undefined): void {
     this.agentRoot.clear();
-    this.agentRoot.add(figure ?? this.#placeholder);
+    this.agentRoot.add(figure ?? this.#pointFigure);
   }
 
   showScene(doc: SceneDoc): void {

@@ -72,9 +72,16 @@ export class SimSession {
     this.#endedAt = undefined;
   }
 
-  /** When agent 0's walk (this leg) ended, s; undefined while it walks. */
+  /**
+   * When agent 0's walk (this leg) ended, s; undefined while it walks. The core's own time of
+   * the step that ended it (the same at every speed and frame rate); the point agent's is the
+   * time its step was noticed.
+   */
   get endedAt(): number | undefined {
-    return this.#endedAt;
+    const sim = this.simulation;
+    if (!sim) return this.#endedAt;
+    const t = sim.endedAt(0);
+    return Number.isFinite(t) ? t : undefined;
   }
 
   #walked(): number {
@@ -128,7 +135,7 @@ export class SimSession {
     const change = this.#world.setScene(JSON.stringify(next)); // throws before anything changes
     const goalMoved = this.#doc.goal[0] !== next.goal[0] || this.#doc.goal[1] !== next.goal[1];
     if (change === 'restart') {
-        this.#startLeg([...next.agent.position], 0);
+      this.#startLeg([...next.agent.position], 0);
     } else if (goalMoved) {
       this.#startLeg([here.x, here.y], walked);
     } else if (change === 'obstacles') {

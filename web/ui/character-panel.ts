@@ -1,7 +1,8 @@
 /**
  * The character: the default `public/models/character.glb`, or one of the user's (file picker or
- * drop). It is shown once the core can pose it (the motion database binding); until then the
- * thin-slice figure walks, and the panel says why.
+ * drop). The default one walks with the full simulation once its database and policy are
+ * checked by the core (the point agent walks while they load); a user's character gets its
+ * motion database built by the core, which the policy panel then trains and checks against.
  */
 import { byId } from './dom';
 import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
@@ -46,10 +47,12 @@ export interface CharacterHost extends SceneHost {
   useWalkingCharacter(walking: WalkingCharacter, figure: Character): void;
 }
 
-function describe(c: Character, label: string, database: MotionDb | undefined): string {
+function describe(c: Character, label: string, database: MotionDb | undefined, isDefault: boolean): string {
   const db = database ? ` Motion database: ${database.intervalCount} intervals, K = ${database.k}.` : '';
-  const posed = ' It walks once the simulation binding poses it; the thin-slice figure walks until then.';
-  return `Character ${label}: ${c.jointCount} joints, ${c.clipNames.length} clips.${db}${posed}`;
+  const use = isDefault
+    ? ' Checking its database and policy in the core.'
+    : ' The policy panel trains and checks policies on its database; the scene walks the default character.';
+  return `Character ${label}: ${c.jointCount} joints, ${c.clipNames.length} clips.${db}${use}`;
 }
 
 /**
@@ -80,7 +83,7 @@ async function useCharacter(app: CharacterHost, load: Promise<[Character, Uint8A
     // The policy panel reads the default database itself; an imported character brings its own.
     if (!isDefault) setMotionDatabase(app.policyState, db.toJson(), `${label} (${db.intervalCount} intervals, K = ${db.k})`);
     app.characterState.setFigure(next);
-    note.textContent = describe(next, label, app.characterState.database);
+    note.textContent = describe(next, label, app.characterState.database, isDefault);
     if (isDefault) await walkDefaultCharacter(app, next, bytes, label);
   } catch (e) {
     const quiet = isDefault;
@@ -91,7 +94,7 @@ async function useCharacter(app: CharacterHost, load: Promise<[Character, Uint8A
 
 /**
  * The default character walks with the full simulation: its shipped database and policy are
- * checked by the core (a mismatch is refused with the banner and the thin slice stays).
+ * checked by the core (a mismatch is refused with the note, and the point agent walks on).
  */
 async function walkDefaultCharacter(app: CharacterHost, figure: Character, bytes: Uint8Array, label: string): Promise<void> {
   const [dbJson, policyJson] = await Promise.all([

@@ -1,7 +1,8 @@
 /**
  * The metrics panel: outcome, time, distance walked, path-length ratio, transitions,
  * foot-skate; one column per planner shown (two in compare mode: fuzzy+RL and pure-RL). Every
- * figure comes from the core; one it does not give (yet) reads "—" with the reason as a title.
+ * figure comes from the core; one it does not give for this walk reads "—" with the reason as a
+ * title.
  * Cells carry `data-metric` (the key) and `data-column` (0, 1) for tests; text only.
  */
 export interface Metrics {
@@ -74,12 +75,22 @@ export class MetricsPanel {
   }
 
   update(m: Metrics, column = 0): void {
+    this.#show(m, column, false);
+  }
+
+  /** Only the figures `m` has (the outcome and the time every frame, in step with the status). */
+  updateSome(m: Metrics, column = 0): void {
+    this.#show(m, column, true);
+  }
+
+  #show(m: Metrics, column: number, onlyGiven: boolean): void {
     const cells = this.#cells[column];
     if (!cells) return;
     const outcome = cells.get('outcome')!;
     const text = m.outcome ?? '—';
-    if (outcome.textContent !== text) outcome.textContent = text;
+    if ((!onlyGiven || 'outcome' in m) && outcome.textContent !== text) outcome.textContent = text;
     for (const row of ROWS) {
+      if (onlyGiven && !(row.key in m)) continue;
       const cell = cells.get(row.key)!;
       const v = m[row.key];
       const value = v === undefined || !Number.isFinite(v) ? '—' : `${v.toFixed(row.digits)}${row.unit ? ` ${row.unit}` : ''}`;

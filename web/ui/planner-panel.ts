@@ -120,7 +120,7 @@ export function wirePlannerPanel(app: PlannerHost): void {
         app.setPlannerMode('fuzzy');
       } else {
         const character = app.session.character;
-        if (!character) throw new Error('the character is not walking yet (its database and policy are loading)');
+        if (!character) throw new Error('the pure-RL baseline drives the character, which is still loading its database and policy');
         const d = density.value === 'auto' ? densityOf(app.doc) : (density.value as Density);
         note.textContent = `loading the pure-RL planner for ${d} layouts…`;
         loading = true;

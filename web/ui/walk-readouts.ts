@@ -45,11 +45,15 @@ export function crowdSummary(session: SimSession): string {
   return `crowd of ${sim.agentCount - 1}: ${parts.join(', ')}`;
 }
 
+/** Agent 0's outcome and time in a walk (the core's: its end, or now while it walks). */
+export function timeOf(session: SimSession): Metrics {
+  return { outcome: session.outcome, time_s: session.endedAt ?? session.time };
+}
+
 /** Agent 0's metrics in a walk, from the core's report. */
 export function metricsOf(session: SimSession): Metrics {
   const sim = session.simulation;
-  const time_s = session.endedAt ?? session.time;
-  const outcome = session.outcome;
+  const { outcome, time_s } = timeOf(session);
   if (!sim) return { outcome, time_s };
   const r = sim.report(0) as {
     path_length_m?: number;
@@ -81,7 +85,12 @@ export class WalkReadouts {
   /** After a frame: `crowd` is how many agents besides agent 0 are shown. */
   update(session: SimSession, compare: SimSession | undefined, clock: { readonly paused: boolean; readonly timeScale: number }, crowd: number): void {
     setStatus(walkStatus(session, compare, clock));
-    if (this.#frame++ % METRICS_EVERY_FRAMES !== 0) return;
+    if (this.#frame++ % METRICS_EVERY_FRAMES !== 0) {
+      // The outcome and the time every frame, from the same numbers as the status line.
+      this.metrics.updateSome(timeOf(session), 0);
+      if (compare) this.metrics.updateSome(timeOf(compare), 1);
+      return;
+    }
     this.metrics.update(metricsOf(session), 0);
     if (compare) this.metrics.update(metricsOf(compare), 1);
     setText(byId('crowd-status'), crowd > 0 ? crowdSummary(session) : '');

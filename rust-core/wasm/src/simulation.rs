@@ -157,6 +157,13 @@ impl RawSimulation {
         Float64Array::from(v.as_slice())
     }
 
+    /// The simulation time of agent `i`'s last planner decision, s (NaN before the first, with
+    /// the pure-RL baseline, or for no such agent): cheap enough to ask every frame.
+    #[wasm_bindgen(js_name = plannerDecidedAt)]
+    pub fn planner_decided_at(&self, agent: usize) -> f64 {
+        self.world.agents().get(agent).map_or(f64::NAN, |a| a.planned_at_s())
+    }
+
     /// The planner's last decision as it used it: `[decided_at_s, goal_turn_deg,
     /// avoid_turn_deg, mask, layer_speed_mps, turn_deg, speed_mps, wall_following,
     /// clearance_m]`. `decided_at_s` is the simulation time of the evaluation (NaN before the
