@@ -8,6 +8,8 @@ import { MembershipPlots } from '../../web/plots/membership-plots';
 import { loadCore } from '../../web/bridge/core';
 import { FuzzyEngine } from '../../web/bridge/fuzzy-engine';
 import { publicFile } from './public-file';
+// The page's own style sheet: the plots' text sizes are set there.
+import '../../web/ui/style.css';
 
 let container: HTMLElement | undefined;
 afterEach(() => container?.remove());

@@ -78,7 +78,6 @@ describe('live membership plots', () => {
   it("follow the character's planner decision by decision, with the core's values", async () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     await waitForApp(page);
-    await page.locator('#preset').selectOption('sparse');
     const first = await liveDecision(page, 0);
     expectCoreValues(first);
     // The inputs change between two decisions without anyone touching a slider.
@@ -102,7 +101,6 @@ describe('live membership plots', () => {
   it('shows the agent clicked in a crowd, and paused tries other inputs until "Back to live"', async () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     await waitForApp(page);
-    await page.locator('#preset').selectOption('sparse');
     await page.locator('#crowd-count').fill('6');
     await page.locator('#crowd-seed').fill('2');
     await page.locator('#crowd-add').click();
@@ -113,10 +111,19 @@ describe('live membership plots', () => {
     // Pause so the agents stand still to be clicked, then click agent 3 where it is drawn.
     await page.keyboard.press('Space');
     await expect.poll(async () => page.evaluate(() => (globalThis as unknown as { stride: { clock: { paused: boolean } } }).stride.clock.paused)).toBe(true);
-    const target = 3;
-    const [x, y] = await page.evaluate((i) => (globalThis as unknown as { stride: { screenOf(w: string, i: number): [number, number] } }).stride.screenOf('walker', i), target);
-    expect(Number.isFinite(x) && Number.isFinite(y)).toBe(true);
-    await page.mouse.click(x, y);
+    // A crowd agent drawn in front of an obstacle or a marker is picked as that: try the next.
+    const selected = (): Promise<number> => page.evaluate(() => (globalThis as unknown as { stride: { selectedAgent: number } }).stride.selectedAgent);
+    let target = -1;
+    for (const candidate of [3, 4, 5, 6, 2, 1]) {
+      const [x, y] = await page.evaluate((i) => (globalThis as unknown as { stride: { screenOf(w: string, i: number): [number, number] } }).stride.screenOf('walker', i), candidate);
+      if (!(Number.isFinite(x) && Number.isFinite(y))) continue;
+      await page.mouse.click(x, y);
+      if ((await selected()) === candidate) {
+        target = candidate;
+        break;
+      }
+    }
+    expect(target, 'a crowd agent was picked by a click').toBeGreaterThan(0);
     const other = await liveDecision(page, target);
     expectCoreValues(other);
     const ownNow = await page.evaluate(() => Array.from((globalThis as unknown as { stride: { session: { simulation: { plannerInputs(i: number): Float64Array } } } }).stride.session.simulation.plannerInputs(0)));

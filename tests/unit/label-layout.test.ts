@@ -29,11 +29,13 @@ describe('label layout', () => {
   });
 
   it('shortens, then leaves out, what fits nowhere', () => {
-    const many = Array.from({ length: 12 }, (_, i) => request(20 + i, `term_number_${i}`));
-    const placed = placeLabels(many, bounds);
-    expect(overlaps(placed)).toBe(false);
-    expect(placed.some((p) => p.text?.endsWith('…'))).toBe(true);
-    expect(placed.some((p) => p.text === undefined)).toBe(true);
+    const spread = placeLabels(Array.from({ length: 12 }, (_, i) => request(20 + 20 * i, `term_number_${i}`)), bounds);
+    expect(overlaps(spread)).toBe(false);
+    expect(spread.some((p) => p.text?.endsWith('…'))).toBe(true);
+    const dense = placeLabels(Array.from({ length: 12 }, (_, i) => request(20 + i, `term_number_${i}`)), bounds);
+    expect(overlaps(dense)).toBe(false);
+    expect(dense.some((p) => p.text === undefined)).toBe(true);
+    expect(dense.filter((p) => p.text !== undefined).length).toBeGreaterThanOrEqual(3);
     expect(shortForms('wide_open')).toEqual(['wide_open', 'wide_o…', 'wide…', 'wid…']);
   });
 });
