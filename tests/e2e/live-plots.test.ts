@@ -134,13 +134,15 @@ describe('live membership plots', () => {
     // Paused: a slider tries another goal angle; the plot marks it, "Back to live" the decision again.
     const slider = page.locator('#engine-inputs input[data-input="goal_angle"]');
     expect(await slider.isDisabled()).toBe(false);
-    await slider.evaluate((el: HTMLInputElement) => {
+    const tried = await slider.evaluate((el: HTMLInputElement) => {
       el.value = '120';
       el.dispatchEvent(new Event('input', { bubbles: true }));
+      return Number(el.value); // on the slider's steps
     });
+    expect(Math.abs(tried - 120)).toBeLessThan(2);
     await expect.poll(async () => (await snapshot(page)).mode).toBe('explore');
     const exploring = await snapshot(page);
-    expect(exploring.plotted.find(([n]) => n === 'goal_angle')![1]).toBe(120);
+    expect(exploring.plotted.find(([n]) => n === 'goal_angle')![1]).toBe(tried);
     expect(await page.locator('#back-to-live').isVisible()).toBe(true);
     await page.locator('#back-to-live').click();
     const back = await liveDecision(page, target);
