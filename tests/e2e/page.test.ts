@@ -44,7 +44,7 @@ describe('the built page', () => {
     const { page, errors } = await openPage(browser, inject('pageUrl'));
     const status = page.getByTestId('status');
     // Only the full simulation (the skinned character with planner and policy) reports the
-    // distance walked and the transitions made: the thin-slice point agent leaves them empty.
+    // distance walked and the transitions made: the point agent walking while it loads leaves them empty.
     const walked = page.locator('[data-metric="distance_m"]');
     await expect.poll(async () => walked.textContent(), { timeout: 40_000 }).toMatch(/^\d+\.\d+ m$/);
     await expect.poll(async () => status.textContent(), { timeout: 40_000 }).toMatch(/reached the goal in \d/);
@@ -111,6 +111,9 @@ describe('the built page', () => {
     const plots = page.getByTestId('membership-plots');
     await expect.poll(async () => plots.locator('svg').count(), { timeout: 10_000 }).toBeGreaterThanOrEqual(4);
     const goalTurn = plots.locator('figure[data-variable="goal_turn"] text.value');
+    // The sliders try other inputs while the walk is paused.
+    await page.keyboard.press(' ');
+    await expect.poll(async () => page.locator('#engine-inputs input').first().isDisabled()).toBe(false);
     const before = await goalTurn.textContent();
     // Goal far to the left: the goal-seeking layer turns left (positive).
     await page.locator('#engine-inputs input').first().fill('120');
