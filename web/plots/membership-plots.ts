@@ -20,7 +20,7 @@ const BOTTOM = 16;
 /** Rows of term labels, their spacing and how far a label may move off its peak (plot units). */
 const LABEL_ROWS = 3;
 const LABEL_ROW_STEP = 13;
-const LABEL_GAP = 4;
+const LABEL_GAP = 6;
 const LABEL_SLACK = 40;
 /** Width of a 10 px label per character when it cannot be measured (not rendered). */
 const CHAR_WIDTH_ESTIMATE = 6;
