@@ -19,11 +19,14 @@ export class SelectionRing {
     this.mesh.name = 'selected-agent';
   }
 
-  /** Around agent `index` of `states` (three numbers per agent), hidden when it has none. */
+  /**
+   * Around agent `index` of `states` (three numbers per agent); shown when there is a choice
+   * (a crowd), hidden for a lone character (the one the panel shows) or no such agent.
+   */
   place(states: ArrayLike<number> | undefined, index: number): void {
     const x = states?.[3 * index];
     const y = states?.[3 * index + 1];
-    this.mesh.visible = x !== undefined && y !== undefined;
+    this.mesh.visible = x !== undefined && y !== undefined && (states?.length ?? 0) > 3;
     if (x !== undefined && y !== undefined) groundToThree(x, y, 0.02, this.mesh.position);
   }
 
