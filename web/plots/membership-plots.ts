@@ -48,6 +48,8 @@ class VariablePlot {
   #valueLine: SVGLineElement;
   #valueText: SVGTextElement;
   #labels: SVGTextElement[] = [];
+  /** The degree each term is drawn at (none for a term not drawn). */
+  #degrees: number[] = [];
   #svg: SVGSVGElement;
 
   constructor(readonly variable: VariableShape) {
@@ -119,15 +121,19 @@ class VariablePlot {
     return d;
   }
 
-  /** A filled area under `min(curve, cap)`. */
+  /** A filled area under `min(curve, cap)`, over the stretch where the curve is above 0. */
   #area(curve: Curve, cap: number): string {
     const n = curve.xs.length;
     if (n === 0 || !(cap > 0)) return '';
-    let d = `M${this.#xScale(curve.xs[0]!).toFixed(1)},${this.#yScale(0).toFixed(1)}`;
-    for (let i = 0; i < n; i++) {
+    let first = 0;
+    while (first < n - 1 && !(curve.ys[first + 1]! > 0)) first++;
+    let last = n - 1;
+    while (last > first && !(curve.ys[last - 1]! > 0)) last--;
+    let d = `M${this.#xScale(curve.xs[first]!).toFixed(1)},${this.#yScale(0).toFixed(1)}`;
+    for (let i = first; i <= last; i++) {
       d += `L${this.#xScale(curve.xs[i]!).toFixed(1)},${this.#yScale(Math.min(curve.ys[i]!, cap)).toFixed(1)}`;
     }
-    return `${d}L${this.#xScale(curve.xs[n - 1]!).toFixed(1)},${this.#yScale(0).toFixed(1)}Z`;
+    return `${d}L${this.#xScale(curve.xs[last]!).toFixed(1)},${this.#yScale(0).toFixed(1)}Z`;
   }
 
   update(frame: { value: number; degrees: ArrayLike<number>; aggregate?: Curve }): void {
@@ -135,6 +141,13 @@ class VariablePlot {
     let spike = 0;
     this.variable.terms.forEach((term, i) => {
       const degree = frame.degrees[i] ?? 0;
+      // Only what changed is redrawn (most terms stay at 0 from one decision to the next).
+      if (Object.is(this.#degrees[i], degree)) {
+        if (term.constant !== undefined) spike++;
+        else shade++;
+        return;
+      }
+      this.#degrees[i] = degree;
       if (term.constant !== undefined) this.#spikes[spike++]?.setAttribute('y2', this.#yScale(degree).toFixed(1));
       else this.#shades[shade++]?.setAttribute('d', this.#area(term.curve, degree));
     });
