@@ -161,7 +161,10 @@ impl RawSimulation {
     /// the pure-RL baseline, or for no such agent): cheap enough to ask every frame.
     #[wasm_bindgen(js_name = plannerDecidedAt)]
     pub fn planner_decided_at(&self, agent: usize) -> f64 {
-        self.world.agents().get(agent).map_or(f64::NAN, |a| a.planned_at_s())
+        self.world
+            .agents()
+            .get(agent)
+            .map_or(f64::NAN, |a| a.planned_at_s())
     }
 
     /// The planner's last decision as it used it: `[decided_at_s, goal_turn_deg,
