@@ -211,7 +211,12 @@ impl Agent {
     /// When the walk ended (the end of the step that gave the outcome), simulation s; NaN
     /// while it walks.
     pub fn ended_at_s(&self) -> f64 {
-        self.ended_at_s
+        // An edit that sets the agent off again takes the outcome back at once.
+        if self.outcome.is_some() {
+            self.ended_at_s
+        } else {
+            f64::NAN
+        }
     }
 
     /// When the planner last decided (evaluated its engine), simulation s; NaN before it has.

@@ -615,6 +615,10 @@ fn a_walk_says_when_it_ended_in_its_own_time() {
     // A moved goal sets the agent off again: no end until it has one.
     world.set_goal(0, [0.0, 0.0]);
     assert!(world.agents()[0].outcome().is_none());
+    assert!(
+        world.agents()[0].ended_at_s().is_nan(),
+        "no end once it walks again"
+    );
     world.step();
     assert!(world.agents()[0].outcome().is_some() || world.agents()[0].ended_at_s().is_nan());
 }
