@@ -146,8 +146,13 @@ export class FuzzyPanel {
     const shownSim = live ? sim : undefined;
     if (s && s.sim === shownSim && s.agent === agent && Object.is(s.decidedAt, decidedAt) && s.engine === engine) return;
     this.#shown = { sim: shownSim, agent, decidedAt, engine };
-    if (live) this.#showDecision(engine, sim, agent, decidedAt);
-    else this.#showEngineOnly(engine);
+    // A panel that cannot draw says so in the banner; the walk and the rest of the page go on.
+    try {
+      if (live) this.#showDecision(engine, sim, agent, decidedAt);
+      else this.#showEngineOnly(engine);
+    } catch (e) {
+      showError(`The fuzzy planner panel could not show agent ${agent}'s decision: ${messageOf(e)}`);
+    }
   }
 
   /** Leaves "what if" for the selected agent's last decision. */
