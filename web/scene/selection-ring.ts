@@ -2,7 +2,7 @@
  * The mark of the agent whose planner the fuzzy panel shows: a flat ring on the ground around
  * it, placed each frame from the core's `[x, y, heading_deg]` of every agent.
  */
-import { DoubleSide, Mesh, MeshBasicMaterial, RingGeometry } from 'three';
+import { Mesh, MeshBasicMaterial, RingGeometry } from 'three';
 import { groundToThree } from './ground-plane';
 
 export class SelectionRing {
@@ -10,8 +10,9 @@ export class SelectionRing {
 
   constructor() {
     const geometry = new RingGeometry(0.42, 0.52, 40);
-    geometry.rotateX(-Math.PI / 2);
-    const material = new MeshBasicMaterial({ color: 0xffd166, side: DoubleSide, transparent: true, opacity: 0.9, depthWrite: false });
+    geometry.rotateX(-Math.PI / 2); // its face up, seen from the camera above the ground
+    // One-sided: three.js draws a transparent double-sided mesh in two passes (two draw calls).
+    const material = new MeshBasicMaterial({ color: 0xffd166, transparent: true, opacity: 0.9, depthWrite: false });
     this.mesh = new Mesh(geometry, material);
     this.mesh.position.y = 0.02;
     this.mesh.renderOrder = 1;
