@@ -108,7 +108,8 @@ export class App {
       {
         onPick: (h, x, y) => {
           this.#select(h?.kind === 'obstacle' ? h.index : undefined);
-          const agent = h ? undefined : this.#agentAt(x, y);
+          // The character standing on its start pad is picked with the pad.
+          const agent = h?.kind === 'start' ? 0 : h ? undefined : this.#agentAt(x, y);
           if (agent !== undefined) this.selectAgent(agent);
         },
         onDrag: (h, to) => this.#drag(h, to),
