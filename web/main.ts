@@ -11,7 +11,7 @@ import type { EngineEditor } from './ui/engine-editor';
 import { DEFAULT_SCENE, type SceneDoc } from './share/scene-doc';
 import { messageOf, setStatus, showError } from './ui/status';
 import { wirePresets } from './ui/presets';
-import { showEngineInPanel, wireFuzzyPanel } from './ui/fuzzy-panel';
+import { wireFuzzyPanel, type FuzzyPanel } from './ui/fuzzy-panel';
 import { wirePolicyPanel } from './ui/policy-panel';
 import { wireCharacter } from './ui/character-panel';
 import { wirePlannerPanel } from './ui/planner-panel';
@@ -49,9 +49,9 @@ async function walkFromAddress(): Promise<{ scene: SceneDoc; engine: string | un
  * The FLL editor: it applies to the app's walks and re-plots the membership plots. Its module
  * (and CodeMirror) loads once the page runs, in a chunk of its own.
  */
-function wireEngineEditor(app: App): Promise<EngineEditor> {
+function wireEngineEditor(app: App, fuzzy: FuzzyPanel): Promise<EngineEditor> {
   const editor = import('./ui/engine-editor').then(({ EngineEditor }) => {
-    const made = new EngineEditor(app, defaultPlannerEngine(), (fll) => showEngineInPanel(fll));
+    const made = new EngineEditor(app, defaultPlannerEngine(), (fll) => fuzzy.setEngine(fll));
     // Reachable from the console (and the end-to-end tests).
     (globalThis as { strideEngineEditor?: EngineEditor }).strideEngineEditor = made;
     return made;
@@ -83,7 +83,7 @@ function wireShareButton(app: App): void {
 }
 
 /** A link pasted into the address bar of the open page loads like a fresh one. */
-function wireHashChange(app: App, editor: Promise<EngineEditor>): void {
+function wireHashChange(app: App, editor: Promise<EngineEditor>, fuzzy: FuzzyPanel): void {
   window.addEventListener('hashchange', async () => {
     const value = sceneValueOfHash(location.hash);
     if (value === undefined || value === app.address.lastValue) return;
@@ -102,7 +102,7 @@ function wireHashChange(app: App, editor: Promise<EngineEditor>): void {
       return;
     }
     void editor.then((e) => e.showInForce());
-    showEngineInPanel(shared.engine ?? defaultPlannerEngine());
+    fuzzy.setEngine(shared.engine ?? defaultPlannerEngine());
     if (app.setScene(shared.scene, { restart: true, frame: true })) reportEngine(shared);
   });
 }
@@ -112,10 +112,12 @@ async function start(): Promise<void> {
   const { scene, engine } = await walkFromAddress();
   const app = new App(scene, engine);
   wireShareButton(app);
-  const editor = wireEngineEditor(app);
-  wireHashChange(app, editor);
+  const fuzzy = wireFuzzyPanel(app, engine);
+  app.fuzzyPanel = fuzzy;
+  app.afterStep.push(() => fuzzy.update());
+  const editor = wireEngineEditor(app, fuzzy);
+  wireHashChange(app, editor, fuzzy);
   wirePresets(app);
-  wireFuzzyPanel(engine === undefined ? undefined : Promise.resolve(engine));
   wirePolicyPanel(app.policyState);
   wireCharacter(app);
   wirePlannerPanel(app);

@@ -40,7 +40,12 @@ pub struct Agent {
     /// on the way to it with field or route guidance.
     pub(super) aim: DVec2,
     pub(super) command: Command,
+    /// The simulation time of the planner's last decision (its last engine evaluation), s;
+    /// NaN before the first one (and for the pure-RL baseline, which has no fuzzy planner).
+    pub(super) planned_at_s: f64,
     pub(super) outcome: Option<Outcome>,
+    /// The simulation time at the end of the step that gave `outcome`, s; NaN while walking.
+    pub(super) ended_at_s: f64,
     pub metrics: AgentMetrics,
     pub(super) best_goal_distance: f64,
     pub(super) last_progress_time: f64,
@@ -153,7 +158,9 @@ impl Agent {
             perception: Perception::default(),
             aim: goal,
             command: Command::default(),
+            planned_at_s: f64::NAN,
             outcome: None,
+            ended_at_s: f64::NAN,
             metrics: AgentMetrics::new(),
             best_goal_distance: f64::INFINITY,
             last_progress_time: 0.0,
@@ -199,6 +206,22 @@ impl Agent {
 
     pub fn planner(&self) -> &FuzzyPlanner {
         &self.planner
+    }
+
+    /// When the walk ended (the end of the step that gave the outcome), simulation s; NaN
+    /// while it walks.
+    pub fn ended_at_s(&self) -> f64 {
+        // An edit that sets the agent off again takes the outcome back at once.
+        if self.outcome.is_some() {
+            self.ended_at_s
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// When the planner last decided (evaluated its engine), simulation s; NaN before it has.
+    pub fn planned_at_s(&self) -> f64 {
+        self.planned_at_s
     }
 
     pub fn perception(&self) -> &Perception {
