@@ -289,7 +289,7 @@ pub fn ray_circle(origin: DVec2, dir: DVec2, center: DVec2, radius: f64) -> Opti
 /// Non-finite points are ignored. Fewer than three distinct points come back as they are.
 pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
     let mut pts: Vec<DVec2> = points.iter().copied().filter(|p| p.is_finite()).collect();
-    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    super::sort::sort_by(&mut pts, |a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     pts.dedup();
     if pts.len() < 3 {
         return pts;

@@ -9,6 +9,7 @@ pub mod nav_field;
 pub mod oriented_box;
 pub mod perception;
 pub mod shape;
+pub mod sort;
 pub mod spatial_grid;
 pub mod visibility;
 

@@ -121,7 +121,7 @@ pub fn perceive_into(
         Some(grid) => {
             grid.query_circle(p, range, &mut candidates);
             // The grid reports by cell; sightings are promised in index order.
-            candidates.sort_unstable();
+            super::sort::sort_ord(&mut candidates);
         }
         None => {
             candidates.clear();

@@ -134,7 +134,9 @@ impl HumanoidMap {
                 }
             }
             if ankles.len() >= 2 {
-                ankles.sort_by(|a, b| height(a.1).total_cmp(&height(b.1)).then(a.1.cmp(&b.1)));
+                crate::geometry::sort::sort_by(&mut ankles, |a, b| {
+                    height(a.1).total_cmp(&height(b.1)).then(a.1.cmp(&b.1))
+                });
                 let (a, b) = (ankles[0].1, ankles[1].1);
                 facing = facing_of(a, b);
                 // Left of a character facing yaw f is the direction yaw f + 90 degrees.

@@ -267,7 +267,9 @@ fn pruned(
             survivors.push((lb - slack, j));
         }
         // 3. Exact costs by increasing bound, stopping at the first bound above the K-th cost.
-        survivors.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        crate::geometry::sort::sort_unstable_by(&mut survivors, |a, b| {
+            a.0.total_cmp(&b.0).then(a.1.cmp(&b.1))
+        });
         for &(lb, j) in &survivors {
             if lb > best.worst() {
                 break;

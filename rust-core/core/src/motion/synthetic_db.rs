@@ -70,7 +70,7 @@ pub fn synthetic_db(speeds: usize, turns: usize, k: usize, seed: u64) -> MotionD
                 (cost, j)
             })
             .collect();
-        candidates.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        crate::geometry::sort::sort_by(&mut candidates, |x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
         candidates.truncate(k);
         intervals[i].neighbors = weighted_neighbors(&candidates);
     }
@@ -129,7 +129,7 @@ pub fn clip_db(clips: usize, per_clip: usize, k: usize, seed: u64) -> MotionDb {
                 (cost, j)
             })
             .collect();
-        candidates.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        crate::geometry::sort::sort_by(&mut candidates, |x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
         candidates.truncate(k.saturating_sub(1));
         candidates.insert(0, (0.05 + 0.1 * rng.next_f64(), successor));
         intervals[i].neighbors = weighted_neighbors(&candidates);

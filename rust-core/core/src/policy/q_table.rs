@@ -122,8 +122,8 @@ impl QTables {
             .iter()
             .enumerate()
             .map(|(interval, t)| {
-                let mut order: Vec<usize> = (0..t.cells.len()).collect();
-                order.sort_by_key(|&s| t.cells[s]);
+                let order =
+                    crate::geometry::sort::stable_order(t.cells.len(), &|a, b| t.cells[a].cmp(&t.cells[b]));
                 PolicyTable {
                     interval,
                     states: order

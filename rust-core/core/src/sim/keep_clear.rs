@@ -185,7 +185,9 @@ impl World {
                 .map(|(k, n)| (k, n.id))
                 .collect();
             // The database's nearest-first order breaks ties.
-            candidates.sort_by(|a, b| error(a.1).total_cmp(&error(b.1)).then(a.0.cmp(&b.0)));
+            crate::geometry::sort::sort_by(&mut candidates, |a, b| {
+                error(a.1).total_cmp(&error(b.1)).then(a.0.cmp(&b.0))
+            });
             let candidates: Vec<usize> = std::iter::once(preferred)
                 .chain(candidates.into_iter().map(|(_, id)| id))
                 .collect();

@@ -231,7 +231,7 @@ fn skin_weights(capsule: &Capsule, along: f32) -> ([u16; 4], [f32; 4]) {
     .into_iter()
     .filter_map(|(j, w)| j.filter(|_| w > 0.0).map(|j| (j as u16, w)))
     .collect();
-    influences.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    crate::geometry::sort::sort_by(&mut influences, |a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
     let mut joints = [0u16; 4];
     let mut weights = [0f32; 4];
     for (slot, (j, w)) in influences.into_iter().enumerate() {

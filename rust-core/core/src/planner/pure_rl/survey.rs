@@ -83,7 +83,7 @@ pub fn survey(density: Density, layouts: u64, sensing_range: f64, agent_radius: 
         histogram[c] += 1;
     }
     let mut sorted = counts.clone();
-    sorted.sort_unstable();
+    crate::geometry::sort::sort_ord(&mut sorted);
     let p90 = if sorted.is_empty() {
         0
     } else {
