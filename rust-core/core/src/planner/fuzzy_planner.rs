@@ -9,7 +9,7 @@ use super::dead_ahead::{DeadAheadSettings, DeadAheadTieBreak};
 use super::trap_escape::{EscapeState, TrapEscape, TrapEscapeSettings};
 
 /// The shipped engine (`public/engines/layered_nav.fll`), embedded so WebAssembly has it too.
-pub const DEFAULT_ENGINE_FLL: &str = include_str!("../../../../public/engines/layered_nav.fll");
+pub static DEFAULT_ENGINE_FLL: &str = include_str!("../../../../public/engines/layered_nav.fll");
 
 /// Clearance fed when no obstacle is in front, m (the top of `obstacle_distance`'s range).
 pub const NO_OBSTACLE_DISTANCE: f64 = 10.0;
