@@ -301,16 +301,28 @@ impl MotionDb {
         // Each clip of the source file once, and each of its synthesized variants once:
         // attaching copies one clip's samples per entry, and one clip listed 30,000 times made
         // gigabytes of copies. A file clip has at most the synthesizer's rates as variants.
-        let mut listed = std::collections::BTreeMap::new();
-        for (c, info) in self.clip_info.iter().enumerate() {
-            let variant = info.synthesized.map(|s| s.turn_rate_deg.to_bits());
-            if let Some(first) = listed.insert((info.source_index, variant), c) {
-                crate::bail!(
-                    "motion database: clips[{c}] ('{}') has the source_index {} of clips[{first}]: each clip of the file (and each synthesized variant) is listed once",
-                    info.name,
-                    info.source_index
-                );
-            }
+        // The first clip listed again, and where it was listed first: the clips in the order of
+        // what they list (a stable sort of indices: a map's code was 1-2 KB of the module).
+        let key = |c: usize| {
+            let info = &self.clip_info[c];
+            (
+                info.source_index,
+                info.synthesized.map(|s| s.turn_rate_deg.to_bits()),
+            )
+        };
+        let order = crate::geometry::sort::stable_order(self.clip_info.len(), &|a, b| key(a).cmp(&key(b)));
+        let again = order
+            .windows(2)
+            .filter(|w| key(w[0]) == key(w[1]))
+            .map(|w| (w[1], w[0]))
+            .min();
+        if let Some((c, first)) = again {
+            let info = &self.clip_info[c];
+            crate::bail!(
+                "motion database: clips[{c}] ('{}') has the source_index {} of clips[{first}]: each clip of the file (and each synthesized variant) is listed once",
+                info.name,
+                info.source_index
+            );
         }
         let variants = self.clip_info.iter().filter(|i| i.synthesized.is_some()).count();
         let originals = self.clip_info.len() - variants;
