@@ -5,7 +5,6 @@
 //! are all unnamed, like CesiumMan's one-animation-per-joint) and drive disjoint joints are
 //! merged into one clip. Animated scale and morph weights are ignored.
 
-use std::collections::BTreeMap;
 
 use glam::{Mat4, Quat, Vec3, Vec4};
 
@@ -100,15 +99,17 @@ pub fn import_gltf(
     };
     // Roots: skin joints with no skin joint above them. Keep the one with the most joints.
     let root_of = |j: usize| ancestors(j).into_iter().rev().find(|&a| in_skin[a]).unwrap_or(j);
-    let mut tree_size: BTreeMap<usize, usize> = BTreeMap::new();
+    let mut tree_size = vec![0usize; node_count];
     for &j in &skin_joints {
-        *tree_size.entry(root_of(j)).or_default() += 1;
+        tree_size[root_of(j)] += 1;
     }
-    let (&root, _) = tree_size
+    let (root, _) = tree_size
         .iter()
-        .max_by_key(|(r, n)| (**n, std::cmp::Reverse(**r)))
+        .enumerate()
+        .filter(|(_, n)| **n > 0)
+        .max_by_key(|(r, n)| (**n, std::cmp::Reverse(*r)))
         .ok_or_else(|| crate::Error::new("the skin has no joints"))?;
-    if tree_size.len() > 1 {
+    if tree_size.iter().filter(|n| **n > 0).count() > 1 {
         let dropped: Vec<String> = skin_joints
             .iter()
             .filter(|&&j| root_of(j) != root)
