@@ -35,11 +35,6 @@ impl RawEngine {
             .map_err(js_error)
     }
 
-    #[wasm_bindgen(js_name = toFll)]
-    pub fn to_fll(&self) -> String {
-        stride_core::io::fll::write_engine(&self.0)
-    }
-
     pub fn name(&self) -> String {
         self.0.name().to_string()
     }

@@ -5,7 +5,6 @@
 //! are all unnamed, like CesiumMan's one-animation-per-joint) and drive disjoint joints are
 //! merged into one clip. Animated scale and morph weights are ignored.
 
-
 use glam::{Mat4, Quat, Vec3, Vec4};
 
 use crate::io::gltf_document::{ChannelPath as Property, GltfDocument, Interpolation, NodeTransform};
