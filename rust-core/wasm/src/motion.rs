@@ -157,22 +157,4 @@ impl RawMotionDb {
         out.extend_from_slice(&[p.x, p.y, p.z, pose.heading_delta_deg as f32]);
         Ok(out)
     }
-
-    /// Per frame of `clip`: ground x, ground y (= world -z), heading in degrees from +x
-    /// (counter-clockwise positive, as in `docs/conventions.md`).
-    #[wasm_bindgen(js_name = rootTrajectory)]
-    pub fn root_trajectory(&self, clip: usize) -> Result<Vec<f64>, JsError> {
-        let traj = self.0.root_trajectory(clip).map_err(js_error)?;
-        Ok(traj
-            .iter()
-            .flat_map(|s| [s.position[0], s.position[1], s.heading_deg])
-            .collect())
-    }
-
-    /// Per frame of `clip`: left and right foot contact (1 = planted).
-    #[wasm_bindgen(js_name = footContacts)]
-    pub fn foot_contacts(&self, clip: usize) -> Result<Vec<u8>, JsError> {
-        let c = self.0.foot_contacts(clip).map_err(js_error)?;
-        Ok(c.iter().flat_map(|f| [f[0] as u8, f[1] as u8]).collect())
-    }
 }
