@@ -4,6 +4,8 @@
 # tests/browser/sim-bench.test.ts on the release WebAssembly build; prints both medians, the
 # ratio, and whether both walked the same (the state hashes of the last round: they differ in a
 # large crowd, see docs/benchmarks.md). Wall times on a shared machine: run it several times.
+# The module it builds has the benchmark in it (`build-wasm.sh --bench`); `npm run build:wasm`
+# afterwards builds the page's again.
 # Settings: AGENTS=1000 OBSTACLES=50 STEPS=300 ROUNDS=3 SEED=1 WARMUP=60.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +17,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 rust-core/target/release/stride bench sim --agents "$agents" --obstacles "$obstacles" --steps "$steps" \
   --rounds "$rounds" --seed "$seed" --warmup "$warmup" --feet both --json > "$work/native.json"
-bash scripts/build-wasm.sh
+bash scripts/build-wasm.sh --bench
 VITE_STRIDE_SIM_BENCH="$agents $obstacles $steps $rounds $seed $warmup" \
   npx vitest run --project browser tests/browser/sim-bench.test.ts | tee "$work/wasm.log" >&2
 grep -o 'sim-bench-wasm {.*}' "$work/wasm.log" | sed 's/^sim-bench-wasm //' > "$work/wasm.jsonl"

@@ -12,8 +12,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="$HOME/.cargo/bin:$PATH"
 
+# `--bench` adds the crowd benchmark (`RawCrowdBench`, stride-wasm's feature `bench`) for
+# `npm run bench:sim-wasm`; the page's module is built without it.
 profile=wasm-release
-if [ "${1:-}" = "--dev" ]; then profile=release; fi
+features=()
+for arg in "$@"; do
+  case "$arg" in
+    --dev) profile=release ;;
+    --bench) features=(--features bench) ;;
+    *) echo "build-wasm: unknown option $arg" >&2; exit 2 ;;
+  esac
+done
 out=web/wasm-pkg
 # From rust-core/: cargo reads rust-core/.cargo/config.toml (+simd128) only from there.
 # The crates are at opt-level "z" except the fuzzy engine (stride-fuzzy, at 2 for its vectorised
@@ -25,7 +34,7 @@ flags=()
 if [ "$profile" = wasm-release ]; then
   flags=(--config 'target.wasm32-unknown-unknown.rustflags = ["-C", "llvm-args=-inlinedefault-threshold=50"]')
 fi
-(cd rust-core && cargo build --lib --profile "$profile" --target wasm32-unknown-unknown -p stride-wasm "${flags[@]}" >&2)
+(cd rust-core && cargo build --lib --profile "$profile" --target wasm32-unknown-unknown -p stride-wasm "${features[@]}" "${flags[@]}" >&2)
 # wasm-bindgen directly rather than wasm-pack build: wasm-pack cannot pass --remove-name-section.
 wasm-bindgen --target web --out-dir "$out" --out-name stride_wasm \
   --remove-name-section --remove-producers-section \

@@ -5,11 +5,26 @@
  * measurement prints one `sim-bench-wasm {json}` line. Skipped in the ordinary test run.
  */
 import { expect, it } from 'vitest';
-import { RawCharacter, RawCrowdBench } from '../../web/wasm-pkg/stride_wasm.js';
+import * as wasm from '../../web/wasm-pkg/stride_wasm.js';
+import { RawCharacter } from '../../web/wasm-pkg/stride_wasm.js';
 import { loadCore } from '../../web/bridge/core';
 import { publicFile } from './public-file';
 
 const SETTINGS = import.meta.env.VITE_STRIDE_SIM_BENCH as string | undefined;
+
+/** `RawCrowdBench`, only in the module `scripts/build-wasm.sh --bench` builds (not the page's). */
+interface CrowdBench {
+  run(steps: number): string;
+  stateHash(): string;
+  free(): void;
+}
+type CrowdBenchClass = new (
+  character: RawCharacter,
+  agents: number,
+  obstacles: number,
+  seed: number,
+  measureFeet: boolean,
+) => CrowdBench;
 
 function median(values: number[]): number {
   const v = [...values].sort((a, b) => a - b);
@@ -30,6 +45,8 @@ it('measures the crowd benchmark in WebAssembly', { timeout: 900_000 }, async (c
     return;
   }
   const [agents = 1000, obstacles = 50, steps = 300, rounds = 3, seed = 1, warmup = 60] = SETTINGS.split(/\s+/).map(Number);
+  const RawCrowdBench = (wasm as unknown as { RawCrowdBench?: CrowdBenchClass }).RawCrowdBench;
+  if (!RawCrowdBench) throw new Error('no RawCrowdBench: build the module with `scripts/build-wasm.sh --bench`');
   await loadCore();
   const text = (b: Uint8Array) => new TextDecoder().decode(b);
   const character = new RawCharacter(

@@ -3,6 +3,9 @@
 //! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
 
 mod character;
+// The crowd benchmark only in the module `scripts/build-wasm.sh --bench` builds (`npm run
+// bench:sim-wasm`), not the page's: it was 3,762 bytes of the gzipped module (issue #7).
+#[cfg(feature = "bench")]
 mod crowd_bench;
 mod fuzzy;
 mod motion;
@@ -13,6 +16,7 @@ mod simulation;
 mod world;
 
 pub use character::RawCharacter;
+#[cfg(feature = "bench")]
 pub use crowd_bench::RawCrowdBench;
 pub use fuzzy::RawEngine;
 pub use motion::RawMotionDb;
