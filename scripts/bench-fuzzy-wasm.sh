@@ -14,5 +14,5 @@ for round in 1 2 3 4 5; do
   rust-core/target/release/stride fuzzy bench "$engine" "$work/inputs.csv" --runs 20 --json
 done | sed 's/.*"ns_per_evaluation":\([0-9.]*\).*/\1/' | sort -n | sed -n 3p \
   | sed 's/^\(.*\)$/native: \1 ns per evaluation (median of 5 rounds x 20 runs x 10000 rows)/'
-bash scripts/build-wasm.sh
+bash scripts/build-wasm.sh --bench
 VITE_STRIDE_FUZZY_BENCH=1 npx vitest run --project browser tests/browser/fuzzy-bench.test.ts

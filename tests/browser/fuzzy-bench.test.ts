@@ -40,7 +40,10 @@ it('measures the WebAssembly fuzzy engine on nav_bench.fll', async (ctx) => {
     return;
   }
   await loadCore();
-  const engine = new RawEngine(fll);
+  // `bench` is only in the module `scripts/build-wasm.sh --bench` builds (not the page's).
+  const engine = new RawEngine(fll) as RawEngine & { bench?: (inputs: Float64Array, runs: number) => number };
+  const bench = engine.bench?.bind(engine);
+  if (!bench) throw new Error('no RawEngine.bench: build the module with `scripts/build-wasm.sh --bench`');
   const ranges: [number, number][] = [];
   for (let i = 0; i < engine.inputCount(); i++) {
     const [min = 0, max = 1] = Array.from(engine.inputRange(i));
@@ -48,7 +51,7 @@ it('measures the WebAssembly fuzzy engine on nav_bench.fll', async (ctx) => {
   }
   const rows = inputs(ranges, ROWS);
   const medians: number[] = [];
-  for (let round = 0; round < 5; round++) medians.push(engine.bench(rows, 20));
+  for (let round = 0; round < 5; round++) medians.push(bench(rows, 20));
   medians.sort((a, b) => a - b);
   console.log(`wasm in Chromium: ${medians[2]!.toFixed(0)} ns per evaluation (median of 5 rounds x 20 runs x ${ROWS} rows)`);
   expect(medians[2]).toBeGreaterThan(0);

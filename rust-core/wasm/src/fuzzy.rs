@@ -10,6 +10,7 @@ use crate::js_error;
 #[derive(Debug)]
 pub struct RawEngine(Engine);
 
+#[cfg(feature = "bench")]
 /// Milliseconds from `performance.now()` when the host has it (browsers, Node), else `Date.now()`.
 pub(crate) fn now_ms() -> f64 {
     let global = js_sys::global();
@@ -222,7 +223,13 @@ impl RawEngine {
         let (min, max) = self.0.output_range(output);
         curve(min, max, points, |x| self.0.output_membership(output, term, x))
     }
+}
 
+/// The benchmark (`npm run bench:fuzzy-wasm`), only in the module `scripts/build-wasm.sh --bench`
+/// builds (stride-wasm's feature `bench`), not the page's.
+#[cfg(feature = "bench")]
+#[wasm_bindgen]
+impl RawEngine {
     /// Evaluates every row of `inputs` (row-major, `inputCount()` values a row) `runs` times and
     /// returns the mean nanoseconds per evaluation (as `stride fuzzy bench` does natively).
     pub fn bench(&mut self, inputs: &[f64], runs: u32) -> Result<f64, JsError> {

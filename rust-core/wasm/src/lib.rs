@@ -3,8 +3,8 @@
 //! bad input. The TypeScript bridge (`web/bridge/`) owns freeing these objects.
 
 mod character;
-// The crowd benchmark only in the module `scripts/build-wasm.sh --bench` builds (`npm run
-// bench:sim-wasm`), not the page's: it was 3,762 bytes of the gzipped module (issue #7).
+// The crowd benchmark (and `RawEngine::bench`) only in the module `scripts/build-wasm.sh
+// --bench` builds (`npm run bench:sim-wasm`, `bench:fuzzy-wasm`), not the page's (issue #7).
 #[cfg(feature = "bench")]
 mod crowd_bench;
 mod fuzzy;

@@ -40,6 +40,7 @@ fn engine_evaluates_and_exposes_its_plots() {
     assert_eq!(e.input_term_curve(0, 0, 5), vec![1.0, 0.5, 0.0, 0.0, 0.0]);
     assert_eq!(e.membership("d", "near", 1.0), 0.5);
     assert!(e.membership("d", "nope", 1.0).is_nan());
+    #[cfg(feature = "bench")]
     assert!(e.bench(&[0.5, 1.5, 2.5, 3.5], 10).unwrap() > 0.0);
     assert!(RawEngine::new("Engine: x\nInputVariable: a\n  term: t Gauss 1 2\n").is_err());
 }
