@@ -30,6 +30,24 @@ impl RawCharacter {
         )))
     }
 
+    /// [`RawCharacter::new`] for a database built from a set of files (`MotionDb::load_set`):
+    /// `names[i]` is the file of `lengths[i]` bytes of `bytes`, in order.
+    #[wasm_bindgen(js_name = fromSet)]
+    pub fn from_set(
+        db_json: &str,
+        names: Vec<String>,
+        bytes: &[u8],
+        lengths: &[u32],
+        policy_json: &str,
+    ) -> Result<RawCharacter, JsError> {
+        let files = crate::motion::source_files(&names, bytes, lengths)?;
+        let db = MotionDb::load_set(db_json, &files).map_err(|e| js_error(e.context("motion database")))?;
+        let policy = PolicyLookup::from_json(policy_json, &db).map_err(|e| js_error(e.context("policy")))?;
+        Ok(RawCharacter(Arc::new(
+            Character::new(db, policy).map_err(js_error)?,
+        )))
+    }
+
     /// The same character with another policy (refused, leaving this one as it is, when the
     /// policy is malformed or was trained on another database).
     #[wasm_bindgen(js_name = withPolicy)]

@@ -1,4 +1,5 @@
-use stride_core::motion::build::BuildOptions;
+use stride_core::io::import::SourceFile;
+use stride_core::motion::build::{BuildOptions, BuildReport};
 use stride_core::motion::database::{ContactPhase, MotionDb, DEFAULT_K};
 use stride_core::motion::knn::Search;
 use stride_core::motion::manifest::Manifest;
@@ -14,7 +15,81 @@ const INTERVAL_STRIDE: usize = 7;
 /// from a `stride-motion-db` JSON document plus the GLB it was built from.
 #[wasm_bindgen]
 #[derive(Debug)]
-pub struct RawMotionDb(MotionDb);
+pub struct RawMotionDb(MotionDb, Option<String>);
+
+/// The files of a set as the core takes them: `names[i]` owns `bytes[offsets[i]..offsets[i + 1]]`.
+pub(crate) fn source_files<'a>(
+    names: &'a [String],
+    bytes: &'a [u8],
+    lengths: &[u32],
+) -> Result<Vec<SourceFile<'a>>, JsError> {
+    if names.len() != lengths.len() {
+        return Err(JsError::new(&format!(
+            "{} file names for {} files",
+            names.len(),
+            lengths.len()
+        )));
+    }
+    let mut files = Vec::with_capacity(names.len());
+    let mut at = 0usize;
+    for (name, &len) in names.iter().zip(lengths) {
+        let end = at.checked_add(len as usize).filter(|&e| e <= bytes.len());
+        let Some(end) = end else {
+            return Err(JsError::new(&format!(
+                "{name}: {len} bytes past the end of the set's {} bytes",
+                bytes.len()
+            )));
+        };
+        files.push(SourceFile {
+            name,
+            bytes: &bytes[at..end],
+            base_dir: None,
+        });
+        at = end;
+    }
+    Ok(files)
+}
+
+/// The build report with the database's synthesized clips, as the page's summary shows it.
+fn report_json(db: &MotionDb, report: &BuildReport) -> String {
+    let intervals_of = |clip: usize| db.intervals.iter().filter(|it| it.clip == clip).count();
+    let clips: Vec<serde_json::Value> = report
+        .clips
+        .iter()
+        .map(|o| {
+            let in_db = db.clip_info.iter().position(|c| c.name == o.name);
+            let synthesized = in_db.and_then(|i| {
+                let info = &db.clip_info[i];
+                let s = info.synthesized.as_ref()?;
+                let from = db
+                    .clip_info
+                    .iter()
+                    .find(|c| c.synthesized.is_none() && c.source_index == info.source_index)
+                    .map_or_else(String::new, |c| c.name.clone());
+                Some(serde_json::json!({ "from": from, "turn_rate_deg": s.turn_rate_deg }))
+            });
+            let class = o.classification.as_ref().map(|c| {
+                serde_json::json!({
+                    "class": c.class.name(),
+                    "travel": c.measures.travel.name(),
+                    "direction_deg": c.measures.direction_deg,
+                    "speed": c.measures.speed,
+                    "turn_rate": c.measures.turn_rate,
+                    "why": c.why,
+                })
+            });
+            serde_json::json!({
+                "name": o.name,
+                "intervals": in_db.map_or(o.intervals, intervals_of),
+                "reason": o.reason,
+                "classification": class,
+                "off_direction": o.off_direction,
+                "synthesized": synthesized,
+            })
+        })
+        .collect();
+    serde_json::json!({ "clips": clips, "notes": report.notes }).to_string()
+}
 
 #[wasm_bindgen]
 impl RawMotionDb {
@@ -39,13 +114,79 @@ impl RawMotionDb {
             ..BuildOptions::default()
         };
         let (db, _) = MotionDb::build_from_bytes(bytes, file_name, None, &options).map_err(js_error)?;
-        Ok(RawMotionDb(db))
+        Ok(RawMotionDb(db, None))
+    }
+
+    /// Builds one database from a set of files of one skeleton (`MotionDb::build_from_files`:
+    /// a GLB/glTF, a GLB plus clip files of its rig, or BVH files): `names[i]` is the file of
+    /// `lengths[i]` bytes of `bytes`, in order. Defaults as in [`RawMotionDb::build`]; the
+    /// build report is kept for [`RawMotionDb::report_json`].
+    #[wasm_bindgen(js_name = buildSet)]
+    pub fn build_set(
+        names: Vec<String>,
+        bytes: &[u8],
+        lengths: &[u32],
+        k: usize,
+        samples: usize,
+    ) -> Result<RawMotionDb, JsError> {
+        let files = source_files(&names, bytes, lengths)?;
+        let options = BuildOptions {
+            k: if k == 0 { DEFAULT_K } else { k },
+            samples: if samples == 0 { DEFAULT_SAMPLES } else { samples },
+            search: Search::Pruned { threads: 1 },
+            ..BuildOptions::default()
+        };
+        let (db, report) = MotionDb::build_from_files(&files, &options).map_err(js_error)?;
+        let json = report_json(&db, &report);
+        Ok(RawMotionDb(db, Some(json)))
+    }
+
+    /// What the build made of every clip (after [`RawMotionDb::build_set`]; `undefined` for a
+    /// database loaded from JSON): `{"clips": [{"name", "intervals", "reason" (left out: why),
+    /// "classification" ({"class", "travel", "direction_deg", "speed", "turn_rate", "why"} or
+    /// null), "off_direction", "synthesized" ({"from", "turn_rate_deg"} or null)}], "notes"}`.
+    #[wasm_bindgen(js_name = reportJson)]
+    pub fn report_json(&self) -> Option<String> {
+        self.1.clone()
+    }
+
+    /// Bind translation of every joint relative to its parent, 3 numbers a joint (metres,
+    /// glTF axes): the bone figure of a character without a mesh.
+    #[wasm_bindgen(js_name = jointOffsets)]
+    pub fn joint_offsets(&self) -> Vec<f32> {
+        self.0
+            .skeleton
+            .joints
+            .iter()
+            .flat_map(|j| [j.bind_translation.x, j.bind_translation.y, j.bind_translation.z])
+            .collect()
+    }
+
+    /// Bind rotation of every joint, `[x, y, z, w]` a joint.
+    #[wasm_bindgen(js_name = jointRestRotations)]
+    pub fn joint_rest_rotations(&self) -> Vec<f32> {
+        self.0
+            .skeleton
+            .joints
+            .iter()
+            .flat_map(|j| {
+                [
+                    j.bind_rotation.x,
+                    j.bind_rotation.y,
+                    j.bind_rotation.z,
+                    j.bind_rotation.w,
+                ]
+            })
+            .collect()
     }
 
     /// Parses and validates the JSON, then re-imports the clips from `source_bytes`.
     #[wasm_bindgen(js_name = fromJson)]
     pub fn from_json(json: &str, source_bytes: &[u8]) -> Result<RawMotionDb, JsError> {
-        Ok(RawMotionDb(MotionDb::load(json, source_bytes).map_err(js_error)?))
+        Ok(RawMotionDb(
+            MotionDb::load(json, source_bytes).map_err(js_error)?,
+            None,
+        ))
     }
 
     #[wasm_bindgen(js_name = toJson)]
