@@ -33,6 +33,81 @@ export interface Pose {
   headingDeltaDeg: number;
 }
 
+/** What the core measured of a clip (`Classification` in `motion/classify.rs`). */
+export interface ClipClassification {
+  class: 'idle' | 'locomotion' | 'turn' | 'fall' | 'action';
+  travel: string;
+  directionDeg: number;
+  speed: number;
+  turnRate: number;
+  why: string;
+}
+
+/** One clip of a build (`ClipOutcome` in `motion/build.rs`): used (intervals > 0) or left out with the reason. */
+export interface ClipSummary {
+  name: string;
+  intervals: number;
+  reason: string | undefined;
+  classification: ClipClassification | undefined;
+  /** Intervals of a kept clip left out because they travel another way than the clip. */
+  offDirection: number;
+  /** A turning variant the build made (`motion/synthesize.rs`): its source clip and turn rate, deg/s. */
+  synthesized: { from: string; turnRateDeg: number } | undefined;
+}
+
+/** The core's report of a build (`RawMotionDb.reportJson`). */
+export interface BuildSummary {
+  clips: ClipSummary[];
+  notes: string[];
+}
+
+/** One file of a set: its name (the extension gives its kind) and bytes. */
+export interface SourceFileBytes {
+  name: string;
+  bytes: Uint8Array;
+}
+
+/** A set of files as the binding takes them: names, the bytes end to end, and each file's length. */
+export function packFiles(files: readonly SourceFileBytes[]): { names: string[]; bytes: Uint8Array; lengths: Uint32Array } {
+  const total = files.reduce((n, f) => n + f.bytes.length, 0);
+  const bytes = new Uint8Array(total);
+  let at = 0;
+  for (const f of files) {
+    bytes.set(f.bytes, at);
+    at += f.bytes.length;
+  }
+  return { names: files.map((f) => f.name), bytes, lengths: Uint32Array.from(files.map((f) => f.bytes.length)) };
+}
+
+type RawReport = {
+  clips: {
+    name: string;
+    intervals: number;
+    reason: string | null;
+    off_direction: number;
+    classification: { class: ClipClassification['class']; travel: string; direction_deg: number; speed: number; turn_rate: number; why: string } | null;
+    synthesized: { from: string; turn_rate_deg: number } | null;
+  }[];
+  notes: string[];
+};
+
+function readReport(json: string): BuildSummary {
+  const r = JSON.parse(json) as RawReport;
+  return {
+    notes: r.notes,
+    clips: r.clips.map((c) => ({
+      name: c.name,
+      intervals: c.intervals,
+      reason: c.reason ?? undefined,
+      offDirection: c.off_direction,
+      classification: c.classification
+        ? { class: c.classification.class, travel: c.classification.travel, directionDeg: c.classification.direction_deg, speed: c.classification.speed, turnRate: c.classification.turn_rate, why: c.classification.why }
+        : undefined,
+      synthesized: c.synthesized ? { from: c.synthesized.from, turnRateDeg: c.synthesized.turn_rate_deg } : undefined,
+    })),
+  };
+}
+
 export class MotionDb {
   readonly jointNames: string[];
   readonly clipNames: string[];
@@ -49,6 +124,37 @@ export class MotionDb {
   /** Builds a database from a character's clips in the core (throws the core's Error). */
   static build(bytes: Uint8Array, fileName: string, k = 0, samples = 0): MotionDb {
     return new MotionDb(RawMotionDb.build(bytes, fileName, undefined, k, samples));
+  }
+
+  /**
+   * Builds one database from a set of files of one skeleton in the core (a GLB/glTF, a GLB plus
+   * clip files of its rig, or BVH files; throws the core's Error, which names the first joint
+   * that differs in a mismatched set). Its `summary` is the build report.
+   */
+  static buildSet(files: readonly SourceFileBytes[], k = 0, samples = 0): MotionDb {
+    const { names, bytes, lengths } = packFiles(files);
+    return new MotionDb(RawMotionDb.buildSet(names, bytes, lengths, k, samples));
+  }
+
+  /** The build report (undefined for a database loaded from JSON). */
+  summary(): BuildSummary | undefined {
+    const json = this.#live().reportJson();
+    return json === undefined ? undefined : readReport(json);
+  }
+
+  /** Parent index of every joint (-1 for the root). */
+  jointParents(): Int32Array {
+    return this.#live().jointParents();
+  }
+
+  /** Bind translation of every joint relative to its parent, 3 numbers a joint (metres). */
+  jointOffsets(): Float32Array {
+    return this.#live().jointOffsets();
+  }
+
+  /** Bind rotation of every joint, `[x, y, z, w]` a joint. */
+  jointRestRotations(): Float32Array {
+    return this.#live().jointRestRotations();
   }
 
   /** A database document together with the file its clips come from. */

@@ -14,6 +14,7 @@ import {
   generateScene as rawGenerateScene,
   trainPureRl as rawTrainPureRl,
 } from '../wasm-pkg/stride_wasm.js';
+import { packFiles, type SourceFileBytes } from './motion-db';
 import { sceneChangeOf, type AgentState, type SceneChange } from './core';
 import { PoseBuffer } from './pose-buffer';
 
@@ -99,8 +100,13 @@ export class WalkingCharacter {
   #raw: RawCharacter | undefined;
 
   /** Throws the core's Error (naming what is wrong) for a bad database, source or policy. */
-  constructor(dbJson: string, source: Uint8Array, policyJson: string) {
-    this.#raw = new RawCharacter(dbJson, source, policyJson);
+  constructor(dbJson: string, source: Uint8Array | readonly SourceFileBytes[], policyJson: string) {
+    if (source instanceof Uint8Array) {
+      this.#raw = new RawCharacter(dbJson, source, policyJson);
+    } else {
+      const { names, bytes, lengths } = packFiles(source);
+      this.#raw = RawCharacter.fromSet(dbJson, names, bytes, lengths, policyJson);
+    }
   }
 
   get raw(): RawCharacter {

@@ -48,6 +48,12 @@ export class Character {
         }
       }
     });
+    // A figure without a mesh (a bone figure, or its clone): its bones are the scene's own.
+    if (this.skinnedMeshes.length === 0) {
+      scene.traverse((o) => {
+        if ((o as Bone).isBone) this.bones.set(o.name, o as Bone);
+      });
+    }
   }
 
   get jointCount(): number {

@@ -1,12 +1,17 @@
 /**
- * The character: the default `public/models/character.glb`, or one of the user's (file picker or
- * drop). The default one walks with the full simulation once its database and policy are
- * checked by the core (the point agent walks while they load); a user's character gets its
- * motion database built by the core, which the policy panel then trains and checks against.
+ * The character: the default `public/models/character.glb`, or the user's (file picker or drop,
+ * several files at once). The default one walks with the full simulation once its database and
+ * policy are checked by the core (the point agent walks while they load). The user's files (a
+ * GLB/glTF, a GLB plus clip files of its rig, or a BVH set) become one motion database built by
+ * the core, a policy trained for it in the training worker, and then the character walking in the
+ * scene; the panel shows each stage and the core's summary of every clip. A refused set leaves
+ * the previous character walking and says why in the banner.
  */
 import { byId } from './dom';
 import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
-import { MotionDb } from '../bridge/motion-db';
+import { boneFigure } from '../scene/bone-figure';
+import { MotionDb, type BuildSummary, type SourceFileBytes } from '../bridge/motion-db';
+import { trainPolicyInWorker } from '../policy/policy-training';
 import { fetchAsset, fetchText } from '../bridge/assets';
 import { DEFAULT_DB_URL, DEFAULT_POLICY_URL, offerPolicy, setMotionDatabase } from './policy-panel';
 import { WalkingCharacter } from '../bridge/simulation';
@@ -112,16 +117,127 @@ async function walkDefaultCharacter(app: CharacterHost, figure: Character, bytes
     `Character ${label}: ${figure.jointCount} joints, ${figure.clipNames.length} clips, walking with the fuzzy planner and the default policy.`;
 }
 
-/** A file dropped on the page: a GLB is a character, a JSON a policy or a scene. */
-function loadFile(file: File): Promise<[Character, Uint8Array]> {
-  return file.arrayBuffer().then(async (b) => [await parseCharacter(b.slice(0), file.name), new Uint8Array(b)]);
+/** Episodes the page trains an imported character's policy for (SARSA, seed 1). */
+export const IMPORT_TRAIN_EPISODES = 20_000;
+const IMPORT_TRAIN_SEED = 1;
+
+const CHARACTER_FILE = /\.(glb|gltf|bvh)$/i;
+const MESH_FILE = /\.(glb|gltf)$/i;
+
+/** The summary of a build, one row a clip: class (and travel), intervals, used or left out and why, synthesized from. */
+export function renderSummary(el: HTMLElement, summary: BuildSummary): void {
+  const row = (cells: string[], header = false): HTMLTableRowElement => {
+    const tr = document.createElement('tr');
+    for (const c of cells) {
+      const td = document.createElement(header ? 'th' : 'td');
+      td.textContent = c;
+      tr.appendChild(td);
+    }
+    return tr;
+  };
+  const rows = summary.clips.map((c) => {
+    const m = c.classification;
+    const kind = c.synthesized
+      ? `turn (synthesized from ${c.synthesized.from} at ${c.synthesized.turnRateDeg >= 0 ? '+' : ''}${c.synthesized.turnRateDeg.toFixed(0)} deg/s)`
+      : m
+        ? m.class === 'locomotion' || m.class === 'turn'
+          ? `${m.class}, ${m.travel} (${m.speed.toFixed(2)} m/s, ${m.turnRate >= 0 ? '+' : ''}${m.turnRate.toFixed(0)} deg/s)`
+          : m.class
+        : '—';
+    const use = c.intervals > 0 ? `used${c.offDirection > 0 ? ` (${c.offDirection} off-direction steps left out)` : ''}` : `left out: ${c.reason ?? 'no intervals'}`;
+    const tr = row([c.name, kind, String(c.intervals), use]);
+    tr.dataset.clip = c.name;
+    tr.dataset.used = String(c.intervals > 0);
+    if (c.synthesized) tr.dataset.synthesized = c.synthesized.from;
+    return tr;
+  });
+  const used = summary.clips.filter((c) => c.intervals > 0).length;
+  const synthesized = summary.clips.filter((c) => c.synthesized).length;
+  const caption = document.createElement('caption');
+  caption.textContent = `${summary.clips.length - synthesized} clips, ${used - synthesized} used, ${synthesized} synthesized turns, ${summary.clips.reduce((n, c) => n + c.intervals, 0)} intervals`;
+  el.replaceChildren(caption, row(['clip', 'measured', 'intervals', 'in the database'], true), ...rows);
 }
 
-async function onDrop(app: CharacterHost, file: File): Promise<void> {
-  if (/\.(glb|gltf)$/i.test(file.name)) {
-    await useCharacter(app, loadFile(file), file.name);
+/** The newest import; an older one still running gives way to it. */
+let importing = 0;
+
+/**
+ * Imports `files` as one character: the core builds the motion database from the set, a policy
+ * is trained for it in the worker, and the character walks. On any failure the banner shows the
+ * core's message and the previous character keeps walking.
+ */
+export async function importCharacter(app: CharacterHost, files: readonly File[]): Promise<void> {
+  const id = ++importing;
+  const note = byId('character-note');
+  const progress = byId<HTMLProgressElement>('character-progress');
+  const before = note.textContent;
+  // Mesh files first: the set's first file gives the joint order and rest pose.
+  const ordered = [...files].sort((a, b) => Number(MESH_FILE.test(b.name)) - Number(MESH_FILE.test(a.name)));
+  const label = ordered.map((f) => f.name).join(' + ');
+  const started = performance.now();
+  const stage = (name: string, text: string, fraction: number): void => {
+    note.dataset.stage = name;
+    note.textContent = `Character ${label}: ${text}`;
+    progress.value = fraction;
+  };
+  const tick = (): Promise<void> => new Promise((r) => setTimeout(r, 0)); // let the note show before the core works
+  let db: MotionDb | undefined;
+  try {
+    stage('importing', 'importing…', 0.02);
+    const tooLarge = ordered.find((f) => f.size > MAX_CHARACTER_BYTES);
+    if (tooLarge) throw new Error(`${tooLarge.name} is larger than ${MAX_CHARACTER_BYTES} bytes`);
+    const sources: SourceFileBytes[] = await Promise.all(ordered.map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
+    stage('building', 'classifying its clips and building its motion database in the core…', 0.05);
+    await tick();
+    db = MotionDb.buildSet(sources);
+    const summary = db.summary();
+    const mesh = sources.find((f) => MESH_FILE.test(f.name));
+    const figure = mesh
+      ? await parseCharacter(mesh.bytes.slice().buffer, mesh.name)
+      : boneFigure({ names: db.jointNames, parents: db.jointParents(), offsets: db.jointOffsets(), rotations: db.jointRestRotations() }, db.clipNames);
+    const missing = figure.bindJoints(db.jointNames);
+    if (missing.length > 0) throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${mesh?.name ?? label}`);
+    if (id !== importing) return;
+    if (summary) renderSummary(byId('character-summary'), summary);
+    const dbJson = db.toJson();
+    setMotionDatabase(app.policyState, dbJson, `${label} (${db.intervalCount} intervals, K = ${db.k})`);
+    stage('training', 'training its policy (SARSA): 0%', 0.1);
+    const { policyJson, seconds } = await trainPolicyInWorker(dbJson, IMPORT_TRAIN_EPISODES, IMPORT_TRAIN_SEED, (f) => {
+      if (id === importing) stage('training', `training its policy (SARSA): ${Math.round(100 * f)}%`, 0.1 + 0.85 * f);
+    });
+    if (id !== importing) return;
+    const walking = new WalkingCharacter(dbJson, sources, policyJson);
+    app.characterState.setDatabase(db);
+    app.characterState.setFigure(figure);
+    offerPolicy(app.policyState, policyJson, `trained for ${label} (${IMPORT_TRAIN_EPISODES} episodes, ${seconds.toFixed(1)} s)`);
+    app.useWalkingCharacter(walking, figure);
+    const total = (performance.now() - started) / 1000;
+    note.dataset.readySeconds = total.toFixed(2);
+    byId('controller').textContent = `Character ${label}: walking with the fuzzy planner and its policy trained in the page.`;
+    stage(
+      'walking',
+      `${mesh ? `${figure.jointCount} joints` : `a bone figure of ${db.jointNames.length} joints`}, ${db.intervalCount} intervals, K = ${db.k}; walking with the fuzzy planner and its policy (${total.toFixed(1)} s from the files).`,
+      1,
+    );
+  } catch (e) {
+    if (db && app.characterState.database !== db) db.dispose();
+    if (id !== importing) return;
+    note.textContent = before;
+    delete note.dataset.stage;
+    progress.value = 0;
+    showError(`The character ${label} could not be used: ${messageOf(e)}. The previous character keeps walking.`);
+  }
+}
+
+/** Files dropped on the page: GLB/glTF/BVH files are one character, a JSON a policy or a scene. */
+async function onDrop(app: CharacterHost, files: readonly File[]): Promise<void> {
+  const character = files.filter((f) => CHARACTER_FILE.test(f.name));
+  if (character.length > 0) {
+    await importCharacter(app, character);
     return;
   }
+  const file = files[0];
+  if (!file) return;
   const text = await file.text();
   let format: unknown;
   try {
@@ -147,14 +263,14 @@ export function wireCharacter(app: CharacterHost): void {
   void useCharacter(app, defaultCharacter, 'character.glb', true);
   byId<HTMLInputElement>('character-file').addEventListener('change', async (e) => {
     const input = e.target as HTMLInputElement;
-    const file = input.files?.[0];
-    if (file) await useCharacter(app, loadFile(file), file.name);
+    const files = [...(input.files ?? [])];
     input.value = '';
+    if (files.length > 0) await importCharacter(app, files);
   });
   window.addEventListener('dragover', (e) => e.preventDefault());
   window.addEventListener('drop', (e) => {
     e.preventDefault();
-    const file = e.dataTransfer?.files[0];
-    if (file) void onDrop(app, file);
+    const files = [...(e.dataTransfer?.files ?? [])];
+    if (files.length > 0) void onDrop(app, files);
   });
 }
