@@ -117,6 +117,7 @@ describe('importing characters', () => {
     await expect.poll(async () => note.getAttribute('data-stage'), { timeout: 10_000 }).not.toBe('walking');
     await waitWalking(page);
     expect(await note.textContent()).toMatch(/a bone figure of 31 joints/);
+    await page.screenshot({ path: 'test-results/bvh-bone-figure.png' });
     const figure = () =>
       page.evaluate(() => {
         const f = (globalThis as unknown as Stride).stride.characterState.figure;
@@ -130,7 +131,10 @@ describe('importing characters', () => {
     await importFiles(page, [`${KAYKIT}/Rig_Medium_MovementBasic.glb`, `${CMU}/131_01.bvh`]);
     const banner = page.getByTestId('error-banner');
     await expect.poll(async () => banner.isVisible(), { timeout: 30_000 }).toBe(true);
-    expect(await banner.textContent()).toMatch(/Rig_Medium_MovementBasic\.glb \+ 131_01\.bvh could not be used: .*joint.*The previous character keeps walking/);
+    const message = (await banner.textContent()) ?? '';
+    console.log(`mismatched set: ${message}`);
+    expect(message).toMatch(/Rig_Medium_MovementBasic\.glb \+ 131_01\.bvh could not be used: 131_01\.bvh: its skeleton differs from Rig_Medium_MovementBasic\.glb's: Rig_Medium_MovementBasic\.glb's joint 0 '\w+' is not in it/);
+    expect(message).toMatch(/The previous character keeps walking/);
     expect((await figure())?.id).toBe(bones?.id);
     expect(await agentMoves(page)).toBe(true);
     expect(errors).toEqual([]);
