@@ -159,4 +159,48 @@ describe('importing characters', () => {
     expect(errors).toEqual([]);
     await page.close();
   }, 120_000);
+
+  it('times every shared character from the files to walking (logged; the issue\'s target is under 3 s)', async (ctx) => {
+    if (!HAVE_SHARED) {
+      console.log(`skipped: ${MOTION} is absent`);
+      ctx.skip();
+      return;
+    }
+    const { page } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    const sets = [
+      [`${KAYKIT}/Rig_Medium_General.glb`],
+      [`${KAYKIT}/Rig_Medium_MovementAdvanced.glb`],
+      [`${KAYKIT}/Rig_Medium_MovementBasic.glb`],
+      [`${KAYKIT}/Rig_Medium_MovementBasic.glb`, `${KAYKIT}/Rig_Medium_MovementAdvanced.glb`],
+      [`${KAYKIT}/Knight.glb`, `${KAYKIT}/Rig_Medium_MovementBasic.glb`],
+      [`${MOTION}/threejs-robotexpressive/RobotExpressive.glb`],
+      [`${MOTION}/quaternius-cyberpunk-cc0/Character.glb`],
+      [`${MOTION}/khronos-cesiumman/CesiumMan.glb`],
+      [`${CMU}/131_01.bvh`, `${CMU}/131_02.bvh`],
+    ].filter((set) => set.every((p) => existsSync(p)));
+    const note = page.getByTestId('character-note');
+    const banner = page.getByTestId('error-banner');
+    let advanced = NaN;
+    for (const set of sets) {
+      await page.evaluate(() => document.querySelector('[data-testid="character-note"]')?.removeAttribute('data-stage'));
+      await page.evaluate(() => document.querySelector('[data-testid="error-banner"]')?.setAttribute('hidden', ''));
+      await importFiles(page, set);
+      await expect
+        .poll(async () => ((await note.getAttribute('data-stage')) === 'walking' ? 'walking' : (await banner.isVisible()) ? 'refused' : 'busy'), { timeout: 120_000 })
+        .not.toBe('busy');
+      const bytes = set.reduce((n, p) => n + statSync(p).size, 0);
+      const name = set.map((p) => basename(p)).join(' + ');
+      if ((await note.getAttribute('data-stage')) === 'walking') {
+        const seconds = Number(await note.getAttribute('data-ready-seconds'));
+        const caption = await page.getByTestId('character-summary').locator('caption').textContent();
+        console.log(`timing: ${name}, ${bytes} bytes: ${caption}; walking after ${seconds.toFixed(2)} s`);
+        if (name === 'Rig_Medium_MovementAdvanced.glb') advanced = seconds;
+      } else {
+        console.log(`timing: ${name}, ${bytes} bytes: refused: ${(await banner.textContent())?.trim()}`);
+      }
+    }
+    expect(advanced).toBeLessThan(10);
+    await page.close();
+  }, 600_000);
 });

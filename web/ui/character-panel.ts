@@ -17,7 +17,7 @@ import { DEFAULT_DB_URL, DEFAULT_POLICY_URL, offerPolicy, setMotionDatabase } fr
 import { WalkingCharacter } from '../bridge/simulation';
 import { readSceneShape } from '../share/scene-doc';
 import type { PolicyState } from '../policy/policy-state';
-import { messageOf, showError } from './status';
+import { clearError, messageOf, showError } from './status';
 import type { SceneHost } from './scene-host';
 
 /** The character loaded last and the core's motion database for it (one, held by the application). */
@@ -182,6 +182,7 @@ export async function importCharacter(app: CharacterHost, files: readonly File[]
   };
   const tick = (): Promise<void> => new Promise((r) => setTimeout(r, 0)); // let the note show before the core works
   let db: MotionDb | undefined;
+  clearError();
   try {
     stage('importing', 'importing…', 0.02);
     const tooLarge = ordered.find((f) => f.size > MAX_CHARACTER_BYTES);
