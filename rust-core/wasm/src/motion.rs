@@ -1,4 +1,5 @@
 use stride_core::io::import::SourceFile;
+use stride_core::io::json_writer::JsonWriter;
 use stride_core::motion::build::{BuildOptions, BuildReport};
 use stride_core::motion::database::{ContactPhase, MotionDb, DEFAULT_K};
 use stride_core::motion::knn::Search;
@@ -50,51 +51,63 @@ pub(crate) fn source_files<'a>(
     Ok(files)
 }
 
-/// The build report with the database's synthesized clips, as the page's summary shows it.
+/// The build report with the database's synthesized clips, as the page's summary shows it
+/// (written with the core's JSON writer, already in the module).
 fn report_json(db: &MotionDb, report: &BuildReport) -> String {
-    let intervals_of = |clip: usize| db.intervals.iter().filter(|it| it.clip == clip).count();
-    let clips: Vec<serde_json::Value> = report
-        .clips
-        .iter()
-        .map(|o| {
-            let in_db = db.clip_info.iter().position(|c| c.name == o.name);
-            let synthesized = in_db.and_then(|i| {
-                let info = &db.clip_info[i];
-                let s = info.synthesized.as_ref()?;
-                let from = db
-                    .clip_info
-                    .iter()
+    let mut w = JsonWriter::compact();
+    w.begin_object();
+    w.key("clips");
+    w.begin_array();
+    for o in &report.clips {
+        let in_db = db.clip_info.iter().position(|c| c.name == o.name);
+        w.begin_object();
+        w.field("name", &o.name);
+        let intervals = in_db.map_or(o.intervals, |i| {
+            db.intervals.iter().filter(|it| it.clip == i).count()
+        });
+        w.field("intervals", &intervals);
+        w.field("reason", &o.reason);
+        w.field("off_direction", &o.off_direction);
+        w.key("classification");
+        match &o.classification {
+            Some(c) => {
+                w.begin_object();
+                w.field("class", c.class.name());
+                w.field("travel", c.measures.travel.name());
+                w.field("direction_deg", &c.measures.direction_deg);
+                w.field("speed", &c.measures.speed);
+                w.field("turn_rate", &c.measures.turn_rate);
+                w.field("why", &c.why);
+                w.end_object();
+            }
+            None => w.null(),
+        }
+        w.key("synthesized");
+        let info = in_db.map(|i| &db.clip_info[i]);
+        match info.and_then(|info| Some((info, info.synthesized.as_ref()?))) {
+            Some((info, s)) => {
+                let from = (db.clip_info.iter())
                     .find(|c| c.synthesized.is_none() && c.source_index == info.source_index)
-                    .map_or_else(String::new, |c| c.name.clone());
-                Some(serde_json::json!({ "from": from, "turn_rate_deg": s.turn_rate_deg }))
-            });
-            let class = o.classification.as_ref().map(|c| {
-                serde_json::json!({
-                    "class": c.class.name(),
-                    "travel": c.measures.travel.name(),
-                    "direction_deg": c.measures.direction_deg,
-                    "speed": c.measures.speed,
-                    "turn_rate": c.measures.turn_rate,
-                    "why": c.why,
-                })
-            });
-            serde_json::json!({
-                "name": o.name,
-                "intervals": in_db.map_or(o.intervals, intervals_of),
-                "reason": o.reason,
-                "classification": class,
-                "off_direction": o.off_direction,
-                "synthesized": synthesized,
-            })
-        })
-        .collect();
-    serde_json::json!({ "clips": clips, "notes": report.notes }).to_string()
+                    .map_or("", |c| c.name.as_str());
+                w.begin_object();
+                w.field("from", from);
+                w.field("turn_rate_deg", &s.turn_rate_deg);
+                w.end_object();
+            }
+            None => w.null(),
+        }
+        w.end_object();
+    }
+    w.end_array();
+    w.field("notes", &report.notes);
+    w.end_object();
+    w.finish()
 }
 
 #[wasm_bindgen]
 impl RawMotionDb {
-    /// Builds from a `.glb` or `.gltf` (by `file_name`'s extension; this build has no BVH
-    /// import) with an optional manifest JSON; `k` and `samples` of 0 mean the defaults (6 and 8). Single-threaded in wasm.
+    /// Builds from a `.glb`, `.gltf` or `.bvh` (by `file_name`'s extension) with an optional
+    /// manifest JSON; `k` and `samples` of 0 mean the defaults (6 and 8). Single-threaded in wasm.
     pub fn build(
         bytes: &[u8],
         file_name: &str,
