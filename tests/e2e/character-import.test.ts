@@ -92,6 +92,8 @@ describe('importing characters', () => {
     expect(await synthesized.count()).toBeGreaterThan(0);
     expect(await synthesized.first().textContent()).toMatch(/synthesized from \S+ at [+-]\d+ deg\/s/);
     expect(await summary.locator('tr[data-used="true"]').first().textContent()).toMatch(/locomotion, forward/);
+    // The policy panel checks and trains against the walking character's database and policy.
+    expect(await page.locator('#policy-note').textContent()).toMatch(/motion database: Rig_Medium_MovementAdvanced\.glb \(18 intervals, K = \d+\); active policy: trained for Rig_Medium_MovementAdvanced\.glb/);
     expect(errors).toEqual([]);
     await page.close();
   }, 180_000);

@@ -13,7 +13,7 @@ import { boneFigure } from '../scene/bone-figure';
 import { MotionDb, type BuildSummary, type SourceFileBytes } from '../bridge/motion-db';
 import { trainPolicyInWorker } from '../policy/policy-training';
 import { fetchAsset, fetchText } from '../bridge/assets';
-import { DEFAULT_DB_URL, DEFAULT_POLICY_URL, offerPolicy, setMotionDatabase } from './policy-panel';
+import { DEFAULT_DB_URL, DEFAULT_POLICY_URL, offerPolicy, setImportedCharacter } from './policy-panel';
 import { WalkingCharacter } from '../bridge/simulation';
 import { readSceneShape } from '../share/scene-doc';
 import type { PolicyState } from '../policy/policy-state';
@@ -52,48 +52,38 @@ export interface CharacterHost extends SceneHost {
   useWalkingCharacter(walking: WalkingCharacter, figure: Character): void;
 }
 
-function describe(c: Character, label: string, database: MotionDb | undefined, isDefault: boolean): string {
-  const db = database ? ` Motion database: ${database.intervalCount} intervals, K = ${database.k}.` : '';
-  const use = isDefault
-    ? ' Checking its database and policy in the core.'
-    : ' The policy panel trains and checks policies on its database; the scene walks the default character.';
-  return `Character ${label}: ${c.jointCount} joints, ${c.clipNames.length} clips.${db}${use}`;
-}
-
 /**
- * The core's database for a character: the shipped one for the default character, else built by
- * the core from the file's clips (which can take a few seconds for a large file).
+ * The default character's database: the shipped one, else built by the core from the file's
+ * clips (no shipped database, or one for another build of the character).
  */
-async function databaseFor(bytes: Uint8Array, label: string, isDefault: boolean): Promise<MotionDb> {
-  if (isDefault) {
+function defaultDatabase(bytes: Uint8Array, label: string, shipped: string | undefined): MotionDb {
+  if (shipped !== undefined) {
     try {
-      return MotionDb.fromJson(await fetchText(DEFAULT_DB_URL, 64 * 1024 * 1024), bytes);
+      return MotionDb.fromJson(shipped, bytes);
     } catch {
-      // No shipped database (or one for another build of the character): build it.
+      // Built below.
     }
   }
   return MotionDb.build(bytes, label);
 }
 
-async function useCharacter(app: CharacterHost, load: Promise<[Character, Uint8Array]>, label: string, isDefault = false): Promise<void> {
+/** The default character: its database and policy checked by the core, then walking; a failure is a quiet note. */
+async function useDefaultCharacter(app: CharacterHost, load: Promise<[Character, Uint8Array]>, label: string): Promise<void> {
   const note = byId('controller');
   try {
     const [next, bytes] = await load;
     note.textContent = `Character ${label}: building its motion database in the core…`;
+    const shipped = await fetchText(DEFAULT_DB_URL, 64 * 1024 * 1024).catch(() => undefined);
     await new Promise((r) => setTimeout(r, 0)); // let the note show before the core works
-    const db = await databaseFor(bytes, label, isDefault);
+    const db = defaultDatabase(bytes, label, shipped);
     const missing = next.bindJoints(db.jointNames);
     if (missing.length > 0) throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${label}`);
     app.characterState.setDatabase(db);
-    // The policy panel reads the default database itself; an imported character brings its own.
-    if (!isDefault) setMotionDatabase(app.policyState, db.toJson(), `${label} (${db.intervalCount} intervals, K = ${db.k})`);
     app.characterState.setFigure(next);
-    note.textContent = describe(next, label, app.characterState.database, isDefault);
-    if (isDefault) await walkDefaultCharacter(app, next, bytes, label);
+    note.textContent = `Character ${label}: ${next.jointCount} joints, ${next.clipNames.length} clips. Motion database: ${db.intervalCount} intervals, K = ${db.k}. Checking its database and policy in the core.`;
+    await walkDefaultCharacter(app, next, bytes, label);
   } catch (e) {
-    const quiet = isDefault;
-    if (quiet) note.textContent = `No character: ${messageOf(e)}`;
-    else showError(`The character ${label} could not be used: ${messageOf(e)}`);
+    note.textContent = `No character: ${messageOf(e)}`;
   }
 }
 
@@ -201,7 +191,6 @@ export async function importCharacter(app: CharacterHost, files: readonly File[]
     if (id !== importing) return;
     if (summary) renderSummary(byId('character-summary'), summary);
     const dbJson = db.toJson();
-    setMotionDatabase(app.policyState, dbJson, `${label} (${db.intervalCount} intervals, K = ${db.k})`);
     stage('training', 'training its policy (SARSA): 0%', 0.1);
     const { policyJson, seconds } = await trainPolicyInWorker(dbJson, IMPORT_TRAIN_EPISODES, IMPORT_TRAIN_SEED, (f) => {
       if (id === importing) stage('training', `training its policy (SARSA): ${Math.round(100 * f)}%`, 0.1 + 0.85 * f);
@@ -210,7 +199,7 @@ export async function importCharacter(app: CharacterHost, files: readonly File[]
     const walking = new WalkingCharacter(dbJson, sources, policyJson);
     app.characterState.setDatabase(db);
     app.characterState.setFigure(figure);
-    offerPolicy(app.policyState, policyJson, `trained for ${label} (${IMPORT_TRAIN_EPISODES} episodes, ${seconds.toFixed(1)} s)`);
+    setImportedCharacter(app.policyState, dbJson, `${label} (${db.intervalCount} intervals, K = ${db.k})`, policyJson, `trained for ${label} (${IMPORT_TRAIN_EPISODES} episodes, ${seconds.toFixed(1)} s)`);
     app.useWalkingCharacter(walking, figure);
     const total = (performance.now() - started) / 1000;
     note.dataset.readySeconds = total.toFixed(2);
@@ -261,7 +250,7 @@ export function wireCharacter(app: CharacterHost): void {
   const defaultCharacter = fetchAsset(DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES)
     .then((r) => r.arrayBuffer())
     .then(async (b): Promise<[Character, Uint8Array]> => [await parseCharacter(b.slice(0), DEFAULT_CHARACTER_URL), new Uint8Array(b)]);
-  void useCharacter(app, defaultCharacter, 'character.glb', true);
+  void useDefaultCharacter(app, defaultCharacter, 'character.glb');
   byId<HTMLInputElement>('character-file').addEventListener('change', async (e) => {
     const input = e.target as HTMLInputElement;
     const files = [...(input.files ?? [])];

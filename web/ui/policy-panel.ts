@@ -27,6 +27,17 @@ export function setMotionDatabase(policies: PolicyState, json: string, label: st
   byId('policy-note').textContent = `motion database: ${label}; ${describeActive(policies)} (train one, or load one made for it)`;
 }
 
+/**
+ * An imported character's database and the policy trained for it, together (the character
+ * walks with them): the note names both. Returns whether the core took the policy.
+ */
+export function setImportedCharacter(policies: PolicyState, dbJson: string, dbLabel: string, policyJson: string, policyLabel: string): boolean {
+  setMotionDatabase(policies, dbJson, dbLabel);
+  const ok = offerPolicy(policies, policyJson, policyLabel);
+  if (ok) byId('policy-note').textContent = `motion database: ${dbLabel}; ${describeActive(policies)}`;
+  return ok;
+}
+
 /** Held-out command sequences for the in-page evaluation (small: it runs on the page's thread). */
 const EVAL_SEQUENCES = 20;
 
