@@ -143,6 +143,31 @@ describe('importing characters', () => {
     await page.close();
   }, 300_000);
 
+  it('files dropped on the page are imported the same way', async (ctx) => {
+    if (!HAVE_SHARED) {
+      console.log(`skipped: ${MOTION} is absent`);
+      ctx.skip();
+      return;
+    }
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    const files = [`${KAYKIT}/Knight.glb`, `${KAYKIT}/Rig_Medium_MovementBasic.glb`].map((p) => ({ name: basename(p), base64: readFileSync(p).toString('base64') }));
+    await page.evaluate((given) => {
+      const transfer = new DataTransfer();
+      for (const f of given) {
+        const bytes = Uint8Array.from(atob(f.base64), (c) => c.charCodeAt(0));
+        transfer.items.add(new File([bytes], f.name, { type: 'model/gltf-binary' }));
+      }
+      window.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, cancelable: true }));
+    }, files);
+    await waitWalking(page);
+    // The Knight's mesh walks with the pack's clips.
+    expect(await page.getByTestId('character-note').textContent()).toMatch(/Knight\.glb \+ Rig_Medium_MovementBasic\.glb: \d+ joints, 24 intervals/);
+    expect(await agentMoves(page)).toBe(true);
+    expect(errors).toEqual([]);
+    await page.close();
+  }, 120_000);
+
   it('a GLB with no skin and a file with no walk-like clip are refused with the core\'s message', async (ctx) => {
     if (!HAVE_SHARED) {
       console.log(`skipped: ${MOTION} is absent`);

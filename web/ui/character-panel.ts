@@ -188,14 +188,20 @@ export async function importCharacter(app: CharacterHost, files: readonly File[]
       : boneFigure({ names: db.jointNames, parents: db.jointParents(), offsets: db.jointOffsets(), rotations: db.jointRestRotations() }, db.clipNames);
     const missing = figure.bindJoints(db.jointNames);
     if (missing.length > 0) throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${mesh?.name ?? label}`);
-    if (id !== importing) return;
+    if (id !== importing) {
+      db.dispose(); // a newer import took over
+      return;
+    }
     if (summary) renderSummary(byId('character-summary'), summary);
     const dbJson = db.toJson();
     stage('training', 'training its policy (SARSA): 0%', 0.1);
     const { policyJson, seconds } = await trainPolicyInWorker(dbJson, IMPORT_TRAIN_EPISODES, IMPORT_TRAIN_SEED, (f) => {
       if (id === importing) stage('training', `training its policy (SARSA): ${Math.round(100 * f)}%`, 0.1 + 0.85 * f);
     });
-    if (id !== importing) return;
+    if (id !== importing) {
+      db.dispose(); // a newer import took over
+      return;
+    }
     const walking = new WalkingCharacter(dbJson, sources, policyJson);
     app.characterState.setDatabase(db);
     app.characterState.setFigure(figure);
@@ -211,7 +217,7 @@ export async function importCharacter(app: CharacterHost, files: readonly File[]
     );
   } catch (e) {
     if (db && app.characterState.database !== db) db.dispose();
-    if (id !== importing) return;
+    if (id !== importing) return; // a newer import took over
     note.textContent = before;
     delete note.dataset.stage;
     progress.value = 0;
