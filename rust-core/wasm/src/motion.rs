@@ -330,3 +330,56 @@ impl RawMotionDb {
         Ok(c.iter().flat_map(|f| [f[0] as u8, f[1] as u8]).collect())
     }
 }
+
+#[cfg(all(test, not(target_family = "wasm")))]
+mod tests {
+    use super::*;
+
+    /// The page's summary of a real pack (native only: it reads `../shared`): every clip, those
+    /// left out with the core's reason, the used ones with their class, the synthesized turns with
+    /// the clip they came from, and interval counts that add up to the database's.
+    #[test]
+    fn report_of_a_real_pack_names_reasons_classes_and_sources() {
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(
+            "../../../shared/motion-data/kaykit-character-animations-cc0/Rig_Medium_MovementAdvanced.glb",
+        );
+        let Ok(bytes) = std::fs::read(&path) else {
+            eprintln!("skipping: ../shared (reference data) is absent");
+            return;
+        };
+        let files = [SourceFile {
+            name: "Rig_Medium_MovementAdvanced.glb",
+            bytes: &bytes,
+            base_dir: None,
+        }];
+        let options = BuildOptions {
+            search: Search::Pruned { threads: 1 },
+            ..BuildOptions::default()
+        };
+        let (db, report) = MotionDb::build_from_files(&files, &options).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&report_json(&db, &report)).unwrap();
+        let clips = json["clips"].as_array().unwrap();
+        assert_eq!(clips.len(), report.clips.len());
+        let left: Vec<_> = clips.iter().filter(|c| c["intervals"] == 0).collect();
+        assert!(
+            !left.is_empty()
+                && left
+                    .iter()
+                    .all(|c| c["reason"].as_str().is_some_and(|r| !r.is_empty()))
+        );
+        let synthesized: Vec<_> = clips.iter().filter(|c| !c["synthesized"].is_null()).collect();
+        assert!(!synthesized.is_empty());
+        for s in &synthesized {
+            let from = s["synthesized"]["from"].as_str().unwrap();
+            assert!(
+                clips
+                    .iter()
+                    .any(|c| c["name"] == from && c["classification"]["class"] == "locomotion"),
+                "{from}"
+            );
+            assert!(s["synthesized"]["turn_rate_deg"].as_f64().unwrap().abs() > 1.0);
+        }
+        let total: u64 = clips.iter().map(|c| c["intervals"].as_u64().unwrap()).sum();
+        assert_eq!(total as usize, db.intervals.len());
+    }
+}
