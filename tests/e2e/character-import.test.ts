@@ -83,15 +83,16 @@ describe('importing characters', () => {
     const seconds = await waitWalking(page);
     console.log(`${basename(file)} (${statSync(file).size} bytes): walking ${seconds.toFixed(2)} s after the files were given`);
     expect(await figureId(page)).not.toBe(before);
+    await page.getByTestId('character-summary').screenshot({ path: 'test-results/character-summary.png' });
     expect(await agentMoves(page)).toBe(true);
     const summary = page.getByTestId('character-summary');
-    const left = summary.locator('tr[data-used="false"]');
+    const left = summary.locator('tbody[data-used="false"]');
     expect(await left.count()).toBeGreaterThan(0);
     expect(await left.first().textContent()).toMatch(/left out: \S+/);
-    const synthesized = summary.locator('tr[data-synthesized]');
+    const synthesized = summary.locator('tbody[data-synthesized]');
     expect(await synthesized.count()).toBeGreaterThan(0);
     expect(await synthesized.first().textContent()).toMatch(/synthesized from \S+ at [+-]\d+ deg\/s/);
-    expect(await summary.locator('tr[data-used="true"]').first().textContent()).toMatch(/locomotion, forward/);
+    expect(await summary.locator('tbody[data-used="true"]').first().textContent()).toMatch(/locomotion, forward/);
     // The policy panel checks and trains against the walking character's database and policy.
     expect(await page.locator('#policy-note').textContent()).toMatch(/motion database: Rig_Medium_MovementAdvanced\.glb \(18 intervals, K = \d+\); active policy: trained for Rig_Medium_MovementAdvanced\.glb/);
     expect(errors).toEqual([]);

@@ -125,27 +125,37 @@ export function renderSummary(el: HTMLElement, summary: BuildSummary): void {
     }
     return tr;
   };
-  const rows = summary.clips.map((c) => {
+  // One body a clip: its name, class and intervals, then whether it is used (or why not) beneath.
+  const bodies = summary.clips.map((c) => {
     const m = c.classification;
     const kind = c.synthesized
-      ? `turn (synthesized from ${c.synthesized.from} at ${c.synthesized.turnRateDeg >= 0 ? '+' : ''}${c.synthesized.turnRateDeg.toFixed(0)} deg/s)`
+      ? `turn, synthesized from ${c.synthesized.from} at ${c.synthesized.turnRateDeg >= 0 ? '+' : ''}${c.synthesized.turnRateDeg.toFixed(0)} deg/s`
       : m
         ? m.class === 'locomotion' || m.class === 'turn'
           ? `${m.class}, ${m.travel} (${m.speed.toFixed(2)} m/s, ${m.turnRate >= 0 ? '+' : ''}${m.turnRate.toFixed(0)} deg/s)`
           : m.class
         : '—';
     const use = c.intervals > 0 ? `used${c.offDirection > 0 ? ` (${c.offDirection} off-direction steps left out)` : ''}` : `left out: ${c.reason ?? 'no intervals'}`;
-    const tr = row([c.name, kind, String(c.intervals), use]);
-    tr.dataset.clip = c.name;
-    tr.dataset.used = String(c.intervals > 0);
-    if (c.synthesized) tr.dataset.synthesized = c.synthesized.from;
-    return tr;
+    const body = document.createElement('tbody');
+    const why = document.createElement('tr');
+    const cell = document.createElement('td');
+    cell.colSpan = 3;
+    cell.className = 'why';
+    cell.textContent = use;
+    why.appendChild(cell);
+    body.append(row([c.name, kind, String(c.intervals)]), why);
+    body.dataset.clip = c.name;
+    body.dataset.used = String(c.intervals > 0);
+    if (c.synthesized) body.dataset.synthesized = c.synthesized.from;
+    return body;
   });
   const used = summary.clips.filter((c) => c.intervals > 0).length;
   const synthesized = summary.clips.filter((c) => c.synthesized).length;
   const caption = document.createElement('caption');
   caption.textContent = `${summary.clips.length - synthesized} clips, ${used - synthesized} used, ${synthesized} synthesized turns, ${summary.clips.reduce((n, c) => n + c.intervals, 0)} intervals`;
-  el.replaceChildren(caption, row(['clip', 'measured', 'intervals', 'in the database'], true), ...rows);
+  const head = document.createElement('thead');
+  head.appendChild(row(['clip', 'measured', 'intervals'], true));
+  el.replaceChildren(caption, head, ...bodies);
 }
 
 /** The newest import; an older one still running gives way to it. */
