@@ -107,8 +107,12 @@ async function walkDefaultCharacter(app: CharacterHost, figure: Character, bytes
     `Character ${label}: ${figure.jointCount} joints, ${figure.clipNames.length} clips, walking with the fuzzy planner and the default policy.`;
 }
 
-/** Episodes the page trains an imported character's policy for (SARSA, seed 1). */
-export const IMPORT_TRAIN_EPISODES = 20_000;
+/**
+ * Episodes the page trains an imported character's policy for (SARSA, seed 1, as `stride train`): the core's
+ * default, as many as `stride train` runs, which the character table of docs/walk.md walked
+ * with (20,000 walked 0.6-1.3 s sooner, docs/motion.md "In the page").
+ */
+export const IMPORT_TRAIN_EPISODES = 100_000;
 const IMPORT_TRAIN_SEED = 1;
 
 const CHARACTER_FILE = /\.(glb|gltf|bvh)$/i;
