@@ -51,12 +51,19 @@ impl<'a> Tokens<'a> {
     }
     fn number(&mut self, what: &str) -> crate::Result<f32> {
         let t = self.next(what)?;
-        let v: f32 = t.parse().map_err(|_| {
-            crate::Error::new(format!(
-                "BVH: {what}: '{t}' is not a number (token {})",
-                self.count
-            ))
-        })?;
+        // Read as the FLL reader reads its numbers (`stride_fuzzy::number`, correctly rounded to
+        // f64, then to f32): `str::parse::<f32>` would bring core's own decimal conversion and
+        // its tables into the page's module, 14 KB (docs/benchmarks.md). The two roundings can
+        // differ from one only at an exact f32 halfway point, which a BVH number of a few
+        // digits does not land on.
+        let v = stride_fuzzy::number::parse_f64(t)
+            .map(|x| x as f32)
+            .ok_or_else(|| {
+                crate::Error::new(format!(
+                    "BVH: {what}: '{t}' is not a number (token {})",
+                    self.count
+                ))
+            })?;
         if !v.is_finite() {
             crate::bail!("BVH: {what}: '{t}' is not finite");
         }
@@ -231,13 +238,7 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
                         pos[axis] = v;
                     }
                     Channel::Rot(axis) => {
-                        let a = v.to_radians();
-                        let q = match axis {
-                            0 => Quat::from_rotation_x(a),
-                            1 => Quat::from_rotation_y(a),
-                            _ => Quat::from_rotation_z(a),
-                        };
-                        rot *= q;
+                        rot *= crate::motion::rotation::about_axis(axis, v.to_radians());
                     }
                 }
             }
@@ -276,7 +277,8 @@ pub fn import_bvh(text: &str, fps: f32) -> crate::Result<ImportedMotion> {
         let b = (a + 1).min(frames_in - 1);
         let s = x - a as f32;
         for j in 0..jc {
-            rotations.push(rot_in[a * jc + j].slerp(rot_in[b * jc + j], s).normalize());
+            rotations
+                .push(crate::motion::rotation::slerp(rot_in[a * jc + j], rot_in[b * jc + j], s).normalize());
             translations.push(pos_in[a * jc + j].lerp(pos_in[b * jc + j], s));
         }
     }

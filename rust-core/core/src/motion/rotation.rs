@@ -17,6 +17,18 @@ pub fn yaw(angle: f32) -> Quat {
     Quat::from_xyzw(0.0, s, 0.0, c)
 }
 
+/// A rotation by `angle` radians about the X (`axis` 0), Y (1) or Z (2) axis (glam's
+/// `Quat::from_rotation_x` / `_y` / `_z`, the same arithmetic over `libm`).
+#[inline]
+pub fn about_axis(axis: usize, angle: f32) -> Quat {
+    let (s, c) = libm::sincosf(angle * 0.5);
+    match axis {
+        0 => Quat::from_xyzw(s, 0.0, 0.0, c),
+        1 => Quat::from_xyzw(0.0, s, 0.0, c),
+        _ => Quat::from_xyzw(0.0, 0.0, s, c),
+    }
+}
+
 /// Spherical linear interpolation from `a` (at `s = 0`) to `b` (at `s = 1`) along the shorter
 /// arc (glam's `Quat::slerp`, the same operations in the same order).
 pub fn slerp(a: Quat, mut b: Quat, s: f32) -> Quat {
