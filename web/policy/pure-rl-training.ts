@@ -1,6 +1,6 @@
 /**
- * The page's side of the pure-RL planner worker: trains a planner for a database and density
- * in a Web Worker (the page keeps running) and resolves with its JSON.
+ * The page's side of the pure-RL planner training: trains a planner for a database and density
+ * in the training Web Worker (`train-worker.ts`; the page keeps running) and resolves with its JSON.
  */
 import type { PureRlTrainMessage, PureRlTrainRequest } from './train-protocol';
 
@@ -10,7 +10,7 @@ export const PAGE_PURE_RL_SEED = 1;
 
 export function trainPureRlInWorker(dbJson: string, density: PureRlTrainRequest['density']): Promise<{ plannerJson: string; seconds: number }> {
   return new Promise((resolve, reject) => {
-    const worker = new Worker(new URL('./pure-rl-worker.ts', import.meta.url), { type: 'module' });
+    const worker = new Worker(new URL('./train-worker.ts', import.meta.url), { type: 'module' });
     const done = (): void => worker.terminate();
     worker.addEventListener('message', (e: MessageEvent<PureRlTrainMessage>) => {
       done();
