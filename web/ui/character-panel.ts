@@ -7,7 +7,7 @@
  * scene; the panel shows each stage and the core's summary of every clip. A refused set leaves
  * the previous character walking and says why in the banner.
  */
-import { byId } from './dom';
+import { byId, tableRow } from './dom';
 import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
 import { boneFigure } from '../scene/bone-figure';
 import { MotionDb, type BuildSummary, type SourceFileBytes } from '../bridge/motion-db';
@@ -120,15 +120,6 @@ const MESH_FILE = /\.(glb|gltf)$/i;
 
 /** The summary of a build, one row a clip: class (and travel), intervals, used or left out and why, synthesized from. */
 export function renderSummary(el: HTMLElement, summary: BuildSummary): void {
-  const row = (cells: string[], header = false): HTMLTableRowElement => {
-    const tr = document.createElement('tr');
-    for (const c of cells) {
-      const td = document.createElement(header ? 'th' : 'td');
-      td.textContent = c;
-      tr.appendChild(td);
-    }
-    return tr;
-  };
   // One body a clip: its name, class and intervals, then whether it is used (or why not) beneath.
   const bodies = summary.clips.map((c) => {
     const m = c.classification;
@@ -147,7 +138,7 @@ export function renderSummary(el: HTMLElement, summary: BuildSummary): void {
     cell.className = 'why';
     cell.textContent = use;
     why.appendChild(cell);
-    body.append(row([c.name, kind, String(c.intervals)]), why);
+    body.append(tableRow([c.name, kind, String(c.intervals)]), why);
     body.dataset.clip = c.name;
     body.dataset.used = String(c.intervals > 0);
     if (c.synthesized) body.dataset.synthesized = c.synthesized.from;
@@ -158,7 +149,7 @@ export function renderSummary(el: HTMLElement, summary: BuildSummary): void {
   const caption = document.createElement('caption');
   caption.textContent = `${summary.clips.length - synthesized} clips, ${used - synthesized} used, ${synthesized} synthesized turns, ${summary.clips.reduce((n, c) => n + c.intervals, 0)} intervals`;
   const head = document.createElement('thead');
-  head.appendChild(row(['clip', 'measured', 'intervals'], true));
+  head.appendChild(tableRow(['clip', 'measured', 'intervals'], true));
   el.replaceChildren(caption, head, ...bodies);
 }
 

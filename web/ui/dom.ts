@@ -32,3 +32,14 @@ export function download(name: string, text: string, type = 'application/json'):
   a.click();
   setTimeout(() => URL.revokeObjectURL(url), 1000);
 }
+
+/** A table row of `cells` as text (`th` cells when `header`). */
+export function tableRow(cells: string[], header = false): HTMLTableRowElement {
+  const tr = document.createElement('tr');
+  for (const c of cells) {
+    const td = document.createElement(header ? 'th' : 'td');
+    td.textContent = c;
+    tr.appendChild(td);
+  }
+  return tr;
+}

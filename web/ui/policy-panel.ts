@@ -4,7 +4,7 @@
  * Training in the page runs the core's trainer in a Web Worker, with a progress bar and the
  * live learning curve; the result becomes the active policy and can be downloaded.
  */
-import { byId, download } from './dom';
+import { byId, download, tableRow } from './dom';
 import { LearningCurvePlot } from '../plots/learning-curve';
 import { fetchText } from '../bridge/assets';
 import type { PolicyState } from '../policy/policy-state';
@@ -51,18 +51,9 @@ function syncEvaluateButton(policies: PolicyState): void {
 function showEvaluation(json: string): void {
   const report = JSON.parse(json) as Record<string, Record<string, number>>;
   const columns = ['score', 'heading_error_deg', 'speed_error_mps', 'transition_cost'];
-  const row = (cells: string[], header = false): HTMLTableRowElement => {
-    const tr = document.createElement('tr');
-    for (const c of cells) {
-      const td = document.createElement(header ? 'th' : 'td');
-      td.textContent = c;
-      tr.appendChild(td);
-    }
-    return tr;
-  };
   byId('evaluation').replaceChildren(
-    row(['', 'score', 'heading °', 'speed m/s', 'cost'], true),
-    ...Object.entries(report).map(([name, m]) => row([name, ...columns.map((c) => (typeof m[c] === 'number' ? m[c].toFixed(3) : '—'))])),
+    tableRow(['', 'score', 'heading °', 'speed m/s', 'cost'], true),
+    ...Object.entries(report).map(([name, m]) => tableRow([name, ...columns.map((c) => (typeof m[c] === 'number' ? m[c].toFixed(3) : '—'))])),
   );
 }
 
