@@ -112,7 +112,7 @@ export class SimSession {
     return r?.path_length_m ?? 0;
   }
 
-  /** The full simulation, when this session walks a character. */
+  /** The full simulation, when a character walks (not the point agent alone). */
   get simulation(): Simulation | undefined {
     return this.#world instanceof Simulation ? this.#world : undefined;
   }

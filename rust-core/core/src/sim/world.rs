@@ -514,36 +514,28 @@ impl World {
         // 4. Feet: where the drawn pose holds the planted feet (`sim/foot_lock.rs`), and how
         //    far a planted foot of that pose slid this step.
         let heading_sincos = agent.heading_sincos();
+        // The lock measures the feet it turns itself; otherwise the measure reads the drawn feet.
+        let mut drawn = [None; 2];
+        let mut measured_by_lock = false;
         if settings.foot_lock {
-            let measure = settings.measure_feet;
-            let own = measure && turns_both_legs(character);
-            let drawn = agent.foot_lock.step(
+            measured_by_lock = settings.measure_feet && turns_both_legs(character);
+            drawn = agent.foot_lock.step(
                 character,
                 &agent.player,
                 (agent.position, heading_sincos),
                 dt,
-                measure,
-                own.then_some(&mut agent.metrics),
+                settings.measure_feet,
+                measured_by_lock.then_some(&mut agent.metrics),
             );
-            if measure && !own {
-                let (player, position) = (&agent.player, agent.position);
-                (agent.feet).step(
-                    character,
-                    player,
-                    position,
-                    heading_sincos,
-                    drawn,
-                    &mut agent.metrics,
-                );
-            }
-        } else if settings.measure_feet {
+        }
+        if settings.measure_feet && !measured_by_lock {
             let (player, position) = (&agent.player, agent.position);
             (agent.feet).step(
                 character,
                 player,
                 position,
                 heading_sincos,
-                [None; 2],
+                drawn,
                 &mut agent.metrics,
             );
         }
