@@ -191,6 +191,20 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
                 )))
             }
         },
+        avoidance: stride_core::sim::reciprocal::AvoidanceSettings {
+            enabled: on_off(args, "--agent-avoidance", defaults.avoidance.enabled)?,
+            time_horizon_s: args.parsed("--avoid-horizon", defaults.avoidance.time_horizon_s)?,
+            margin_m: args.parsed("--avoid-margin", defaults.avoidance.margin_m)?,
+            keep_right_deg: args.parsed("--keep-right", defaults.avoidance.keep_right_deg)?,
+            planner_sees_agents: on_off(
+                args,
+                "--planner-sees-agents",
+                defaults.avoidance.planner_sees_agents,
+            )?,
+            priority_share: args.parsed("--right-of-way", defaults.avoidance.priority_share)?,
+            stop_fraction: args.parsed("--avoid-stop", defaults.avoidance.stop_fraction)?,
+            ..defaults.avoidance
+        },
         guidance: match args.value("--guidance") {
             Some(name) => {
                 Guidance::from_name(name).map_err(|e| CliError::Usage(format!("--guidance: {e}")))?
@@ -229,11 +243,42 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
             "--progress-after must be a non-negative number of seconds (or inf)".into(),
         ));
     }
+    let a = settings.avoidance;
+    if !(a.time_horizon_s.is_finite() && (0.1..=20.0).contains(&a.time_horizon_s)) {
+        return Err(CliError::Usage(
+            "--avoid-horizon must be between 0.1 and 20 s".into(),
+        ));
+    }
+    if !(a.margin_m.is_finite() && (0.0..=2.0).contains(&a.margin_m)) {
+        return Err(CliError::Usage("--avoid-margin must be between 0 and 2 m".into()));
+    }
+    if !(a.keep_right_deg.is_finite() && (-45.0..=45.0).contains(&a.keep_right_deg)) {
+        return Err(CliError::Usage(
+            "--keep-right must be between -45 and 45 degrees".into(),
+        ));
+    }
     Ok(settings)
 }
 
+/// `on` or `off` for `flag` (absent: `default`).
+fn on_off(args: &Args, flag: &str, default: bool) -> CliResult<bool> {
+    match args.value(flag) {
+        None => Ok(default),
+        Some("on") => Ok(true),
+        Some("off") => Ok(false),
+        Some(other) => Err(CliError::Usage(format!("{flag} {other}: expected on or off"))),
+    }
+}
+
 /// Value flags read by [`sim_settings`].
-pub const WALK_FLAGS: [&str; 8] = [
+pub const WALK_FLAGS: [&str; 15] = [
+    "--right-of-way",
+    "--avoid-stop",
+    "--agent-avoidance",
+    "--avoid-horizon",
+    "--avoid-margin",
+    "--keep-right",
+    "--planner-sees-agents",
     "--time-limit",
     "--lookahead",
     "--distance-scale",

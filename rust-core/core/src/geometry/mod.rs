@@ -6,6 +6,7 @@
 pub mod angles;
 pub mod convex_polygon;
 pub mod nav_field;
+pub mod orca;
 pub mod oriented_box;
 pub mod perception;
 pub mod shape;

@@ -28,6 +28,8 @@ pub struct Character {
     start_interval: usize,
     /// The fastest turn of any moving interval, rad/s.
     max_turn_rate: f64,
+    /// The slowest forward speed of any moving interval, m/s (infinite when none moves).
+    slowest_walk_mps: f64,
     /// Whether the start interval can be reached again from each interval, through the
     /// transitions the simulation plays (neighbour, then its continuation). Motion graphs keep
     /// to their largest strongly connected part for this reason (Kovar et al. 2002): the
@@ -73,6 +75,12 @@ impl Character {
             .filter(|it| it.speed >= MOVING_SPEED_MPS)
             .map(|it| it.turn_rate.abs().to_radians())
             .fold(0.0, f64::max);
+        let slowest_walk_mps = db
+            .intervals
+            .iter()
+            .map(|it| it.forward_speed())
+            .filter(|&v| v >= MOVING_SPEED_MPS)
+            .fold(f64::INFINITY, f64::min);
         let can_return = returning_intervals(&db, &successors, start_interval);
         let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
         let lookahead = Lookahead::new(
@@ -97,6 +105,7 @@ impl Character {
             successors,
             start_interval,
             max_turn_rate,
+            slowest_walk_mps,
             can_return,
             lookahead,
         })
@@ -124,6 +133,12 @@ impl Character {
     /// The fastest turn the clips can make while moving, rad/s.
     pub fn max_turn_rate(&self) -> f64 {
         self.max_turn_rate
+    }
+
+    /// The slowest the clips walk forward, m/s (infinite when none does): below it a
+    /// character can only stop or stand.
+    pub fn slowest_walk_mps(&self) -> f64 {
+        self.slowest_walk_mps
     }
 
     pub fn start_interval(&self) -> usize {

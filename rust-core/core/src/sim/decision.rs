@@ -106,6 +106,7 @@ impl World {
                     _ => Pick::Policy,
                 };
                 self.command(i, &character);
+                self.avoid_agents(i);
                 let agent = &self.agents[i];
                 let state = TaskState::from_command(
                     agent.command.turn_deg,

@@ -21,6 +21,9 @@ const GOAL_APPROACH_FRACTION: f64 = 0.8;
 /// The lesser margins the look-ahead asks, in turn, when no neighbour keeps the full ones: a
 /// way out a few centimetres closer to an obstacle beats walking into it, m.
 const RELAXED_MARGINS_M: [f64; 2] = [0.05, 0.0];
+/// How much faster than the command (or than it walks now) an agent among others may take a
+/// way out, m/s.
+const CROWD_SPEED_ALLOWANCE_MPS: f64 = 0.3;
 /// How far ahead of a sequence's end pose its progress is read from the field, m.
 const PROGRESS_NOSE_M: f64 = 0.3;
 
@@ -177,11 +180,20 @@ impl World {
                 let next = &db.intervals[character.continuation(id)];
                 state.after(&db.intervals[ended], next).task_error(scales)
             };
+            // Among other agents, no way out faster than the command asks (or than the agent
+            // walks now): their places are a guess beyond their next foot plant, and the way
+            // that led furthest down the field was a sprint into the middle of a crowd.
+            let speed_cap = (!others.is_empty() && settings.avoidance.enabled).then(|| {
+                self.agents[i].command.speed_mps.max(db.intervals[ended].speed) + CROWD_SPEED_ALLOWANCE_MPS
+            });
             let mut candidates: Vec<(usize, usize)> = db.intervals[ended]
                 .neighbors
                 .iter()
                 .enumerate()
                 .filter(|(_, n)| n.id != preferred && character.can_return(character.continuation(n.id)))
+                .filter(|(_, n)| {
+                    speed_cap.is_none_or(|cap| db.intervals[character.continuation(n.id)].speed <= cap)
+                })
                 .map(|(k, n)| (k, n.id))
                 .collect();
             // The database's nearest-first order breaks ties.

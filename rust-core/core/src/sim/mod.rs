@@ -19,6 +19,7 @@ pub mod lookahead;
 mod perceive;
 pub mod planner_choice;
 pub mod point_agent_world;
+pub mod reciprocal;
 mod report;
 pub mod route;
 pub mod scene_change;

@@ -123,7 +123,10 @@ impl World {
             &settings,
             &mut perception,
         );
-        if self.agents.len() > 1 {
+        let planner_sees_agents = !self.settings.avoidance.enabled
+            || self.settings.avoidance.planner_sees_agents
+            || self.chooser.is_pure_rl();
+        if self.agents.len() > 1 && planner_sees_agents {
             let radius = settings.agent_radius;
             let reach = agent_reach(settings.sensing_range);
             let crowd = &self.crowd_view;

@@ -66,6 +66,8 @@ pub struct SimSettings {
     /// The look-ahead replaces a policy choice that runs into something (true). Off, only the
     /// arrival and progress choices remain (an ablation: `stride experiment`'s `no-lookahead`).
     pub safety_override: bool,
+    /// Reciprocal avoidance between agents (`sim/reciprocal.rs`).
+    pub avoidance: super::reciprocal::AvoidanceSettings,
 }
 
 impl Default for SimSettings {
@@ -102,6 +104,7 @@ impl Default for SimSettings {
             progress_after_s: 3.0,
             progress_depth: 5,
             safety_override: true,
+            avoidance: super::reciprocal::AvoidanceSettings::default(),
         }
     }
 }

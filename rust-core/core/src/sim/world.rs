@@ -60,6 +60,9 @@ pub struct World {
     /// The earliest time another stale field may be rebuilt (see [`FIELD_REBUILD_INTERVAL_S`]).
     pub(super) next_field_rebuild_s: f64,
     pub(super) near_buffer: Vec<usize>,
+    /// Scratch for [`World::avoid_agents`]: the neighbours' disks and their ORCA lines.
+    pub(super) neighbour_buffer: Vec<crate::geometry::orca::Neighbour>,
+    pub(super) line_buffer: Vec<crate::geometry::orca::Line>,
     pub(super) path_buffer: Vec<DVec2>,
     /// Who chooses the next interval (`sim/decision.rs`).
     pub(super) chooser: Chooser,
@@ -171,6 +174,8 @@ impl World {
             steps: 0,
             next_field_rebuild_s: 0.0,
             near_buffer: Vec::new(),
+            neighbour_buffer: Vec::new(),
+            line_buffer: Vec::new(),
             path_buffer: Vec::new(),
             chooser,
             rng: Rng::new(scene_seed ^ RANDOM_CHOOSER_LABEL),
