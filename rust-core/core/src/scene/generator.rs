@@ -152,7 +152,9 @@ fn attempt(density: Density, seed: u64, rng: &mut Rng) -> Option<Scene> {
     })
 }
 
-fn round_to(v: f64, step: f64) -> f64 {
+/// `v` rounded to a multiple of `step` (a power of ten below 1), as the nearest double to the
+/// decimal, so files read cleanly and re-parse exactly.
+pub(crate) fn round_to(v: f64, step: f64) -> f64 {
     // Divide by the inverse step: k / 1000 rounds to the double nearest the decimal k/1000.
     (v / step).round() / (1.0 / step).round()
 }

@@ -3,6 +3,8 @@
 //! every stochastic part of the core draws from. Nothing here knows about motion, planning or
 //! the simulation.
 
+pub mod crowd_layout;
+pub mod crowd_scenarios;
 pub mod document;
 pub mod generator;
 pub mod outcome;
