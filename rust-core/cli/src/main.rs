@@ -33,6 +33,10 @@ COMMANDS:
                                 the fuzzy planner alone over N random scenes of each density
     bench sim [--agents N] [--obstacles M] [--steps S] [--seed X] [--feet on|off|both] [--json]
                                 the crowd benchmark: ns per agent-step of the full simulation
+    crowd-bench --scenario circle|crossing|bottleneck|preset-sparse|preset-semi|preset-cluttered
+                --agents N [--obstacles] [--seed S] [--json] [--write-scene FILE]
+                                a crowd scenario of the literature walked to its end: reached,
+                                contacts between agents and with obstacles, stuck, time, ns/agent-step
     perception-bench [--agents N] [--obstacles M] [--steps S] [--json]
                                 ns per agent-step of perception and of a fuzzy decision
     train-pure-rl DB.json --density D -o PLANNER.json [--episodes N] [--seed S]
@@ -58,6 +62,7 @@ fn main() -> ExitCode {
         "assets" => cmd::assets::run(rest),
         "perception-bench" => cmd::perception_bench::run(rest),
         "bench" => cmd::bench::run(rest),
+        "crowd-bench" => cmd::crowd_bench::run(rest),
         "planner-eval" => cmd::planner_eval::run(rest),
         "train-pure-rl" => cmd::train_pure_rl::run(rest),
         "motion" => cmd::motion::run(rest),

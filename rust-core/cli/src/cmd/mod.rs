@@ -4,6 +4,7 @@ pub mod args;
 pub mod assets;
 pub mod bench;
 pub mod bench_sim;
+pub mod crowd_bench;
 pub mod defaults;
 pub mod eval_policy;
 pub mod experiment;
