@@ -1,8 +1,10 @@
 /**
  * Presets: the paper's sparse, semi-cluttered and cluttered environments from `public/scenes/`,
- * and random layouts of each density from the core's seeded generator.
+ * the crowd scenarios of `stride crowd-bench` (`CROWD_PRESETS`, in a group of their own), and
+ * random layouts of each density from the core's seeded generator.
  */
 import { byId } from './dom';
+import { CROWD_PRESETS } from './crowd-presets';
 import { generateScene } from '../bridge/simulation';
 import { readSceneShape } from '../share/scene-doc';
 import { fetchText } from '../bridge/assets';
@@ -18,19 +20,25 @@ async function fetchPreset(name: string): Promise<unknown> {
   return JSON.parse(await fetchText(`./scenes/${name}.json`, MAX_PRESET_BYTES)) as unknown;
 }
 
+/** An option for the preset file `name`, disabled when this checkout lacks the file. */
+function presetOption(parent: HTMLElement, name: string, label: string): void {
+  const option = document.createElement('option');
+  option.value = name;
+  option.textContent = label;
+  parent.appendChild(option);
+  fetchPreset(name).catch(() => {
+    option.disabled = true;
+    option.textContent = `${label} (not in public/scenes/)`;
+  });
+}
+
 export function wirePresets(app: SceneHost): void {
   const select = byId<HTMLSelectElement>('preset');
-  for (const name of DENSITIES) {
-    const option = document.createElement('option');
-    option.value = name;
-    option.textContent = name;
-    select.appendChild(option);
-    // A preset missing from this checkout is listed but cannot be chosen.
-    fetchPreset(name).catch(() => {
-      option.disabled = true;
-      option.textContent = `${name} (not in public/scenes/)`;
-    });
-  }
+  for (const name of DENSITIES) presetOption(select, name, name);
+  const crowds = document.createElement('optgroup');
+  crowds.label = 'crowd scenarios';
+  for (const preset of CROWD_PRESETS) presetOption(crowds, preset.name, preset.label);
+  select.appendChild(crowds);
   select.addEventListener('change', async () => {
     const name = select.value;
     if (!name) return;

@@ -177,12 +177,16 @@ pub fn circle(agents: usize, cylinders: bool, seed: u64) -> Scene {
         .map(|k| {
             let angle = TAU * k as f64 / agents as f64;
             let (sin, cos) = libm::sincos(angle);
-            let position = [round_to(radius * cos, 1e-3), round_to(radius * sin, 1e-3)];
+            // `+ 0.0`: no -0 in the files (the quarter points round to zero from either side).
+            let position = [
+                round_to(radius * cos, 1e-3) + 0.0,
+                round_to(radius * sin, 1e-3) + 0.0,
+            ];
             let heading_deg = round_to(wrap_deg((angle + PI).to_degrees()), 1e-3);
             AgentSpec {
                 position,
                 heading_deg,
-                goal: [-position[0], -position[1]],
+                goal: [-position[0] + 0.0, -position[1] + 0.0],
             }
         })
         .collect();
