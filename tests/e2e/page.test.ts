@@ -164,6 +164,24 @@ describe('the built page', () => {
     await page.close();
   });
 
+  it('loads a crowd scenario preset with all its agents walking', async (ctx) => {
+    const { page, errors } = await openPage(browser, inject('pageUrl'));
+    await waitForApp(page);
+    const option = page.locator('#preset option[value="circle-24"]');
+    await expect.poll(async () => (await option.textContent()) ?? '', { timeout: 10_000 }).toMatch(/circle swap, 24/);
+    if (await option.isDisabled()) {
+      console.log('skipped: public/scenes/circle-24.json is absent');
+      ctx.skip();
+      return;
+    }
+    await page.locator('#preset').selectOption('circle-24');
+    await expect.poll(async () => (await sceneInAddressBar(page))?.agents?.length, { timeout: 10_000 }).toBe(23);
+    await expect.poll(async () => page.locator('#crowd-status').textContent(), { timeout: 10_000 }).toMatch(/^crowd of 23: /);
+    expect(await page.getByTestId('error-banner').isHidden()).toBe(true);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('opens a shared link and reaches its goal', async () => {
     const scene: SceneDoc = {
       version: 1,
