@@ -425,7 +425,6 @@ mod tests {
             }
             assert!(scene.obstacles.is_empty());
         }
-        assert!(TAU * 14.0 / 48.0 > 1.8, "neighbours well apart on the 48 circle");
     }
 
     #[stride_test]
