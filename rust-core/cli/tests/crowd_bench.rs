@@ -180,6 +180,10 @@ fn bad_input_is_refused_with_a_message_and_exit_2() {
             &["--scenario", "circle", "--agents", "4", "--time-limit", "0"],
             "--time-limit",
         ),
+        (
+            &["--scenario", "circle", "--agents", "4", "--guidance", "nope"],
+            "--guidance: unknown guidance",
+        ),
         (&["--agents", "4"], "--scenario is required"),
         (&["--scenario", "circle"], "--agents is required"),
         (

@@ -16,11 +16,13 @@ use stride_core::sim::settings::SimSettings;
 
 use super::args::{Args, CliError, CliResult};
 use super::defaults::{load_character, CHARACTER_FLAGS};
+use super::sim::{sim_settings, WALK_FLAGS};
 
 const USAGE: &str = "\
 usage: stride crowd-bench --scenario circle|crossing|bottleneck|preset-sparse|preset-semi|preset-cluttered
                           --agents N [--obstacles] [--seed S] [--json] [--write-scene FILE]
                           [--time-limit S] [--db DB.json --source FILE|DIR ... --policy POLICY.json]
+                          [the walk's flags of `stride sim`: --guidance, --lookahead, --foot-lock, ...]
   --scenario S        circle: N agents on a circle (10 m radius up to 34 agents, then 1.83 m apart
                       along it: 48 on 14 m), each walking to the antipode; crossing: two
                       perpendicular flows of N/2; bottleneck: N agents leaving a room by a 1.5 m
@@ -34,6 +36,8 @@ usage: stride crowd-bench --scenario circle|crossing|bottleneck|preset-sparse|pr
                       --write-scene alone, nothing is walked unless --json or --run is given too
   --time-limit S      end the walk after S simulated seconds (default: 30 s plus the longest
                       straight walk at 0.5 m/s)
+  --guidance, --lookahead, --distance-scale, --planning-margin, --stop-margin, --progress-after,
+  --foot-lock         the walk's settings, as `stride sim --help` says (default: its defaults)
   --json              one JSON object: scenario, agents, reached_rate, agent_collisions,
                       obstacle_collisions, stuck, mean_time_s, ns_per_agent_step, and more";
 
@@ -43,14 +47,9 @@ const SEMI_CLUTTERED_JSON: &str = include_str!("../../../../public/scenes/semi-c
 const CLUTTERED_JSON: &str = include_str!("../../../../public/scenes/cluttered.json");
 
 pub fn run(args: &[String]) -> CliResult {
-    let mut value_flags = vec![
-        "--scenario",
-        "--agents",
-        "--seed",
-        "--write-scene",
-        "--time-limit",
-    ];
+    let mut value_flags = vec!["--scenario", "--agents", "--seed", "--write-scene"];
     value_flags.extend(CHARACTER_FLAGS);
+    value_flags.extend(WALK_FLAGS);
     let args = Args::parse(args, &value_flags, &["--obstacles", "--json", "--run", "--help"])?;
     if args.has("--help") {
         crate::out!("{USAGE}");
@@ -63,18 +62,12 @@ pub fn run(args: &[String]) -> CliResult {
         )));
     }
     let spec = spec(&args)?;
-    let time_limit = match args.value("--time-limit") {
-        None => None,
-        Some(_) => {
-            let t: f64 = args.parsed("--time-limit", 0.0)?;
-            if !(t.is_finite() && t > 0.0) {
-                return Err(CliError::Usage(
-                    "--time-limit must be a positive number of seconds".into(),
-                ));
-            }
-            Some(t)
-        }
+    let settings = SimSettings {
+        trajectory_every: 0,
+        ..sim_settings(&args)?
     };
+    // The scenario's own limit unless one is given (`sim_settings` has checked it).
+    let time_limit = args.value("--time-limit").map(|_| settings.time_limit_s);
     let scene = spec.scene(&preset)?;
     if let Some(path) = args.value("--write-scene") {
         std::fs::write(path, scene.to_json_pretty() + "\n")
@@ -90,10 +83,6 @@ pub fn run(args: &[String]) -> CliResult {
         }
     }
     let character = load_character(&args)?;
-    let settings = SimSettings {
-        trajectory_every: 0,
-        ..SimSettings::default()
-    };
     let origin = Instant::now();
     let mut clock = || origin.elapsed().as_secs_f64();
     let report = crowd_scenario::run(
