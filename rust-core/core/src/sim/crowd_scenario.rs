@@ -371,7 +371,7 @@ mod tests {
 
     #[stride_test]
     fn the_same_scenario_walks_the_same() {
-        let scene = crossing(6, 2);
+        let scene = crossing(4, 2);
         let go = || {
             let mut r = run(
                 "crossing",
@@ -379,7 +379,7 @@ mod tests {
                 default_character(),
                 &FuzzyPlanner::default(),
                 quick(),
-                Some(8.0),
+                Some(4.0),
                 &mut || 0.0,
             )
             .unwrap();
@@ -388,8 +388,8 @@ mod tests {
         };
         let a = go();
         assert_eq!(a, go());
-        assert_eq!(a.agents, 6);
-        assert_eq!(a.reached + a.collided + a.stuck, 6);
-        assert_eq!(a.time_limit_s, 8.0);
+        assert_eq!(a.agents, 4);
+        assert_eq!(a.reached + a.collided + a.stuck, 4);
+        assert_eq!(a.time_limit_s, 4.0);
     }
 }

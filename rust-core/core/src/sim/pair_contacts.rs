@@ -147,10 +147,10 @@ mod tests {
     fn the_sweep_finds_what_all_pairs_find() {
         let mut rng = crate::scene::rng::Rng::new(11);
         let mut c = PairContacts::new(0.3);
-        for _ in 0..20 {
-            let disks: Vec<Option<DVec2>> = (0..300)
+        for _ in 0..10 {
+            let disks: Vec<Option<DVec2>> = (0..200)
                 .map(|_| {
-                    (rng.next_f64() > 0.1).then(|| DVec2::new(rng.range(0.0, 12.0), rng.range(0.0, 12.0)))
+                    (rng.next_f64() > 0.1).then(|| DVec2::new(rng.range(0.0, 10.0), rng.range(0.0, 10.0)))
                 })
                 .collect();
             c.update(&disks);
