@@ -147,8 +147,8 @@ impl ObstacleContacts {
     }
 }
 
-/// Walks `scene` named `scenario` to its end with `character` and `planner` and `settings`
-/// (its time limit replaced by [`time_limit_s`] unless `time_limit_s` is given), timing the
+/// Walks `scene` named `scenario` to its end with `character`, `planner` and `settings` (its
+/// time limit replaced by `time_limit`, or by [`time_limit_s`] when none is given), timing the
 /// world's steps with `clock` (seconds, any origin).
 pub fn run(
     scenario: &str,
@@ -166,65 +166,98 @@ pub fn run(
         ..settings
     };
     let mut world = World::new(scene, character, planner, settings)?;
-    let agents = world.agents().len();
-    let radius = world.settings().agent_radius_m;
-    let mut pairs = PairContacts::new(radius);
-    let mut obstacle_contacts = ObstacleContacts::new(world.obstacles(), agents, radius);
-    let mut disks: Vec<Option<DVec2>> = Vec::with_capacity(agents);
-    let (mut wall_s, mut walking_agent_steps) = (0.0, 0u64);
-    let mut count = |world: &World, pairs: &mut PairContacts, obstacles: &mut ObstacleContacts| {
-        disks.clear();
-        disks.extend(
+    let mut tally = Tally::new(&world);
+    while !world.finished() {
+        tally.step(&mut world, clock);
+    }
+    Ok(tally.report(&world, scenario, seed))
+}
+
+/// What [`run`] counts while the world walks: contacts, walking agent-steps, the steps' time.
+#[derive(Debug, Clone)]
+struct Tally {
+    pairs: PairContacts,
+    obstacles: ObstacleContacts,
+    /// Every agent's disk at the last count (`None`: reached, out of the crowd; reused).
+    disks: Vec<Option<DVec2>>,
+    wall_s: f64,
+    walking_agent_steps: u64,
+}
+
+impl Tally {
+    /// Counts the contacts the agents start with (put down overlapping).
+    fn new(world: &World) -> Tally {
+        let agents = world.agents().len();
+        let radius = world.settings().agent_radius_m;
+        let mut tally = Tally {
+            pairs: PairContacts::new(radius),
+            obstacles: ObstacleContacts::new(world.obstacles(), agents, radius),
+            disks: Vec::with_capacity(agents),
+            wall_s: 0.0,
+            walking_agent_steps: 0,
+        };
+        tally.count(world);
+        tally
+    }
+
+    /// One step of the world, timed, then the contacts it made.
+    fn step(&mut self, world: &mut World, clock: &mut dyn FnMut() -> f64) {
+        let walking = world.agents().iter().filter(|a| a.outcome().is_none()).count();
+        self.walking_agent_steps += walking as u64;
+        let start = clock();
+        world.step();
+        self.wall_s += (clock() - start).max(0.0);
+        self.count(world);
+    }
+
+    fn count(&mut self, world: &World) {
+        self.disks.clear();
+        self.disks.extend(
             world
                 .agents()
                 .iter()
                 .map(|a| (a.outcome() != Some(Outcome::Reached)).then_some(a.position)),
         );
-        pairs.update(&disks);
-        obstacles.update(&disks);
-    };
-    count(&world, &mut pairs, &mut obstacle_contacts);
-    while !world.finished() {
-        walking_agent_steps += world.agents().iter().filter(|a| a.outcome().is_none()).count() as u64;
-        let start = clock();
-        world.step();
-        wall_s += (clock() - start).max(0.0);
-        count(&world, &mut pairs, &mut obstacle_contacts);
+        self.pairs.update(&self.disks);
+        self.obstacles.update(&self.disks);
     }
-    let outcomes: Vec<Option<Outcome>> = world.agents().iter().map(|a| a.outcome()).collect();
-    let with = |o: Outcome| outcomes.iter().filter(|&&x| x == Some(o)).count();
-    let reached_times: Vec<f64> = world
-        .agents()
-        .iter()
-        .filter(|a| a.outcome() == Some(Outcome::Reached))
-        .map(|a| a.ended_at_s())
-        .collect();
-    let reached = reached_times.len();
-    let collided = with(Outcome::Collision);
-    Ok(CrowdScenarioReport {
-        scenario: scenario.to_string(),
-        agents,
-        obstacles: world.obstacles().len(),
-        seed,
-        reached,
-        reached_rate: reached as f64 / agents as f64,
-        agent_collisions: pairs.contacts(),
-        obstacle_collisions: obstacle_contacts.contacts,
-        collided,
-        stuck: agents - reached - collided,
-        timeouts: with(Outcome::Timeout),
-        mean_time_s: (reached > 0).then(|| reached_times.iter().sum::<f64>() / reached as f64),
-        time_limit_s: limit,
-        sim_time_s: world.time(),
-        steps: (world.time() / world.settings().dt).round() as u64,
-        walking_agent_steps,
-        wall_s,
-        ns_per_agent_step: if walking_agent_steps == 0 {
-            0.0
-        } else {
-            wall_s * 1e9 / walking_agent_steps as f64
-        },
-    })
+
+    /// The report of the walk `world` has finished.
+    fn report(&self, world: &World, scenario: &str, seed: u64) -> CrowdScenarioReport {
+        let agents = world.agents().len();
+        let with = |o: Outcome| world.agents().iter().filter(|a| a.outcome() == Some(o)).count();
+        let reached_times: Vec<f64> = (world.agents().iter())
+            .filter(|a| a.outcome() == Some(Outcome::Reached))
+            .map(|a| a.ended_at_s())
+            .collect();
+        let reached = reached_times.len();
+        let collided = with(Outcome::Collision);
+        let walking = self.walking_agent_steps;
+        CrowdScenarioReport {
+            scenario: scenario.to_string(),
+            agents,
+            obstacles: world.obstacles().len(),
+            seed,
+            reached,
+            reached_rate: reached as f64 / agents as f64,
+            agent_collisions: self.pairs.contacts(),
+            obstacle_collisions: self.obstacles.contacts,
+            collided,
+            stuck: agents - reached - collided,
+            timeouts: with(Outcome::Timeout),
+            mean_time_s: (reached > 0).then(|| reached_times.iter().sum::<f64>() / reached as f64),
+            time_limit_s: world.settings().time_limit_s,
+            sim_time_s: world.time(),
+            steps: (world.time() / world.settings().dt).round() as u64,
+            walking_agent_steps: walking,
+            wall_s: self.wall_s,
+            ns_per_agent_step: if walking == 0 {
+                0.0
+            } else {
+                self.wall_s * 1e9 / walking as f64
+            },
+        }
+    }
 }
 
 #[cfg(test)]
