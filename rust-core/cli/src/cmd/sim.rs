@@ -16,6 +16,8 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
                   [--pure-rl PLANNER.json | --train-density sparse|semi-cluttered|cluttered]
                   [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance field|direct|route]
                   [--stop-margin M] [--progress-after S] [--foot-lock on|off]
+                  [--agent-avoidance on|off] [--avoid-horizon S] [--avoid-margin M] [--keep-right DEG]
+                  [--right-of-way F] [--avoid-stop F] [--planner-sees-agents on|off]
   --planner pure-rl       the paper's baseline: a planner from `stride train-pure-rl` (--pure-rl),
                           or one trained now on --train-density (default sparse, a few seconds)
   --lookahead N           intervals the animation controller looks ahead (0: the paper's as is; 3)
@@ -28,7 +30,15 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
   --progress-after S      seconds without progress after which the animation controller chooses
                           by the navigation field instead of the policy (3; `inf`: never)
   --foot-lock on|off      hold planted feet where they landed in the drawn pose by leg IK (on);
-                          foot-skate is measured on the drawn pose";
+                          foot-skate is measured on the drawn pose
+  --agent-avoidance on|off  make the planner's command reciprocal with the other agents by ORCA
+                          (off; docs/crowds.md, \"Reciprocal avoidance\"); with it on:
+  --avoid-horizon S       seconds over which velocities are kept clear (3)
+  --avoid-margin M        metres added to each agent's radius in the velocity obstacles (0.15)
+  --keep-right DEG        degrees to the right a wish that heads for another agent is turned (10)
+  --right-of-way F        share of the avoidance taken on beyond half for agents listed earlier (0)
+  --avoid-stop F          a reciprocal speed below F x the slowest walk is a stop (0: never)
+  --planner-sees-agents on|off  the fuzzy planner also sees the nearest agent as an obstacle (off)";
 
 pub fn run(args: &[String]) -> CliResult {
     let mut value_flags = vec!["--planner", "--pure-rl", "--train-density"];
@@ -317,9 +327,31 @@ mod tests {
             &["--progress-after", "soon"],
             &["--lookahead", "9"],
             &["--foot-lock", "yes"],
+            &["--agent-avoidance", "yes"],
+            &["--avoid-horizon", "0"],
+            &["--avoid-margin", "nan"],
+            &["--keep-right", "90"],
+            &["--planner-sees-agents", "1"],
         ] {
             let e = settings(bad).expect_err("refused");
             assert!(matches!(e, CliError::Usage(_)), "{bad:?}: {e:?}");
         }
+    }
+
+    #[test]
+    fn the_avoidance_flags_set_the_reciprocal_settings() {
+        let s = settings(&[
+            "--agent-avoidance",
+            "on",
+            "--avoid-horizon",
+            "5",
+            "--keep-right",
+            "-5",
+        ])
+        .unwrap();
+        assert!(s.avoidance.enabled);
+        assert_eq!(s.avoidance.time_horizon_s, 5.0);
+        assert_eq!(s.avoidance.keep_right_deg, -5.0);
+        assert!(!settings(&[]).unwrap().avoidance.enabled, "off by default");
     }
 }
