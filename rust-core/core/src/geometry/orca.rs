@@ -256,6 +256,8 @@ fn linear_program3(lines: &[Line], begin: usize, radius: f64, result: &mut DVec2
 
 #[cfg(test)]
 mod tests {
+    use stride_test::stride_test;
+
     use super::*;
 
     fn agent(position: DVec2, preferred: DVec2) -> OrcaAgent {
@@ -315,7 +317,7 @@ mod tests {
         least
     }
 
-    #[test]
+    #[stride_test]
     fn alone_the_preferred_velocity_is_kept_within_the_top_speed() {
         let a = agent(DVec2::ZERO, DVec2::new(1.0, 0.5));
         assert_eq!(orca_velocity(&a, &[], &mut Vec::new()), DVec2::new(1.0, 0.5));
@@ -328,7 +330,7 @@ mod tests {
         assert!((v.normalize() - DVec2::new(0.6, 0.8)).length() < 1e-12, "{v}");
     }
 
-    #[test]
+    #[stride_test]
     fn a_far_neighbour_changes_nothing() {
         let a = agent(DVec2::ZERO, DVec2::new(1.0, 0.0));
         let b = agent(DVec2::new(0.0, 8.0), DVec2::new(1.0, 0.0));
@@ -336,7 +338,7 @@ mod tests {
         assert_eq!(v, DVec2::new(1.0, 0.0));
     }
 
-    #[test]
+    #[stride_test]
     fn a_head_on_pair_passes_without_touching() {
         let mut agents = [
             agent(DVec2::new(-5.0, 0.0), DVec2::new(1.0, 0.0)),
@@ -382,7 +384,7 @@ mod tests {
         (least, arrived)
     }
 
-    #[test]
+    #[stride_test]
     fn a_circle_swap_keeps_every_disk_apart_and_keeping_right_lets_it_through() {
         let (least, arrived) = circle(0.0);
         assert!(least >= 0.6 - 1e-3, "closest centres {least} m, disks of 0.3 m");
@@ -392,7 +394,7 @@ mod tests {
         assert_eq!(arrived, 16, "agents at their goals");
     }
 
-    #[test]
+    #[stride_test]
     fn an_overlap_is_pushed_apart() {
         let a = agent(DVec2::ZERO, DVec2::ZERO);
         let b = agent(DVec2::new(0.4, 0.0), DVec2::ZERO);
@@ -403,7 +405,7 @@ mod tests {
         assert!(v.is_finite() && v.length() > 0.0, "{v}");
     }
 
-    #[test]
+    #[stride_test]
     fn a_neighbour_that_will_not_avoid_gets_the_full_share() {
         let a = agent(DVec2::ZERO, DVec2::new(1.0, 0.0));
         let standing = Neighbour {
@@ -423,7 +425,7 @@ mod tests {
         assert!(angle(full) > angle(shared), "{full} against {shared}");
     }
 
-    #[test]
+    #[stride_test]
     fn an_infeasible_crowd_gives_the_least_violating_velocity() {
         // Boxed in on four sides, closing in: no velocity meets every line; the result is
         // still a finite velocity within the top speed.
