@@ -4,6 +4,8 @@
 
 use super::analysis::ClipAnalysis;
 use super::classify::{classify, interval_travel, Classification};
+use super::classify::{ClipClass, STILL_SPEED_FACTOR};
+use super::clip::Clip;
 use super::database::{
     ClipInfo, MotionDb, SourceInfo, DEFAULT_K, DEFAULT_TRANSITION_TIME, MAX_K, MAX_SAMPLES, MOTION_DB_FORMAT,
     MOTION_DB_VERSION,
@@ -17,7 +19,10 @@ use super::prepare::{prepare, PreparedClip};
 use super::similarity::{joint_weights, CostWeights, IntervalFeatures, DEFAULT_ROOT_WEIGHT, DEFAULT_SAMPLES};
 use super::skeleton::Skeleton;
 use super::source::{ImportedMotion, SourceKind, DEFAULT_FPS};
-use super::synthesize::{is_straight_cycle, mean_motion, missing_rates, turn_warp, Synthesized};
+use super::synthesize::{
+    has_several_speeds, is_straight_cycle, mean_motion, missing_in_place_rates, missing_rates,
+    missing_scales, steady_run, SynthKind, Synthesized, IN_PLACE_INTERVAL_S, TURN_IN_PLACE_S,
+};
 use super::types::{Interval, Travel};
 use crate::io::import::{file_name, import, import_set, SourceFile};
 
@@ -31,8 +36,9 @@ pub struct BuildOptions {
     /// At most one neighbour from each clip (the nearest of it); `false` is the paper's plain
     /// K nearest. See [`super::knn`] for why the default keeps clips apart.
     pub one_neighbor_per_clip: bool,
-    /// Turning variants of straight cycles for the turn rates the set lacks
-    /// (`motion/synthesize.rs`); `stride motion build --no-synthesis` turns it off.
+    /// What the set lacks, synthesized (`motion/synthesize.rs`): turning and speed variants of
+    /// its straight cycles and straight steps, starts, stops and turns on the spot from its
+    /// idle; `stride motion build --no-synthesis` turns it off.
     pub synthesize_turns: bool,
 }
 
@@ -92,9 +98,9 @@ impl MotionDb {
             joints: weights.clone(),
         };
 
-        let mut selected = select(prepared, &mut outcomes, skeleton, &map)?;
+        let (mut selected, idles) = select(prepared, &mut outcomes, skeleton, &map)?;
         if options.synthesize_turns {
-            selected = add_turns(selected, &mut outcomes, skeleton, &map);
+            selected = add_variants(selected, idles, &mut outcomes, skeleton, &map)?;
         }
         let mut intervals: Vec<Interval> = Vec::new();
         let mut features = IntervalFeatures::new(options.samples, skeleton.len());
@@ -258,13 +264,16 @@ impl MotionDb {
 /// yet set), in file order: every clip classified (`motion/classify.rs`), clips whose class is
 /// left out by default (or by the manifest) dropped with the reason on their outcome, then cut
 /// at foot plants, keeping the steps that travel or turn the clip's way.
+/// The idle clips left out (not by the manifest) come back second, for the synthesis.
+#[allow(clippy::type_complexity)]
 fn select(
     prepared: Vec<PreparedClip>,
     outcomes: &mut [ClipOutcome],
     skeleton: &Skeleton,
     map: &HumanoidMap,
-) -> crate::Result<Vec<(PreparedClip, Vec<Interval>)>> {
+) -> crate::Result<(Vec<(PreparedClip, Vec<Interval>)>, Vec<PreparedClip>)> {
     let mut selected = Vec::new();
+    let mut idles = Vec::new();
     for p in prepared {
         let fps = p.clip.fps;
         let used_duration = p.clip.duration() as f64;
@@ -279,6 +288,9 @@ fn select(
         outcome.classification = Some(class.clone());
         if !kept {
             outcome.reason = Some(left_out_because(&class, p.facts.include.is_some()));
+            if class.class == ClipClass::Idle && p.facts.include.is_none() {
+                idles.push(p);
+            }
             continue;
         }
         let mut segs: Vec<Interval> = match &p.facts.cuts {
@@ -325,68 +337,281 @@ fn select(
         outcome.intervals = segs.len();
         selected.push((p, segs));
     }
-    Ok(selected)
+    Ok((selected, idles))
 }
 
-/// `selected` with turning variants of its straight forward cycles for the rates the set lacks
-/// (`motion/synthesize.rs`), each after its source clip, with its outcome in the report. A clip
-/// the manifest cuts or includes by hand is left as it is.
-fn add_turns(
+/// A straight part of a kept clip to make variants of: a looping cycle whole, or the steady
+/// steps of a take that starts and stops (`span`, with its cuts from the span's start).
+struct StraightSource {
+    /// Index into the selected clips.
+    clip: usize,
+    span: Option<[f64; 2]>,
+    cuts: Vec<f64>,
+    speed: f64,
+    /// The first and last step, seconds of the clip: where a start or a stop is made.
+    first_step: [f64; 2],
+    last_step: [f64; 2],
+}
+
+/// `selected` with what the set lacks synthesized (`motion/synthesize.rs`), each variant after
+/// its source clip and the turns on the spot last, with their outcomes in the report:
+/// - turns at the rates no kept interval turns at, of every straight source;
+/// - when the set has fewer than several speeds, speed variants of every straight source at
+///   the scales no kept straight step travels at;
+/// - when no kept clip starts (stops) from standing and the set has an idle, a start (stop)
+///   for every straight source, from (to) the stillest idle;
+/// - when no kept interval turns on the spot, the stillest idle turned at the rates lacking.
+///
+/// A clip the manifest cuts or includes by hand is not a source.
+fn add_variants(
     selected: Vec<(PreparedClip, Vec<Interval>)>,
+    idles: Vec<PreparedClip>,
     outcomes: &mut Vec<ClipOutcome>,
     skeleton: &Skeleton,
     map: &HumanoidMap,
-) -> Vec<(PreparedClip, Vec<Interval>)> {
-    let kept: Vec<f64> = (selected.iter())
-        .flat_map(|(_, segs)| segs.iter().map(|s| s.turn_rate))
+) -> crate::Result<Vec<(PreparedClip, Vec<Interval>)>> {
+    let kept: Vec<&Interval> = selected.iter().flat_map(|(_, segs)| segs.iter()).collect();
+    let leg = f64::from(map.leg_length(skeleton));
+    let still = STILL_SPEED_FACTOR * leg;
+    // Only a walking turn covers a rate: CMU 131's standing shuffles turn 15-23 deg/s at
+    // 0.05-0.11 m/s and gave its walk no turns.
+    let walking: Vec<f64> = (kept.iter())
+        .filter(|s| s.speed >= WALKING_FACTOR * leg)
+        .map(|s| s.turn_rate)
         .collect();
-    let rates = missing_rates(&kept);
-    let mut out = Vec::with_capacity(selected.len());
-    for (p, segs) in selected {
-        let mut variants = Vec::new();
-        let straight = mean_motion(&segs).filter(|&(speed, turn)| is_straight_cycle(&p.clip, speed, turn));
-        if let (Some(_), None, None) = (straight, &p.facts.cuts, p.facts.include) {
-            for &rate in &rates {
-                let clip = turn_warp(&p.clip, rate);
-                let analysis = ClipAnalysis::new(skeleton, map, &clip);
-                let period = p.info.looping.then_some(p.info.duration);
-                let cuts = detect_cuts(&analysis, clip.fps, p.info.looping);
-                let segs: Vec<Interval> = segments(&analysis, clip.fps, &cuts, period)
-                    .into_iter()
-                    .filter(is_locomotion)
-                    .collect();
-                if segs.is_empty() {
-                    continue;
-                }
-                let info = ClipInfo {
-                    name: clip.name.clone(),
-                    frames: clip.frames,
-                    synthesized: Some(Synthesized { turn_rate_deg: rate }),
-                    ..p.info.clone()
-                };
-                outcomes.push(ClipOutcome {
-                    name: info.name.clone(),
-                    intervals: segs.len(),
-                    reason: None,
-                    classification: None,
-                    off_direction: 0,
+    let rates = missing_rates(&walking);
+    let in_place = missing_in_place_rates(
+        &kept.iter().map(|s| (s.speed, s.turn_rate)).collect::<Vec<_>>(),
+        still,
+    );
+
+    let mut sources = Vec::new();
+    for (c, (p, segs)) in selected.iter().enumerate() {
+        if p.facts.cuts.is_some() || p.facts.include.is_some() || segs.is_empty() {
+            continue;
+        }
+        if p.clip.looping {
+            let Some((speed, turn)) = mean_motion(segs) else {
+                continue;
+            };
+            if is_straight_cycle(&p.clip, speed, turn) {
+                let first = [segs[0].start, segs[0].end];
+                sources.push(StraightSource {
+                    clip: c,
+                    span: None,
+                    cuts: Vec::new(),
+                    speed,
+                    first_step: first,
+                    last_step: first,
                 });
-                let facts = p.facts.clone();
-                variants.push((
-                    PreparedClip {
-                        clip,
-                        info,
-                        analysis,
-                        facts,
-                    },
-                    segs,
+            }
+        } else if let Some((a, b)) = steady_run(segs) {
+            let run = &segs[a..=b];
+            let t0 = run[0].start;
+            let mut cuts: Vec<f64> = run.iter().map(|s| s.start - t0).collect();
+            cuts.push(run[run.len() - 1].end - t0);
+            let speed = run.iter().map(|s| s.speed).sum::<f64>() / run.len() as f64;
+            sources.push(StraightSource {
+                clip: c,
+                span: Some([t0, run[run.len() - 1].end]),
+                cuts,
+                speed,
+                first_step: [run[0].start, run[0].end],
+                last_step: [run[run.len() - 1].start, run[run.len() - 1].end],
+            });
+        }
+    }
+    let straight_speeds: Vec<f64> = (kept.iter())
+        .filter(|s| s.travel.is_forward() && s.turn_rate.abs() < super::synthesize::STRAIGHT_DEG)
+        .map(|s| s.speed)
+        .collect();
+    let source_speeds: Vec<f64> = sources.iter().map(|s| s.speed).collect();
+    let make_speeds = !has_several_speeds(&source_speeds);
+    let idle = stillest(&idles);
+    let (starts, stops) = (
+        !selected.iter().any(|(p, _)| at_rest(p, true)),
+        !selected.iter().any(|(p, _)| at_rest(p, false)),
+    );
+
+    let mut variants: Vec<Vec<(PreparedClip, Vec<Interval>)>> =
+        (0..selected.len()).map(|_| Vec::new()).collect();
+    for src in &sources {
+        let p = &selected[src.clip].0;
+        let mut recipes: Vec<Synthesized> = rates.iter().map(|&r| Synthesized::turn(r, src.span)).collect();
+        if make_speeds {
+            for scale in missing_scales(src.speed, &straight_speeds) {
+                recipes.push(Synthesized::speed(scale, src.span));
+            }
+        }
+        if let Some(idle) = idle {
+            if starts {
+                recipes.push(Synthesized::start_or_stop(
+                    SynthKind::Start,
+                    src.first_step,
+                    idle.info.source_index,
+                ));
+            }
+            if stops {
+                recipes.push(Synthesized::start_or_stop(
+                    SynthKind::Stop,
+                    src.last_step,
+                    idle.info.source_index,
                 ));
             }
         }
-        out.push((p, segs));
-        out.extend(variants);
+        for recipe in recipes {
+            let clip = recipe.make(&p.clip, idle.map(|i| &i.clip), skeleton, map)?;
+            if let Some(v) = variant(p, clip, recipe, &src.cuts, skeleton, map) {
+                variants[src.clip].push(v);
+            }
+        }
     }
-    out
+    let mut last = Vec::new();
+    if let Some(idle) = idle {
+        let span = [0.0, f64::from(idle.clip.duration()).min(TURN_IN_PLACE_S)];
+        for &rate in &in_place {
+            let recipe = Synthesized::turn_in_place(rate, span);
+            let clip = recipe.make(&idle.clip, None, skeleton, map)?;
+            if let Some(v) = variant(idle, clip, recipe, &[], skeleton, map) {
+                last.push(v);
+            }
+        }
+    }
+    let mut out = Vec::with_capacity(selected.len());
+    for ((p, segs), vs) in selected.into_iter().zip(variants) {
+        out.push((p, segs));
+        out.extend(vs);
+    }
+    out.extend(last);
+    for (p, segs) in &out {
+        if p.info.synthesized.is_some() {
+            outcomes.push(ClipOutcome {
+                name: p.info.name.clone(),
+                intervals: segs.len(),
+                reason: None,
+                classification: None,
+                off_direction: 0,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// A synthesized clip made ready: analysed and cut into intervals, or `None` when none of
+/// them is locomotion.
+/// - a looping cycle's turn or speed variant: cut at its foot plants, as a looping clip;
+/// - the straight steps of a take: at `cuts` (scaled with a speed variant's playback);
+/// - a turn on the spot: into equal intervals of about [`IN_PLACE_INTERVAL_S`];
+/// - a start or a stop: one interval.
+fn variant(
+    source: &PreparedClip,
+    clip: Clip,
+    recipe: Synthesized,
+    cuts: &[f64],
+    skeleton: &Skeleton,
+    map: &HumanoidMap,
+) -> Option<(PreparedClip, Vec<Interval>)> {
+    let analysis = ClipAnalysis::new(skeleton, map, &clip);
+    let fps = clip.fps;
+    let len = f64::from(clip.duration());
+    let whole_loop = recipe.span.is_none() && clip.looping;
+    let duration = if whole_loop {
+        source.info.duration / recipe.speed_scale
+    } else {
+        len
+    };
+    let segs: Vec<Interval> = match recipe.kind {
+        SynthKind::Turn | SynthKind::Speed if whole_loop => {
+            let cuts = detect_cuts(&analysis, fps, true);
+            segments(&analysis, fps, &cuts, Some(duration))
+        }
+        SynthKind::Turn | SynthKind::Speed => {
+            let cuts: Vec<f64> = cuts.iter().map(|t| (t / recipe.speed_scale).min(len)).collect();
+            segments(&analysis, fps, &cuts, None)
+        }
+        SynthKind::TurnInPlace => {
+            let n = ((len / IN_PLACE_INTERVAL_S).round() as usize).max(1);
+            let cuts: Vec<f64> = (0..=n).map(|i| len * i as f64 / n as f64).collect();
+            segments(&analysis, fps, &cuts, None)
+        }
+        SynthKind::Start | SynthKind::Stop => segments(&analysis, fps, &[0.0, len], None),
+    };
+    let segs: Vec<Interval> = segs
+        .into_iter()
+        .filter(|s| is_locomotion(s) && s.travel.is_forward())
+        .collect();
+    if segs.is_empty() {
+        return None;
+    }
+    let info = ClipInfo {
+        name: clip.name.clone(),
+        frames: clip.frames,
+        duration,
+        looping: whole_loop,
+        synthesized: Some(recipe),
+        ..source.info.clone()
+    };
+    let facts = source.facts.clone();
+    Some((
+        PreparedClip {
+            clip,
+            info,
+            analysis,
+            facts,
+        },
+        segs,
+    ))
+}
+
+/// The stillest idle: the least joint rotation from frame to frame (a standing idle, not an
+/// emote); the first in file order of equals.
+fn stillest(idles: &[PreparedClip]) -> Option<&PreparedClip> {
+    let motion = |p: &PreparedClip| {
+        let c = &p.clip;
+        let mut sum = 0.0f64;
+        for f in 1..c.frames {
+            for j in 1..c.joint_count {
+                let d = c.rotation(f, j).dot(c.rotation(f - 1, j)).abs().min(1.0);
+                sum += f64::from(2.0 * libm::acosf(d));
+            }
+        }
+        sum / (c.frames.max(2) - 1) as f64
+    };
+    idles
+        .iter()
+        .filter(|p| p.clip.frames >= 3)
+        .map(|p| (motion(p), p))
+        .fold(None, |best: Option<(f64, &PreparedClip)>, (m, p)| match best {
+            Some((b, _)) if b <= m => best,
+            _ => Some((m, p)),
+        })
+        .map(|(_, p)| p)
+}
+
+/// A kept interval covers a turn rate only when it travels at least this many leg lengths a
+/// second: between the still speed (0.12) and the slowest walk of the shared sets (0.84 L/s,
+/// CesiumMan; CMU 131_02's mostly standing take travels 0.19 L/s).
+pub const WALKING_FACTOR: f64 = 0.5;
+
+/// How long the root must be still at a clip's end to start or stop there, s.
+pub const AT_REST_S: f64 = 0.2;
+
+/// Whether a kept clip that does not loop starts (`at_start`) or ends from standing: its root
+/// travels slower than the still speed (0.12 leg lengths a second) over [`AT_REST_S`] there.
+fn at_rest(p: &PreparedClip, at_start: bool) -> bool {
+    if p.info.looping || p.info.synthesized.is_some() {
+        return false;
+    }
+    let g = &p.analysis.ground;
+    let n = g.len();
+    let k = ((AT_REST_S * f64::from(p.clip.fps)).round() as usize).max(1);
+    if n <= k {
+        return false;
+    }
+    let (a, b) = if at_start { (0, k) } else { (n - 1 - k, n - 1) };
+    let d = (g[b][0] - g[a][0]).hypot(g[b][1] - g[a][1]);
+    let still = STILL_SPEED_FACTOR * f64::from(p.analysis.leg_length);
+    d / AT_REST_S < still
 }
 
 /// The clip's measured class, or the manifest's `class` over it (the measures are kept).

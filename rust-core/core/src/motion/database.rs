@@ -17,7 +17,7 @@ use super::root_motion::RootMotionSource;
 use super::similarity::{StartFrame, DEFAULT_ROOT_WEIGHT, DEFAULT_SAMPLES};
 use super::skeleton::Skeleton;
 use super::source::{ImportedMotion, SourceKind, DEFAULT_FPS};
-use super::synthesize::{turn_warp, Synthesized};
+use super::synthesize::{Synthesized, MAX_VARIANTS_PER_CLIP};
 use crate::io::import::{file_name, import, import_set, SourceFile};
 use crate::io::json_path::JsonPath;
 use crate::io::json_reader::{FromJson, JsonObject};
@@ -305,10 +305,7 @@ impl MotionDb {
         // what they list (a stable sort of indices: a map's code was 1-2 KB of the module).
         let key = |c: usize| {
             let info = &self.clip_info[c];
-            (
-                info.source_index,
-                info.synthesized.map(|s| s.turn_rate_deg.to_bits()),
-            )
+            (info.source_index, info.synthesized.map(|s| s.key()))
         };
         let order = crate::geometry::sort::stable_order(self.clip_info.len(), &|a, b| key(a).cmp(&key(b)));
         let again = order
@@ -326,10 +323,9 @@ impl MotionDb {
         }
         let variants = self.clip_info.iter().filter(|i| i.synthesized.is_some()).count();
         let originals = self.clip_info.len() - variants;
-        if variants > originals * super::synthesize::TURN_RATES_DEG.len() {
+        if variants > originals.max(1) * MAX_VARIANTS_PER_CLIP {
             crate::bail!(
-                "motion database: {variants} synthesized clips from {originals} file clips (at most {} each)",
-                super::synthesize::TURN_RATES_DEG.len()
+                "motion database: {variants} synthesized clips from {originals} file clips (at most {MAX_VARIANTS_PER_CLIP} each)"
             );
         }
         for (c, info) in self.clip_info.iter().enumerate() {
@@ -473,7 +469,18 @@ impl MotionDb {
                 crate::bail!("{}: clip '{}' is missing", self.source.file, info.name);
             };
             if let Some(synth) = info.synthesized {
-                let clip = turn_warp(&p.clip, synth.turn_rate_deg);
+                let idle = match synth.idle_index {
+                    Some(i) => match prepared.iter().find(|p| p.info.source_index == i) {
+                        Some(idle) => Some(&idle.clip),
+                        None => crate::bail!(
+                            "{}: the idle clip {i} of '{}' is missing",
+                            self.source.file,
+                            info.name
+                        ),
+                    },
+                    None => None,
+                };
+                let clip = synth.make(&p.clip, idle, &imported.skeleton, &map)?;
                 if clip.name != info.name || clip.frames != info.frames {
                     crate::bail!(
                         "{}: synthesized clip '{}' came out as '{}' with {} frames, the database expects {}",

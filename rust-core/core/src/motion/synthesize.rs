@@ -23,6 +23,10 @@ use glam::Vec3;
 use serde::Serialize;
 
 use super::clip::Clip;
+use super::humanoid::HumanoidMap;
+use super::kinematics::joint_tracks;
+use super::rotation::slerp;
+use super::skeleton::Skeleton;
 use super::types::Interval;
 
 /// The turn rates made for a straight cycle, deg/s (positive = left).
@@ -31,29 +35,248 @@ pub const TURN_RATES_DEG: [f64; 4] = [-60.0, -30.0, 30.0, 60.0];
 pub const STRAIGHT_DEG: f64 = 10.0;
 /// A kept clip covers a rate when it turns within this of it, deg/s.
 pub const COVERED_DEG: f64 = 15.0;
+/// The speed scales made of a straight cycle when the set has few speeds.
+pub const SPEED_SCALES: [f64; 2] = [0.8, 1.2];
+/// A set has "several speeds" when its straight forward walks and runs travel at this many
+/// speeds or more, each more than [`DISTINCT_SPEED`] apart (the default character has six).
+pub const SEVERAL_SPEEDS: usize = 4;
+/// Two speeds are distinct when the faster is more than this factor of the slower.
+pub const DISTINCT_SPEED: f64 = 1.2;
+/// A kept interval covers a scaled speed when it is within this share of it.
+pub const COVERED_SPEED: f64 = 0.1;
+/// The in-place turn rates made from an idle, deg/s.
+pub const TURN_IN_PLACE_DEG: [f64; 4] = [-90.0, -45.0, 45.0, 90.0];
+/// The part of the idle an in-place turn plays, s, cut into intervals of about [`IN_PLACE_INTERVAL_S`].
+pub const TURN_IN_PLACE_S: f64 = 2.0;
+pub const IN_PLACE_INTERVAL_S: f64 = 1.0;
+/// How long a start or stop crossfades between the idle's pose and the walk's, s.
+pub const BLEND_S: f64 = 0.4;
+/// The playback rate a start begins its step at and a stop ends it at (of the walk's).
+pub const RAMP_FROM: f64 = 0.25;
+/// At most this many synthesized clips per clip of the file (checked when a database loads).
+pub const MAX_VARIANTS_PER_CLIP: usize = 16;
 
-/// How a clip of the database was made from another of the same source clip.
+/// What was done to make a synthesized clip.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SynthKind {
+    /// The root's heading turned at `turn_rate_deg`, its path bent with it.
+    Turn,
+    /// The playback time-scaled by `speed_scale` (the stride kept, the cadence scaled).
+    Speed,
+    /// From the idle `idle_index`'s pose to the first step of the walk, its playback ramped up.
+    Start,
+    /// The walk's step with its playback ramped down, then to the idle's pose.
+    Stop,
+    /// The idle `source_index` with its root turned at `turn_rate_deg`.
+    TurnInPlace,
+}
+
+impl SynthKind {
+    pub const NAMES: [&'static str; 5] = ["turn", "speed", "start", "stop", "turn_in_place"];
+    pub const ALL: [SynthKind; 5] = [
+        SynthKind::Turn,
+        SynthKind::Speed,
+        SynthKind::Start,
+        SynthKind::Stop,
+        SynthKind::TurnInPlace,
+    ];
+    pub fn name(self) -> &'static str {
+        SynthKind::NAMES[self as usize]
+    }
+}
+
+/// How a clip of the database was made from the file's clip `source_index` (a recipe: the
+/// build writes it, attaching the source makes the clip again from it).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Synthesized {
-    /// The turn rate added to the source clip's root, deg/s (positive = left).
+    /// What was done (`turn` when a database written before the other kinds omits it).
+    pub kind: SynthKind,
+    /// The turn rate added to the source clip's root, deg/s (positive = left); 0 for speed,
+    /// start and stop.
     pub turn_rate_deg: f64,
+    /// The playback rate of a `speed` variant (1 for the other kinds).
+    pub speed_scale: f64,
+    /// The part of the source clip used, seconds (`None`: the whole clip): the straight steps
+    /// of a take that starts and stops, the step a start or stop plays, the part of an idle.
+    pub span: Option<[f64; 2]>,
+    /// For a start or a stop: the file clip index of the idle whose pose it starts or ends in.
+    pub idle_index: Option<usize>,
+}
+
+impl Synthesized {
+    pub fn turn(turn_rate_deg: f64, span: Option<[f64; 2]>) -> Synthesized {
+        Synthesized {
+            kind: SynthKind::Turn,
+            turn_rate_deg,
+            speed_scale: 1.0,
+            span,
+            idle_index: None,
+        }
+    }
+    pub fn speed(speed_scale: f64, span: Option<[f64; 2]>) -> Synthesized {
+        Synthesized {
+            kind: SynthKind::Speed,
+            speed_scale,
+            ..Synthesized::turn(0.0, span)
+        }
+    }
+    pub fn start_or_stop(kind: SynthKind, step: [f64; 2], idle_index: usize) -> Synthesized {
+        Synthesized {
+            kind,
+            idle_index: Some(idle_index),
+            ..Synthesized::turn(0.0, Some(step))
+        }
+    }
+    pub fn turn_in_place(turn_rate_deg: f64, span: [f64; 2]) -> Synthesized {
+        Synthesized {
+            kind: SynthKind::TurnInPlace,
+            ..Synthesized::turn(turn_rate_deg, Some(span))
+        }
+    }
+
+    /// What was done, in words, for `stride motion inspect` and the page's summary.
+    pub fn describe(&self) -> String {
+        let part = match self.span {
+            Some([a, b]) => format!(" (its {a:.2}-{b:.2} s)"),
+            None => String::new(),
+        };
+        match self.kind {
+            SynthKind::Turn => format!("turning {:+.0} deg/s{part}", self.turn_rate_deg),
+            SynthKind::Speed => format!(
+                "{:.0}% of its speed, played {:.2}x as fast{part}",
+                100.0 * self.speed_scale,
+                self.speed_scale
+            ),
+            SynthKind::Start => format!("a start from standing into its step{part}"),
+            SynthKind::Stop => format!("a stop to standing after its step{part}"),
+            SynthKind::TurnInPlace => format!("a turn on the spot at {:+.0} deg/s{part}", self.turn_rate_deg),
+        }
+    }
+
+    /// A key that tells two recipes of one source clip apart (bit patterns, totally ordered).
+    pub fn key(&self) -> (usize, u64, u64, u64, u64, usize) {
+        let [a, b] = self.span.unwrap_or([-1.0, -1.0]);
+        (
+            self.kind as usize,
+            self.turn_rate_deg.to_bits(),
+            self.speed_scale.to_bits(),
+            a.to_bits(),
+            b.to_bits(),
+            self.idle_index.map_or(usize::MAX, |i| i),
+        )
+    }
+
+    /// The clip this recipe makes from `source` (the prepared file clip `source_index`) and,
+    /// for a start or a stop, the prepared idle `idle`. The same at build and attach time.
+    pub fn make(
+        &self,
+        source: &Clip,
+        idle: Option<&Clip>,
+        skeleton: &Skeleton,
+        map: &HumanoidMap,
+    ) -> crate::Result<Clip> {
+        let part = match self.span {
+            Some([a, b]) => excerpt(source, a, b),
+            None => source.clone(),
+        };
+        let span_name = match self.span {
+            Some([a, b]) => format!("{} {a:.2}-{b:.2} s", source.name),
+            None => source.name.clone(),
+        };
+        let mut clip = match self.kind {
+            SynthKind::Turn | SynthKind::TurnInPlace => turn_warp(&part, self.turn_rate_deg),
+            SynthKind::Speed => time_scale(&part, self.speed_scale),
+            SynthKind::Start | SynthKind::Stop => {
+                let Some(idle) = idle else {
+                    crate::bail!("{}: a {} needs its idle clip", source.name, self.kind.name());
+                };
+                let clip = start_or_stop(&part, idle, self.kind == SynthKind::Start, skeleton, map);
+                clip.validate()?;
+                clip
+            }
+        };
+        clip.name = match self.kind {
+            SynthKind::Turn => format!("{span_name} (turn {:+.0} deg/s)", self.turn_rate_deg),
+            SynthKind::Speed => format!("{span_name} (speed x{:.2})", self.speed_scale),
+            SynthKind::Start => format!(
+                "{span_name} (start from {})",
+                idle.map_or("", |c| c.name.as_str())
+            ),
+            SynthKind::Stop => format!("{span_name} (stop to {})", idle.map_or("", |c| c.name.as_str())),
+            SynthKind::TurnInPlace => format!("{span_name} (turn in place {:+.0} deg/s)", self.turn_rate_deg),
+        };
+        Ok(clip)
+    }
+}
+
+impl crate::io::json_reader::FromJson for SynthKind {
+    fn from_json(value: &serde_json::Value, at: &crate::io::json_path::JsonPath) -> crate::Result<Self> {
+        Ok(SynthKind::ALL[crate::io::json_reader::variant_index(value, at, &SynthKind::NAMES)?])
+    }
+}
+
+impl crate::io::json_writer::ToJson for SynthKind {
+    fn write_json(&self, w: &mut crate::io::json_writer::JsonWriter) {
+        w.str(self.name());
+    }
 }
 
 impl crate::io::json_reader::FromJson for Synthesized {
+    /// A database written before speed, start, stop and in-place turns holds only
+    /// `turn_rate_deg`: it reads as a turn of the whole clip.
     fn from_json(value: &serde_json::Value, at: &crate::io::json_path::JsonPath) -> crate::Result<Self> {
         let o = crate::io::json_reader::JsonObject::new(value, at)?;
-        let turn_rate_deg: f64 = o.field("turn_rate_deg")?;
+        let kind: SynthKind = o.field_or("kind", SynthKind::Turn)?;
+        let turn_rate_deg: f64 = o.field_or("turn_rate_deg", 0.0)?;
         if !(turn_rate_deg.is_finite() && turn_rate_deg.abs() <= 720.0) {
             crate::bail!("{at}.turn_rate_deg: {turn_rate_deg} must be a turn rate of at most 720 deg/s");
         }
-        Ok(Synthesized { turn_rate_deg })
+        let speed_scale: f64 = o.field_or("speed_scale", 1.0)?;
+        if !(speed_scale.is_finite() && (0.25..=4.0).contains(&speed_scale)) {
+            crate::bail!("{at}.speed_scale: {speed_scale} must be between 0.25 and 4");
+        }
+        let span: Option<[f64; 2]> = o.field_or_default("span")?;
+        if let Some([a, b]) = span {
+            if !(a.is_finite() && b.is_finite() && a >= 0.0 && b > a) {
+                crate::bail!("{at}.span: [{a}, {b}] must be a part of the clip, start before end");
+            }
+        }
+        let idle_index: Option<usize> = o.field_or_default("idle_index")?;
+        let needs_idle = matches!(kind, SynthKind::Start | SynthKind::Stop);
+        if needs_idle != idle_index.is_some() {
+            crate::bail!(
+                "{at}: a {} {} an idle_index",
+                kind.name(),
+                if needs_idle { "needs" } else { "has no" }
+            );
+        }
+        if needs_idle && span.is_none() {
+            crate::bail!("{at}: a {} needs the span of its step", kind.name());
+        }
+        Ok(Synthesized {
+            kind,
+            turn_rate_deg,
+            speed_scale,
+            span,
+            idle_index,
+        })
     }
 }
 
 impl crate::io::json_writer::ToJson for Synthesized {
     fn write_json(&self, w: &mut crate::io::json_writer::JsonWriter) {
         w.begin_object();
+        // A whole-clip turn is written as before the other kinds existed.
+        if self.kind != SynthKind::Turn {
+            w.field("kind", &self.kind);
+        }
         w.field("turn_rate_deg", &self.turn_rate_deg);
+        if self.speed_scale != 1.0 {
+            w.field("speed_scale", &self.speed_scale);
+        }
+        w.field_if_some("span", &self.span);
+        w.field_if_some("idle_index", &self.idle_index);
         w.end_object();
     }
 }
@@ -87,6 +310,182 @@ pub fn turn_warp(clip: &Clip, rate_deg: f64) -> Clip {
     out
 }
 
+/// The frames of `clip` from `a` to `b` seconds (rounded to frames), as a clip that does not loop.
+pub fn excerpt(clip: &Clip, a: f64, b: f64) -> Clip {
+    let fps = f64::from(clip.fps);
+    let last = clip.frames.saturating_sub(1);
+    let f0 = ((a * fps).round() as usize).min(last);
+    let f1 = ((b * fps).round() as usize).clamp(f0, last);
+    let jc = clip.joint_count;
+    Clip {
+        name: clip.name.clone(),
+        fps: clip.fps,
+        frames: f1 - f0 + 1,
+        joint_count: jc,
+        rotations: clip.rotations[f0 * jc..(f1 + 1) * jc].to_vec(),
+        translations: clip.translations[f0 * jc..(f1 + 1) * jc].to_vec(),
+        looping: false,
+    }
+}
+
+/// `frames` frames of `clip`, frame `f` sampled at `source_time(f)` seconds (every joint, the
+/// root included: a time warp keeps a planted foot where it is).
+fn resample(clip: &Clip, frames: usize, source_time: impl Fn(usize) -> f64) -> Clip {
+    let jc = clip.joint_count;
+    let mut rotations = Vec::with_capacity(frames * jc);
+    let mut translations = Vec::with_capacity(frames * jc);
+    for f in 0..frames {
+        let t = source_time(f);
+        for j in 0..jc {
+            rotations.push(clip.sample_rotation(t, j));
+            translations.push(clip.sample_translation(t, j));
+        }
+    }
+    Clip {
+        name: clip.name.clone(),
+        fps: clip.fps,
+        frames,
+        joint_count: jc,
+        rotations,
+        translations,
+        looping: clip.looping,
+    }
+}
+
+/// `clip` played `scale` times as fast: the same strides at `scale` times the cadence, so
+/// `scale` times the speed, and a planted foot stays planted (its contact just lasts `1 /
+/// scale` as long). Stride length is not changed: that would need the legs solved again.
+pub fn time_scale(clip: &Clip, scale: f64) -> Clip {
+    if clip.frames < 2 || !(scale > 0.0) {
+        return clip.clone();
+    }
+    let fps = f64::from(clip.fps);
+    let frames = ((clip.frames - 1) as f64 / scale + 1e-9).floor() as usize + 1;
+    resample(clip, frames, |f| f as f64 * scale / fps)
+}
+
+/// Source time reached after `t` s of a playback whose rate goes linearly from `from` to `to`
+/// over `total` s.
+fn ramped(t: f64, from: f64, to: f64, total: f64) -> f64 {
+    from * t + (to - from) * t * t / (2.0 * total)
+}
+
+fn smoothstep(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+/// A start (`start`) or a stop made from one step of a walk and an idle:
+/// - start: [`BLEND_S`] from the idle's first pose to the step's first, then the step with its
+///   playback rising from [`RAMP_FROM`] to the walk's own rate;
+/// - stop: the step with its playback falling from the walk's rate to [`RAMP_FROM`], then
+///   [`BLEND_S`] from its last pose to the idle's first.
+///
+/// During the crossfade the root is placed so that the foot planted at the step's end next to
+/// it (the one whose contact lasts longest from there) stays where it is; the other foot moves
+/// between the idle's stance and the walk's.
+fn start_or_stop(step: &Clip, idle: &Clip, start: bool, skeleton: &Skeleton, map: &HumanoidMap) -> Clip {
+    let fps = f64::from(step.fps);
+    let jc = step.joint_count;
+    let len = (step.frames.saturating_sub(1)) as f64 / fps;
+    let ramp_total = 2.0 * len / (1.0 + RAMP_FROM);
+    let ramp_frames = (ramp_total * fps).round().max(1.0) as usize;
+    let ramp = if start {
+        resample(step, ramp_frames + 1, |f| {
+            ramped(f as f64 / fps, RAMP_FROM, 1.0, ramp_total).min(len)
+        })
+    } else {
+        resample(step, ramp_frames + 1, |f| {
+            ramped(f as f64 / fps, 1.0, RAMP_FROM, ramp_total).min(len)
+        })
+    };
+    // The walk's frame next to the crossfade and the foot held there.
+    let edge = if start { 0 } else { ramp.frames - 1 };
+    let feet = joint_tracks(skeleton, &ramp, &[map.left_foot, map.right_foot]);
+    let held = held_foot(skeleton, map, &ramp, edge, start);
+    let target = feet[edge][held].1;
+    // The idle's first pose turned to the walk's heading there.
+    let walk_root = ramp.rotation(edge, 0);
+    let turn = crate::motion::rotation::yaw(
+        crate::motion::heading::yaw_of(walk_root) - crate::motion::heading::yaw_of(idle.rotation(0, 0)),
+    );
+    let blend_frames = (BLEND_S * fps).round().max(1.0) as usize;
+    let mut blend = Clip {
+        name: step.name.clone(),
+        fps: step.fps,
+        frames: blend_frames,
+        joint_count: jc,
+        rotations: Vec::with_capacity(blend_frames * jc),
+        translations: Vec::with_capacity(blend_frames * jc),
+        looping: false,
+    };
+    for k in 0..blend_frames {
+        // Start: k = 0 is the idle, the walk's frame follows the last; stop: the walk's frame
+        // precedes k = 0, the last is the idle.
+        let w = if start {
+            smoothstep(k as f64 / blend_frames as f64)
+        } else {
+            smoothstep(1.0 - (k + 1) as f64 / blend_frames as f64)
+        } as f32;
+        for j in 0..jc {
+            let (idle_r, idle_t) = if j == 0 {
+                let t = idle.translation(0, 0);
+                let e = ramp.translation(edge, 0);
+                ((turn * idle.rotation(0, 0)).normalize(), Vec3::new(e.x, t.y, e.z))
+            } else {
+                (idle.rotation(0, j), idle.translation(0, j))
+            };
+            blend
+                .rotations
+                .push(slerp(idle_r, ramp.rotation(edge, j), w).normalize());
+            blend.translations.push(idle_t.lerp(ramp.translation(edge, j), w));
+        }
+    }
+    let blend_feet = joint_tracks(skeleton, &blend, &[map.left_foot, map.right_foot]);
+    for (k, f) in blend_feet.iter().enumerate() {
+        let d = target - f[held].1;
+        blend.translations[k * jc] += Vec3::new(d.x, 0.0, d.z);
+    }
+    let (first, second) = if start { (&blend, &ramp) } else { (&ramp, &blend) };
+    let mut rotations = first.rotations.clone();
+    rotations.extend_from_slice(&second.rotations);
+    let mut translations = first.translations.clone();
+    translations.extend_from_slice(&second.translations);
+    Clip {
+        name: step.name.clone(),
+        fps: step.fps,
+        frames: first.frames + second.frames,
+        joint_count: jc,
+        rotations,
+        translations,
+        looping: false,
+    }
+}
+
+/// The foot held through a crossfade at frame `edge` of `clip`: of the feet near the ground
+/// there, the one that stays lowest over the step (the stance foot, `from_start` looking into
+/// the step, otherwise back from its end).
+fn held_foot(skeleton: &Skeleton, map: &HumanoidMap, clip: &Clip, edge: usize, from_start: bool) -> usize {
+    let tracks = joint_tracks(skeleton, clip, &[map.left_foot, map.right_foot]);
+    let n = tracks.len();
+    let window: Vec<usize> = if from_start {
+        (edge..n.min(edge + n / 2 + 1)).collect()
+    } else {
+        (edge.saturating_sub(n / 2)..=edge).collect()
+    };
+    let height = |side: usize| {
+        window
+            .iter()
+            .map(|&f| f64::from(tracks[f][side].1.y))
+            .sum::<f64>()
+    };
+    if height(1) < height(0) {
+        1
+    } else {
+        0
+    }
+}
+
 /// The rates to make for the straight cycles: those no kept interval turns at.
 /// `kept`: the turn rate of every kept interval of the set, deg/s.
 pub fn missing_rates(kept: &[f64]) -> Vec<f64> {
@@ -94,6 +493,54 @@ pub fn missing_rates(kept: &[f64]) -> Vec<f64> {
         .iter()
         .copied()
         .filter(|&rate| !kept.iter().any(|&t| (t - rate).abs() <= COVERED_DEG))
+        .collect()
+}
+
+/// The in-place rates a set lacks: those no kept interval slower than `still` m/s turns at.
+/// `kept`: `(speed, turn rate)` of every kept interval.
+pub fn missing_in_place_rates(kept: &[(f64, f64)], still: f64) -> Vec<f64> {
+    let turns: Vec<f64> = kept.iter().filter(|k| k.0 < still).map(|k| k.1).collect();
+    TURN_IN_PLACE_DEG
+        .iter()
+        .copied()
+        .filter(|&rate| {
+            !turns
+                .iter()
+                .any(|&t| t.signum() == rate.signum() && t.abs() >= MIN_IN_PLACE_DEG)
+        })
+        .collect()
+}
+
+/// A kept interval slower than the still speed turning at least this is a turn on the spot.
+pub const MIN_IN_PLACE_DEG: f64 = 15.0;
+
+/// Whether a set whose straight forward cycles travel at `speeds` m/s has several speeds
+/// ([`SEVERAL_SPEEDS`] distinct ones): then no speed variants are made.
+pub fn has_several_speeds(speeds: &[f64]) -> bool {
+    let mut sorted: Vec<f64> = speeds.iter().copied().filter(|s| *s > 0.0).collect();
+    sorted.sort_by(f64::total_cmp);
+    let mut distinct = 0;
+    let mut last = f64::NEG_INFINITY;
+    for s in sorted {
+        if s > last * DISTINCT_SPEED {
+            distinct += 1;
+            last = s;
+        }
+    }
+    distinct >= SEVERAL_SPEEDS
+}
+
+/// The scales to make of a straight cycle at `speed`: those no kept straight forward
+/// interval (`kept` speeds) is within [`COVERED_SPEED`] of.
+pub fn missing_scales(speed: f64, kept: &[f64]) -> Vec<f64> {
+    SPEED_SCALES
+        .iter()
+        .copied()
+        .filter(|&s| {
+            !kept
+                .iter()
+                .any(|&k| (k - s * speed).abs() <= COVERED_SPEED * s * speed)
+        })
         .collect()
 }
 
@@ -112,6 +559,39 @@ pub fn mean_motion(intervals: &[Interval]) -> Option<(f64, f64)> {
 pub fn is_straight_cycle(clip: &Clip, speed: f64, turn: f64) -> bool {
     clip.looping && speed > 0.2 && turn.abs() < STRAIGHT_DEG
 }
+
+/// The steadiest straight part of a clip that does not loop (a take that starts, walks and
+/// stops): the longest run of consecutive forward steps (`intervals`, in clip order, each
+/// starting where the last ended) that each turn less than [`STRAIGHT_DEG`], travel faster
+/// than 0.2 m/s, and whose speeds stay within [`STEADY_SPEED`] of each other; at least
+/// [`MIN_STEADY_STEPS`] steps. Returns the indices of its first and last step.
+pub fn steady_run(intervals: &[Interval]) -> Option<(usize, usize)> {
+    let ok = |i: &Interval| i.travel.is_forward() && i.turn_rate.abs() < STRAIGHT_DEG && i.speed > 0.2;
+    let mut best: Option<(usize, usize)> = None;
+    for a in 0..intervals.len() {
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        for b in a..intervals.len() {
+            let it = &intervals[b];
+            if !ok(it) || (b > a && (it.start - intervals[b - 1].end).abs() > 1e-6) {
+                break;
+            }
+            lo = lo.min(it.speed);
+            hi = hi.max(it.speed);
+            if hi > lo * STEADY_SPEED {
+                break;
+            }
+            let long = |(s, e): (usize, usize)| intervals[e].end - intervals[s].start;
+            if b + 1 - a >= MIN_STEADY_STEPS && best.is_none_or(|x| long((a, b)) > long(x) + 1e-9) {
+                best = Some((a, b));
+            }
+        }
+    }
+    best
+}
+/// Speeds of the steps of a steady run differ by at most this factor.
+pub const STEADY_SPEED: f64 = 1.5;
+/// A steady run has at least this many steps.
+pub const MIN_STEADY_STEPS: usize = 2;
 
 #[cfg(test)]
 mod tests {
