@@ -381,9 +381,9 @@ fn smoothstep(x: f64) -> f64 {
 /// - stop: the step with its playback falling from the walk's rate to [`RAMP_FROM`], then
 ///   [`BLEND_S`] from its last pose to the idle's first.
 ///
-/// During the crossfade the root is placed so that the foot planted at the step's end next to
-/// it (the one whose contact lasts longest from there) stays where it is; the other foot moves
-/// between the idle's stance and the walk's.
+/// During the crossfade the root is placed so that one foot stays where it is (the hind foot
+/// of a start, the front foot of a stop: [`held_foot`]); the other foot moves between the
+/// idle's stance and the walk's, close to the ground (the crossfade does not lift it).
 fn start_or_stop(step: &Clip, idle: &Clip, start: bool, skeleton: &Skeleton, map: &HumanoidMap) -> Clip {
     let fps = f64::from(step.fps);
     let jc = step.joint_count;
@@ -402,7 +402,7 @@ fn start_or_stop(step: &Clip, idle: &Clip, start: bool, skeleton: &Skeleton, map
     // The walk's frame next to the crossfade and the foot held there.
     let edge = if start { 0 } else { ramp.frames - 1 };
     let feet = joint_tracks(skeleton, &ramp, &[map.left_foot, map.right_foot]);
-    let held = held_foot(skeleton, map, &ramp, edge, start);
+    let held = held_foot(&feet, &ramp, edge, start);
     let target = feet[edge][held].1;
     // The idle's first pose turned to the walk's heading there.
     let walk_root = ramp.rotation(edge, 0);
@@ -462,28 +462,20 @@ fn start_or_stop(step: &Clip, idle: &Clip, start: bool, skeleton: &Skeleton, map
     }
 }
 
-/// The foot held through a crossfade at frame `edge` of `clip`: of the feet near the ground
-/// there, the one that stays lowest over the step (the stance foot, `from_start` looking into
-/// the step, otherwise back from its end).
-fn held_foot(skeleton: &Skeleton, map: &HumanoidMap, clip: &Clip, edge: usize, from_start: bool) -> usize {
-    let tracks = joint_tracks(skeleton, clip, &[map.left_foot, map.right_foot]);
-    let n = tracks.len();
-    let window: Vec<usize> = if from_start {
-        (edge..n.min(edge + n / 2 + 1)).collect()
-    } else {
-        (edge.saturating_sub(n / 2)..=edge).collect()
+/// The foot held through a crossfade at frame `edge` of `step`: for a start (`start`) the
+/// hind foot (along the step's travel), which stays while the body moves over it and the other
+/// foot comes forward into the step's first stance; for a stop the front foot, which the step
+/// has just put down and the body comes to stand over.
+fn held_foot(feet: &[Vec<(glam::Quat, Vec3)>], step: &Clip, edge: usize, start: bool) -> usize {
+    let a = step.translation(0, 0);
+    let b = step.translation(step.frames - 1, 0);
+    let along = |side: usize| {
+        let p = feet[edge][side].1;
+        (p.x - a.x) * (b.x - a.x) + (p.z - a.z) * (b.z - a.z)
     };
-    let height = |side: usize| {
-        window
-            .iter()
-            .map(|&f| f64::from(tracks[f][side].1.y))
-            .sum::<f64>()
-    };
-    if height(1) < height(0) {
-        1
-    } else {
-        0
-    }
+    let left_ahead = along(0) >= along(1);
+    // left = 0, right = 1
+    usize::from(left_ahead == start)
 }
 
 /// The rates to make for the straight cycles: those no kept interval turns at.
