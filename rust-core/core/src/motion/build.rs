@@ -139,7 +139,18 @@ impl MotionDb {
         if intervals.len() < 2 {
             crate::bail!("only one locomotion interval found: at least two are needed to link neighbours");
         }
-        let clip_of: Vec<usize> = intervals.iter().map(|it| it.clip).collect();
+        // A speed variant is its source's poses played faster or slower: one group with its
+        // source, or the three fill a straight step's row and leave its turns out (KayKit
+        // MovementAdvanced's `Crouching` then had no turn among its six and walked straight).
+        let group: Vec<usize> = (infos.iter().enumerate())
+            .map(|(c, info)| match info.synthesized {
+                Some(s) if s.kind == SynthKind::Speed => (infos.iter())
+                    .position(|o| o.synthesized.is_none() && o.source_index == info.source_index)
+                    .unwrap_or(c),
+                _ => c,
+            })
+            .collect();
+        let clip_of: Vec<usize> = intervals.iter().map(|it| group[it.clip]).collect();
         let groups = options.one_neighbor_per_clip.then_some(clip_of.as_slice());
         let (rows, stats) = neighbors(&features, &cost_weights, options.k, options.search, groups);
         for (interval, row) in intervals.iter_mut().zip(rows) {

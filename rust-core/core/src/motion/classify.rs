@@ -457,4 +457,4 @@ fn decide(m: &ClipMeasures) -> (ClipClass, String) {
 
 #[cfg(test)]
 #[path = "classify_tests.rs"]
-mod tests;
+pub(crate) mod tests;

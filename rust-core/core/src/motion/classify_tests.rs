@@ -12,10 +12,10 @@ use crate::motion::skeleton::{Joint, Skeleton};
 use crate::motion::source::{ImportedClip, ImportedMotion, SourceKind};
 use stride_test::stride_test;
 
-const FPS: f32 = 30.0;
-const HIPS: f32 = 0.9;
-const STEP_S: f64 = 0.5;
-const HALF_WIDTH: f32 = 0.1;
+pub(crate) const FPS: f32 = 30.0;
+pub(crate) const HIPS: f32 = 0.9;
+pub(crate) const STEP_S: f64 = 0.5;
+pub(crate) const HALF_WIDTH: f32 = 0.1;
 
 fn joint(name: &str, parent: Option<usize>, at: Vec3) -> Joint {
     Joint {
@@ -27,7 +27,7 @@ fn joint(name: &str, parent: Option<usize>, at: Vec3) -> Joint {
 }
 
 /// Hips (joint 0), two ankles on the ground and a head: a leg of 0.9 m facing +Z.
-fn skeleton() -> Skeleton {
+pub(crate) fn skeleton() -> Skeleton {
     Skeleton {
         joints: vec![
             joint("Hips", None, Vec3::new(0.0, HIPS, 0.0)),
@@ -40,11 +40,11 @@ fn skeleton() -> Skeleton {
 
 /// How the stick walker moves: the hips' ground position and facing yaw at time `t`, the hips
 /// height, and whether the feet step (alternately, every [`STEP_S`]).
-struct Motion {
-    root: fn(f64) -> [f64; 2],
-    yaw: fn(f64) -> f64,
-    height: fn(f64) -> f64,
-    steps: bool,
+pub(crate) struct Motion {
+    pub(crate) root: fn(f64) -> [f64; 2],
+    pub(crate) yaw: fn(f64) -> f64,
+    pub(crate) height: fn(f64) -> f64,
+    pub(crate) steps: bool,
 }
 
 fn facing_left(yaw: f64) -> Vec3 {
@@ -77,7 +77,7 @@ fn foot(m: &Motion, side: usize, t: f64) -> Vec3 {
     a.lerp(b, s) + Vec3::Y * (0.09 * libm::sinf(std::f32::consts::PI * u))
 }
 
-fn clip_of(name: &str, seconds: f64, m: &Motion) -> Clip {
+pub(crate) fn clip_of(name: &str, seconds: f64, m: &Motion) -> Clip {
     let frames = (seconds * FPS as f64).round() as usize + 1;
     let mut rotations = Vec::new();
     let mut translations = Vec::new();
@@ -108,14 +108,14 @@ fn reversed(clip: &Clip, name: &str) -> Clip {
     out
 }
 
-fn standing(_: f64) -> f64 {
+pub(crate) fn standing(_: f64) -> f64 {
     HIPS as f64
 }
-fn facing_z(_: f64) -> f64 {
+pub(crate) fn facing_z(_: f64) -> f64 {
     0.0
 }
 
-fn walk() -> Clip {
+pub(crate) fn walk() -> Clip {
     clip_of(
         "walk",
         3.0,

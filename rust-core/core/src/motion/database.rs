@@ -449,7 +449,7 @@ impl MotionDb {
         self.attach_imported(&imported)
     }
 
-    fn attach_imported(&mut self, imported: &ImportedMotion) -> crate::Result<()> {
+    pub(crate) fn attach_imported(&mut self, imported: &ImportedMotion) -> crate::Result<()> {
         if imported.skeleton.len() != self.skeleton.len()
             || imported
                 .skeleton

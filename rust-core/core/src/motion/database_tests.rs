@@ -5,6 +5,7 @@ use super::database::*;
 use super::types::*;
 use crate::motion::manifest::Manifest;
 use crate::motion::root_motion::RootMotionSource;
+use crate::motion::synthesize::SynthKind;
 use stride_test::stride_test;
 
 fn shared_file(rel: &str) -> Option<(Vec<u8>, String)> {
@@ -381,7 +382,14 @@ fn a_set_without_turns_gets_turning_variants_made_again_on_attach() {
     };
     let made: Vec<&ClipInfo> = db.clip_info.iter().filter(|c| c.synthesized.is_some()).collect();
     assert!(!made.is_empty(), "no turning variants");
-    for info in &made {
+    // Turns; its walks and run at one speed each are not "several speeds": speed variants.
+    assert!(made
+        .iter()
+        .any(|c| c.synthesized.unwrap().kind == SynthKind::Speed));
+    for info in made
+        .iter()
+        .filter(|c| c.synthesized.unwrap().kind == SynthKind::Turn)
+    {
         let rate = info.synthesized.unwrap().turn_rate_deg;
         assert!(crate::motion::synthesize::TURN_RATES_DEG.contains(&rate));
         assert!(info.name.contains("turn"), "{}", info.name);

@@ -23,6 +23,8 @@ pub mod skeleton;
 pub mod source;
 pub mod synth;
 pub mod synthesize;
+#[cfg(all(test, not(target_family = "wasm")))]
+mod synthesize_tests;
 pub mod synthetic_db;
 pub mod two_bone_ik;
 pub mod types;

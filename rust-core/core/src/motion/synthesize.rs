@@ -22,6 +22,7 @@
 use glam::Vec3;
 use serde::Serialize;
 
+use super::analysis::ClipAnalysis;
 use super::clip::Clip;
 use super::humanoid::HumanoidMap;
 use super::kinematics::joint_tracks;
@@ -49,10 +50,12 @@ pub const TURN_IN_PLACE_DEG: [f64; 4] = [-90.0, -45.0, 45.0, 90.0];
 /// The part of the idle an in-place turn plays, s, cut into intervals of about [`IN_PLACE_INTERVAL_S`].
 pub const TURN_IN_PLACE_S: f64 = 2.0;
 pub const IN_PLACE_INTERVAL_S: f64 = 1.0;
-/// How long a start or stop crossfades between the idle's pose and the walk's, s.
-pub const BLEND_S: f64 = 0.4;
+/// How long a start or stop crossfades between the idle's pose and the walk's, at least and at
+/// most, s (within these, as long as moving the body into the step at the ramp's speed takes).
+pub const BLEND_MIN_S: f64 = 0.3;
+pub const BLEND_MAX_S: f64 = 1.2;
 /// The playback rate a start begins its step at and a stop ends it at (of the walk's).
-pub const RAMP_FROM: f64 = 0.25;
+pub const RAMP_FROM: f64 = 0.5;
 /// At most this many synthesized clips per clip of the file (checked when a database loads).
 pub const MAX_VARIANTS_PER_CLIP: usize = 16;
 
@@ -185,7 +188,11 @@ impl Synthesized {
             None => source.name.clone(),
         };
         let mut clip = match self.kind {
-            SynthKind::Turn | SynthKind::TurnInPlace => turn_warp(&part, self.turn_rate_deg),
+            SynthKind::Turn => {
+                let analysis = ClipAnalysis::new(skeleton, map, &part);
+                turn_warp_planted(&part, self.turn_rate_deg, &analysis)
+            }
+            SynthKind::TurnInPlace => turn_warp(&part, self.turn_rate_deg),
             SynthKind::Speed => time_scale(&part, self.speed_scale),
             SynthKind::Start | SynthKind::Stop => {
                 let Some(idle) = idle else {
@@ -281,8 +288,22 @@ impl crate::io::json_writer::ToJson for Synthesized {
     }
 }
 
-/// `clip` with its root turned at `rate_deg` deg/s about the vertical, its path bent to match.
+/// `clip` with its root turned at `rate_deg` deg/s about the vertical, its path bent to match,
+/// each frame's turn made about the root (a turn on the spot: both feet pivot about the hips).
 pub fn turn_warp(clip: &Clip, rate_deg: f64) -> Clip {
+    warp(clip, rate_deg, None)
+}
+
+/// `clip` turned at `rate_deg` deg/s with each frame's turn made about the foot planted
+/// through it (`analysis`: the clip's contacts), so that foot stays where it is: in single
+/// stance a planted foot does not move at all; in double support the turn is made about the
+/// foot that stays planted longer and the other, about to lift, slides by the turn times the
+/// distance between the feet; in flight about the root.
+pub fn turn_warp_planted(clip: &Clip, rate_deg: f64, analysis: &ClipAnalysis) -> Clip {
+    warp(clip, rate_deg, Some(analysis))
+}
+
+fn warp(clip: &Clip, rate_deg: f64, planted: Option<&ClipAnalysis>) -> Clip {
     let mut out = clip.clone();
     let jc = clip.joint_count;
     if clip.frames == 0 || jc == 0 {
@@ -290,24 +311,64 @@ pub fn turn_warp(clip: &Clip, rate_deg: f64) -> Clip {
     }
     let dt = 1.0 / f64::from(clip.fps);
     let rate = rate_deg.to_radians();
-    let p0 = clip.translation(0, 0);
-    let mut ground = Vec3::new(p0.x, 0.0, p0.z);
-    for f in 0..clip.frames {
-        let turn = crate::motion::rotation::yaw((rate * f as f64 * dt) as f32);
-        let p = clip.translation(f, 0);
-        out.translations[f * jc] = Vec3::new(ground.x, p.y, ground.z);
-        out.rotations[f * jc] = (turn * clip.rotation(f, 0)).normalize();
-        if f + 1 < clip.frames {
-            // This frame's step, turned by the heading at the middle of the step (second-order
-            // accurate: a constant-speed cycle closes its circle).
-            let step = clip.translation(f + 1, 0) - p;
-            let mid = crate::motion::rotation::yaw((rate * (f as f64 + 0.5) * dt) as f32);
-            let turned: Vec3 = mid * Vec3::new(step.x, 0.0, step.z);
-            ground += turned;
+    match planted {
+        None => {
+            let p0 = clip.translation(0, 0);
+            let mut ground = Vec3::new(p0.x, 0.0, p0.z);
+            for f in 0..clip.frames {
+                let turn = crate::motion::rotation::yaw((rate * f as f64 * dt) as f32);
+                let p = clip.translation(f, 0);
+                out.translations[f * jc] = Vec3::new(ground.x, p.y, ground.z);
+                out.rotations[f * jc] = (turn * clip.rotation(f, 0)).normalize();
+                if f + 1 < clip.frames {
+                    // This frame's step, turned by the heading at the middle of the step
+                    // (second-order accurate: a constant-speed cycle closes its circle).
+                    let step = clip.translation(f + 1, 0) - p;
+                    let mid = crate::motion::rotation::yaw((rate * (f as f64 + 0.5) * dt) as f32);
+                    let turned: Vec3 = mid * Vec3::new(step.x, 0.0, step.z);
+                    ground += turned;
+                }
+            }
+        }
+        Some(a) => {
+            // Frame f is placed by the rigid motion x -> R(theta_f) x + o_f of the ground plane;
+            // from f to f + 1 it turns by the frame's angle about the pivot P (source
+            // coordinates): o_{f+1} = o_f + R(theta_f) (P - R(d) P).
+            let step_turn = crate::motion::rotation::yaw((rate * dt) as f32);
+            let mut offset = Vec3::ZERO;
+            for f in 0..clip.frames {
+                let turn = crate::motion::rotation::yaw((rate * f as f64 * dt) as f32);
+                let p = clip.translation(f, 0);
+                let placed = turn * Vec3::new(p.x, 0.0, p.z) + offset;
+                out.translations[f * jc] = Vec3::new(placed.x, p.y, placed.z);
+                out.rotations[f * jc] = (turn * clip.rotation(f, 0)).normalize();
+                if f + 1 < clip.frames {
+                    let pivot = match pivot_foot(a, f) {
+                        Some(side) => a.feet[f][side],
+                        None => p,
+                    };
+                    let pivot = Vec3::new(pivot.x, 0.0, pivot.z);
+                    offset += turn * (pivot - step_turn * pivot);
+                }
+            }
         }
     }
     out.name = format!("{} (turn {:+.0} deg/s)", clip.name, rate_deg);
     out
+}
+
+/// The foot planted from frame `f` to `f + 1` to turn about: the one in contact at both, or of
+/// two the one whose contact lasts longer from `f`; `None` in flight.
+fn pivot_foot(a: &ClipAnalysis, f: usize) -> Option<usize> {
+    let n = a.contacts.len();
+    let held = |side: usize| f + 1 < n && a.contacts[f][side] && a.contacts[f + 1][side];
+    let lasts = |side: usize| (f..n).take_while(|&g| a.contacts[g][side]).count();
+    match (held(0), held(1)) {
+        (true, true) => Some(if lasts(1) > lasts(0) { 1 } else { 0 }),
+        (true, false) => Some(0),
+        (false, true) => Some(1),
+        (false, false) => None,
+    }
 }
 
 /// The frames of `clip` from `a` to `b` seconds (rounded to frames), as a clip that does not loop.
@@ -370,20 +431,19 @@ fn ramped(t: f64, from: f64, to: f64, total: f64) -> f64 {
     from * t + (to - from) * t * t / (2.0 * total)
 }
 
-fn smoothstep(x: f64) -> f64 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
-}
-
 /// A start (`start`) or a stop made from one step of a walk and an idle:
-/// - start: [`BLEND_S`] from the idle's first pose to the step's first, then the step with its
+/// - start: a crossfade from the idle's first pose to the step's first, then the step with its
 ///   playback rising from [`RAMP_FROM`] to the walk's own rate;
-/// - stop: the step with its playback falling from the walk's rate to [`RAMP_FROM`], then
-///   [`BLEND_S`] from its last pose to the idle's first.
+/// - stop: the step with its playback falling from the walk's rate to [`RAMP_FROM`], then a
+///   crossfade from its last pose to the idle's first.
 ///
 /// During the crossfade the root is placed so that one foot stays where it is (the hind foot
 /// of a start, the front foot of a stop: [`held_foot`]); the other foot moves between the
-/// idle's stance and the walk's, close to the ground (the crossfade does not lift it).
+/// idle's stance and the walk's, close to the ground (the crossfade does not lift it). The
+/// crossfade's weight eases in from standing (`x^2`; a stop eases out), and it lasts as long
+/// as the body then reaches the ramp's speed where it meets the step (`2 D / T = RAMP_FROM v`,
+/// D the root's travel in it), within [`BLEND_MIN_S`]-[`BLEND_MAX_S`]: the root's speed goes
+/// from 0 through the ramp to the walk's, with no stop between.
 fn start_or_stop(step: &Clip, idle: &Clip, start: bool, skeleton: &Skeleton, map: &HumanoidMap) -> Clip {
     let fps = f64::from(step.fps);
     let jc = step.joint_count;
@@ -409,24 +469,8 @@ fn start_or_stop(step: &Clip, idle: &Clip, start: bool, skeleton: &Skeleton, map
     let turn = crate::motion::rotation::yaw(
         crate::motion::heading::yaw_of(walk_root) - crate::motion::heading::yaw_of(idle.rotation(0, 0)),
     );
-    let blend_frames = (BLEND_S * fps).round().max(1.0) as usize;
-    let mut blend = Clip {
-        name: step.name.clone(),
-        fps: step.fps,
-        frames: blend_frames,
-        joint_count: jc,
-        rotations: Vec::with_capacity(blend_frames * jc),
-        translations: Vec::with_capacity(blend_frames * jc),
-        looping: false,
-    };
-    for k in 0..blend_frames {
-        // Start: k = 0 is the idle, the walk's frame follows the last; stop: the walk's frame
-        // precedes k = 0, the last is the idle.
-        let w = if start {
-            smoothstep(k as f64 / blend_frames as f64)
-        } else {
-            smoothstep(1.0 - (k + 1) as f64 / blend_frames as f64)
-        } as f32;
+    // The pose at crossfade weight w (1 = the walk's), its root placed to hold the foot.
+    let pose = |w: f32, rotations: &mut Vec<glam::Quat>, translations: &mut Vec<Vec3>| {
         for j in 0..jc {
             let (idle_r, idle_t) = if j == 0 {
                 let t = idle.translation(0, 0);
@@ -435,17 +479,68 @@ fn start_or_stop(step: &Clip, idle: &Clip, start: bool, skeleton: &Skeleton, map
             } else {
                 (idle.rotation(0, j), idle.translation(0, j))
             };
-            blend
-                .rotations
-                .push(slerp(idle_r, ramp.rotation(edge, j), w).normalize());
-            blend.translations.push(idle_t.lerp(ramp.translation(edge, j), w));
+            rotations.push(slerp(idle_r, ramp.rotation(edge, j), w).normalize());
+            translations.push(idle_t.lerp(ramp.translation(edge, j), w));
         }
-    }
-    let blend_feet = joint_tracks(skeleton, &blend, &[map.left_foot, map.right_foot]);
-    for (k, f) in blend_feet.iter().enumerate() {
-        let d = target - f[held].1;
-        blend.translations[k * jc] += Vec3::new(d.x, 0.0, d.z);
-    }
+    };
+    let blended = |weights: &[f32]| {
+        let mut c = Clip {
+            name: step.name.clone(),
+            fps: step.fps,
+            frames: weights.len(),
+            joint_count: jc,
+            rotations: Vec::with_capacity(weights.len() * jc),
+            translations: Vec::with_capacity(weights.len() * jc),
+            looping: false,
+        };
+        for &w in weights {
+            pose(w, &mut c.rotations, &mut c.translations);
+        }
+        let tracks = joint_tracks(skeleton, &c, &[map.left_foot, map.right_foot]);
+        for (k, f) in tracks.iter().enumerate() {
+            let d = target - f[held].1;
+            c.translations[k * jc] += Vec3::new(d.x, 0.0, d.z);
+        }
+        c
+    };
+    // The root's travel through the crossfade and the walk's speed where it meets it.
+    let ends = blended(&[0.0, 1.0]);
+    let travel = f64::from(
+        (ends.translation(1, 0) - ends.translation(0, 0))
+            .with_y(0.0)
+            .length(),
+    );
+    let k = (0.1 * fps).round().max(1.0) as usize;
+    let (a, b) = if start {
+        (0, k.min(step.frames - 1))
+    } else {
+        (step.frames - 1 - k.min(step.frames - 1), step.frames - 1)
+    };
+    let v = f64::from(
+        (step.translation(b, 0) - step.translation(a, 0))
+            .with_y(0.0)
+            .length(),
+    ) * fps
+        / (b - a).max(1) as f64;
+    let blend_s = if v > 1e-6 {
+        (2.0 * travel / (RAMP_FROM * v)).clamp(BLEND_MIN_S, BLEND_MAX_S)
+    } else {
+        BLEND_MIN_S
+    };
+    let blend_frames = (blend_s * fps).round().max(1.0) as usize;
+    // Start: k = 0 is the idle, the walk's frame follows the last; stop: the walk's frame
+    // precedes k = 0, the last is the idle.
+    let weights: Vec<f32> = (0..blend_frames)
+        .map(|k| {
+            let x = if start {
+                k as f64 / blend_frames as f64
+            } else {
+                1.0 - (k + 1) as f64 / blend_frames as f64
+            };
+            (x * x) as f32
+        })
+        .collect();
+    let blend = blended(&weights);
     let (first, second) = if start { (&blend, &ramp) } else { (&ramp, &blend) };
     let mut rotations = first.rotations.clone();
     rotations.extend_from_slice(&second.rotations);
