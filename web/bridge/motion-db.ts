@@ -51,9 +51,18 @@ export interface ClipSummary {
   classification: ClipClassification | undefined;
   /** Intervals of a kept clip left out because they travel another way than the clip. */
   offDirection: number;
-  /** A turning variant the build made (`motion/synthesize.rs`): its source clip and turn rate, deg/s. */
-  synthesized: { from: string; turnRateDeg: number } | undefined;
+  /**
+   * A clip the build made (`motion/synthesize.rs`): its source clip, what was done (`kind`: a turn, a speed
+   * variant, a start or stop from / to the idle `idle`, a turn on the spot), turn rate (deg/s), playback scale,
+   * and the core's words for it (`what`).
+   */
+  synthesized:
+    | { from: string; kind: SynthesizedKind; turnRateDeg: number; speedScale: number; idle: string | undefined; what: string }
+    | undefined;
 }
+
+/** What the build did to make a clip (`SynthKind` in `motion/synthesize.rs`). */
+export type SynthesizedKind = 'turn' | 'speed' | 'start' | 'stop' | 'turn_in_place';
 
 /** The core's report of a build (`RawMotionDb.reportJson`). */
 export interface BuildSummary {
@@ -86,7 +95,7 @@ type RawReport = {
     reason: string | null;
     off_direction: number;
     classification: { class: ClipClassification['class']; travel: string; direction_deg: number; speed: number; turn_rate: number; why: string } | null;
-    synthesized: { from: string; turn_rate_deg: number } | null;
+    synthesized: { from: string; kind: SynthesizedKind; turn_rate_deg: number; speed_scale: number; idle: string | null; what: string } | null;
   }[];
   notes: string[];
 };
@@ -103,7 +112,16 @@ function readReport(json: string): BuildSummary {
       classification: c.classification
         ? { class: c.classification.class, travel: c.classification.travel, directionDeg: c.classification.direction_deg, speed: c.classification.speed, turnRate: c.classification.turn_rate, why: c.classification.why }
         : undefined,
-      synthesized: c.synthesized ? { from: c.synthesized.from, turnRateDeg: c.synthesized.turn_rate_deg } : undefined,
+      synthesized: c.synthesized
+        ? {
+            from: c.synthesized.from,
+            kind: c.synthesized.kind,
+            turnRateDeg: c.synthesized.turn_rate_deg,
+            speedScale: c.synthesized.speed_scale,
+            idle: c.synthesized.idle ?? undefined,
+            what: c.synthesized.what,
+          }
+        : undefined,
     })),
   };
 }

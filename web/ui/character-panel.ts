@@ -10,7 +10,7 @@
 import { byId, tableRow } from './dom';
 import { DEFAULT_CHARACTER_URL, MAX_CHARACTER_BYTES, parseCharacter, type Character } from '../scene/character';
 import { boneFigure } from '../scene/bone-figure';
-import { MotionDb, type BuildSummary, type SourceFileBytes } from '../bridge/motion-db';
+import { MotionDb, type BuildSummary, type SourceFileBytes, type SynthesizedKind } from '../bridge/motion-db';
 import { trainPolicyInWorker } from '../policy/policy-training';
 import { fetchAsset, fetchText } from '../bridge/assets';
 import { DEFAULT_DB_URL, DEFAULT_POLICY_URL, offerPolicy, setImportedCharacter } from './policy-panel';
@@ -118,13 +118,25 @@ const IMPORT_TRAIN_SEED = 1;
 const CHARACTER_FILE = /\.(glb|gltf|bvh)$/i;
 const MESH_FILE = /\.(glb|gltf)$/i;
 
+/** A synthesized clip's kind in the summary's words. */
+const SYNTHESIZED_WORDS: Record<SynthesizedKind, string> = {
+  turn: 'turn',
+  speed: 'speed variant',
+  start: 'start',
+  stop: 'stop',
+  turn_in_place: 'turn on the spot',
+};
+
 /** The summary of a build, one row a clip: class (and travel), intervals, used or left out and why, synthesized from. */
 export function renderSummary(el: HTMLElement, summary: BuildSummary): void {
   // One body a clip: its name, class and intervals, then whether it is used (or why not) beneath.
   const bodies = summary.clips.map((c) => {
     const m = c.classification;
-    const kind = c.synthesized
-      ? `turn, synthesized from ${c.synthesized.from} at ${c.synthesized.turnRateDeg >= 0 ? '+' : ''}${c.synthesized.turnRateDeg.toFixed(0)} deg/s`
+    const s = c.synthesized;
+    const kind = s
+      ? s.kind === 'turn'
+        ? `turn, synthesized from ${s.from} at ${s.turnRateDeg >= 0 ? '+' : ''}${s.turnRateDeg.toFixed(0)} deg/s`
+        : `${SYNTHESIZED_WORDS[s.kind]}, synthesized from ${s.from}${s.idle ? ` and ${s.idle}` : ''}: ${s.what}`
       : m
         ? m.class === 'locomotion' || m.class === 'turn'
           ? `${m.class}, ${m.travel} (${m.speed.toFixed(2)} m/s, ${m.turnRate >= 0 ? '+' : ''}${m.turnRate.toFixed(0)} deg/s)`
@@ -147,7 +159,7 @@ export function renderSummary(el: HTMLElement, summary: BuildSummary): void {
   const used = summary.clips.filter((c) => c.intervals > 0).length;
   const synthesized = summary.clips.filter((c) => c.synthesized).length;
   const caption = document.createElement('caption');
-  caption.textContent = `${summary.clips.length - synthesized} clips, ${used - synthesized} used, ${synthesized} synthesized turns, ${summary.clips.reduce((n, c) => n + c.intervals, 0)} intervals`;
+  caption.textContent = `${summary.clips.length - synthesized} clips, ${used - synthesized} used, ${synthesized} synthesized (turns, speeds, starts, stops, turns on the spot), ${summary.clips.reduce((n, c) => n + c.intervals, 0)} intervals`;
   const head = document.createElement('thead');
   head.appendChild(tableRow(['clip', 'measured', 'intervals'], true));
   el.replaceChildren(caption, head, ...bodies);

@@ -86,12 +86,16 @@ fn report_json(db: &MotionDb, report: &BuildReport) -> String {
         let info = in_db.map(|i| &db.clip_info[i]);
         match info.and_then(|info| Some((info, info.synthesized.as_ref()?))) {
             Some((info, s)) => {
-                let from = (db.clip_info.iter())
-                    .find(|c| c.synthesized.is_none() && c.source_index == info.source_index)
-                    .map_or("", |c| c.name.as_str());
+                // The report lists the file's clips first, in file order (a turn on the spot
+                // comes from an idle, which is not in the database).
+                let name_of = |i: usize| report.clips.get(i).map_or("", |c| c.name.as_str());
                 w.begin_object();
-                w.field("from", from);
+                w.field("from", name_of(info.source_index));
+                w.field("kind", s.kind.name());
                 w.field("turn_rate_deg", &s.turn_rate_deg);
+                w.field("speed_scale", &s.speed_scale);
+                w.field("idle", &s.idle_index.map(name_of));
+                w.field("what", &s.describe());
                 w.end_object();
             }
             None => w.null(),
@@ -157,7 +161,7 @@ impl RawMotionDb {
     /// What the build made of every clip (after [`RawMotionDb::build_set`]; `undefined` for a
     /// database loaded from JSON): `{"clips": [{"name", "intervals", "reason" (left out: why),
     /// "classification" ({"class", "travel", "direction_deg", "speed", "turn_rate", "why"} or
-    /// null), "off_direction", "synthesized" ({"from", "turn_rate_deg"} or null)}], "notes"}`.
+    /// null), "off_direction", "synthesized" ({"from", "kind", "turn_rate_deg", "speed_scale", "idle", "what"} or null)}], "notes"}`.
     #[wasm_bindgen(js_name = reportJson)]
     pub fn report_json(&self) -> Option<String> {
         self.1.clone()
@@ -359,7 +363,19 @@ mod tests {
                     .any(|c| c["name"] == from && c["classification"]["class"] == "locomotion"),
                 "{from}"
             );
-            assert!(s["synthesized"]["turn_rate_deg"].as_f64().unwrap().abs() > 1.0);
+            let kind = s["synthesized"]["kind"].as_str().unwrap();
+            if kind == "turn" {
+                assert!(s["synthesized"]["turn_rate_deg"].as_f64().unwrap().abs() > 1.0);
+            } else {
+                assert_eq!(
+                    kind, "speed",
+                    "MovementAdvanced has no idle: only turns and speeds"
+                );
+                assert!(s["synthesized"]["what"]
+                    .as_str()
+                    .unwrap()
+                    .contains("% of its speed"));
+            }
         }
         let total: u64 = clips.iter().map(|c| c["intervals"].as_u64().unwrap()).sum();
         assert_eq!(total as usize, db.intervals.len());

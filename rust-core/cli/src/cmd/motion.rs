@@ -197,6 +197,26 @@ fn summary(
             st.max_mm,
             st.count
         );
+        if let Some(synth) = info.synthesized {
+            // The source is a file clip: the report lists them first, in file order (an idle
+            // turned on the spot is not in the database).
+            let name_of = |i: usize| match report.and_then(|r| r.clips.get(i)) {
+                Some(c) => c.name.clone(),
+                None => (db.clip_info.iter())
+                    .find(|c| c.synthesized.is_none() && c.source_index == i)
+                    .map_or(format!("the file's clip {i}"), |c| c.name.clone()),
+            };
+            let idle = synth
+                .idle_index
+                .map_or(String::new(), |i| format!(" and {}", name_of(i)));
+            let _ = writeln!(
+                s,
+                "        synthesized ({}) from {}{idle}: {}",
+                synth.kind.name(),
+                name_of(info.source_index),
+                synth.describe()
+            );
+        }
     }
     let _ = writeln!(
         s,

@@ -370,7 +370,7 @@ struct StraightSource {
 /// - when the set has fewer than several speeds, speed variants of every straight source at
 ///   the scales no kept straight step travels at;
 /// - when no kept clip starts (stops) from standing and the set has an idle, a start (stop)
-///   for every straight source, from (to) the stillest idle;
+///   into (out of) the slowest straight source, from (to) the stillest idle;
 /// - when no kept interval turns on the spot, the stillest idle turned at the rates lacking.
 ///
 /// A clip the manifest cuts or includes by hand is not a source.
@@ -444,9 +444,13 @@ fn add_variants(
         !selected.iter().any(|(p, _)| at_rest(p, false)),
     );
 
+    // One start and one stop, into and out of the slowest straight walk: one of each for
+    // every walk and run filled each other's neighbour rows (they all begin or end standing),
+    // and Quaternius' walk went from stop to stop and never turned.
+    let slowest = (0..sources.len()).min_by(|&a, &b| sources[a].speed.total_cmp(&sources[b].speed));
     let mut variants: Vec<Vec<(PreparedClip, Vec<Interval>)>> =
         (0..selected.len()).map(|_| Vec::new()).collect();
-    for src in &sources {
+    for (i, src) in sources.iter().enumerate() {
         let p = &selected[src.clip].0;
         let mut recipes: Vec<Synthesized> = rates.iter().map(|&r| Synthesized::turn(r, src.span)).collect();
         if make_speeds {
@@ -454,7 +458,7 @@ fn add_variants(
                 recipes.push(Synthesized::speed(scale, src.span));
             }
         }
-        if let Some(idle) = idle {
+        if let (Some(idle), true) = (idle, Some(i) == slowest) {
             if starts {
                 recipes.push(Synthesized::start_or_stop(
                     SynthKind::Start,
