@@ -459,3 +459,66 @@ fn excerpt_and_time_scale_keep_frames_and_joints() {
     assert!((v.length() - 3.6).abs() < 0.01, "{v}");
     assert!((s.duration() as f64 - 2.4).abs() < 1e-4);
 }
+
+/// The measurement behind the turn-rate cap (`motion/synthesize.rs`, `docs/motion.md`): each
+/// shared straight cycle turned about its planted foot at 30-150 deg/s, with the turn per step
+/// (how far the planted foot spins on the spot), and the planted ankles' slide before the run
+/// time's lock over the source's own (the foot about to lift, dragged through double support).
+/// `cargo test --release -p stride-core --lib turn_rate_cap -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn turn_rate_cap_measured_on_the_shared_cycles() {
+    let Some(dir) = crate::test_support::shared_dir() else {
+        return;
+    };
+    let files = [
+        "kaykit-character-animations-cc0/Rig_Medium_MovementBasic.glb",
+        "kaykit-character-animations-cc0/Rig_Medium_MovementAdvanced.glb",
+        "threejs-robotexpressive/RobotExpressive.glb",
+        "khronos-cesiumman/CesiumMan.glb",
+        "quaternius-cyberpunk-cc0/Character.glb",
+    ];
+    println!("| clip | m/s | step s | rate deg/s | turn per step deg | circle radius, leg lengths | planted slide over the source's, mm/frame (mean / max) |");
+    for rel in files {
+        let path = dir.join("motion-data").join(rel);
+        let bytes = std::fs::read(&path).unwrap();
+        let options = BuildOptions {
+            synthesize_turns: false,
+            ..BuildOptions::default()
+        };
+        let (db, _) = MotionDb::build_from_bytes(&bytes, &path.to_string_lossy(), None, &options).unwrap();
+        let map = HumanoidMap::find(&db.skeleton).unwrap();
+        for (c, info) in db.clip_info.iter().enumerate() {
+            let its = intervals_of(&db, c);
+            let speed = mean(its.iter().map(|i| i.speed));
+            let turn = mean(its.iter().map(|i| i.turn_rate));
+            if !(info.looping && speed > 0.2 && turn.abs() < STRAIGHT_DEG) {
+                continue;
+            }
+            let step = mean(its.iter().map(|i| i.end - i.start));
+            let clip = &db.clips[c];
+            let a = &db.analyses[c];
+            let slides = |cl: &Clip| {
+                let w = ClipAnalysis::new(&db.skeleton, &map, cl);
+                let v: Vec<f64> = its
+                    .iter()
+                    .flat_map(|i| clip_slides(&w, cl.fps, i.start, i.end))
+                    .collect();
+                SkateStats::from_values(&v)
+            };
+            let own = slides(clip);
+            for rate in [30.0, 60.0, 90.0, 120.0, 150.0] {
+                let st = slides(&turn_warp_planted(clip, rate, a));
+                println!(
+                    "| {} {} | {speed:.2} | {step:.2} | {rate:.0} | {:.0} | {:.2} | {:.2} / {:.2} |",
+                    rel.rsplit('/').next().unwrap(),
+                    info.name,
+                    rate * step,
+                    speed / f64::to_radians(rate) / f64::from(map.leg_length(&db.skeleton)),
+                    st.mean_mm - own.mean_mm,
+                    st.max_mm - own.max_mm
+                );
+            }
+        }
+    }
+}
