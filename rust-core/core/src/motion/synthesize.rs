@@ -1,23 +1,56 @@
-//! What an animation set lacks, made from what it has: turning variants of its straight forward
-//! cycles by progressive rotation of the root (trajectory warping), so a character that owns a
-//! walk and a run but no turn can still follow the planner's turn commands.
+//! What an animation set lacks, made from what it has, each clip marked `synthesized` with the
+//! file clip it came from and what was done ([`Synthesized`], a recipe: attaching the source
+//! makes the clip again from it). Made only where the set lacks it, so the default character,
+//! whose set has turns, several speeds, a start, a stop and turns on the spot, gets nothing and
+//! its database is byte for byte the same.
 //!
-//! A variant turns the root's heading at a constant rate and bends its path with it: the
-//! displacement of every frame is the original one turned by the heading reached so far, the
-//! root's rotation is turned the same way, and everything below the root is the original pose.
-//! The feet then slide a little against the ground (the legs still step straight); the run
-//! time's foot lock pins each planted foot for its contact, so what is drawn does not slide.
+//! **Sources**: the straight forward cycles (looping, turning less than 10 deg/s, faster than
+//! 0.2 m/s) and, of a take that does not loop (CMU 131: start, walk, stop), its steadiest
+//! straight part ([`steady_run`]: the longest run of at least 2 consecutive forward steps, each
+//! straight, speeds within a factor 1.5), cut at the take's own foot plants.
 //!
-//! Which rates: the planner's turning layers were made for a character that turns at 30 and 60
-//! deg/s each way (the default character's clips). A rate is made for the straight cycles only
-//! when no kept clip of the set turns within 15 deg/s of it, so a set with turns of its own keeps
-//! them and is not changed (the default character's database is byte for byte the same). That a
-//! set turns at some speed is taken as enough: a set with turning walks but no turning run gets
-//! no run turns (matching speeds as well would add sprint turns to the default character and
-//! change its shipped database; left for a change that regenerates it). Rates above 60 deg/s
-//! are not made: at a walk's 1.3 m/s that is a circle of 1.2 m radius, about one leg length,
-//! where the straight steps of the original stop looking like a turn (a cap chosen, not yet
-//! measured against the foot lock's reach).
+//! - **Turns** (`turn`, [`turn_warp_planted`]): the root's heading turned at a constant rate and
+//!   the path bent with it, each frame's turn made about the foot planted through it, so in
+//!   single stance a planted foot does not move at all (in double support the foot about to
+//!   lift drags by the turn times the feet's distance; in flight the turn is about the root).
+//!   The rates are ±30 and ±60 deg/s (the planner's turning layers were made for a character
+//!   that turns at those, the default's), each made when no kept *walking* interval (at least
+//!   0.5 leg lengths a second) turns within 15 deg/s of it: a set's standing shuffles do not
+//!   count (CMU 131's turn 15-23 deg/s at 0.05-0.11 m/s). That a set turns at some speed is
+//!   enough: matching speeds as well would add sprint turns to the default character.
+//! - **Speeds** (`speed`, [`time_scale`]): when the set's sources travel at fewer than 4
+//!   distinct speeds (20% apart), each source played 0.8 and 1.2 times as fast, unless a kept
+//!   straight step is within 10% of that speed. Time-scaling, not stride warping: the same
+//!   strides at 0.8 / 1.2 times the cadence, every joint and the root resampled together, so a
+//!   planted foot stays planted exactly (stride length would need the legs solved again). A
+//!   speed variant is one neighbour group with its source: the three are the same poses and
+//!   filled a straight step's row, leaving its turns out.
+//! - **Start and stop** (`start`, `stop`): when no kept clip starts (stops) from standing (its
+//!   root slower than 0.12 leg lengths a second over 0.2 s at that end) and the set has an idle
+//!   (class `idle`; the stillest, by joint rotation per frame, so a standing idle and not an
+//!   emote), one start into and one stop out of the slowest source: a crossfade from the idle's
+//!   first pose into the step's first (easing in from standing) holding the hind foot, then the
+//!   step played from half the walk's rate up to it; a stop the mirror, holding the front foot.
+//!   One each: a start and a stop for every walk and run filled each other's rows (they all
+//!   begin or end standing) and Quaternius went from stop to stop.
+//! - **Turn on the spot** (`turn_in_place`): when no kept interval slower than the still speed
+//!   turns, the stillest idle's first 2 s with its root turned at ±45 and ±90 deg/s about the
+//!   hips, cut into 1 s intervals. Both feet stay in contact and pivot about the hips, sliding
+//!   the turn times their distance from them (KayKit-sized 0.1 m: 5 mm/frame at 90 deg/s at 30
+//!   fps); the run time's foot lock holds each planted foot while its leg reaches, so what is
+//!   drawn is a body turning over planted feet that are let go and re-planted when they reach
+//!   too far, not steps.
+//!
+//! **The cap on turn rates, measured** (`turn_rate_cap_measured_on_the_shared_cycles`, an
+//! ignored test that prints the table; `docs/motion.md`): turned about the planted foot, no
+//! shared cycle's planted feet slide more than in the source at any rate up to 150 deg/s, so
+//! foot-skate sets no cap. What does is the turn each step makes while one foot is planted: the
+//! planted foot spins on the spot by it, and the swing foot lands where the straight step puts
+//! it. At 60 deg/s the shared walks turn 30-64° a step (KayKit `Sneaking` 64°, CesiumMan 60°;
+//! the runs 24-30°); at 90 deg/s 45-96° (the runs 36-45°), on circles of 0.5-2.0 leg lengths'
+//! radius for the walks. ±90 deg/s is not made: it would spin every walk's planted foot 45° or
+//! more each step, and the default character's runs, which turn at most 60 deg/s, would get it
+//! and change the shipped database.
 
 use glam::Vec3;
 use serde::Serialize;
