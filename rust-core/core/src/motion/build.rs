@@ -624,7 +624,7 @@ fn at_rest(p: &PreparedClip, at_start: bool) -> bool {
         return false;
     }
     let (a, b) = if at_start { (0, k) } else { (n - 1 - k, n - 1) };
-    let d = (g[b][0] - g[a][0]).hypot(g[b][1] - g[a][1]);
+    let d = libm::hypot(g[b][0] - g[a][0], g[b][1] - g[a][1]);
     let still = STILL_SPEED_FACTOR * f64::from(p.analysis.leg_length);
     d / AT_REST_S < still
 }

@@ -450,7 +450,7 @@ fn resample(clip: &Clip, frames: usize, source_time: impl Fn(usize) -> f64) -> C
 /// `scale` times the speed, and a planted foot stays planted (its contact just lasts `1 /
 /// scale` as long). Stride length is not changed: that would need the legs solved again.
 pub fn time_scale(clip: &Clip, scale: f64) -> Clip {
-    if clip.frames < 2 || !(scale > 0.0) {
+    if clip.frames < 2 || scale.is_nan() || scale <= 0.0 {
         return clip.clone();
     }
     let fps = f64::from(clip.fps);

@@ -63,7 +63,7 @@ fn build_walker() -> MotionDb {
         .0
 }
 
-fn made<'a>(db: &'a MotionDb, kind: SynthKind) -> Vec<(usize, &'a ClipInfo, Synthesized)> {
+fn made(db: &MotionDb, kind: SynthKind) -> Vec<(usize, &ClipInfo, Synthesized)> {
     (db.clip_info.iter().enumerate())
         .filter_map(|(c, info)| Some((c, info, info.synthesized.filter(|s| s.kind == kind)?)))
         .collect()
@@ -157,7 +157,7 @@ fn a_turn_about_the_planted_foot_keeps_it_still_where_the_root_turn_slides() {
                 .collect();
             if let [side] = held[..] {
                 let d = w.feet[f + 1][side] - w.feet[f][side];
-                out.push(f64::from(d.x.hypot(d.z)) * 1000.0);
+                out.push(f64::from(libm::hypotf(d.x, d.z)) * 1000.0);
             }
         }
         SkateStats::from_values(&out)
@@ -232,7 +232,7 @@ fn a_set_with_an_idle_and_no_start_gets_a_start_and_a_stop_holding_a_foot() {
         let k = (0.2 * f64::from(FPS)) as usize;
         let speed_over = |f0: usize, f1: usize| {
             let (g0, g1) = (a.ground[f0], a.ground[f1]);
-            (g1[0] - g0[0]).hypot(g1[1] - g0[1]) * f64::from(FPS) / (f1 - f0) as f64
+            libm::hypot(g1[0] - g0[0], g1[1] - g0[1]) * f64::from(FPS) / (f1 - f0) as f64
         };
         // The standing end is slow, the walking end at the walk's speed.
         let (standing_end, walking_end) = match kind {
