@@ -94,7 +94,7 @@ describe('importing characters', () => {
     expect(await synthesized.first().textContent()).toMatch(/synthesized from \S+ at [+-]\d+ deg\/s/);
     expect(await summary.locator('tbody[data-used="true"]').first().textContent()).toMatch(/locomotion, forward/);
     // The policy panel checks and trains against the walking character's database and policy.
-    expect(await page.locator('#policy-note').textContent()).toMatch(/motion database: Rig_Medium_MovementAdvanced\.glb \(18 intervals, K = \d+\); active policy: trained for Rig_Medium_MovementAdvanced\.glb/);
+    expect(await page.locator('#policy-note').textContent()).toMatch(/motion database: Rig_Medium_MovementAdvanced\.glb \(40 intervals, K = \d+\); active policy: trained for Rig_Medium_MovementAdvanced\.glb/);
     expect(errors).toEqual([]);
     await page.close();
   }, 180_000);
@@ -163,7 +163,7 @@ describe('importing characters', () => {
     }, files);
     await waitWalking(page);
     // The Knight's mesh walks with the pack's clips.
-    expect(await page.getByTestId('character-note').textContent()).toMatch(/Knight\.glb \+ Rig_Medium_MovementBasic\.glb: \d+ joints, 24 intervals/);
+    expect(await page.getByTestId('character-note').textContent()).toMatch(/Knight\.glb \+ Rig_Medium_MovementBasic\.glb: \d+ joints, 55 intervals/);
     expect(await agentMoves(page)).toBe(true);
     expect(errors).toEqual([]);
     await page.close();
