@@ -117,7 +117,7 @@ fn inspect(args: &[String]) -> CliResult {
         &["--all-neighbors", "--no-synthesis", "--measures"],
     )?;
     let positional: Vec<&str> = args.positional.iter().map(String::as_str).collect();
-    let (db, report) = if let [input] = positional.as_slice() {
+    let (db, report, names) = if let [input] = positional.as_slice() {
         if input.to_ascii_lowercase().ends_with(".json") {
             let sources = args.values("--source");
             if sources.is_empty() {
@@ -128,17 +128,29 @@ fn inspect(args: &[String]) -> CliResult {
             }
             let mut db = MotionDb::from_json(&read_text(input)?)
                 .map_err(|e| CliError::Failed(format!("{input}: {e}")))?;
-            db.attach_sources(&Sources::read(&sources)?.as_files())?;
-            (db, None)
+            let files = Sources::read(&sources)?;
+            db.attach_sources(&files.as_files())?;
+            // The file's clips by index, for what the synthesized clips were made from.
+            let options = BuildOptions {
+                manifest: db.manifest.clone(),
+                ..BuildOptions::default()
+            };
+            let names = MotionDb::survey_files(&files.as_files(), &options)
+                .map(|r| r.clips.iter().map(|c| c.name.clone()).collect())
+                .unwrap_or_default();
+            (db, None, names)
         } else {
-            built_or_surveyed(&positional, &args)?
+            with_names(built_or_surveyed(&positional, &args)?)
         }
     } else if positional.is_empty() {
         return Err(CliError::Usage(USAGE.into()));
     } else {
-        built_or_surveyed(&positional, &args)?
+        with_names(built_or_surveyed(&positional, &args)?)
     };
-    print!("{}", summary(&db, report.as_ref(), args.has("--measures"))?);
+    print!(
+        "{}",
+        summary(&db, report.as_ref(), &names, args.has("--measures"))?
+    );
     Ok(())
 }
 
@@ -160,9 +172,27 @@ fn built_or_surveyed(
     }
 }
 
+/// A build's database and report with the file's clip names in file order (the report lists
+/// them first).
+fn with_names(
+    (db, report): (MotionDb, Option<stride_core::motion::build::BuildReport>),
+) -> (
+    MotionDb,
+    Option<stride_core::motion::build::BuildReport>,
+    Vec<String>,
+) {
+    let names = report
+        .as_ref()
+        .map(|r| r.clips.iter().map(|c| c.name.clone()).collect())
+        .unwrap_or_default();
+    (db, report, names)
+}
+
+/// `file_clips`: the file's clip names by index (what synthesized clips were made from).
 fn summary(
     db: &MotionDb,
     report: Option<&stride_core::motion::build::BuildReport>,
+    file_clips: &[String],
     measures: bool,
 ) -> CliResult<String> {
     use std::fmt::Write;
@@ -200,8 +230,8 @@ fn summary(
         if let Some(synth) = info.synthesized {
             // The source is a file clip: the report lists them first, in file order (an idle
             // turned on the spot is not in the database).
-            let name_of = |i: usize| match report.and_then(|r| r.clips.get(i)) {
-                Some(c) => c.name.clone(),
+            let name_of = |i: usize| match file_clips.get(i) {
+                Some(c) => c.clone(),
                 None => (db.clip_info.iter())
                     .find(|c| c.synthesized.is_none() && c.source_index == i)
                     .map_or(format!("the file's clip {i}"), |c| c.name.clone()),
