@@ -55,10 +55,15 @@ fn two_glb_packs_of_one_rig_make_one_database_of_both() {
         ["Rig_Medium_MovementBasic.glb", "Rig_Medium_MovementAdvanced.glb"]
     );
     assert!(basic.source.files.is_empty(), "one file is recorded as before");
-    // Every clip of both files is surveyed, in file order.
+    // Every clip of both files is surveyed, in file order. (What is synthesized depends on
+    // what the set as a whole lacks: a set with more speeds gets no speed variants, so only the
+    // files' own clips add up.)
+    let own = |r: &stride_core::motion::build::BuildReport, db: &MotionDb| {
+        r.clips.len() - db.clip_info.iter().filter(|c| c.synthesized.is_some()).count()
+    };
     assert_eq!(
-        report.clips.len(),
-        basic_report.clips.len() + advanced_report.clips.len()
+        own(&report, &both),
+        own(&basic_report, &basic) + own(&advanced_report, &advanced)
     );
     let names: Vec<&str> = report.clips.iter().map(|c| c.name.as_str()).collect();
     let mut unique = names.clone();
