@@ -76,10 +76,28 @@ interface Sample {
   trace?: TraceFigures;
 }
 
+/**
+ * STRIDE_FRAME_BENCH_PRESET=name opens that preset of public/scenes/ (a crowd scenario, such as
+ * `crossing-200`: the page's own presets have room for at most about 70 agents) with the agents
+ * it holds, instead of the cluttered preset and a seeded crowd.
+ */
+const PRESET = process.env.STRIDE_FRAME_BENCH_PRESET;
+
+/** Opens the page on the preset `PRESET` (its own agents, whatever `agents` says). */
+async function openPreset(page: Page, preset: string): Promise<Page> {
+  await expect.poll(async () => page.locator(`#preset option[value="${preset}"]`).count()).toBe(1);
+  await page.locator('#preset').selectOption(preset);
+  await expect
+    .poll(async () => page.evaluate(() => (globalThis as unknown as { stride: { session: { simulation?: { agentCount: number } } } }).stride.session.simulation?.agentCount ?? 0))
+    .toBeGreaterThan(1);
+  return page;
+}
+
 /** Opens the page on the cluttered preset with `agents` agents in all. */
 async function openScene(url: string, agents: number, viewport: { width: number; height: number }): Promise<Page> {
   const { page } = await openPage(browser, url, { width: viewport.width + 340, height: viewport.height });
   await waitForApp(page);
+  if (PRESET) return openPreset(page, PRESET);
   const cluttered = page.locator('#preset option[value="cluttered"]');
   await expect.poll(async () => (await cluttered.textContent()) ?? '').toMatch(/cluttered/);
   if (!(await cluttered.isDisabled())) await page.locator('#preset').selectOption('cluttered');
@@ -255,7 +273,7 @@ it('measures the frame cost', async (ctx) => {
   for (const agents of AGENTS) {
     for (const viewport of VIEWPORTS) {
       for (const level of LEVELS) {
-        const setting = `${agents === 1 ? '1 character' : `${agents} agents`}, ${viewport.width}x${viewport.height} level ${level}`;
+        const setting = `${PRESET ? `preset ${PRESET}` : agents === 1 ? "1 character" : `${agents} agents`}, ${viewport.width}x${viewport.height} level ${level}`;
         const byPage = new Map<string, Sample[]>(PAGES.map((p) => [p, []]));
         for (let round = 0; round < ROUNDS; round++) {
           for (const path of PAGES) {

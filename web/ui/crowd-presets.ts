@@ -16,6 +16,7 @@ export const CROWD_PRESETS: readonly CrowdPreset[] = [
   { name: 'circle-48', label: 'circle swap, 48 agents', agents: 48 },
   { name: 'circle-24-obstacles', label: 'circle swap, 24 agents, 4 cylinders', agents: 24 },
   { name: 'crossing-40', label: 'crossing flows, 40 agents', agents: 40 },
+  { name: 'crossing-200', label: 'crossing flows, 200 agents', agents: 200 },
   { name: 'bottleneck-20', label: 'bottleneck (1.5 m door), 20 agents', agents: 20 },
   { name: 'preset-sparse-50', label: 'sparse, crowd of 50', agents: 50 },
   { name: 'preset-semi-50', label: 'semi-cluttered, crowd of 50', agents: 50 },
