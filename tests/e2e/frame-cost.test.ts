@@ -66,6 +66,8 @@ interface Split {
 
 interface Sample {
   js: number;
+  /** The slowest frame's JavaScript, ms. */
+  maxJs: number;
   step: number;
   figures: number;
   render: number;
@@ -151,18 +153,47 @@ async function sampleFrames(page: Page): Promise<{ js: number[]; frames: number[
   });
 }
 
+/**
+ * STRIDE_FRAME_BENCH_DRAG=k drags obstacle k with the mouse while the frames are sampled (back
+ * and forth along x for most of the 5 s, a move every 50 ms, as a hand drags): the issue's
+ * "a dragged obstacle among 200 agents costs no frame over 16 ms of JavaScript".
+ */
+const DRAG = process.env.STRIDE_FRAME_BENCH_DRAG;
+
+async function dragObstacle(page: Page, index: number): Promise<void> {
+  const centre = (): Promise<number[] | undefined> =>
+    page.evaluate((i) => (globalThis as unknown as { stride: { doc: { obstacles?: { center: number[] }[] } } }).stride.doc.obstacles?.[i]?.center, index);
+  const before = await centre();
+  const [x, y] = await page.evaluate(
+    (i) => (globalThis as unknown as { stride: { screenOf(what: string, index?: number): [number, number] } }).stride.screenOf('obstacle', i),
+    index,
+  );
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  for (let k = 1; k <= 80; k++) {
+    await page.mouse.move(x + 40 * Math.sin(k / 8), y);
+    await new Promise((r) => setTimeout(r, 50));
+  }
+  await page.mouse.up();
+  // A drag that missed the obstacle would measure nothing.
+  const after = await centre();
+  console.log(`dragged obstacle ${index} from ${JSON.stringify(before)} to ${JSON.stringify(after)}`);
+  expect(after).not.toEqual(before);
+}
+
 async function measure(url: string, agents: number, viewport: { width: number; height: number }, level: number): Promise<Sample> {
   const page = await openScene(url, agents, viewport);
   await holdLevel(page, level);
   const cdp = TRACE ? await page.context().newCDPSession(page) : undefined;
   const events = cdp ? await startTrace(cdp) : undefined;
-  const stats = await sampleFrames(page);
+  const [stats] = await Promise.all([sampleFrames(page), DRAG === undefined ? Promise.resolve() : dragObstacle(page, Number(DRAG))]);
   const trace = cdp && events ? figuresOf(await endTrace(cdp, events)) : undefined;
   expect(stats.frames.length).toBeGreaterThan(3);
   await page.close();
   const part = (k: keyof Split): number => median(stats.split.map((s) => s[k]));
   return {
     js: median(stats.js),
+    maxJs: Math.max(...stats.js),
     step: part('stepMs'),
     figures: part('figuresMs'),
     render: part('renderMs'),
@@ -180,7 +211,7 @@ function describeSample(s: Sample): string {
       `(${s.trace.callbacks} callbacks), GPU process cpu ${s.trace.gpuCpuMsPerFrame.toFixed(2)} ms per frame`
     : '';
   return (
-    `js ${s.js.toFixed(2)} ms (core ${s.step.toFixed(2)} for ${s.steps} steps, figures and panels ${s.figures.toFixed(2)}, ` +
+    `js ${s.js.toFixed(2)} ms (max ${s.maxJs.toFixed(2)}; core ${s.step.toFixed(2)} for ${s.steps} steps, figures and panels ${s.figures.toFixed(2)}, ` +
     `render call ${s.render.toFixed(2)}; median of ${s.frames} frames), ${s.calls} draw calls, ${s.fps.toFixed(1)} fps${trace}`
   );
 }

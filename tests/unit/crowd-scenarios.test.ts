@@ -16,7 +16,7 @@ const read = (name: string): SceneDoc => readSceneShape(JSON.parse(readFileSync(
 
 describe('crowd scenario presets', () => {
   it('each loads with all its agents', () => {
-    expect(CROWD_PRESETS.length).toBe(9);
+    expect(CROWD_PRESETS.length).toBe(10);
     for (const preset of CROWD_PRESETS) {
       const doc = read(preset.name);
       expect(1 + (doc.agents?.length ?? 0), preset.name).toBe(preset.agents);

@@ -18,6 +18,7 @@ export const CROWD_PRESETS: readonly CrowdPreset[] = [
   { name: 'crossing-40', label: 'crossing flows, 40 agents', agents: 40 },
   { name: 'crossing-200', label: 'crossing flows, 200 agents', agents: 200 },
   { name: 'bottleneck-20', label: 'bottleneck (1.5 m door), 20 agents', agents: 20 },
+  { name: 'bottleneck-200', label: 'bottleneck (1.5 m door), 200 agents', agents: 200 },
   { name: 'preset-sparse-50', label: 'sparse, crowd of 50', agents: 50 },
   { name: 'preset-semi-50', label: 'semi-cluttered, crowd of 50', agents: 50 },
   { name: 'preset-cluttered-50', label: 'cluttered, crowd of 50', agents: 50 },

@@ -26,7 +26,7 @@ fn stderr(out: &Output) -> String {
 }
 
 /// The committed scenario files and the command line that wrote each.
-const FILES: [(&str, &[&str]); 9] = [
+const FILES: [(&str, &[&str]); 10] = [
     ("circle-24", &["--scenario", "circle", "--agents", "24"]),
     ("circle-48", &["--scenario", "circle", "--agents", "48"]),
     (
@@ -36,6 +36,7 @@ const FILES: [(&str, &[&str]); 9] = [
     ("crossing-40", &["--scenario", "crossing", "--agents", "40"]),
     ("crossing-200", &["--scenario", "crossing", "--agents", "200"]),
     ("bottleneck-20", &["--scenario", "bottleneck", "--agents", "20"]),
+    ("bottleneck-200", &["--scenario", "bottleneck", "--agents", "200"]),
     (
         "preset-sparse-50",
         &["--scenario", "preset-sparse", "--agents", "50"],
