@@ -54,8 +54,6 @@ pub struct NavField {
     cell: f64,
     width: usize,
     height: usize,
-    /// Clearance of each cell's centre beyond the agent's radius, m (capped at `comfort_m`).
-    clearance: Vec<f64>,
     /// Walking cost from each cell's centre to the goal; infinite where the goal cannot be
     /// reached (inside an inflated obstacle, or walled off).
     cost: Vec<f64>,
@@ -108,8 +106,21 @@ impl NavField {
         radius: f64,
         settings: &NavFieldSettings,
     ) -> NavField {
-        let mut lo = goal.min(start);
-        let mut hi = goal.max(start);
+        NavField::build_covering(goal, (start, start), obstacles, radius, settings)
+    }
+
+    /// As [`Self::build`], the grid covering the box `cover` (its low and high corners)
+    /// instead of one start: a field shared by the agents walking to one goal covers them
+    /// all. `build(goal, start, ..)` is `build_covering(goal, (start, start), ..)` to the bit.
+    pub fn build_covering(
+        goal: DVec2,
+        cover: (DVec2, DVec2),
+        obstacles: &[Shape],
+        radius: f64,
+        settings: &NavFieldSettings,
+    ) -> NavField {
+        let mut lo = goal.min(cover.0);
+        let mut hi = goal.max(cover.1);
         for o in obstacles {
             let (a, b) = o.aabb();
             lo = lo.min(a);
@@ -122,57 +133,109 @@ impl NavField {
         } else {
             (DVec2::ZERO, DVec2::ONE)
         };
+        let mut field = NavField::grid(lo, hi, goal, settings);
+        if finite {
+            let clearance = field.clearance(obstacles, radius, settings);
+            let sources: Vec<usize> = field.index_of(goal).into_iter().collect();
+            field.flood(&clearance, &sources, settings);
+        }
+        field
+    }
+
+    /// A field of a goal region rather than a point: the grid covers exactly the box
+    /// `window` (its cells of `settings.cell_m` from `window.0`), and every free cell whose
+    /// centre lies in the box `region` is a goal (cost 0). Its cost is then the walking
+    /// distance to the nearest part of the region, whichever goal in the region an agent
+    /// walks to: one field serves every goal of a crowd that falls in the region.
+    /// [`Self::goal`] is the region's centre. Obstacles off the window are skipped (their
+    /// bounding boxes are read, no more). Non-finite input reaches nothing.
+    pub fn build_region(
+        window: (DVec2, DVec2),
+        region: (DVec2, DVec2),
+        obstacles: &[Shape],
+        radius: f64,
+        settings: &NavFieldSettings,
+    ) -> NavField {
+        let finite = window.0.is_finite()
+            && window.1.is_finite()
+            && region.0.is_finite()
+            && region.1.is_finite()
+            && radius.is_finite();
+        let (lo, hi) = if finite {
+            (window.0, window.1.max(window.0))
+        } else {
+            (DVec2::ZERO, DVec2::ONE)
+        };
+        let mut field = NavField::grid(lo, hi, 0.5 * (region.0 + region.1), settings);
+        if finite {
+            let clearance = field.clearance(obstacles, radius, settings);
+            let blocked = settings.min_clearance_m.max(0.0);
+            let (x0, y0) = cell_of(field.origin, field.cell, region.0);
+            let (x1, y1) = cell_of(field.origin, field.cell, region.1);
+            let mut sources = Vec::new();
+            for y in y0.max(0)..=y1.min(field.height as i64 - 1) {
+                for x in x0.max(0)..=x1.min(field.width as i64 - 1) {
+                    let c = centre(field.origin, field.cell, x as usize, y as usize);
+                    let k = y as usize * field.width + x as usize;
+                    let inside = c.cmpge(region.0).all() && c.cmplt(region.1).all();
+                    if inside && clearance[k] >= blocked {
+                        sources.push(k);
+                    }
+                }
+            }
+            field.flood(&clearance, &sources, settings);
+        }
+        field
+    }
+
+    /// An empty grid over `lo`..`hi` (nothing reaches `goal` yet): cells of `cell_m`, or
+    /// coarser when the box would need more than `max_cells` of them.
+    fn grid(lo: DVec2, hi: DVec2, goal: DVec2, settings: &NavFieldSettings) -> NavField {
         let span = hi - lo;
         // Coarser cells for a very wide scene: cell^2 * max_cells >= area.
         let min_cell = (span.x * span.y / settings.max_cells.max(1) as f64).sqrt();
         let cell = settings.cell_m.max(min_cell).max(1e-3);
         let width = ((span.x / cell).ceil() as usize).max(1);
         let height = ((span.y / cell).ceil() as usize).max(1);
-        let n = width * height;
-        let comfort = settings.comfort_m.max(0.0);
-        let mut clearance = vec![comfort; n];
-        if finite {
-            for o in obstacles {
-                let (a, b) = o.aabb();
-                let reach = radius + comfort + cell;
-                let (x0, y0) = cell_of(lo, cell, a - DVec2::splat(reach));
-                let (x1, y1) = cell_of(lo, cell, b + DVec2::splat(reach));
-                for y in y0.max(0)..=y1.min(height as i64 - 1) {
-                    for x in x0.max(0)..=x1.min(width as i64 - 1) {
-                        let k = y as usize * width + x as usize;
-                        let c = centre(lo, cell, x as usize, y as usize);
-                        let gap = o.signed_distance(c) - radius;
-                        if gap < clearance[k] {
-                            clearance[k] = gap;
-                        }
-                    }
-                }
-            }
-        }
-        let mut field = NavField {
+        NavField {
             origin: lo,
             cell,
             width,
             height,
-            clearance,
-            cost: vec![f64::INFINITY; n],
+            cost: vec![f64::INFINITY; width * height],
             goal,
-        };
-        if finite {
-            field.flood(settings);
         }
-        field
     }
 
-    /// Dijkstra from the goal's cell over the free cells.
-    fn flood(&mut self, settings: &NavFieldSettings) {
-        let Some(goal_cell) = self.index_of(self.goal) else {
-            return;
-        };
-        let blocked = settings.min_clearance_m.max(0.0);
-        if self.clearance[goal_cell] < blocked {
-            return;
+    /// Clearance of each cell's centre beyond `radius`, m, capped at `comfort_m` (only the
+    /// cells near an obstacle are measured). Not kept in the field once it is flooded: the
+    /// paths read only the cost, and a crowd holds hundreds of fields.
+    fn clearance(&self, obstacles: &[Shape], radius: f64, settings: &NavFieldSettings) -> Vec<f64> {
+        let (lo, cell, width, height) = (self.origin, self.cell, self.width, self.height);
+        let comfort = settings.comfort_m.max(0.0);
+        let mut clearance = vec![comfort; width * height];
+        for o in obstacles {
+            let (a, b) = o.aabb();
+            let reach = radius + comfort + cell;
+            let (x0, y0) = cell_of(lo, cell, a - DVec2::splat(reach));
+            let (x1, y1) = cell_of(lo, cell, b + DVec2::splat(reach));
+            for y in y0.max(0)..=y1.min(height as i64 - 1) {
+                for x in x0.max(0)..=x1.min(width as i64 - 1) {
+                    let k = y as usize * width + x as usize;
+                    let c = centre(lo, cell, x as usize, y as usize);
+                    let gap = o.signed_distance(c) - radius;
+                    if gap < clearance[k] {
+                        clearance[k] = gap;
+                    }
+                }
+            }
         }
+        clearance
+    }
+
+    /// Dijkstra from the `sources` cells (cost 0; the free ones) over the free cells.
+    fn flood(&mut self, clearance: &[f64], sources: &[usize], settings: &NavFieldSettings) {
+        let blocked = settings.min_clearance_m.max(0.0);
         let comfort = settings.comfort_m;
         let crowding = settings.crowding_cost.max(0.0);
         // Cost factor of standing in a cell: 1 with room to spare, up to 1 + crowding at
@@ -187,35 +250,36 @@ impl NavField {
             1.0 + crowding * t
         };
         let mut heap = BinaryHeap::new();
-        self.cost[goal_cell] = 0.0;
-        heap.push(Open {
-            cost: 0.0,
-            cell: goal_cell,
-        });
+        for &k in sources {
+            if clearance[k] >= blocked && self.cost[k] != 0.0 {
+                self.cost[k] = 0.0;
+                heap.push(Open { cost: 0.0, cell: k });
+            }
+        }
         while let Some(Open { cost, cell }) = heap.pop() {
             if cost > self.cost[cell] {
                 continue;
             }
             let (x, y) = ((cell % self.width) as i64, (cell / self.width) as i64);
-            let here = factor(self.clearance[cell]);
+            let here = factor(clearance[cell]);
             for (dx, dy, len) in NEIGHBOURS {
                 let (nx, ny) = (x + dx, y + dy);
                 if nx < 0 || ny < 0 || nx >= self.width as i64 || ny >= self.height as i64 {
                     continue;
                 }
                 let next = ny as usize * self.width + nx as usize;
-                if self.clearance[next] < blocked {
+                if clearance[next] < blocked {
                     continue;
                 }
                 // A diagonal step may not cut the corner of a blocked cell.
                 if dx != 0 && dy != 0 {
                     let side_a = y as usize * self.width + nx as usize;
                     let side_b = ny as usize * self.width + x as usize;
-                    if self.clearance[side_a] < blocked || self.clearance[side_b] < blocked {
+                    if clearance[side_a] < blocked || clearance[side_b] < blocked {
                         continue;
                     }
                 }
-                let step = len * self.cell * 0.5 * (here + factor(self.clearance[next]));
+                let step = len * self.cell * 0.5 * (here + factor(clearance[next]));
                 let total = cost + step;
                 if total < self.cost[next] {
                     self.cost[next] = total;
@@ -333,6 +397,22 @@ impl NavField {
         let (x, y) = cell_of(self.origin, self.cell, p);
         (x >= 0 && y >= 0 && x < self.width as i64 && y < self.height as i64)
             .then(|| y as usize * self.width + x as usize)
+    }
+
+    /// Whether `p` is on the grid.
+    pub fn contains(&self, p: DVec2) -> bool {
+        self.index_of(p).is_some()
+    }
+
+    /// The ground the grid covers: its low and high corners, m.
+    pub fn bounds(&self) -> (DVec2, DVec2) {
+        let size = DVec2::new(self.width as f64, self.height as f64) * self.cell;
+        (self.origin, self.origin + size)
+    }
+
+    /// How many cells the grid has (what building it costs, about).
+    pub fn cells(&self) -> usize {
+        self.cost.len()
     }
 
     /// Grid size in cells (width, height) and the cell edge, m.

@@ -7,6 +7,7 @@ use glam::DVec2;
 
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
+use super::field_cache::FieldKey;
 use super::foot_lock::FootLock;
 use super::foot_skate::FootSkate;
 use super::route::Route;
@@ -33,6 +34,10 @@ pub struct Agent {
     /// The obstacles moved since `field` and `progress_field` were built: they still guide
     /// until this agent's turn to rebuild comes (`World::next_field_rebuild_s`).
     pub(super) fields_stale: bool,
+    /// The world's cache keys of `field` and `progress_field` (`sim/field_cache.rs`): which
+    /// shared fields they are, to take the new ones when another agent has rebuilt them.
+    pub(super) field_key: Option<FieldKey>,
+    pub(super) progress_key: Option<FieldKey>,
     pub(super) player: AnimationPlayer,
     pub(super) planner: FuzzyPlanner,
     pub(super) perception: Perception,
@@ -153,6 +158,8 @@ impl Agent {
             field: None,
             progress_field: None,
             fields_stale: false,
+            field_key: None,
+            progress_key: None,
             player: AnimationPlayer::new(character.start_interval(), character.db.transition_time),
             planner,
             perception: Perception::default(),
@@ -174,6 +181,16 @@ impl Agent {
             played_skate: Vec::new(),
             skate_mark: (0.0, 0),
         }
+    }
+
+    /// Lets go of the agent's fields (they are fetched again, from the world's cache, when
+    /// next asked).
+    pub(super) fn drop_fields(&mut self) {
+        self.field = None;
+        self.progress_field = None;
+        self.field_key = None;
+        self.progress_key = None;
+        self.fields_stale = false;
     }
 
     /// Ends the foot-skate measure of the decision last logged in `played` (at a new decision,

@@ -11,9 +11,12 @@ pub mod crowd_bench;
 pub mod decision;
 pub mod experiment;
 pub mod field_aim;
+pub mod field_cache;
 pub mod foot_lock;
 pub mod foot_skate;
 pub mod guidance;
+#[cfg(test)]
+mod guidance_tests;
 mod keep_clear;
 pub mod lookahead;
 mod perceive;

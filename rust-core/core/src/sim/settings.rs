@@ -42,11 +42,27 @@ pub struct SimSettings {
     /// With more agents than this, `Guidance::Field` builds coarser fields (`crowd_field_cell_m`):
     /// a field per agent is built at every goal or obstacle change (a few milliseconds each).
     pub field_max_agents: usize,
-    /// With more agents than this, `Guidance::Field` aims at the goal directly: even coarse
-    /// fields cost too much for a crowd that large.
+    /// With more agents than this, `Guidance::Field` guides with goal tiles instead of a field
+    /// per goal: a field per goal costs too much for a crowd that large, whose goals change at
+    /// every arrival (`sim/field_cache.rs`).
     pub crowd_field_max_agents: usize,
     /// The cell edge of the fields of a crowd of more than `field_max_agents`, m.
     pub crowd_field_cell_m: f64,
+    /// The edge of a goal tile, m: in a crowd of more than `crowd_field_max_agents`, every
+    /// agent whose goal falls in one tile (of a square lattice from the origin) walks down the
+    /// same field of that tile, and aims at its own goal once it is in the tile or in sight.
+    pub field_tile_m: f64,
+    /// The cell edge of the tile fields, m.
+    pub tile_field_cell_m: f64,
+    /// Ground a tile field covers around its tile, m (more where an agent walking to the tile
+    /// stands farther off).
+    pub tile_field_reach_m: f64,
+    /// How many fields a world keeps for reuse: beyond this, the least recently used of those
+    /// no agent holds are dropped.
+    pub field_cache_capacity: usize,
+    /// After obstacles moved, at most this many cells of stale tile fields are rebuilt per
+    /// step (at least one field): the cost of a drag spread over steps, whatever the crowd.
+    pub tile_rebuild_cells_per_step: usize,
     /// How many intervals the animation controller looks ahead before it commits to the
     /// policy's choice (0: never, the paper's controller as it is; see [`super::lookahead`]).
     pub lookahead_depth: u32,
@@ -94,6 +110,12 @@ impl Default for SimSettings {
             // the cost, about 2.5 ms per agent natively; 0.45 m cells no better.
             crowd_field_max_agents: 64,
             crowd_field_cell_m: 0.3,
+            // Measured (docs/walk.md, section 7, "Fields in crowds"): the 1,000-agent benchmark.
+            field_tile_m: 4.0,
+            tile_field_cell_m: 1.0,
+            tile_field_reach_m: 24.0,
+            field_cache_capacity: 1024,
+            tile_rebuild_cells_per_step: 20_000,
             lookahead_depth: 3,
             lookahead_margins: super::lookahead::Margins {
                 moving_m: 0.15,

@@ -14,6 +14,7 @@ use glam::{DVec2, Quat, Vec3};
 use super::agent_grid::AgentGrid;
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
+use super::field_cache::FieldCache;
 use super::foot_lock::{turns_both_legs, FootLock};
 use super::foot_skate::FootSkate;
 use crate::geometry::angles::wrap_pi;
@@ -59,6 +60,8 @@ pub struct World {
     pub(super) steps: u64,
     /// The earliest time another stale field may be rebuilt (see [`FIELD_REBUILD_INTERVAL_S`]).
     pub(super) next_field_rebuild_s: f64,
+    /// The navigation fields, shared by the agents with one goal (or goal tile).
+    pub(super) fields: FieldCache,
     pub(super) near_buffer: Vec<usize>,
     pub(super) path_buffer: Vec<DVec2>,
     /// Who chooses the next interval (`sim/decision.rs`).
@@ -128,13 +131,12 @@ impl World {
         let mut settings = settings;
         settings.agent_radius_m = perception_settings.agent_radius;
         let count = 1 + scene.agents.len();
-        if settings.guidance == Guidance::Field && count > settings.field_max_agents {
-            if count <= settings.crowd_field_max_agents {
-                settings.field.cell_m = settings.field.cell_m.max(settings.crowd_field_cell_m);
-                settings.field_max_agents = settings.crowd_field_max_agents;
-            } else {
-                settings.guidance = Guidance::Direct;
-            }
+        // A field per goal up to `crowd_field_max_agents` agents (coarser beyond
+        // `field_max_agents`), then fields of goal tiles (`sim/guidance.rs`).
+        let tiles = settings.guidance == Guidance::Field && count > settings.crowd_field_max_agents;
+        if settings.guidance == Guidance::Field && count > settings.field_max_agents && !tiles {
+            settings.field.cell_m = settings.field.cell_m.max(settings.crowd_field_cell_m);
+            settings.field_max_agents = settings.crowd_field_max_agents;
         }
         let mut starts = vec![(
             DVec2::from(scene.agent.position),
@@ -170,6 +172,7 @@ impl World {
             time: 0.0,
             steps: 0,
             next_field_rebuild_s: 0.0,
+            fields: FieldCache::new(settings.field_cache_capacity, tiles),
             near_buffer: Vec::new(),
             path_buffer: Vec::new(),
             chooser,
@@ -405,6 +408,9 @@ impl World {
             .map(|(i, o)| o.shape().map_err(|e| e.context(format!("scene.obstacles[{i}]"))))
             .collect::<crate::Result<Vec<_>>>()?;
         self.grid = SpatialGrid::new(&shapes, 2.0);
+        // What a field's clearance reads round an obstacle: the agent's radius and the comfort.
+        let reach = self.perception_settings.agent_radius + self.settings.field.comfort_m.max(0.0);
+        self.fields.obstacles_changed(&self.obstacles, &shapes, reach);
         self.obstacles = shapes;
         self.scene = scene;
         let time = self.time;

@@ -207,7 +207,7 @@ fn after_an_obstacle_moves_a_crowd_rebuilds_its_fields_one_agent_at_a_time() {
 }
 
 #[stride_test]
-fn a_crowd_gets_coarser_fields_and_a_large_one_aims_at_its_goals_directly() {
+fn a_crowd_gets_coarser_fields_and_a_large_one_fields_of_goal_tiles() {
     let character = default_character();
     let world_of = |extra: usize| {
         let agents: Vec<String> = (0..extra)
@@ -243,7 +243,8 @@ fn a_crowd_gets_coarser_fields_and_a_large_one_aims_at_its_goals_directly() {
     assert_eq!(crowd.settings().field.cell_m, defaults.crowd_field_cell_m);
     let large = world_of(defaults.crowd_field_max_agents);
     assert_eq!(large.agents().len(), defaults.crowd_field_max_agents + 1);
-    assert_eq!(large.settings().guidance, Guidance::Direct);
+    assert_eq!(large.settings().guidance, Guidance::Field);
+    assert!(large.fields.tiles() && !crowd.fields.tiles() && !small.fields.tiles());
 }
 
 #[stride_test]
