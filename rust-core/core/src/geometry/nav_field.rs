@@ -57,8 +57,13 @@ pub struct NavField {
     /// Walking cost from each cell's centre to the goal; infinite where the goal cannot be
     /// reached (inside an inflated obstacle, or walled off).
     cost: Vec<f64>,
+    /// Each cell's [`NavField::start_cell`] ([`NO_START`]: none), empty until flooded.
+    start: Vec<u32>,
     goal: DVec2,
 }
+
+/// No cell reaching the goal is near ([`NavField::start_cell`]).
+const NO_START: u32 = u32::MAX;
 
 /// Heap entry, cheapest first; ties by cell index so the order is the same everywhere.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -203,6 +208,7 @@ impl NavField {
             width,
             height,
             cost: vec![f64::INFINITY; width * height],
+            start: Vec::new(),
             goal,
         }
     }
@@ -290,6 +296,7 @@ impl NavField {
                 }
             }
         }
+        self.find_starts();
     }
 
     pub fn goal(&self) -> DVec2 {
@@ -368,26 +375,54 @@ impl NavField {
     /// (an agent brushing an obstacle stands in a cell the inflated obstacle covers).
     fn start_cell(&self, p: DVec2) -> Option<usize> {
         let k = self.index_of(p)?;
-        if self.cost[k].is_finite() {
-            return Some(k);
-        }
-        let (x, y) = ((k % self.width) as i64, (k / self.width) as i64);
-        let mut best: Option<(f64, usize)> = None;
-        // Up to 3 cells around: about half a metre at the default cell size.
-        for dy in -3..=3_i64 {
-            for dx in -3..=3_i64 {
-                let (nx, ny) = (x + dx, y + dy);
-                if nx < 0 || ny < 0 || nx >= self.width as i64 || ny >= self.height as i64 {
-                    continue;
+        let start = *self.start.get(k)?;
+        (start != NO_START).then_some(start as usize)
+    }
+
+    /// Every cell's [`Self::start_cell`], found once when the field is built: a crowd's
+    /// agents brush obstacles often, and the stuck monitor asks where each stands every step.
+    /// A cell the goal is not reached from takes the cheapest reaching cell within 3 cells
+    /// (about half a metre at the default cell size), the first in row order among equals:
+    /// found as a row pass then a column pass over the row minima (the first minimum of the
+    /// rows' first minima is the first minimum of the square, in the same order).
+    fn find_starts(&mut self) {
+        const R: i64 = 3;
+        let (w, h) = (self.width as i64, self.height as i64);
+        let n = self.cost.len();
+        // Each cell's cheapest finite cell within R along its row.
+        let mut row_best = vec![(f64::INFINITY, NO_START); n];
+        for y in 0..h {
+            for x in 0..w {
+                let mut best = (f64::INFINITY, NO_START);
+                for nx in (x - R).max(0)..=(x + R).min(w - 1) {
+                    let k = (y * w + nx) as usize;
+                    let c = self.cost[k];
+                    if c.is_finite() && c < best.0 {
+                        best = (c, u32::try_from(k).unwrap_or(NO_START));
+                    }
                 }
-                let next = ny as usize * self.width + nx as usize;
-                let c = self.cost[next];
-                if c.is_finite() && best.is_none_or(|(b, _)| c < b) {
-                    best = Some((c, next));
-                }
+                row_best[(y * w + x) as usize] = best;
             }
         }
-        best.map(|(_, k)| k)
+        let mut start = vec![NO_START; n];
+        for y in 0..h {
+            for x in 0..w {
+                let k = (y * w + x) as usize;
+                if self.cost[k].is_finite() {
+                    start[k] = u32::try_from(k).unwrap_or(NO_START);
+                    continue;
+                }
+                let mut best = (f64::INFINITY, NO_START);
+                for ny in (y - R).max(0)..=(y + R).min(h - 1) {
+                    let b = row_best[(ny * w + x) as usize];
+                    if b.1 != NO_START && b.0 < best.0 {
+                        best = b;
+                    }
+                }
+                start[k] = best.1;
+            }
+        }
+        self.start = start;
     }
 
     fn index_of(&self, p: DVec2) -> Option<usize> {
@@ -483,6 +518,47 @@ mod tests {
             "{}",
             field.cost_at(DVec2::ZERO)
         );
+    }
+
+    #[stride_test]
+    fn the_start_cells_found_at_build_are_the_first_cheapest_within_three_cells() {
+        let cup = [
+            Shape::oriented_box(DVec2::new(2.0, 0.0), DVec2::new(0.4, 4.0), 0.0),
+            Shape::circle(DVec2::new(-1.0, 1.0), 0.8),
+        ];
+        let settings = NavFieldSettings {
+            min_clearance_m: 0.2,
+            ..NavFieldSettings::default()
+        };
+        let field = NavField::build(DVec2::new(6.0, 0.0), DVec2::ZERO, &cup, 0.3, &settings);
+        let (w, h) = (field.width as i64, field.height as i64);
+        let mut covered = 0;
+        for k in 0..field.cost.len() {
+            let (x, y) = ((k % field.width) as i64, (k / field.width) as i64);
+            let mut best: Option<(f64, usize)> = None;
+            for dy in -3..=3_i64 {
+                for dx in -3..=3_i64 {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                        continue;
+                    }
+                    let next = (ny * w + nx) as usize;
+                    let c = field.cost[next];
+                    if c.is_finite() && best.is_none_or(|(b, _)| c < b) {
+                        best = Some((c, next));
+                    }
+                }
+            }
+            let expected = if field.cost[k].is_finite() {
+                Some(k)
+            } else {
+                best.map(|(_, b)| b)
+            };
+            let c = centre(field.origin, field.cell, x as usize, y as usize);
+            assert_eq!(field.start_cell(c), expected, "cell {k}");
+            covered += usize::from(!field.cost[k].is_finite() && expected.is_some());
+        }
+        assert!(covered > 50, "{covered} blocked cells beside reaching ones");
     }
 
     #[stride_test]

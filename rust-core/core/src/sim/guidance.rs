@@ -138,8 +138,9 @@ impl World {
             let field = self.tile_field(i)?;
             let a = &self.agents[i];
             let radius = self.perception_settings.agent_radius;
-            let approach = in_box(a.position, self.tile_rect(a.goal))
-                || super::route::in_sight(a.position, a.goal, &self.obstacles, radius + GOAL_SIGHT_MARGIN_M);
+            let (from, goal) = (a.position, a.goal);
+            let approach = in_box(from, self.tile_rect(goal))
+                || self.in_sight_near(from, goal, radius + GOAL_SIGHT_MARGIN_M);
             return (!approach).then_some(field);
         }
         self.refresh_stale_fields(i);
@@ -224,14 +225,15 @@ impl World {
         let settings = self.tile_settings();
         let a = &self.agents[i];
         let (goal, position) = (a.goal, a.position);
-        let key = self.fields.tile_key(self.tile_of(goal), &settings);
-        let (held, held_key) = (&a.progress_field, a.progress_key);
-        if let (Some(field), false, true) = (held, a.fields_stale, held_key == Some(key)) {
+        // Held and fresh: the field of this goal's tile (a new goal drops the agent's fields,
+        // `plan_route`), asked for every agent every step, so no key is made.
+        if let (Some(field), Some(_), false) = (&a.progress_field, a.progress_key, a.fields_stale) {
             if field.contains(position) {
                 return Some(Arc::clone(field));
             }
         }
-        let held = held.clone().filter(|_| held_key == Some(key));
+        let key = self.fields.tile_key(self.tile_of(goal), &settings);
+        let held = a.progress_field.clone().filter(|_| a.progress_key == Some(key));
         let radius = self.perception_settings.agent_radius;
         let around = settings.border_m.max(0.0) + radius;
         let tile = self.tile_rect(goal);
@@ -282,6 +284,26 @@ impl World {
     /// five-interval search at every decision of an agent held up for 3 s, and in a dense
     /// crowd many are: it cost the 1,000-agent benchmark 7 µs per agent-step (docs/walk.md,
     /// section 7).
+    /// [`super::route::in_sight`] among the obstacles the grid finds near the segment (the
+    /// same answer: the others' bounds are farther than `radius` from it).
+    fn in_sight_near(&mut self, from: DVec2, to: DVec2, radius: f64) -> bool {
+        let mut near = std::mem::take(&mut self.near_buffer);
+        let pad = DVec2::splat(radius);
+        self.grid
+            .query_aabb(from.min(to) - pad, from.max(to) + pad, &mut near);
+        let d = to - from;
+        let length = d.length();
+        let clear = length.is_nan()
+            || length <= 1e-9
+            || near.iter().all(|&k| {
+                self.obstacles[k]
+                    .sweep_circle(from, d / length, radius, length)
+                    .is_none()
+            });
+        self.near_buffer = near;
+        clear
+    }
+
     fn hold_tile_field(&mut self, i: usize, field: &Arc<NavField>, key: FieldKey, stale: bool) {
         let a = &mut self.agents[i];
         a.progress_field = Some(Arc::clone(field));
