@@ -255,9 +255,16 @@ impl NavField {
             let t = near * near;
             1.0 + crowding * t
         };
+        // Each cell's factor, NaN where it is blocked: computed once, not at each of the eight
+        // steps into it (the same values, so the same field to the bit).
+        let f: Vec<f64> = clearance
+            .iter()
+            .map(|&c| if c < blocked { f64::NAN } else { factor(c) })
+            .collect();
+        let (w, h, edge) = (self.width as i64, self.height as i64, self.cell);
         let mut heap = BinaryHeap::new();
         for &k in sources {
-            if clearance[k] >= blocked && self.cost[k] != 0.0 {
+            if !f[k].is_nan() && self.cost[k] != 0.0 {
                 self.cost[k] = 0.0;
                 heap.push(Open { cost: 0.0, cell: k });
             }
@@ -267,25 +274,25 @@ impl NavField {
                 continue;
             }
             let (x, y) = ((cell % self.width) as i64, (cell / self.width) as i64);
-            let here = factor(clearance[cell]);
+            let here = f[cell];
             for (dx, dy, len) in NEIGHBOURS {
                 let (nx, ny) = (x + dx, y + dy);
-                if nx < 0 || ny < 0 || nx >= self.width as i64 || ny >= self.height as i64 {
+                if nx < 0 || ny < 0 || nx >= w || ny >= h {
                     continue;
                 }
-                let next = ny as usize * self.width + nx as usize;
-                if clearance[next] < blocked {
+                let next = (ny * w + nx) as usize;
+                if f[next].is_nan() {
                     continue;
                 }
                 // A diagonal step may not cut the corner of a blocked cell.
                 if dx != 0 && dy != 0 {
-                    let side_a = y as usize * self.width + nx as usize;
-                    let side_b = ny as usize * self.width + x as usize;
-                    if clearance[side_a] < blocked || clearance[side_b] < blocked {
+                    let side_a = (y * w + nx) as usize;
+                    let side_b = (ny * w + x) as usize;
+                    if f[side_a].is_nan() || f[side_b].is_nan() {
                         continue;
                     }
                 }
-                let step = len * self.cell * 0.5 * (here + factor(clearance[next]));
+                let step = len * edge * 0.5 * (here + f[next]);
                 let total = cost + step;
                 if total < self.cost[next] {
                     self.cost[next] = total;
