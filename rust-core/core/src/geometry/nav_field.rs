@@ -62,6 +62,26 @@ pub struct NavField {
     goal: DVec2,
 }
 
+/// One cell's [`NavField::walking_distance`], kept by whoever asks it every step (a crowd's stuck
+/// monitor) so the field, shared and large, is not read again while they stay in the cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellStart {
+    origin: DVec2,
+    cell: f64,
+    at: (i64, i64),
+    cost: f64,
+    centre: DVec2,
+}
+
+impl CellStart {
+    /// The field's [`NavField::walking_distance`] of `p`, to the bit, if `p` is in the cell
+    /// this was found for (the same cell arithmetic as the field's).
+    pub fn walking_distance(&self, p: DVec2) -> Option<f64> {
+        (p.is_finite() && cell_of(self.origin, self.cell, p) == self.at)
+            .then(|| self.cost + (p - self.centre).length())
+    }
+}
+
 /// No cell reaching the goal is near ([`NavField::start_cell`]).
 const NO_START: u32 = u32::MAX;
 
@@ -326,6 +346,20 @@ impl NavField {
             }
             None => f64::INFINITY,
         }
+    }
+
+    /// Where walking from `p`'s cell starts, to answer [`Self::walking_distance`] for any
+    /// point of that cell without reading the field again ([`CellStart`]). `None` where
+    /// [`Self::walking_distance`] is infinite.
+    pub fn cell_start(&self, p: DVec2) -> Option<CellStart> {
+        let k = self.start_cell(p)?;
+        Some(CellStart {
+            origin: self.origin,
+            cell: self.cell,
+            at: cell_of(self.origin, self.cell, p),
+            cost: self.cost[k],
+            centre: centre(self.origin, self.cell, k % self.width, k / self.width),
+        })
     }
 
     /// Whether the goal can be reached from `p`'s cell or one next to it.

@@ -11,7 +11,7 @@ use super::field_cache::FieldKey;
 use super::foot_lock::FootLock;
 use super::foot_skate::FootSkate;
 use super::route::Route;
-use crate::geometry::nav_field::NavField;
+use crate::geometry::nav_field::{CellStart, NavField};
 use crate::geometry::perception::Perception;
 use crate::planner::fuzzy_planner::{Command, FuzzyPlanner};
 use crate::policy::mdp::TaskState;
@@ -38,6 +38,10 @@ pub struct Agent {
     /// shared fields they are, to take the new ones when another agent has rebuilt them.
     pub(super) field_key: Option<FieldKey>,
     pub(super) progress_key: Option<FieldKey>,
+    /// In a large crowd, the walking distance of the cell the agent stands in, down its tile
+    /// field, and the tile's corners: the stuck monitor's measure every step without reading
+    /// the shared field (megabytes for a thousand agents: a cache miss per agent-step).
+    pub(super) progress_cell: Option<(CellStart, (DVec2, DVec2))>,
     pub(super) player: AnimationPlayer,
     pub(super) planner: FuzzyPlanner,
     pub(super) perception: Perception,
@@ -160,6 +164,7 @@ impl Agent {
             fields_stale: false,
             field_key: None,
             progress_key: None,
+            progress_cell: None,
             player: AnimationPlayer::new(character.start_interval(), character.db.transition_time),
             planner,
             perception: Perception::default(),
@@ -190,6 +195,7 @@ impl Agent {
         self.progress_field = None;
         self.field_key = None;
         self.progress_key = None;
+        self.progress_cell = None;
         self.fields_stale = false;
     }
 

@@ -83,22 +83,22 @@ impl World {
             if self.settings.guidance != Guidance::Field {
                 return straight;
             }
+            let a = &self.agents[i];
+            // Fresh and in the same cell as last asked: the agent's own copy of the measure.
+            if let (Some((start, tile)), false) = (&a.progress_cell, a.fields_stale) {
+                if let Some(walking) = start.walking_distance(a.position) {
+                    return tile_distance(a.position, a.goal, walking, *tile);
+                }
+            }
             let Some(field) = self.tile_field(i) else {
                 return straight;
             };
-            let a = &self.agents[i];
-            let (lo, hi) = self.tile_rect(a.goal);
-            if in_box(a.position, (lo, hi)) {
-                return straight;
-            }
-            // The walk to the tile, then across it to the goal (from its middle: the same
-            // wherever the tile is entered, so entering it is no step back or forward).
-            let walking = field.walking_distance(a.position);
-            return if walking.is_finite() {
-                walking + (a.goal - 0.5 * (lo + hi)).length()
-            } else {
-                straight
-            };
+            let tile = self.tile_rect(self.agents[i].goal);
+            let a = &mut self.agents[i];
+            let start = field.cell_start(a.position);
+            a.progress_cell = start.map(|s| (s, tile));
+            let walking = start.and_then(|s| s.walking_distance(a.position));
+            return walking.map_or(straight, |w| tile_distance(a.position, a.goal, w, tile));
         }
         if self.agents.len() > self.settings.field_max_agents {
             return straight;
@@ -306,6 +306,9 @@ impl World {
 
     fn hold_tile_field(&mut self, i: usize, field: &Arc<NavField>, key: FieldKey, stale: bool) {
         let a = &mut self.agents[i];
+        if !a.progress_field.as_ref().is_some_and(|f| Arc::ptr_eq(f, field)) {
+            a.progress_cell = None;
+        }
         a.progress_field = Some(Arc::clone(field));
         a.progress_key = Some(key);
         a.fields_stale = stale;
@@ -314,6 +317,18 @@ impl World {
     /// The corners agent `i` is steering along (empty when it aims at the goal directly).
     pub fn route(&self, i: usize) -> &[DVec2] {
         self.agents.get(i).map_or(&[], |a| a.route.corners())
+    }
+}
+
+/// The stuck monitor's measure in a large crowd, `walking` being the tile field's walking
+/// distance of `p`: inside the goal's tile the straight distance to the goal; outside, the walk
+/// to the tile then across it to the goal from its middle (the same wherever the tile is
+/// entered, so entering it is no step back or forward).
+fn tile_distance(p: DVec2, goal: DVec2, walking: f64, tile: (DVec2, DVec2)) -> f64 {
+    if in_box(p, tile) {
+        (goal - p).length()
+    } else {
+        walking + (goal - 0.5 * (tile.0 + tile.1)).length()
     }
 }
 
