@@ -145,7 +145,7 @@ mod thousand_agents {
             let a = &world.agents()[i];
             assert!(a.progress_field.is_some(), "agent {i} has its tile's field");
             let tile = world.tile_rect(a.goal);
-            let sees = super::route::in_sight(a.position, a.goal, world.obstacles(), radius + 0.15);
+            let sees = crate::sim::route::in_sight(a.position, a.goal, world.obstacles(), radius + 0.15);
             let in_tile = a.position.cmpge(tile.0).all() && a.position.cmplt(tile.1).all();
             if sees || in_tile {
                 assert!(field.is_none(), "agent {i} aims at its goal itself");
