@@ -2,11 +2,12 @@
 //! tile), held by `Arc` by every agent walking to it, rebuilt once when the obstacles move
 //! however many agents hold it, and dropped when no agent has used it for a while.
 //!
-//! Deterministic: the fields live in a `BTreeMap` (no hash order), what is evicted is decided
-//! by the step each was last used at and then by its key, and whether an agent still holds a
-//! field is its `Arc`'s count, all of which follow from the scene and the seed alone.
+//! Deterministic: the fields live in a `BTreeMap` (no hash order), and what is evicted is
+//! decided by the keys the agents hold, the step each field was last used at and then its key,
+//! all of which follow from the scene and the seed alone (not the `Arc` counts, which a clone of
+//! the world would change).
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Arc;
 
 use glam::DVec2;
@@ -206,8 +207,8 @@ impl FieldCache {
         self.entries.get(key).map(|e| e.cover)
     }
 
-    /// Stores `field` as `key`'s, current, built to cover `cover`, and returns it shared;
-    /// then evicts beyond capacity.
+    /// Stores `field` as `key`'s, current, built to cover `cover`, and returns it shared. The
+    /// caller then calls [`Self::evict`] if [`Self::over_capacity`].
     pub fn insert(
         &mut self,
         key: FieldKey,
@@ -223,22 +224,26 @@ impl FieldCache {
             cover,
         };
         self.entries.insert(key, entry);
-        self.evict(key);
         field
     }
 
-    /// Drops the least recently used fields no agent holds (the cache's own `Arc` is the only
-    /// one), oldest first and then by key, until at most `capacity` remain; `keep` (the field
-    /// just stored, held by no agent yet) is never dropped. Fields that agents hold are never
-    /// dropped, so the cache holds at most `capacity` plus what the agents hold (two each).
-    fn evict(&mut self, keep: FieldKey) {
-        if self.entries.len() <= self.capacity {
+    pub fn over_capacity(&self) -> bool {
+        self.entries.len() > self.capacity
+    }
+
+    /// Drops the least recently used fields whose keys are not in `held` (the keys the
+    /// agents hold), oldest first and then by key, until at most `capacity` remain. Held
+    /// fields are never dropped, so the cache holds at most `capacity` fields plus what the
+    /// agents hold (two each). Told which are held rather than reading the `Arc` counts: a
+    /// clone of the world holds the same `Arc`s, and must not change what this world drops.
+    pub fn evict(&mut self, held: &BTreeSet<FieldKey>) {
+        if !self.over_capacity() {
             return;
         }
         let mut unheld: Vec<(u64, FieldKey)> = self
             .entries
             .iter()
-            .filter(|(k, e)| **k != keep && Arc::strong_count(&e.field) == 1)
+            .filter(|(k, _)| !held.contains(k))
             .map(|(k, e)| (e.last_used, *k))
             .collect();
         unheld.sort_unstable();
@@ -341,20 +346,34 @@ mod tests {
     fn unheld_fields_are_evicted_least_recently_used_first() {
         let s = NavFieldSettings::default();
         let key = |x: f64| FieldKey::of_goal(FieldKind::Guide, DVec2::new(x, 0.0), &s);
+        let none = (DVec2::ZERO, DVec2::ZERO);
         let mut cache = FieldCache::new(2, false);
-        let held = cache.insert(key(1.0), field_at(1.0), (DVec2::ZERO, DVec2::ZERO), 0);
-        drop(cache.insert(key(2.0), field_at(2.0), (DVec2::ZERO, DVec2::ZERO), 1));
-        drop(cache.insert(key(3.0), field_at(3.0), (DVec2::ZERO, DVec2::ZERO), 2));
-        // Three over a capacity of two: 2.0, unheld and older than 3.0, goes; 1.0 is held.
+        let mut held = BTreeSet::from([key(1.0)]);
+        for (step, x) in [1.0, 2.0, 3.0].into_iter().enumerate() {
+            drop(cache.insert(key(x), field_at(x), none, step as u64));
+        }
+        held.insert(key(3.0));
+        cache.evict(&held);
+        // Three over a capacity of two: 2.0 is the one not held.
         assert_eq!(cache.len(), 2);
         assert!(matches!(cache.get(&key(1.0), 3), Lookup::Current(_)));
         assert!(matches!(cache.get(&key(2.0), 3), Lookup::Missing));
         assert!(matches!(cache.get(&key(3.0), 3), Lookup::Current(_)));
-        drop(held);
-        // Now 1.0 is unheld too; 3.0 was used at step 3 like 1.0, so the key decides: 1.0.
-        drop(cache.insert(key(4.0), field_at(4.0), (DVec2::ZERO, DVec2::ZERO), 4));
+        // Now only 4.0 is held; 1.0 and 3.0 were both last used at step 3, so the key decides.
+        drop(cache.insert(key(4.0), field_at(4.0), none, 4));
+        cache.evict(&BTreeSet::from([key(4.0)]));
         assert!(matches!(cache.get(&key(1.0), 5), Lookup::Missing));
+        assert!(matches!(cache.get(&key(3.0), 5), Lookup::Current(_)));
         assert_eq!(cache.counts().evicted, 2);
+        // An Arc held elsewhere (a clone of the world) does not keep a field.
+        let elsewhere = match cache.get(&key(3.0), 6) {
+            Lookup::Current(f) => f,
+            _ => unreachable!(),
+        };
+        drop(cache.insert(key(5.0), field_at(5.0), none, 7));
+        cache.evict(&BTreeSet::from([key(4.0), key(5.0)]));
+        assert!(matches!(cache.get(&key(3.0), 8), Lookup::Missing));
+        drop(elsewhere);
     }
 
     #[stride_test]

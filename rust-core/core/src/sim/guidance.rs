@@ -5,6 +5,7 @@
 //! corner of a shortest path; with `Guidance::Direct`, at the goal itself (the paper's goal
 //! angle). Also the walking distance still to go, which the stuck monitor reads.
 
+use std::collections::BTreeSet;
 use std::sync::Arc;
 
 use glam::DVec2;
@@ -191,7 +192,22 @@ impl World {
         }
         let radius = self.perception_settings.agent_radius;
         let field = NavField::build_covering(goal, cover, &self.obstacles, radius, settings);
-        (self.fields.insert(key, field, cover, self.steps), key)
+        (self.insert_field(key, field, cover), key)
+    }
+
+    /// Stores `field` in the cache as `key`'s, then drops the least recently used of the
+    /// fields no agent holds beyond the cache's capacity (the new one is about to be held).
+    fn insert_field(&mut self, key: FieldKey, field: NavField, cover: (DVec2, DVec2)) -> Arc<NavField> {
+        let field = self.fields.insert(key, field, cover, self.steps);
+        if self.fields.over_capacity() {
+            let mut held: BTreeSet<FieldKey> = (self.agents.iter())
+                .flat_map(|a| [a.field_key, a.progress_key])
+                .flatten()
+                .collect();
+            held.insert(key);
+            self.fields.evict(&held);
+        }
+        field
     }
 
     /// The goal tile `goal` falls in, of the lattice of `field_tile_m` squares from the origin.
@@ -274,7 +290,7 @@ impl World {
         };
         let window = align(window, settings.cell_m);
         let field = NavField::build_region(window, tile, &self.obstacles, radius, &settings);
-        let field = self.fields.insert(key, field, window, self.steps);
+        let field = self.insert_field(key, field, window);
         self.hold_tile_field(i, &field, key, false);
         Some(field)
     }

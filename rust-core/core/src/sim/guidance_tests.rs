@@ -217,4 +217,34 @@ mod thousand_agents {
         assert!(walking.clone().count() > 900);
         assert!(walking.clone().all(|a| !a.fields_stale));
     }
+
+    #[stride_test]
+    fn fields_no_agent_holds_are_evicted_beyond_the_capacity() {
+        let (world, _) = thousand();
+        let settings = SimSettings {
+            field_cache_capacity: 16,
+            ..*world.settings()
+        };
+        let mut world = World::new(
+            world.scene().clone(),
+            default_character(),
+            &FuzzyPlanner::default(),
+            settings,
+        )
+        .unwrap();
+        world.step();
+        // Every agent holds its tile's field: none can go, whatever the capacity.
+        let held = world.fields.len();
+        assert!(held > 16 && world.fields.counts().evicted == 0);
+        // Send the first 200 agents to one goal: the tiles only they walked to are let go.
+        for i in 0..200 {
+            world.set_goal(i, [0.5, 0.5]);
+        }
+        world.step();
+        let counts = world.fields.counts();
+        assert!(counts.evicted > 0, "{counts:?}");
+        let still_held: std::collections::BTreeSet<_> =
+            world.agents().iter().filter_map(|a| a.progress_key).collect();
+        assert_eq!(world.fields.len(), still_held.len().max(16), "{counts:?}");
+    }
 }
