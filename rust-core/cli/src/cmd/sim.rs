@@ -16,6 +16,8 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
                   [--pure-rl PLANNER.json | --train-density sparse|semi-cluttered|cluttered]
                   [--lookahead N] [--distance-scale F] [--planning-margin M] [--guidance field|direct|route]
                   [--stop-margin M] [--progress-after S] [--foot-lock on|off]
+                  [--agent-avoidance on|off] [--avoid-horizon S] [--avoid-margin M] [--keep-right DEG]
+                  [--right-of-way F] [--avoid-stop F] [--planner-sees-agents on|off]
   --planner pure-rl       the paper's baseline: a planner from `stride train-pure-rl` (--pure-rl),
                           or one trained now on --train-density (default sparse, a few seconds)
   --lookahead N           intervals the animation controller looks ahead (0: the paper's as is; 3)
@@ -28,7 +30,15 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
   --progress-after S      seconds without progress after which the animation controller chooses
                           by the navigation field instead of the policy (3; `inf`: never)
   --foot-lock on|off      hold planted feet where they landed in the drawn pose by leg IK (on);
-                          foot-skate is measured on the drawn pose";
+                          foot-skate is measured on the drawn pose
+  --agent-avoidance on|off  make the planner's command reciprocal with the other agents by ORCA
+                          (off; docs/crowds.md, \"Reciprocal avoidance\"); with it on:
+  --avoid-horizon S       seconds over which velocities are kept clear (3)
+  --avoid-margin M        metres added to each agent's radius in the velocity obstacles (0.15)
+  --keep-right DEG        degrees to the right a wish that heads for another agent is turned (10)
+  --right-of-way F        share of the avoidance taken on beyond half for agents listed earlier (0)
+  --avoid-stop F          a reciprocal speed below F x the slowest walk is a stop (0: never)
+  --planner-sees-agents on|off  the fuzzy planner also sees the nearest agent as an obstacle (off)";
 
 pub fn run(args: &[String]) -> CliResult {
     let mut value_flags = vec!["--planner", "--pure-rl", "--train-density"];
@@ -191,6 +201,20 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
                 )))
             }
         },
+        avoidance: stride_core::sim::reciprocal::AvoidanceSettings {
+            enabled: on_off(args, "--agent-avoidance", defaults.avoidance.enabled)?,
+            time_horizon_s: args.parsed("--avoid-horizon", defaults.avoidance.time_horizon_s)?,
+            margin_m: args.parsed("--avoid-margin", defaults.avoidance.margin_m)?,
+            keep_right_deg: args.parsed("--keep-right", defaults.avoidance.keep_right_deg)?,
+            planner_sees_agents: on_off(
+                args,
+                "--planner-sees-agents",
+                defaults.avoidance.planner_sees_agents,
+            )?,
+            priority_share: args.parsed("--right-of-way", defaults.avoidance.priority_share)?,
+            stop_fraction: args.parsed("--avoid-stop", defaults.avoidance.stop_fraction)?,
+            ..defaults.avoidance
+        },
         guidance: match args.value("--guidance") {
             Some(name) => {
                 Guidance::from_name(name).map_err(|e| CliError::Usage(format!("--guidance: {e}")))?
@@ -229,11 +253,42 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
             "--progress-after must be a non-negative number of seconds (or inf)".into(),
         ));
     }
+    let a = settings.avoidance;
+    if !(a.time_horizon_s.is_finite() && (0.1..=20.0).contains(&a.time_horizon_s)) {
+        return Err(CliError::Usage(
+            "--avoid-horizon must be between 0.1 and 20 s".into(),
+        ));
+    }
+    if !(a.margin_m.is_finite() && (0.0..=2.0).contains(&a.margin_m)) {
+        return Err(CliError::Usage("--avoid-margin must be between 0 and 2 m".into()));
+    }
+    if !(a.keep_right_deg.is_finite() && (-45.0..=45.0).contains(&a.keep_right_deg)) {
+        return Err(CliError::Usage(
+            "--keep-right must be between -45 and 45 degrees".into(),
+        ));
+    }
     Ok(settings)
 }
 
+/// `on` or `off` for `flag` (absent: `default`).
+fn on_off(args: &Args, flag: &str, default: bool) -> CliResult<bool> {
+    match args.value(flag) {
+        None => Ok(default),
+        Some("on") => Ok(true),
+        Some("off") => Ok(false),
+        Some(other) => Err(CliError::Usage(format!("{flag} {other}: expected on or off"))),
+    }
+}
+
 /// Value flags read by [`sim_settings`].
-pub const WALK_FLAGS: [&str; 8] = [
+pub const WALK_FLAGS: [&str; 15] = [
+    "--right-of-way",
+    "--avoid-stop",
+    "--agent-avoidance",
+    "--avoid-horizon",
+    "--avoid-margin",
+    "--keep-right",
+    "--planner-sees-agents",
     "--time-limit",
     "--lookahead",
     "--distance-scale",
@@ -272,9 +327,31 @@ mod tests {
             &["--progress-after", "soon"],
             &["--lookahead", "9"],
             &["--foot-lock", "yes"],
+            &["--agent-avoidance", "yes"],
+            &["--avoid-horizon", "0"],
+            &["--avoid-margin", "nan"],
+            &["--keep-right", "90"],
+            &["--planner-sees-agents", "1"],
         ] {
             let e = settings(bad).expect_err("refused");
             assert!(matches!(e, CliError::Usage(_)), "{bad:?}: {e:?}");
         }
+    }
+
+    #[test]
+    fn the_avoidance_flags_set_the_reciprocal_settings() {
+        let s = settings(&[
+            "--agent-avoidance",
+            "on",
+            "--avoid-horizon",
+            "5",
+            "--keep-right",
+            "-5",
+        ])
+        .unwrap();
+        assert!(s.avoidance.enabled);
+        assert_eq!(s.avoidance.time_horizon_s, 5.0);
+        assert_eq!(s.avoidance.keep_right_deg, -5.0);
+        assert!(!settings(&[]).unwrap().avoidance.enabled, "off by default");
     }
 }

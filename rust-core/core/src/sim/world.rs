@@ -63,6 +63,9 @@ pub struct World {
     /// The navigation fields, shared by the agents with one goal (or goal tile).
     pub(super) fields: FieldCache,
     pub(super) near_buffer: Vec<usize>,
+    /// Scratch for [`World::avoid_agents`]: the neighbours' disks and their ORCA lines.
+    pub(super) neighbour_buffer: Vec<crate::geometry::orca::Neighbour>,
+    pub(super) line_buffer: Vec<crate::geometry::orca::Line>,
     pub(super) path_buffer: Vec<DVec2>,
     /// Who chooses the next interval (`sim/decision.rs`).
     pub(super) chooser: Chooser,
@@ -174,6 +177,8 @@ impl World {
             next_field_rebuild_s: 0.0,
             fields: FieldCache::new(settings.field_cache_capacity, tiles),
             near_buffer: Vec::new(),
+            neighbour_buffer: Vec::new(),
+            line_buffer: Vec::new(),
             path_buffer: Vec::new(),
             chooser,
             rng: Rng::new(scene_seed ^ RANDOM_CHOOSER_LABEL),
