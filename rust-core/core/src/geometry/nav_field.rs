@@ -54,13 +54,36 @@ pub struct NavField {
     cell: f64,
     width: usize,
     height: usize,
-    /// Clearance of each cell's centre beyond the agent's radius, m (capped at `comfort_m`).
-    clearance: Vec<f64>,
     /// Walking cost from each cell's centre to the goal; infinite where the goal cannot be
     /// reached (inside an inflated obstacle, or walled off).
     cost: Vec<f64>,
+    /// Each cell's [`NavField::start_cell`] ([`NO_START`]: none), empty until flooded.
+    start: Vec<u32>,
     goal: DVec2,
 }
+
+/// One cell's [`NavField::walking_distance`], kept by whoever asks it every step (a crowd's stuck
+/// monitor) so the field, shared and large, is not read again while they stay in the cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellStart {
+    origin: DVec2,
+    cell: f64,
+    at: (i64, i64),
+    cost: f64,
+    centre: DVec2,
+}
+
+impl CellStart {
+    /// The field's [`NavField::walking_distance`] of `p`, to the bit, if `p` is in the cell
+    /// this was found for (the same cell arithmetic as the field's).
+    pub fn walking_distance(&self, p: DVec2) -> Option<f64> {
+        (p.is_finite() && cell_of(self.origin, self.cell, p) == self.at)
+            .then(|| self.cost + (p - self.centre).length())
+    }
+}
+
+/// No cell reaching the goal is near ([`NavField::start_cell`]).
+const NO_START: u32 = u32::MAX;
 
 /// Heap entry, cheapest first; ties by cell index so the order is the same everywhere.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,8 +131,21 @@ impl NavField {
         radius: f64,
         settings: &NavFieldSettings,
     ) -> NavField {
-        let mut lo = goal.min(start);
-        let mut hi = goal.max(start);
+        NavField::build_covering(goal, (start, start), obstacles, radius, settings)
+    }
+
+    /// As [`Self::build`], the grid covering the box `cover` (its low and high corners)
+    /// instead of one start: a field shared by the agents walking to one goal covers them
+    /// all. `build(goal, start, ..)` is `build_covering(goal, (start, start), ..)` to the bit.
+    pub fn build_covering(
+        goal: DVec2,
+        cover: (DVec2, DVec2),
+        obstacles: &[Shape],
+        radius: f64,
+        settings: &NavFieldSettings,
+    ) -> NavField {
+        let mut lo = goal.min(cover.0);
+        let mut hi = goal.max(cover.1);
         for o in obstacles {
             let (a, b) = o.aabb();
             lo = lo.min(a);
@@ -122,57 +158,110 @@ impl NavField {
         } else {
             (DVec2::ZERO, DVec2::ONE)
         };
+        let mut field = NavField::grid(lo, hi, goal, settings);
+        if finite {
+            let clearance = field.clearance(obstacles, radius, settings);
+            let sources: Vec<usize> = field.index_of(goal).into_iter().collect();
+            field.flood(&clearance, &sources, settings);
+        }
+        field
+    }
+
+    /// A field of a goal region rather than a point: the grid covers exactly the box
+    /// `window` (its cells of `settings.cell_m` from `window.0`), and every free cell whose
+    /// centre lies in the box `region` is a goal (cost 0). Its cost is then the walking
+    /// distance to the nearest part of the region, whichever goal in the region an agent
+    /// walks to: one field serves every goal of a crowd that falls in the region.
+    /// [`Self::goal`] is the region's centre. Obstacles off the window are skipped (their
+    /// bounding boxes are read, no more). Non-finite input reaches nothing.
+    pub fn build_region(
+        window: (DVec2, DVec2),
+        region: (DVec2, DVec2),
+        obstacles: &[Shape],
+        radius: f64,
+        settings: &NavFieldSettings,
+    ) -> NavField {
+        let finite = window.0.is_finite()
+            && window.1.is_finite()
+            && region.0.is_finite()
+            && region.1.is_finite()
+            && radius.is_finite();
+        let (lo, hi) = if finite {
+            (window.0, window.1.max(window.0))
+        } else {
+            (DVec2::ZERO, DVec2::ONE)
+        };
+        let mut field = NavField::grid(lo, hi, 0.5 * (region.0 + region.1), settings);
+        if finite {
+            let clearance = field.clearance(obstacles, radius, settings);
+            let blocked = settings.min_clearance_m.max(0.0);
+            let (x0, y0) = cell_of(field.origin, field.cell, region.0);
+            let (x1, y1) = cell_of(field.origin, field.cell, region.1);
+            let mut sources = Vec::new();
+            for y in y0.max(0)..=y1.min(field.height as i64 - 1) {
+                for x in x0.max(0)..=x1.min(field.width as i64 - 1) {
+                    let c = centre(field.origin, field.cell, x as usize, y as usize);
+                    let k = y as usize * field.width + x as usize;
+                    let inside = c.cmpge(region.0).all() && c.cmplt(region.1).all();
+                    if inside && clearance[k] >= blocked {
+                        sources.push(k);
+                    }
+                }
+            }
+            field.flood(&clearance, &sources, settings);
+        }
+        field
+    }
+
+    /// An empty grid over `lo`..`hi` (nothing reaches `goal` yet): cells of `cell_m`, or
+    /// coarser when the box would need more than `max_cells` of them.
+    fn grid(lo: DVec2, hi: DVec2, goal: DVec2, settings: &NavFieldSettings) -> NavField {
         let span = hi - lo;
         // Coarser cells for a very wide scene: cell^2 * max_cells >= area.
         let min_cell = (span.x * span.y / settings.max_cells.max(1) as f64).sqrt();
         let cell = settings.cell_m.max(min_cell).max(1e-3);
         let width = ((span.x / cell).ceil() as usize).max(1);
         let height = ((span.y / cell).ceil() as usize).max(1);
-        let n = width * height;
-        let comfort = settings.comfort_m.max(0.0);
-        let mut clearance = vec![comfort; n];
-        if finite {
-            for o in obstacles {
-                let (a, b) = o.aabb();
-                let reach = radius + comfort + cell;
-                let (x0, y0) = cell_of(lo, cell, a - DVec2::splat(reach));
-                let (x1, y1) = cell_of(lo, cell, b + DVec2::splat(reach));
-                for y in y0.max(0)..=y1.min(height as i64 - 1) {
-                    for x in x0.max(0)..=x1.min(width as i64 - 1) {
-                        let k = y as usize * width + x as usize;
-                        let c = centre(lo, cell, x as usize, y as usize);
-                        let gap = o.signed_distance(c) - radius;
-                        if gap < clearance[k] {
-                            clearance[k] = gap;
-                        }
-                    }
-                }
-            }
-        }
-        let mut field = NavField {
+        NavField {
             origin: lo,
             cell,
             width,
             height,
-            clearance,
-            cost: vec![f64::INFINITY; n],
+            cost: vec![f64::INFINITY; width * height],
+            start: Vec::new(),
             goal,
-        };
-        if finite {
-            field.flood(settings);
         }
-        field
     }
 
-    /// Dijkstra from the goal's cell over the free cells.
-    fn flood(&mut self, settings: &NavFieldSettings) {
-        let Some(goal_cell) = self.index_of(self.goal) else {
-            return;
-        };
-        let blocked = settings.min_clearance_m.max(0.0);
-        if self.clearance[goal_cell] < blocked {
-            return;
+    /// Clearance of each cell's centre beyond `radius`, m, capped at `comfort_m` (only the
+    /// cells near an obstacle are measured). Not kept in the field once it is flooded: the
+    /// paths read only the cost, and a crowd holds hundreds of fields.
+    fn clearance(&self, obstacles: &[Shape], radius: f64, settings: &NavFieldSettings) -> Vec<f64> {
+        let (lo, cell, width, height) = (self.origin, self.cell, self.width, self.height);
+        let comfort = settings.comfort_m.max(0.0);
+        let mut clearance = vec![comfort; width * height];
+        for o in obstacles {
+            let (a, b) = o.aabb();
+            let reach = radius + comfort + cell;
+            let (x0, y0) = cell_of(lo, cell, a - DVec2::splat(reach));
+            let (x1, y1) = cell_of(lo, cell, b + DVec2::splat(reach));
+            for y in y0.max(0)..=y1.min(height as i64 - 1) {
+                for x in x0.max(0)..=x1.min(width as i64 - 1) {
+                    let k = y as usize * width + x as usize;
+                    let c = centre(lo, cell, x as usize, y as usize);
+                    let gap = o.signed_distance(c) - radius;
+                    if gap < clearance[k] {
+                        clearance[k] = gap;
+                    }
+                }
+            }
         }
+        clearance
+    }
+
+    /// Dijkstra from the `sources` cells (cost 0; the free ones) over the free cells.
+    fn flood(&mut self, clearance: &[f64], sources: &[usize], settings: &NavFieldSettings) {
+        let blocked = settings.min_clearance_m.max(0.0);
         let comfort = settings.comfort_m;
         let crowding = settings.crowding_cost.max(0.0);
         // Cost factor of standing in a cell: 1 with room to spare, up to 1 + crowding at
@@ -186,36 +275,44 @@ impl NavField {
             let t = near * near;
             1.0 + crowding * t
         };
+        // Each cell's factor, NaN where it is blocked: computed once, not at each of the eight
+        // steps into it (the same values, so the same field to the bit).
+        let f: Vec<f64> = clearance
+            .iter()
+            .map(|&c| if c < blocked { f64::NAN } else { factor(c) })
+            .collect();
+        let (w, h, edge) = (self.width as i64, self.height as i64, self.cell);
         let mut heap = BinaryHeap::new();
-        self.cost[goal_cell] = 0.0;
-        heap.push(Open {
-            cost: 0.0,
-            cell: goal_cell,
-        });
+        for &k in sources {
+            if !f[k].is_nan() && self.cost[k] != 0.0 {
+                self.cost[k] = 0.0;
+                heap.push(Open { cost: 0.0, cell: k });
+            }
+        }
         while let Some(Open { cost, cell }) = heap.pop() {
             if cost > self.cost[cell] {
                 continue;
             }
             let (x, y) = ((cell % self.width) as i64, (cell / self.width) as i64);
-            let here = factor(self.clearance[cell]);
+            let here = f[cell];
             for (dx, dy, len) in NEIGHBOURS {
                 let (nx, ny) = (x + dx, y + dy);
-                if nx < 0 || ny < 0 || nx >= self.width as i64 || ny >= self.height as i64 {
+                if nx < 0 || ny < 0 || nx >= w || ny >= h {
                     continue;
                 }
-                let next = ny as usize * self.width + nx as usize;
-                if self.clearance[next] < blocked {
+                let next = (ny * w + nx) as usize;
+                if f[next].is_nan() {
                     continue;
                 }
                 // A diagonal step may not cut the corner of a blocked cell.
                 if dx != 0 && dy != 0 {
-                    let side_a = y as usize * self.width + nx as usize;
-                    let side_b = ny as usize * self.width + x as usize;
-                    if self.clearance[side_a] < blocked || self.clearance[side_b] < blocked {
+                    let side_a = (y * w + nx) as usize;
+                    let side_b = (ny * w + x) as usize;
+                    if f[side_a].is_nan() || f[side_b].is_nan() {
                         continue;
                     }
                 }
-                let step = len * self.cell * 0.5 * (here + factor(self.clearance[next]));
+                let step = len * edge * 0.5 * (here + f[next]);
                 let total = cost + step;
                 if total < self.cost[next] {
                     self.cost[next] = total;
@@ -226,6 +323,7 @@ impl NavField {
                 }
             }
         }
+        self.find_starts();
     }
 
     pub fn goal(&self) -> DVec2 {
@@ -248,6 +346,20 @@ impl NavField {
             }
             None => f64::INFINITY,
         }
+    }
+
+    /// Where walking from `p`'s cell starts, to answer [`Self::walking_distance`] for any
+    /// point of that cell without reading the field again ([`CellStart`]). `None` where
+    /// [`Self::walking_distance`] is infinite.
+    pub fn cell_start(&self, p: DVec2) -> Option<CellStart> {
+        let k = self.start_cell(p)?;
+        Some(CellStart {
+            origin: self.origin,
+            cell: self.cell,
+            at: cell_of(self.origin, self.cell, p),
+            cost: self.cost[k],
+            centre: centre(self.origin, self.cell, k % self.width, k / self.width),
+        })
     }
 
     /// Whether the goal can be reached from `p`'s cell or one next to it.
@@ -304,26 +416,54 @@ impl NavField {
     /// (an agent brushing an obstacle stands in a cell the inflated obstacle covers).
     fn start_cell(&self, p: DVec2) -> Option<usize> {
         let k = self.index_of(p)?;
-        if self.cost[k].is_finite() {
-            return Some(k);
-        }
-        let (x, y) = ((k % self.width) as i64, (k / self.width) as i64);
-        let mut best: Option<(f64, usize)> = None;
-        // Up to 3 cells around: about half a metre at the default cell size.
-        for dy in -3..=3_i64 {
-            for dx in -3..=3_i64 {
-                let (nx, ny) = (x + dx, y + dy);
-                if nx < 0 || ny < 0 || nx >= self.width as i64 || ny >= self.height as i64 {
-                    continue;
+        let start = *self.start.get(k)?;
+        (start != NO_START).then_some(start as usize)
+    }
+
+    /// Every cell's [`Self::start_cell`], found once when the field is built: a crowd's
+    /// agents brush obstacles often, and the stuck monitor asks where each stands every step.
+    /// A cell the goal is not reached from takes the cheapest reaching cell within 3 cells
+    /// (about half a metre at the default cell size), the first in row order among equals:
+    /// found as a row pass then a column pass over the row minima (the first minimum of the
+    /// rows' first minima is the first minimum of the square, in the same order).
+    fn find_starts(&mut self) {
+        const R: i64 = 3;
+        let (w, h) = (self.width as i64, self.height as i64);
+        let n = self.cost.len();
+        // Each cell's cheapest finite cell within R along its row.
+        let mut row_best = vec![(f64::INFINITY, NO_START); n];
+        for y in 0..h {
+            for x in 0..w {
+                let mut best = (f64::INFINITY, NO_START);
+                for nx in (x - R).max(0)..=(x + R).min(w - 1) {
+                    let k = (y * w + nx) as usize;
+                    let c = self.cost[k];
+                    if c.is_finite() && c < best.0 {
+                        best = (c, u32::try_from(k).unwrap_or(NO_START));
+                    }
                 }
-                let next = ny as usize * self.width + nx as usize;
-                let c = self.cost[next];
-                if c.is_finite() && best.is_none_or(|(b, _)| c < b) {
-                    best = Some((c, next));
-                }
+                row_best[(y * w + x) as usize] = best;
             }
         }
-        best.map(|(_, k)| k)
+        let mut start = vec![NO_START; n];
+        for y in 0..h {
+            for x in 0..w {
+                let k = (y * w + x) as usize;
+                if self.cost[k].is_finite() {
+                    start[k] = u32::try_from(k).unwrap_or(NO_START);
+                    continue;
+                }
+                let mut best = (f64::INFINITY, NO_START);
+                for ny in (y - R).max(0)..=(y + R).min(h - 1) {
+                    let b = row_best[(ny * w + x) as usize];
+                    if b.1 != NO_START && b.0 < best.0 {
+                        best = b;
+                    }
+                }
+                start[k] = best.1;
+            }
+        }
+        self.start = start;
     }
 
     fn index_of(&self, p: DVec2) -> Option<usize> {
@@ -333,6 +473,22 @@ impl NavField {
         let (x, y) = cell_of(self.origin, self.cell, p);
         (x >= 0 && y >= 0 && x < self.width as i64 && y < self.height as i64)
             .then(|| y as usize * self.width + x as usize)
+    }
+
+    /// Whether `p` is on the grid.
+    pub fn contains(&self, p: DVec2) -> bool {
+        self.index_of(p).is_some()
+    }
+
+    /// The ground the grid covers: its low and high corners, m.
+    pub fn bounds(&self) -> (DVec2, DVec2) {
+        let size = DVec2::new(self.width as f64, self.height as f64) * self.cell;
+        (self.origin, self.origin + size)
+    }
+
+    /// How many cells the grid has (what building it costs, about).
+    pub fn cells(&self) -> usize {
+        self.cost.len()
     }
 
     /// Grid size in cells (width, height) and the cell edge, m.
@@ -403,6 +559,47 @@ mod tests {
             "{}",
             field.cost_at(DVec2::ZERO)
         );
+    }
+
+    #[stride_test]
+    fn the_start_cells_found_at_build_are_the_first_cheapest_within_three_cells() {
+        let cup = [
+            Shape::oriented_box(DVec2::new(2.0, 0.0), DVec2::new(0.4, 4.0), 0.0),
+            Shape::circle(DVec2::new(-1.0, 1.0), 0.8),
+        ];
+        let settings = NavFieldSettings {
+            min_clearance_m: 0.2,
+            ..NavFieldSettings::default()
+        };
+        let field = NavField::build(DVec2::new(6.0, 0.0), DVec2::ZERO, &cup, 0.3, &settings);
+        let (w, h) = (field.width as i64, field.height as i64);
+        let mut covered = 0;
+        for k in 0..field.cost.len() {
+            let (x, y) = ((k % field.width) as i64, (k / field.width) as i64);
+            let mut best: Option<(f64, usize)> = None;
+            for dy in -3..=3_i64 {
+                for dx in -3..=3_i64 {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                        continue;
+                    }
+                    let next = (ny * w + nx) as usize;
+                    let c = field.cost[next];
+                    if c.is_finite() && best.is_none_or(|(b, _)| c < b) {
+                        best = Some((c, next));
+                    }
+                }
+            }
+            let expected = if field.cost[k].is_finite() {
+                Some(k)
+            } else {
+                best.map(|(_, b)| b)
+            };
+            let c = centre(field.origin, field.cell, x as usize, y as usize);
+            assert_eq!(field.start_cell(c), expected, "cell {k}");
+            covered += usize::from(!field.cost[k].is_finite() && expected.is_some());
+        }
+        assert!(covered > 50, "{covered} blocked cells beside reaching ones");
     }
 
     #[stride_test]

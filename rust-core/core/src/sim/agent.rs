@@ -7,10 +7,11 @@ use glam::DVec2;
 
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
+use super::field_cache::FieldKey;
 use super::foot_lock::FootLock;
 use super::foot_skate::FootSkate;
 use super::route::Route;
-use crate::geometry::nav_field::NavField;
+use crate::geometry::nav_field::{CellStart, NavField};
 use crate::geometry::perception::Perception;
 use crate::planner::fuzzy_planner::{Command, FuzzyPlanner};
 use crate::policy::mdp::TaskState;
@@ -33,6 +34,14 @@ pub struct Agent {
     /// The obstacles moved since `field` and `progress_field` were built: they still guide
     /// until this agent's turn to rebuild comes (`World::next_field_rebuild_s`).
     pub(super) fields_stale: bool,
+    /// The world's cache keys of `field` and `progress_field` (`sim/field_cache.rs`): which
+    /// shared fields they are, to take the new ones when another agent has rebuilt them.
+    pub(super) field_key: Option<FieldKey>,
+    pub(super) progress_key: Option<FieldKey>,
+    /// In a large crowd, the walking distance of the cell the agent stands in, down its tile
+    /// field, and the tile's corners: the stuck monitor's measure every step without reading
+    /// the shared field (megabytes for a thousand agents: a cache miss per agent-step).
+    pub(super) progress_cell: Option<(CellStart, (DVec2, DVec2))>,
     pub(super) player: AnimationPlayer,
     pub(super) planner: FuzzyPlanner,
     pub(super) perception: Perception,
@@ -153,6 +162,9 @@ impl Agent {
             field: None,
             progress_field: None,
             fields_stale: false,
+            field_key: None,
+            progress_key: None,
+            progress_cell: None,
             player: AnimationPlayer::new(character.start_interval(), character.db.transition_time),
             planner,
             perception: Perception::default(),
@@ -174,6 +186,17 @@ impl Agent {
             played_skate: Vec::new(),
             skate_mark: (0.0, 0),
         }
+    }
+
+    /// Lets go of the agent's fields (they are fetched again, from the world's cache, when
+    /// next asked).
+    pub(super) fn drop_fields(&mut self) {
+        self.field = None;
+        self.progress_field = None;
+        self.field_key = None;
+        self.progress_key = None;
+        self.progress_cell = None;
+        self.fields_stale = false;
     }
 
     /// Ends the foot-skate measure of the decision last logged in `played` (at a new decision,

@@ -12,9 +12,12 @@ pub mod crowd_scenario;
 pub mod decision;
 pub mod experiment;
 pub mod field_aim;
+pub mod field_cache;
 pub mod foot_lock;
 pub mod foot_skate;
 pub mod guidance;
+#[cfg(test)]
+mod guidance_tests;
 mod keep_clear;
 pub mod lookahead;
 pub mod pair_contacts;
