@@ -208,14 +208,19 @@ mod thousand_agents {
             first >= 1 && (first as usize) < held - kept,
             "{first} rebuilt in one step"
         );
-        for _ in 0..60 {
+        // Until every stale field is rebuilt (a step's budget at a time: a few hundred steps
+        // at most for this crowd's tiles).
+        let fresh = |w: &World| w.agents().iter().all(|a| a.outcome().is_some() || !a.fields_stale);
+        let mut steps = 1;
+        while !fresh(&world) && steps < 400 {
             world.step();
+            steps += 1;
         }
         let rebuilt = (world.fields.counts().rebuilt - before) as usize;
         assert!(rebuilt <= held - kept, "{rebuilt} rebuilt, {} stale", held - kept);
-        let walking = world.agents().iter().filter(|a| a.outcome().is_none());
-        assert!(walking.clone().count() > 900);
-        assert!(walking.clone().all(|a| !a.fields_stale));
+        assert!(fresh(&world), "stale fields left after {steps} steps");
+        let walking = world.agents().iter().filter(|a| a.outcome().is_none()).count();
+        assert!(walking > 500, "{walking} agents still walking after {steps} steps");
     }
 
     #[stride_test]

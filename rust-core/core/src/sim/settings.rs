@@ -117,7 +117,7 @@ impl Default for SimSettings {
             tile_field_cell_m: 1.0,
             tile_field_reach_m: 24.0,
             field_cache_capacity: 1024,
-            tile_rebuild_cells_per_step: 20_000,
+            tile_rebuild_cells_per_step: 4_000,
             lookahead_depth: 3,
             lookahead_margins: super::lookahead::Margins {
                 moving_m: 0.15,
