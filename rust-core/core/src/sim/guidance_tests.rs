@@ -210,7 +210,11 @@ mod thousand_agents {
         );
         // Until every stale field is rebuilt (a step's budget at a time: a few hundred steps
         // at most for this crowd's tiles).
-        let fresh = |w: &World| w.agents().iter().all(|a| a.outcome().is_some() || !a.fields_stale);
+        let fresh = |w: &World| {
+            w.agents()
+                .iter()
+                .all(|a| a.outcome().is_some() || !a.fields_stale)
+        };
         let mut steps = 1;
         while !fresh(&world) && steps < 400 {
             world.step();
@@ -220,7 +224,10 @@ mod thousand_agents {
         assert!(rebuilt <= held - kept, "{rebuilt} rebuilt, {} stale", held - kept);
         assert!(fresh(&world), "stale fields left after {steps} steps");
         let walking = world.agents().iter().filter(|a| a.outcome().is_none()).count();
-        assert!(walking > 500, "{walking} agents still walking after {steps} steps");
+        assert!(
+            walking > 500,
+            "{walking} agents still walking after {steps} steps"
+        );
     }
 
     #[stride_test]
