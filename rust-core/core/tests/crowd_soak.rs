@@ -24,7 +24,11 @@ static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
 const AGENTS: usize = 100;
 const STEPS: u64 = 10_000;
-const WARM_UP_STEPS: u64 = 1_000;
+/// Warm after 3,000 steps (50 simulated seconds): the crowd's shared tile fields
+/// (`sim/field_cache.rs`) are built as re-drawn goals first fall in each 4 m tile of the square,
+/// which takes that long to cover it (after 1,000 steps the cache still grew by 645 KB; after
+/// 3,000, 175 KB, and 5.9 KB in the second half).
+const WARM_UP_STEPS: u64 = 3_000;
 const CHECK_EVERY: u64 = 100;
 /// Net heap growth allowed after the warm-up, bytes: buffers may still grow to their high-water
 /// mark now and then (a crowd that happens to bunch up), but a leak of one small allocation per
