@@ -13,12 +13,16 @@
 //! [`AvoidanceSettings::margin_m`] and the look-ahead (`sim/keep_clear.rs`) still checks the
 //! intervals played against where the others will be.
 //!
-//! Symmetry: two agents exactly head-on see each other's cone edge-on, and both take the right
-//! leg (RVO2's tie rule, from `det(p, w) <= 0`), so they pass right side by right side; in a
-//! circle swap every agent keeps right and the crowd turns as a vortex through the centre. On
-//! top of that, [`AvoidanceSettings::keep_right_deg`] turns the wish of an agent that has another
-//! ahead on a collision course a few degrees to its right, so that near-symmetric meetings,
-//! which the foot-plant timing makes likely, also resolve the same way.
+//! Symmetry: two disks exactly head-on see each other's cone edge-on, and both take the right
+//! leg (RVO2's tie rule, from `det(p, w) <= 0`), so in ORCA alone they pass right side by right
+//! side; an exactly symmetric circle swap, though, stops half-way (`geometry::orca`'s tests).
+//! So [`AvoidanceSettings::keep_right_deg`] turns the wish of an agent that has another ahead on
+//! a collision course a few degrees to its right, and every meeting resolves the same way. (In
+//! the walk the look-ahead's first clear choice may make it the left, for both alike.)
+//!
+//! Off by default: on the crowd scenarios it did not do better than the walk without it
+//! (`docs/crowds.md`, "Reciprocal avoidance"): a character cannot take the velocity it is given
+//! between foot plants, nor walk slower than its slowest walk without stopping.
 
 use glam::DVec2;
 
