@@ -10,7 +10,7 @@
 use std::f64::consts::{PI, TAU};
 
 use super::crowd_layout::{with_crowd, MAX_CROWD};
-use super::document::{AgentSpec, AgentStart, Obstacle, Scene, MAX_AGENTS, SCENE_VERSION};
+use super::document::{AgentSpec, Obstacle, Scene, MAX_AGENTS};
 use super::generator::{round_to, Density};
 use super::rng::Rng;
 
@@ -182,7 +182,7 @@ pub fn circle(agents: usize, cylinders: bool, seed: u64) -> Scene {
                 round_to(radius * cos, 1e-3) + 0.0,
                 round_to(radius * sin, 1e-3) + 0.0,
             ];
-            let heading_deg = round_to(wrap_deg((angle + PI).to_degrees()), 1e-3);
+            let heading_deg = round_to(crate::geometry::angles::wrap_deg((angle + PI).to_degrees()), 1e-3);
             AgentSpec {
                 position,
                 heading_deg,
@@ -205,7 +205,7 @@ pub fn circle(agents: usize, cylinders: bool, seed: u64) -> Scene {
     } else {
         Vec::new()
     };
-    scene_of(specs, obstacles, seed)
+    Scene::of_agents(specs, obstacles, seed)
 }
 
 /// Two flows crossing at the origin: the first ⌈N/2⌉ walk +x, the others +y, each a block of
@@ -237,7 +237,7 @@ pub fn crossing(agents: usize, seed: u64) -> Scene {
             });
         }
     }
-    scene_of(specs, Vec::new(), seed)
+    Scene::of_agents(specs, Vec::new(), seed)
 }
 
 /// N agents in a walled room on the -x side of a wall along x = 0 with a door of
@@ -262,7 +262,7 @@ pub fn bottleneck(agents: usize, seed: u64) -> Scene {
         });
     }
     let (half, depth) = room_size(lanes, columns);
-    scene_of(specs, room_walls(half, depth), seed)
+    Scene::of_agents(specs, room_walls(half, depth), seed)
 }
 
 /// The inside of the bottleneck's room for a block of `lanes` x `columns`: half its width
@@ -329,35 +329,6 @@ fn lane_offset(lane: usize, lanes: usize) -> f64 {
 
 fn jitter(rng: &mut Rng) -> f64 {
     rng.range(-JITTER_M, JITTER_M)
-}
-
-/// Degrees in (-180, 180].
-fn wrap_deg(deg: f64) -> f64 {
-    let d = deg % 360.0;
-    if d > 180.0 {
-        d - 360.0
-    } else if d <= -180.0 {
-        d + 360.0
-    } else {
-        d
-    }
-}
-
-/// The scene of `specs` (the first is the scene's `agent`) among `obstacles`.
-fn scene_of(mut specs: Vec<AgentSpec>, obstacles: Vec<Obstacle>, seed: u64) -> Scene {
-    let first = specs.remove(0);
-    Scene {
-        version: SCENE_VERSION,
-        seed,
-        agent: AgentStart {
-            position: first.position,
-            heading_deg: first.heading_deg,
-        },
-        goal: first.goal,
-        obstacles,
-        agents: specs,
-        planner: None,
-    }
 }
 
 #[cfg(test)]

@@ -132,6 +132,24 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// The scene of the agents `specs` among `obstacles`: the first is the scene's own `agent`
+    /// (and `goal`), the rest its crowd; no planner settings. `specs` must not be empty.
+    pub fn of_agents(mut specs: Vec<AgentSpec>, obstacles: Vec<Obstacle>, seed: u64) -> Scene {
+        let first = specs.remove(0);
+        Scene {
+            version: SCENE_VERSION,
+            seed,
+            agent: AgentStart {
+                position: first.position,
+                heading_deg: first.heading_deg,
+            },
+            goal: first.goal,
+            obstacles,
+            agents: specs,
+            planner: None,
+        }
+    }
+
     /// Parses and validates a scene, naming the offending field on error.
     pub fn from_json(text: &str) -> crate::Result<Scene> {
         let value = crate::io::json_reader::parse_value(text, "scene")?;

@@ -18,9 +18,7 @@ use super::world::{SimSettings, World};
 use crate::geometry::Shape;
 use crate::io::json_writer::JsonWriter;
 use crate::planner::fuzzy_planner::FuzzyPlanner;
-use crate::scene::document::{
-    AgentSpec, AgentStart, Obstacle, Scene, MAX_AGENTS, MAX_OBSTACLES, SCENE_VERSION,
-};
+use crate::scene::document::{AgentSpec, Obstacle, Scene, MAX_AGENTS, MAX_OBSTACLES};
 use crate::scene::generator::{paper_obstacle, MIN_GAP};
 use crate::scene::outcome::Outcome;
 use crate::scene::rng::Rng;
@@ -159,19 +157,7 @@ impl CrowdBench {
                 goal: goal.into(),
             });
         }
-        let first = specs.remove(0);
-        let scene = Scene {
-            version: SCENE_VERSION,
-            seed: config.seed,
-            agent: AgentStart {
-                position: first.position,
-                heading_deg: first.heading_deg,
-            },
-            goal: first.goal,
-            obstacles,
-            agents: specs,
-            planner: None,
-        };
+        let scene = Scene::of_agents(specs, obstacles, config.seed);
         let settings = SimSettings {
             time_limit_s: f64::INFINITY,
             trajectory_every: 0,
