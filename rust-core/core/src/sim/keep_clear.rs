@@ -183,7 +183,7 @@ impl World {
             // Among other agents, no way out faster than the command asks (or than the agent
             // walks now): their places are a guess beyond their next foot plant, and the way
             // that led furthest down the field was a sprint into the middle of a crowd.
-            let speed_cap = (!others.is_empty() && settings.avoidance.enabled).then(|| {
+            let speed_cap = (!others.is_empty() && self.avoids_reciprocally()).then(|| {
                 self.agents[i].command.speed_mps.max(db.intervals[ended].speed) + CROWD_SPEED_ALLOWANCE_MPS
             });
             let mut candidates: Vec<(usize, usize)> = db.intervals[ended]

@@ -123,9 +123,7 @@ impl World {
             &settings,
             &mut perception,
         );
-        let planner_sees_agents = !self.settings.avoidance.enabled
-            || self.settings.avoidance.planner_sees_agents
-            || self.chooser.is_pure_rl();
+        let planner_sees_agents = !self.avoids_reciprocally() || self.settings.avoidance.planner_sees_agents;
         if self.agents.len() > 1 && planner_sees_agents {
             let radius = settings.agent_radius;
             let reach = agent_reach(settings.sensing_range);

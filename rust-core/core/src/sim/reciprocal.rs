@@ -26,6 +26,7 @@
 
 use glam::DVec2;
 
+use super::decision::Chooser;
 use super::perceive::predicted_velocity;
 use super::world::World;
 use crate::geometry::orca::{orca_velocity, Neighbour, OrcaAgent};
@@ -71,11 +72,22 @@ impl Default for AvoidanceSettings {
 }
 
 impl World {
+    /// Whether the fuzzy planner's commands are made reciprocal here: avoidance on, other
+    /// agents, and a chooser that follows the planner's command (the pure-RL baseline, plain or
+    /// assisted, has no command). Then, and only then, the planner does not see the other
+    /// agents (unless `planner_sees_agents`) and the look-ahead's ways out among them are no
+    /// faster than the command.
+    pub(super) fn avoids_reciprocally(&self) -> bool {
+        self.settings.avoidance.enabled
+            && self.agents.len() > 1
+            && !matches!(self.chooser, Chooser::PureRl(_) | Chooser::PureRlAssisted(_))
+    }
+
     /// Agent `i`'s command (just planned), made reciprocal with the walking agents within
     /// [`AvoidanceSettings::range_m`]; unchanged when there are none.
     pub(super) fn avoid_agents(&mut self, i: usize) {
         let avoidance = self.settings.avoidance;
-        if !avoidance.enabled || self.agents.len() < 2 || self.chooser.is_pure_rl() {
+        if !self.avoids_reciprocally() {
             return;
         }
         let db = &self.character.db;
