@@ -23,8 +23,19 @@ use super::animation_player::AnimationPlayer;
 use super::clip_track::{ClipTrack, RootDelta};
 use crate::motion::database::MotionDb;
 
-/// Root poses sampled along each interval (at 1/n, 2/n, ... n/n of it).
+/// Root poses sampled along each interval (at 1/n, 2/n, ... n/n of it): at least this many.
 const PATH_SAMPLES: usize = 4;
+/// And no farther apart than this along the interval's root path, m. Between two samples the
+/// check sees nothing: an obstacle the straight chord between them touches at its middle is
+/// at most `sqrt(r² + (s/2)²)` from both, which for the agent's radius `r` = 0.3 m stays
+/// under `r` plus the moving margin (0.15 m) while the spacing `s` is below 0.67 m. Four
+/// samples cover a default walk's interval (about 0.6 m) well inside that; a character that
+/// walks 3 m per interval (a tall robot at 3-5 m/s deciding every 0.8 s) needs a dozen, and
+/// with four it walked into the posts between them (RobotExpressive: 16 collisions in 30
+/// cluttered layouts, 11 with samples every 0.6 m and before the start interval was checked).
+const SAMPLE_SPACING_M: f64 = 0.3;
+/// No more than this many samples per interval, whatever its length.
+const MAX_PATH_SAMPLES: usize = 64;
 /// Intervals slower than this end a look-ahead sequence: the character can stand there, m/s.
 const RESTING_SPEED_MPS: f64 = 0.25;
 
@@ -73,7 +84,8 @@ impl Margins {
     }
 }
 
-type Path = [RootDelta; PATH_SAMPLES];
+/// The root pose at each sample of an interval, relative to where it started.
+type Path = Box<[RootDelta]>;
 
 #[derive(Debug, Clone)]
 pub struct Lookahead {
@@ -106,22 +118,32 @@ impl Lookahead {
         fade_duration: f64,
         dt: f64,
     ) -> Lookahead {
+        let samples: Vec<usize> = db
+            .intervals
+            .iter()
+            .map(|it| sample_count(it.speed * it.duration()))
+            .collect();
         let paths: Vec<Path> = db
             .intervals
             .iter()
-            .map(|it| {
+            .zip(&samples)
+            .map(|(it, &n)| {
                 let track = &tracks[it.clip];
-                std::array::from_fn(|k| {
-                    let t = it.start + it.duration() * (k + 1) as f64 / PATH_SAMPLES as f64;
-                    track.delta(it.start, t)
-                })
+                (0..n)
+                    .map(|k| {
+                        let t = it.start + it.duration() * (k + 1) as f64 / n as f64;
+                        track.delta(it.start, t)
+                    })
+                    .collect()
             })
             .collect();
         let options: Vec<Vec<usize>> = (0..db.intervals.len()).map(options).collect();
         let after = options
             .iter()
             .enumerate()
-            .map(|(a, next)| played_after(db, tracks, a, next, fade_duration, dt).unwrap_or_default())
+            .map(|(a, next)| {
+                played_after(db, tracks, a, next, &samples, fade_duration, dt).unwrap_or_default()
+            })
             .collect();
         let step_reach_m = paths
             .iter()
@@ -180,14 +202,17 @@ impl Lookahead {
         let duration = self.duration(interval);
         let mut least = f64::INFINITY;
         for (k, d) in path.iter().enumerate() {
-            let c = clearance(from.moved(*d).position, from_s + sample_time(duration, k));
+            let c = clearance(
+                from.moved(*d).position,
+                from_s + sample_time(duration, k, path.len()),
+            );
             if c.is_nan() {
                 // `min` would skip a NaN: an unknown clearance is no clearance.
                 return (f64::NAN, from);
             }
             least = least.min(c);
         }
-        (least, from.moved(path[PATH_SAMPLES - 1]))
+        (least, from.moved(path[path.len() - 1]))
     }
 
     /// How long `interval` plays, s (0 for one that does not exist).
@@ -296,7 +321,7 @@ impl Lookahead {
         let duration = self.duration(interval);
         for (k, d) in path.iter().enumerate() {
             let p = from.moved(*d).position;
-            let c = clearance(p, from_s + sample_time(duration, k));
+            let c = clearance(p, from_s + sample_time(duration, k, path.len()));
             if c.is_nan() || c < needed {
                 return None;
             }
@@ -307,7 +332,7 @@ impl Lookahead {
         if depth <= 1 {
             return None;
         }
-        let end = from.moved(path[PATH_SAMPLES - 1]);
+        let end = from.moved(path[path.len() - 1]);
         self.options[interval]
             .iter()
             .filter_map(|&next| {
@@ -319,21 +344,34 @@ impl Lookahead {
     }
 }
 
-/// When sample `k` of an interval playing `duration` s is reached, s after its start (the
-/// samples are at 1/n, 2/n, ... n/n of it).
-fn sample_time(duration: f64, k: usize) -> f64 {
-    duration * (k + 1) as f64 / PATH_SAMPLES as f64
+/// When sample `k` of the `n` of an interval playing `duration` s is reached, s after its
+/// start (the samples are at 1/n, 2/n, ... n/n of it).
+fn sample_time(duration: f64, k: usize, n: usize) -> f64 {
+    duration * (k + 1) as f64 / n as f64
+}
+
+/// How many samples an interval whose root travels `length_m` gets: [`PATH_SAMPLES`], or
+/// more where they would be farther apart than [`SAMPLE_SPACING_M`].
+fn sample_count(length_m: f64) -> usize {
+    let needed = (length_m / SAMPLE_SPACING_M).ceil();
+    if needed.is_nan() || needed <= PATH_SAMPLES as f64 {
+        PATH_SAMPLES
+    } else {
+        (needed as usize).min(MAX_PATH_SAMPLES)
+    }
 }
 
 /// The paths of `next[k]` each started as interval `a` ends, relative to the root pose where
 /// `a` ended: the simulation's own player plays `a` from its start to its end, then each of
-/// them, and the root is integrated step by step as [`super::world::World`] does. `None` when
+/// them, and the root is integrated step by step as [`super::world::World`] does; interval `n` is
+/// sampled `samples[n]` times. `None` when
 /// an interval does not exist or never ends (a non-positive step).
 fn played_after(
     db: &MotionDb,
     tracks: &[ClipTrack],
     a: usize,
     next: &[usize],
+    samples: &[usize],
     fade_duration: f64,
     dt: f64,
 ) -> Option<Vec<Path>> {
@@ -347,14 +385,14 @@ fn played_after(
         .map(|&n| {
             let mut player = ended;
             player.start(n);
-            let mut samples = Vec::new();
+            let mut played = Vec::new();
             let (mut position, mut heading) = (DVec2::ZERO, 0.0f64);
             loop {
                 let step = player.step(db, tracks, dt);
                 let (sin, cos) = libm::sincos(heading);
                 position += step.root.on_ground(sin, cos);
                 heading += step.root.yaw;
-                samples.push(RootDelta {
+                played.push(RootDelta {
                     forward: position.x,
                     left: position.y,
                     yaw: heading,
@@ -363,8 +401,10 @@ fn played_after(
                     break;
                 }
             }
-            let steps = samples.len();
-            std::array::from_fn(|k| samples[((k + 1) * steps).div_ceil(PATH_SAMPLES) - 1])
+            let (steps, count) = (played.len(), samples[n]);
+            (0..count)
+                .map(|k| played[((k + 1) * steps).div_ceil(count) - 1])
+                .collect()
         })
         .collect();
     Some(paths)
