@@ -66,6 +66,9 @@ pub struct Agent {
     /// interval, its speed m/s, its turn rate deg/s]`, kept while trajectories are recorded.
     pub decisions: Vec<[f64; 9]>,
     pub(super) last_decision: Option<Decision>,
+    /// Whether its first step has been played: the start interval is checked then
+    /// ([`super::world::World::start_keeps_clear`]).
+    pub(super) started: bool,
     /// How many of this agent's decisions each [`Reason`] settled (indexed by
     /// [`Reason::index`]): how often the chooser's own pick was the interval played.
     pub reasons: [u32; Reason::COUNT],
@@ -181,6 +184,7 @@ impl Agent {
             trajectory: Vec::new(),
             decisions: Vec::new(),
             last_decision: None,
+            started: false,
             reasons: [0; Reason::COUNT],
             played: Vec::new(),
             played_skate: Vec::new(),
@@ -269,6 +273,14 @@ impl Agent {
             self.heading_trig = (self.heading, sin, cos);
         }
         (self.heading_trig.1, self.heading_trig.2)
+    }
+
+    /// Where the agent stands and faces, for the look-ahead.
+    pub(super) fn ground_pose(&self) -> super::lookahead::GroundPose {
+        super::lookahead::GroundPose {
+            position: self.position,
+            heading: self.heading,
+        }
     }
 
     /// The unit vector of the heading, from the cache when it is fresh (the same bits either

@@ -44,21 +44,56 @@ impl World {
         preferred: usize,
         state: TaskState,
     ) -> (usize, Reason) {
+        let mut near = std::mem::take(&mut self.near_buffer);
+        let others = self.surroundings(i, &mut near);
+        let choice = self.keep_clear_among(i, ended, preferred, state, &near, &others);
+        self.near_buffer = near;
+        choice
+    }
+
+    /// Whether agent `i`'s start interval, played from where it stands, keeps clear as
+    /// [`Self::keep_clear`] asks of a choice. The first interval is no one's choice: without
+    /// this check a character whose start walks two metres (a start out of an idle, at a tall
+    /// robot's pace) walked into an obstacle beside its start before its first decision.
+    pub(super) fn start_keeps_clear(&mut self, i: usize) -> bool {
+        let mut near = std::mem::take(&mut self.near_buffer);
+        let others = self.surroundings(i, &mut near);
         let character = Arc::clone(&self.character);
+        let start = character.start_interval();
+        let from = self.agents[i].ground_pose();
+        let clear = {
+            let clearance = self.clearance_among(&near, &others);
+            let margin = self
+                .settings
+                .lookahead_margins
+                .at_most((clearance(from.position, 0.0) - 0.01).max(0.0));
+            let open = near.is_empty() && others.is_empty();
+            open || character.lookahead().keeps_clear(
+                start,
+                start,
+                from,
+                0.0,
+                self.settings.lookahead_depth,
+                margin,
+                &clearance,
+            )
+        };
+        self.near_buffer = near;
+        clear
+    }
+
+    /// The obstacles (into `near`) and the other agents (position and velocity, returned) that
+    /// a look-ahead sequence of agent `i` could touch.
+    fn surroundings(&self, i: usize, near: &mut Vec<usize>) -> Vec<(DVec2, DVec2)> {
+        let character = &*self.character;
         let look = character.lookahead();
         let settings = self.settings;
-        let depth = settings.lookahead_depth;
         let radius = self.perception_settings.agent_radius;
-        let agent = &self.agents[i];
-        let from = GroundPose {
-            position: agent.position,
-            heading: agent.heading,
-        };
-        let reach = look.reach_m(depth) + settings.lookahead_margins.moving_m;
+        let from = self.agents[i].position;
+        let reach = look.reach_m(settings.lookahead_depth) + settings.lookahead_margins.moving_m;
         // Everything the sequences could touch, gathered once: a few obstacles and agents
         // (those that can walk into reach within the prediction, below).
-        let mut near = std::mem::take(&mut self.near_buffer);
-        self.grid.query_circle(from.position, reach + radius, &mut near);
+        self.grid.query_circle(from, reach + radius, near);
         let mut others: Vec<(DVec2, DVec2)> = Vec::new();
         if self.agents.len() > 1 {
             let agents = &self.agents;
@@ -67,26 +102,35 @@ impl World {
             // agent whose predicted track never comes that near cannot touch them.
             let touch = reach + 2.0 * radius + AGENT_MARGIN_M;
             let gather = touch + look.top_speed_mps() * AGENT_PREDICTION_S;
-            self.agent_grid.for_each_near(from.position, gather, |j| {
+            self.agent_grid.for_each_near(from, gather, |j| {
                 let other = &agents[j];
                 if j == i || other.outcome == Some(Outcome::Reached) {
                     return;
                 }
                 let velocity = predicted_velocity(other, db);
                 let track_end = other.position + velocity * AGENT_PREDICTION_S;
-                if (nearest_on_segment(other.position, track_end, from.position) - from.position).length()
-                    <= touch
-                {
+                if (nearest_on_segment(other.position, track_end, from) - from).length() <= touch {
                     others.push((other.position, velocity));
                 }
             });
         }
+        others
+    }
+
+    /// The clearance of an agent's disk at `p`, `t` s from now, from the obstacles `near` and
+    /// the agents `others`.
+    fn clearance_among<'a>(
+        &'a self,
+        near: &'a [usize],
+        others: &'a [(DVec2, DVec2)],
+    ) -> impl Fn(DVec2, f64) -> f64 + 'a {
         let obstacles = &self.obstacles;
+        let radius = self.perception_settings.agent_radius;
         // Other agents where they will be `t` s from now if they keep walking as they walk
         // now (at most [`AGENT_PREDICTION_S`] ahead): two agents walking into each other's
         // path then both see it coming, where agents seen standing still walked into each
         // other (docs/walk.md, section 8).
-        let clearance = |p: DVec2, t: f64| {
+        move |p: DVec2, t: f64| {
             let mut best = f64::INFINITY;
             for &k in near.iter() {
                 best = best.min(obstacles[k].signed_distance(p) - radius);
@@ -95,12 +139,32 @@ impl World {
             // The least squared distance, then one square root: the same value to the bit
             // (sqrt and the subtraction are monotonic), without a root per agent per sample.
             let mut nearest_squared = f64::INFINITY;
-            for (o, v) in &others {
+            for (o, v) in others {
                 let d = (*o + *v * ahead - p).length_squared();
                 nearest_squared = if d < nearest_squared { d } else { nearest_squared };
             }
             best.min(nearest_squared.sqrt() - 2.0 * radius - AGENT_MARGIN_M)
-        };
+        }
+    }
+
+    /// [`Self::keep_clear`] among the obstacles `near` and the agents `others`.
+    fn keep_clear_among(
+        &self,
+        i: usize,
+        ended: usize,
+        preferred: usize,
+        state: TaskState,
+        near: &[usize],
+        others: &[(DVec2, DVec2)],
+    ) -> (usize, Reason) {
+        let character = Arc::clone(&self.character);
+        let look = character.lookahead();
+        let settings = self.settings;
+        let depth = settings.lookahead_depth;
+        let agent = &self.agents[i];
+        let from = agent.ground_pose();
+        let reach = look.reach_m(depth) + settings.lookahead_margins.moving_m;
+        let clearance = self.clearance_among(near, others);
         // Already closer than the margin (the cross-fade bends the path a little): ask only
         // that it gets no closer, else every way out looks blocked.
         let margin = settings
@@ -266,7 +330,6 @@ impl World {
                 });
             (choice, reason)
         };
-        self.near_buffer = near;
         (choice, reason)
     }
 }

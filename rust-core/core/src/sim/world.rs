@@ -292,6 +292,7 @@ impl World {
         a.feet = FootSkate::default();
         a.foot_lock = FootLock::default();
         a.last_decision = None;
+        a.started = false;
         a.command = Command::default();
         a.planned_at_s = f64::NAN;
         self.set_goal(i, goal);
@@ -485,6 +486,19 @@ impl World {
     fn step_agent(&mut self, i: usize, dt: f64) {
         if self.agents[i].outcome.is_some() {
             return;
+        }
+
+        // 0. The first step: the start interval is no one's choice, so it is checked as a
+        //    choice would be, and a decision is made at once if it would run into something
+        //    (the choosers the look-ahead checks; the paper's pure RL is left as it is).
+        if !self.agents[i].started {
+            self.agents[i].started = true;
+            let checked = self.settings.lookahead_depth > 0
+                && self.settings.safety_override
+                && !self.chooser.is_pure_rl();
+            if checked && !self.start_keeps_clear(i) {
+                self.decide(i);
+            }
         }
 
         // 1. Play: root motion from the blended intervals.
