@@ -188,33 +188,47 @@ export async function importCharacter(app: CharacterHost, files: readonly File[]
     progress.value = fraction;
   };
   const tick = (): Promise<void> => new Promise((r) => setTimeout(r, 0)); // let the note show before the core works
+  // Where the time goes, step by step (`data-timings` once walking: the e2e timing logs it).
+  const timings: string[] = [];
+  let lap = started;
+  const timed = (step: string): void => {
+    const now = performance.now();
+    timings.push(`${step} ${((now - lap) / 1000).toFixed(2)} s`);
+    lap = now;
+  };
   let db: MotionDb | undefined;
+  delete note.dataset.timings;
   clearError();
   try {
     stage('importing', 'importing…', 0.02);
     const tooLarge = ordered.find((f) => f.size > MAX_CHARACTER_BYTES);
     if (tooLarge) throw new Error(`${tooLarge.name} is larger than ${MAX_CHARACTER_BYTES} bytes`);
     const sources: SourceFileBytes[] = await Promise.all(ordered.map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
+    timed('files read');
     stage('building', 'classifying its clips and building its motion database in the core…', 0.05);
     await tick();
     db = MotionDb.buildSet(sources);
     const summary = db.summary();
+    timed('database built (core)');
     const mesh = sources.find((f) => MESH_FILE.test(f.name));
     const figure = mesh
       ? await parseCharacter(mesh.bytes.slice().buffer, mesh.name)
       : boneFigure({ names: db.jointNames, parents: db.jointParents(), offsets: db.jointOffsets(), rotations: db.jointRestRotations() }, db.clipNames);
     const missing = figure.bindJoints(db.jointNames);
     if (missing.length > 0) throw new Error(`the database's joints ${missing.slice(0, 5).join(', ')} are not bones of ${mesh?.name ?? label}`);
+    timed(mesh ? 'mesh read (three.js)' : 'bone figure');
     if (id !== importing) {
       db.dispose(); // a newer import took over
       return;
     }
     if (summary) renderSummary(byId('character-summary'), summary);
     const dbJson = db.toJson();
+    timed('summary and database JSON');
     stage('training', 'training its policy (SARSA): 0%', 0.1);
     const { policyJson, seconds } = await trainPolicyInWorker(dbJson, IMPORT_TRAIN_EPISODES, IMPORT_TRAIN_SEED, (f) => {
       if (id === importing) stage('training', `training its policy (SARSA): ${Math.round(100 * f)}%`, 0.1 + 0.85 * f);
     });
+    timed('policy trained (worker)');
     if (id !== importing) {
       db.dispose(); // a newer import took over
       return;
@@ -224,8 +238,10 @@ export async function importCharacter(app: CharacterHost, files: readonly File[]
     app.characterState.setFigure(figure);
     setImportedCharacter(app.policyState, dbJson, `${label} (${db.intervalCount} intervals, K = ${db.k})`, policyJson, `trained for ${label} (${IMPORT_TRAIN_EPISODES} episodes, ${seconds.toFixed(1)} s)`);
     app.useWalkingCharacter(walking, figure);
+    timed('walking character made, scene restarted');
     const total = (performance.now() - started) / 1000;
     note.dataset.readySeconds = total.toFixed(2);
+    note.dataset.timings = timings.join(', ');
     byId('controller').textContent = `Character ${label}: walking with the fuzzy planner and its policy trained in the page.`;
     stage(
       'walking',
