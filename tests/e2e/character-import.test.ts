@@ -3,13 +3,15 @@
  * a BVH set drawn as a bone figure each end with that character walking in the scene, with the
  * core's summary of every clip in the panel; a set whose skeletons differ is refused with the
  * banner naming the joint, and the previous character keeps walking. Skipped with a message when
- * ../shared (the real characters) is absent.
+ * ../shared (the real characters) is absent. The issue's 3 MB GLB with 7 clips is made at test
+ * time from a shared character (`glb-3mb.ts`) and timed from the files to walking, stage by stage.
  */
-import { existsSync, readFileSync, statSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { basename } from 'node:path';
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { launch, openPage, waitForApp } from './browser';
+import { CLIPS_3MB, makeGlb3Mb } from './glb-3mb';
 
 const MOTION = '../shared/motion-data';
 const KAYKIT = `${MOTION}/kaykit-character-animations-cc0`;
@@ -188,6 +190,98 @@ describe('importing characters', () => {
     await page.close();
   }, 120_000);
 
+  it('the issue\'s 3 MB GLB with 7 clips walks, with its stages shown and the summary of its 7 clips (timed: logged, the target is under 3 s)', async (ctx) => {
+    const glb = HAVE_SHARED ? makeGlb3Mb() : undefined;
+    if (!glb) {
+      console.log(`skipped: ${MOTION} is absent (the 3 MB GLB is made from its Quaternius character)`);
+      ctx.skip();
+      return;
+    }
+    mkdirSync('test-results', { recursive: true });
+    writeFileSync('test-results/character-3mb.glb', glb.bytes);
+    console.log(
+      `character-3mb.glb: ${glb.bytes.length} bytes: ${glb.clips.length} clips (${glb.clipBytes} bytes of keys), ` +
+        `a skinned mesh of ${glb.vertices} vertices and ${glb.triangles} triangles (${glb.meshBytes} bytes; the source's ${glb.sourceVertices} and ${glb.sourceTriangles}), ` +
+        `a 1024 x 1024 PNG texture of ${glb.textureBytes} bytes`,
+    );
+    expect(glb.clips).toHaveLength(7);
+    const rounds = Number(process.env.STRIDE_GLB3MB_ROUNDS ?? 3);
+    const times: number[] = [];
+    for (let round = 1; round <= rounds; round++) {
+      // A fresh page each round, as a user who opens the page and gives it the file.
+      const { page, errors } = await openPage(browser, inject('pageUrl'));
+      await waitForApp(page);
+      // Every change of the note the user sees, with its stage, progress bar and time.
+      await page.evaluate(() => {
+        const note = document.querySelector('[data-testid="character-note"]') as HTMLElement;
+        const progress = document.getElementById('character-progress') as HTMLProgressElement;
+        const seen: { stage: string; text: string; progress: number; at: number }[] = [];
+        (globalThis as unknown as { stagesSeen: typeof seen }).stagesSeen = seen;
+        const record = () => {
+          const last = seen[seen.length - 1];
+          const text = note.textContent ?? '';
+          if (note.dataset.stage && (last?.stage !== note.dataset.stage || last.text !== text)) {
+            seen.push({ stage: note.dataset.stage, text, progress: progress.value, at: performance.now() });
+          }
+        };
+        new MutationObserver(record).observe(note, { attributes: true, childList: true, characterData: true, subtree: true });
+      });
+      await page.locator('#character-file').setInputFiles({ name: 'character-3mb.glb', mimeType: 'model/gltf-binary', buffer: glb.bytes });
+      const seconds = await waitWalking(page);
+      times.push(seconds);
+      const seen = await page.evaluate(() => (globalThis as unknown as { stagesSeen: { stage: string; text: string; progress: number; at: number }[] }).stagesSeen);
+      const stages = seen.map((s) => s.stage).filter((s, i, all) => all[i - 1] !== s);
+      const t0 = seen[0]?.at ?? 0;
+      const entered = stages.map((stage) => `${stage} at ${((seen.find((s) => s.stage === stage)!.at - t0) / 1000).toFixed(2)} s`);
+      const percents = seen.filter((s) => s.stage === 'training').map((s) => /(\d+)%/.exec(s.text)?.[1]);
+      const note = page.getByTestId('character-note');
+      const caption = await page.getByTestId('character-summary').locator('caption').textContent();
+      console.log(
+        `timing (round ${round}): character-3mb.glb, ${glb.bytes.length} bytes: ${caption}; walking after ${seconds.toFixed(2)} s; ` +
+          `stages seen: ${entered.join(', ')} (training shown at ${percents.join(', ')}%); steps: ${await note.getAttribute('data-timings')}`,
+      );
+      expect(stages).toEqual(['importing', 'building', 'training', 'walking']);
+      expect(percents.length).toBeGreaterThan(1);
+      expect(Math.max(...seen.map((s) => s.progress))).toBe(1);
+
+      // It walks, as the 3 MB file's skinned mesh.
+      expect(await agentMoves(page)).toBe(true);
+      const skinned = await page.evaluate(() => (globalThis as unknown as Stride).stride.characterState.figure?.skinnedMeshes.length);
+      expect(skinned).toBeGreaterThan(0);
+      expect(await note.textContent()).toMatch(/character-3mb\.glb: \d+ joints, \d+ intervals, K = \d+; walking/);
+
+      // The summary: the 7 file clips, used or left out with the reason, their intervals, the synthesized ones.
+      const summary = page.getByTestId('character-summary');
+      expect(caption).toMatch(/^7 clips, [1-6] used, [1-9]\d* synthesized .*, [1-9]\d* intervals$/);
+      const fileClips = summary.locator('tbody:not([data-synthesized])');
+      expect(await fileClips.count()).toBe(7);
+      const names = await fileClips.evaluateAll((bodies) => bodies.map((b) => (b as HTMLElement).dataset.clip));
+      expect(names.map((n) => n?.replace(/^CharacterArmature\|/, '')).sort()).toEqual([...CLIPS_3MB].sort());
+      const left = summary.locator('tbody[data-used="false"]:not([data-synthesized])');
+      expect(await left.count()).toBeGreaterThan(0);
+      for (const text of await left.allTextContents()) expect(text).toMatch(/left out: \S+/);
+      expect(await summary.locator('tbody[data-used="true"]:not([data-synthesized])').first().textContent()).toMatch(/locomotion, forward/);
+      const synthesized = summary.locator('tbody[data-synthesized]');
+      expect(await synthesized.count()).toBeGreaterThan(0);
+      expect(await synthesized.first().textContent()).toMatch(/synthesized from \S+/);
+      if (round === 1) {
+        const rows = await fileClips.evaluateAll((bodies) =>
+          bodies.map((b) => `${(b as HTMLElement).dataset.clip}: ${b.querySelector('tr td:nth-child(2)')?.textContent}, ${b.querySelector('td.why')?.textContent}`),
+        );
+        console.log(`character-3mb.glb's clips: ${rows.join('; ')}`);
+        await summary.screenshot({ path: 'test-results/character-3mb-summary.png' });
+        await page.screenshot({ path: 'test-results/character-3mb.png' });
+      }
+      expect(errors).toEqual([]);
+      await page.close();
+    }
+    const sorted = [...times].sort((a, b) => a - b);
+    console.log(
+      `timing: character-3mb.glb, ${rounds} rounds: median ${sorted[Math.floor(sorted.length / 2)]!.toFixed(2)} s, ` +
+        `range ${sorted[0]!.toFixed(2)}-${sorted[sorted.length - 1]!.toFixed(2)} s (the issue's target: under 3 s)`,
+    );
+  }, 600_000);
+
   it('times every shared character from the files to walking (logged; the issue\'s target is under 3 s)', async (ctx) => {
     if (!HAVE_SHARED) {
       console.log(`skipped: ${MOTION} is absent`);
@@ -222,7 +316,7 @@ describe('importing characters', () => {
       if ((await note.getAttribute('data-stage')) === 'walking') {
         const seconds = Number(await note.getAttribute('data-ready-seconds'));
         const caption = await page.getByTestId('character-summary').locator('caption').textContent();
-        console.log(`timing: ${name}, ${bytes} bytes: ${caption}; walking after ${seconds.toFixed(2)} s`);
+        console.log(`timing: ${name}, ${bytes} bytes: ${caption}; walking after ${seconds.toFixed(2)} s; steps: ${await note.getAttribute('data-timings')}`);
         if (name === 'Rig_Medium_MovementAdvanced.glb') advanced = seconds;
       } else {
         console.log(`timing: ${name}, ${bytes} bytes: refused: ${(await banner.textContent())?.trim()}`);
