@@ -228,7 +228,7 @@ export async function importCharacter(app: CharacterHost, files: readonly File[]
     const { policyJson, seconds } = await trainPolicyInWorker(dbJson, IMPORT_TRAIN_EPISODES, IMPORT_TRAIN_SEED, (f) => {
       if (id === importing) stage('training', `training its policy (SARSA): ${Math.round(100 * f)}%`, 0.1 + 0.85 * f);
     });
-    timed('policy trained (worker)');
+    timed(`policy trained (worker; ${seconds.toFixed(2)} s of it the episodes)`);
     if (id !== importing) {
       db.dispose(); // a newer import took over
       return;
