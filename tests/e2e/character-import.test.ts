@@ -269,6 +269,8 @@ describe('importing characters', () => {
           bodies.map((b) => `${(b as HTMLElement).dataset.clip}: ${b.querySelector('tr td:nth-child(2)')?.textContent}, ${b.querySelector('td.why')?.textContent}`),
         );
         console.log(`character-3mb.glb's clips: ${rows.join('; ')}`);
+        const made = await synthesized.evaluateAll((bodies) => bodies.map((b) => (b as HTMLElement).dataset.clip));
+        console.log(`character-3mb.glb's synthesized clips: ${made.join('; ')}`);
         await summary.screenshot({ path: 'test-results/character-3mb-summary.png' });
         await page.screenshot({ path: 'test-results/character-3mb.png' });
       }
