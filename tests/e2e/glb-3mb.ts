@@ -11,10 +11,12 @@
  *   triangles and 22,411 vertices where the source has 7,520 and 7,778 (as a character a few
  *   times as detailed as this low-poly one);
  * - an embedded 1024 x 1024 base-colour texture (PNG, RGB) on its main material, the image a
- *   seeded pattern with grain so that it compresses as a painted texture does, not as a flat one;
+ *   seeded pattern (colour bands, cells) with grain, so that it does not compress to almost
+ *   nothing as a flat colour would;
  *
- * and only what those use written into the binary chunk (the other 15 clips' keys dropped). The
- * same bytes every time (no randomness but a fixed seed).
+ * and only what those use written into the binary chunk (the other 15 clips' keys dropped):
+ * 3,151,636 bytes, 1,614,784 of them the mesh, 1,399,712 the texture, 69,288 the clips' keys.
+ * The same bytes every time (no randomness but a fixed seed); 0.4-0.8 s to make in Node.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
