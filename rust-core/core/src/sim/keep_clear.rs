@@ -8,7 +8,7 @@ use std::sync::Arc;
 use glam::DVec2;
 
 use super::agent::Reason;
-use super::lookahead::{GroundPose, Margins};
+use super::lookahead::{GroundPose, Lookahead, Margins};
 use super::perceive::{predicted_velocity, AGENT_MARGIN_M, AGENT_PREDICTION_S};
 use super::world::World;
 use crate::geometry::convex_polygon::nearest_on_segment;
@@ -69,7 +69,7 @@ impl World {
                 .at_most((clearance(from.position, 0.0) - 0.01).max(0.0));
             let open = near.is_empty() && others.is_empty();
             open || character.lookahead().keeps_clear(
-                start,
+                Lookahead::FROM_REST,
                 start,
                 from,
                 0.0,
@@ -163,6 +163,12 @@ impl World {
         let depth = settings.lookahead_depth;
         let agent = &self.agents[i];
         let from = agent.ground_pose();
+        // What the sequences' first paths cross-fade out of: `ended`, or nothing at the start.
+        let after = if self.deciding_at_start {
+            Lookahead::FROM_REST
+        } else {
+            ended
+        };
         let reach = look.reach_m(depth) + settings.lookahead_margins.moving_m;
         let clearance = self.clearance_among(near, others);
         // Already closer than the margin (the cross-fade bends the path a little): ask only
@@ -172,7 +178,7 @@ impl World {
             .at_most((clearance(from.position, 0.0) - 0.01).max(0.0));
         let keeps = |id: usize, margin: Margins| {
             look.keeps_clear(
-                ended,
+                after,
                 character.continuation(id),
                 from,
                 0.0,
@@ -189,7 +195,7 @@ impl World {
         let arrival = if from.position.distance(goal) <= reach + goal_radius {
             let soonest = |id: usize| {
                 look.intervals_to_reach(
-                    ended,
+                    after,
                     character.continuation(id),
                     from,
                     0.0,
@@ -282,7 +288,7 @@ impl World {
                             .iter()
                             .filter_map(|&id| {
                                 look.best_end(
-                                    ended,
+                                    after,
                                     character.continuation(id),
                                     from,
                                     0.0,
@@ -314,7 +320,7 @@ impl World {
                         .iter()
                         .map(|&id| {
                             (
-                                look.walk(ended, character.continuation(id), from, 0.0, &clearance)
+                                look.walk(after, character.continuation(id), from, 0.0, &clearance)
                                     .0,
                                 id,
                             )

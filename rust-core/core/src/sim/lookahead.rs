@@ -108,6 +108,10 @@ pub struct Lookahead {
 }
 
 impl Lookahead {
+    /// As the `previous` of a sequence: nothing played before its first interval, which plays
+    /// its own path (an agent's first step).
+    pub const FROM_REST: usize = usize::MAX;
+
     /// `options(id)` lists what the simulation may play when interval `id` ends; the pairs are
     /// played as the simulation plays them, with cross-fades of `fade_duration` s and steps of
     /// `dt` s.
@@ -176,7 +180,7 @@ impl Lookahead {
     }
 
     /// The path of `interval` started as `previous` ends: the cross-faded one when `interval`
-    /// is among `previous`'s options, else its own.
+    /// is among `previous`'s options, else (and for [`Self::FROM_REST`]) its own.
     fn path(&self, previous: usize, interval: usize) -> Option<&Path> {
         let prepared = self.options.get(previous).and_then(|options| {
             let k = options.iter().position(|&o| o == interval)?;

@@ -63,6 +63,10 @@ pub struct World {
     /// The navigation fields, shared by the agents with one goal (or goal tile).
     pub(super) fields: FieldCache,
     pub(super) near_buffer: Vec<usize>,
+    /// Set while an agent's first decision is made at its first step ([`World::step`]): the
+    /// look-ahead then plays the choices from rest ([`super::lookahead::Lookahead::FROM_REST`]), not as the
+    /// start interval's end cross-fades into them.
+    pub(super) deciding_at_start: bool,
     /// Scratch for [`World::avoid_agents`]: the neighbours' disks and their ORCA lines.
     pub(super) neighbour_buffer: Vec<crate::geometry::orca::Neighbour>,
     pub(super) line_buffer: Vec<crate::geometry::orca::Line>,
@@ -177,6 +181,7 @@ impl World {
             next_field_rebuild_s: 0.0,
             fields: FieldCache::new(settings.field_cache_capacity, tiles),
             near_buffer: Vec::new(),
+            deciding_at_start: false,
             neighbour_buffer: Vec::new(),
             line_buffer: Vec::new(),
             path_buffer: Vec::new(),
@@ -497,7 +502,9 @@ impl World {
                 && self.settings.safety_override
                 && !self.chooser.is_pure_rl();
             if checked && !self.start_keeps_clear(i) {
+                self.deciding_at_start = true;
                 self.decide(i);
+                self.deciding_at_start = false;
             }
         }
 

@@ -774,3 +774,41 @@ fn a_walk_says_when_it_ended_in_its_own_time() {
     world.step();
     assert!(world.agents()[0].outcome().is_some() || world.agents()[0].ended_at_s().is_nan());
 }
+
+#[stride_test]
+fn a_start_interval_that_would_run_into_something_is_replaced_at_the_first_step() {
+    let character = default_character();
+    // The default start walks about 0.6 m: straight on, it touches the post 1 m ahead.
+    let blocked = r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[8,0],
+        "obstacles":[{"shape":"cylinder","center":[1,0],"radius":0.3}]}"#;
+    let open = r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[8,0]}"#;
+    let first_decision_s = |scene: &str, lookahead_depth: u32| {
+        let mut world = World::new(
+            Scene::from_json(scene).unwrap(),
+            Arc::clone(&character),
+            &FuzzyPlanner::default(),
+            SimSettings {
+                lookahead_depth,
+                ..SimSettings::default()
+            },
+        )
+        .unwrap();
+        let mut collided_by_1s = false;
+        while !world.finished() && world.time() < 3.0 {
+            world.step();
+            if world.time() <= 1.0 && world.agents()[0].outcome() == Some(Outcome::Collision) {
+                collided_by_1s = true;
+            }
+        }
+        (world.agents()[0].decisions.first().map(|d| d[0]), collided_by_1s)
+    };
+    let (at, collided) = first_decision_s(blocked, 3);
+    assert_eq!(at, Some(0.0), "the blocked start is decided on at once");
+    assert!(!collided);
+    // Without the look-ahead, the start plays (into the post); in the open, it plays too.
+    let (at, collided) = first_decision_s(blocked, 0);
+    assert!(at.is_some_and(|t| t > 0.0) || at.is_none(), "{at:?}");
+    assert!(collided);
+    let (at, _) = first_decision_s(open, 3);
+    assert!(at.is_some_and(|t| t > 0.0), "{at:?}");
+}
