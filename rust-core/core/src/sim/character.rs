@@ -8,7 +8,7 @@ use super::animation_player::PoseSample;
 use super::clip_track::ClipTrack;
 use super::lookahead::Lookahead;
 use crate::motion::database::MotionDb;
-use crate::motion::humanoid::HumanoidMap;
+use crate::motion::humanoid::{HumanoidMap, LegChain};
 use crate::policy::lookup::PolicyLookup;
 
 /// The speed of the interval an agent starts in, m/s (a normal walk).
@@ -21,8 +21,8 @@ pub struct Character {
     pub db: MotionDb,
     pub tracks: Vec<ClipTrack>,
     pub policy: PolicyLookup,
-    /// Joint chains from the hips (exclusive) down to each foot (inclusive): `[left, right]`.
-    foot_chains: [Vec<usize>; 2],
+    /// The legs the lock turns and the foot-skate is measured on: `[left, right]`.
+    foot_chains: [LegChain; 2],
     /// The interval that follows each one in its own clip.
     successors: Vec<Option<usize>>,
     start_interval: usize,
@@ -47,21 +47,7 @@ impl Character {
         let tracks = (0..db.clips.len())
             .map(|c| ClipTrack::new(&db, c))
             .collect::<crate::Result<Vec<_>>>()?;
-        let map = HumanoidMap::find(&db.skeleton)?;
-        let chain = |foot: usize| {
-            let mut chain = Vec::new();
-            let mut j = Some(foot);
-            while let Some(i) = j {
-                if i == map.hips {
-                    break;
-                }
-                chain.push(i);
-                j = db.skeleton.joints[i].parent;
-            }
-            chain.reverse();
-            chain
-        };
-        let foot_chains = [chain(map.left_foot), chain(map.right_foot)];
+        let foot_chains = HumanoidMap::find(&db.skeleton)?.leg_chains(&db.skeleton);
         let start_interval = db
             .intervals
             .iter()
@@ -149,41 +135,45 @@ impl Character {
         self.db.skeleton.len()
     }
 
-    /// The joints from the hips (exclusive) down to foot `side` (0 left, 1 right, inclusive).
-    pub fn foot_chain(&self, side: usize) -> &[usize] {
-        self.foot_chains.get(side).map_or(&[][..], |c| &c[..])
+    /// Leg `side` (0 left, 1 right): the joints from joint 0 (exclusive) down to the shin and
+    /// the ankle in the shin's frame ([`HumanoidMap::leg_chains`]).
+    pub fn foot_chain(&self, side: usize) -> &LegChain {
+        const NONE: &LegChain = &LegChain {
+            joints: Vec::new(),
+            ankle: Vec3::ZERO,
+            foot: None,
+        };
+        self.foot_chains.get(side).unwrap_or(NONE)
     }
 
-    /// Positions of the two feet in the character's root frame (x left, y up, z forward) for a
-    /// pose given as hips offset plus local rotations (slot 0 = hips relative to the root).
+    /// Positions of the two ankles in the character's root frame (x left, y up, z forward) for
+    /// a pose given as hips offset plus local rotations (slot 0 = hips relative to the root).
     pub fn feet_in_root_frame(&self, hips_offset: Vec3, rotations: &[Quat]) -> [Vec3; 2] {
         let joints = &self.db.skeleton.joints;
-        self.foot_chains.each_ref().map(|chain| {
+        self.foot_chains.each_ref().map(|leg| {
             let mut position = hips_offset;
             let mut rotation = rotations[0];
-            for &j in chain {
+            for &j in &leg.joints {
                 position += rotation * joints[j].bind_translation;
                 rotation *= rotations[j];
             }
-            position
+            position + rotation * leg.ankle
         })
     }
 
-    /// Position of foot `side` (0 left, 1 right) in the root frame, from a pose `sample` and
+    /// Position of ankle `side` (0 left, 1 right) in the root frame, from a pose `sample` and
     /// its `hips` ([`PoseSample::hips`]): bit for bit [`Self::feet_in_root_frame`] of the full
-    /// pose, sampling only the chain's joints above the foot (the foot's own rotation turns
-    /// what lies below the ankle, not the ankle).
+    /// pose, sampling only the chain's joints (the foot's own rotation turns what lies below
+    /// the ankle, not the ankle).
     pub fn foot_in_root_frame(&self, hips: (Vec3, Quat), sample: &PoseSample<'_>, side: usize) -> Vec3 {
         let joints = &self.db.skeleton.joints;
-        let chain = self.foot_chains.get(side).map_or(&[][..], |c| &c[..]);
+        let leg = self.foot_chain(side);
         let (mut position, mut rotation) = hips;
-        for (k, &j) in chain.iter().enumerate() {
+        for &j in &leg.joints {
             position += rotation * joints[j].bind_translation;
-            if k + 1 < chain.len() {
-                rotation *= sample.rotation(j, Quat::IDENTITY);
-            }
+            rotation *= sample.rotation(j, Quat::IDENTITY);
         }
-        position
+        position + rotation * leg.ankle
     }
 }
 

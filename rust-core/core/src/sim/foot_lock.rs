@@ -25,13 +25,19 @@
 //! the legs the same way ([`LegPose`], the same bits), and the feet the step measures foot-skate
 //! on are the IK's ends for those legs and targets: the drawn pose's ankles to within a
 //! micrometre (its forward kinematics runs through `f32` rotations), at the cost of no
-//! rotations. A foot whose leg chain has fewer than three joints from the hips (no thigh and
-//! shin to turn) is left as animated, and `sim/foot_skate.rs` measures such a rig.
+//! rotations. The legs are [`HumanoidMap::leg_chains`]: from joint 0 (the pose's hips) down to
+//! the shin, and the ankle at the shin's end; where the foot is an IK control bone outside the
+//! leg (RobotExpressive, Quaternius), the deforming leg it rests on, the control bone's own
+//! rotation left as animated. A foot with no thigh and shin to turn is left as animated, and
+//! `sim/foot_skate.rs` measures such a rig.
+//!
+//! [`HumanoidMap::leg_chains`]: crate::motion::humanoid::HumanoidMap::leg_chains
 
 use glam::{DQuat, DVec2, DVec3, Quat, Vec3};
 
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
+use crate::motion::humanoid::LegChain;
 use crate::motion::skeleton::Joint;
 use crate::motion::two_bone_ik;
 use crate::scene::outcome::AgentMetrics;
@@ -108,12 +114,14 @@ impl Moment {
         let (legs, drop) = lock_legs(character, hips, local, self.targets, true);
         let ankle = match legs[side] {
             Some((leg, target)) => leg.reached_ankle(target, drop),
-            None => {
-                let chain = character.foot_chain(side);
-                LegPose::new(&character.db.skeleton.joints, chain, hips, local)?
-                    .ankle
-                    .as_dvec3()
-            }
+            None => LegPose::new(
+                &character.db.skeleton.joints,
+                character.foot_chain(side),
+                hips,
+                local,
+            )?
+            .ankle
+            .as_dvec3(),
         };
         Some(ground(ankle, self.position, self.heading_sincos))
     }
@@ -219,29 +227,30 @@ impl TurnedLeg {
 }
 
 impl LegPose {
-    /// The leg `chain` (joints from the hips, exclusive, to the foot, inclusive) of a pose
-    /// given by its hips `(offset, rotation)` and its joints' local rotations (`local`, asked
-    /// for the chain's joints above the foot). `None` for a chain of fewer than three joints.
-    /// The same operations as [`Character::feet_in_root_frame`]: `ankle` is what it gives.
+    /// The leg `chain` (joints from joint 0, exclusive, to the shin, and the ankle in the
+    /// shin's frame) of a pose given by its hips `(offset, rotation)` and its joints' local
+    /// rotations (`local`, asked for the chain's joints). `None` for a chain without a thigh
+    /// and a shin. The same operations as [`Character::feet_in_root_frame`]: `ankle` is what it
+    /// gives.
     pub fn new(
         joints: &[Joint],
-        chain: &[usize],
+        chain: &LegChain,
         hips: (Vec3, Quat),
         local: impl Fn(usize) -> Quat,
     ) -> Option<LegPose> {
-        let n = chain.len();
-        if n < 3 {
+        let n = chain.joints.len();
+        if n < 2 {
             return None;
         }
-        let (thigh, shin, foot) = (chain[n - 3], chain[n - 2], chain[n - 1]);
+        let (thigh, shin) = (chain.joints[n - 2], chain.joints[n - 1]);
         let (mut position, mut rotation) = hips;
-        for &j in &chain[..n - 3] {
+        for &j in &chain.joints[..n - 2] {
             position += rotation * joints[j].bind_translation;
             rotation *= local(j);
         }
         let hip = position + rotation * joints[thigh].bind_translation;
         let world_thigh = rotation * local(thigh);
-        let (shin_bind, foot_bind) = (joints[shin].bind_translation, joints[foot].bind_translation);
+        let (shin_bind, foot_bind) = (joints[shin].bind_translation, chain.ankle);
         let knee = hip + world_thigh * shin_bind;
         let world_shin = world_thigh * local(shin);
         let ankle = knee + world_shin * foot_bind;
@@ -340,7 +349,7 @@ impl LegPose {
 /// Whether the lock can turn both legs of `character` (each chain has a thigh and a shin): then
 /// it measures foot-skate itself ([`FootLock::step`]).
 pub fn turns_both_legs(character: &Character) -> bool {
-    (0..2).all(|side| character.foot_chain(side).len() >= 3)
+    (0..2).all(|side| character.foot_chain(side).has_thigh_and_shin())
 }
 
 impl FootLock {
@@ -392,7 +401,7 @@ impl FootLock {
                 Phase::Planted => 0.0,
                 Phase::Releasing { elapsed } => release_weight(elapsed),
             };
-            if character.foot_chain(side).len() < 3 {
+            if !character.foot_chain(side).has_thigh_and_shin() {
                 self.feet[side].phase = Phase::Free;
                 continue;
             }
@@ -471,11 +480,12 @@ impl FootLock {
             let Some((leg, target)) = leg else { continue };
             let turned = leg.turn(*target, drop);
             let chain = character.foot_chain(side);
-            let n = chain.len();
-            let foot = chain[n - 1];
-            rotations[foot] = turned.foot(rotations[foot]);
-            rotations[chain[n - 3]] = turned.thigh;
-            rotations[chain[n - 2]] = turned.shin;
+            let n = chain.joints.len();
+            if let Some(foot) = chain.foot {
+                rotations[foot] = turned.foot(rotations[foot]);
+            }
+            rotations[chain.joints[n - 2]] = turned.thigh;
+            rotations[chain.joints[n - 1]] = turned.shin;
         }
         hips_offset.y -= drop as f32;
     }
@@ -504,7 +514,10 @@ mod tests {
 
     impl Walk {
         fn new() -> Walk {
-            let character = default_character();
+            Walk::of(default_character())
+        }
+
+        fn of(character: std::sync::Arc<Character>) -> Walk {
             let player = AnimationPlayer::new(character.start_interval(), character.db.transition_time);
             let rotations = vec![Quat::IDENTITY; character.joint_count()];
             Walk {
@@ -699,12 +712,16 @@ mod tests {
                     continue;
                 }
                 turned += 1;
-                let chain = character.foot_chain(side);
+                let leg = character.foot_chain(side);
+                let foot = leg
+                    .foot
+                    .expect("the default character's feet hang from the shins");
+                let chain: Vec<usize> = leg.joints.iter().copied().chain([foot]).collect();
                 // World positions and rotations down the chain, both poses.
                 let fk = |hips: Vec3, rotations: &[Quat]| {
                     let (mut p, mut r) = (hips, rotations[0]);
                     let mut out = Vec::new();
-                    for &j in chain {
+                    for &j in &chain {
                         p += r * joints[j].bind_translation;
                         r *= rotations[j];
                         out.push((p, r));
@@ -729,6 +746,80 @@ mod tests {
             }
         }
         assert!(turned > 300, "{turned}");
+    }
+
+    /// The default character with its left foot made an IK control bone, as RobotExpressive's
+    /// and Quaternius' `Foot.L` are: a child of joint 0 placed where the foot is in the bind
+    /// pose, so that no thigh and shin lie above it (its toes stay its children).
+    fn with_a_left_foot_control_bone() -> std::sync::Arc<Character> {
+        let character = default_character();
+        let mut db = character.db.clone();
+        let foot = crate::motion::humanoid::HumanoidMap::find(&db.skeleton)
+            .unwrap()
+            .left_foot;
+        let world = db.skeleton.bind_world();
+        let (r0, t0) = world[0];
+        let joint = &mut db.skeleton.joints[foot];
+        joint.parent = Some(0);
+        joint.bind_translation = r0.inverse() * (world[foot].1 - t0);
+        joint.bind_rotation = (r0.inverse() * world[foot].0).normalize();
+        std::sync::Arc::new(Character::new(db, character.policy.clone()).unwrap())
+    }
+
+    #[stride_test]
+    fn a_foot_control_bone_outside_the_leg_is_held_by_the_leg_it_rests_on() {
+        // The lock turns the deforming leg (thigh, shin, the ankle at the shin's end) of a foot
+        // that is a control bone, and holds it as it holds the default character's own foot:
+        // the same drawn ankles and the same foot-skate on the same walk. (Before, the chain of
+        // such a foot had no thigh and shin: the leg was left as animated and the foot-skate
+        // measured on the control bone, which the pose carries with the root.)
+        let (default, control) = (default_character(), with_a_left_foot_control_bone());
+        let (own, leg) = (default.foot_chain(0), control.foot_chain(0));
+        assert_eq!(leg.foot, None);
+        assert_eq!(leg.joints, own.joints);
+        assert!(
+            (leg.ankle - own.ankle).length() < 1e-6,
+            "{} vs {}",
+            leg.ankle,
+            own.ankle
+        );
+        assert!(turns_both_legs(&control));
+        let (mut a, mut b) = (Walk::new(), Walk::of(std::sync::Arc::clone(&control)));
+        let foot = own.foot.unwrap();
+        let mut locked = 0;
+        for _ in 0..1500 {
+            let (da, db) = (a.step(), b.step());
+            for side in 0..2 {
+                match (da[side], db[side]) {
+                    (Some(x), Some(y)) => assert!((x - y).length() < 1e-5, "{x} vs {y}"),
+                    (x, y) => assert_eq!(x.is_some(), y.is_some()),
+                }
+            }
+            locked += usize::from(db[0].is_some());
+            let (mut ra, mut rb) = (a.rotations.clone(), b.rotations.clone());
+            let mut ha = a.player.pose(&default.db, &default.tracks, &mut ra);
+            let mut hb = b.player.pose(&control.db, &control.tracks, &mut rb);
+            let animated_foot = rb[foot];
+            a.lock.apply(&default, &mut ha, &mut ra);
+            b.lock.apply(&control, &mut hb, &mut rb);
+            assert!((ha - hb).length() < 1e-5);
+            for &j in &own.joints {
+                assert!(
+                    ra[j].dot(rb[j]).abs() > 1.0 - 1e-6,
+                    "joint {j}: {} vs {}",
+                    ra[j],
+                    rb[j]
+                );
+            }
+            // The control bone is not the shin's child: its rotation stays the animation's.
+            assert_eq!(rb[foot], animated_foot);
+        }
+        assert!(locked > 300, "{locked}");
+        let (ma, mb) = (&a.metrics, &b.metrics);
+        assert_eq!(ma.skate_samples, mb.skate_samples);
+        let per_frame = |m: &AgentMetrics| m.skate_sum_m / m.skate_samples as f64;
+        assert!((per_frame(ma) - per_frame(mb)).abs() < 1e-6);
+        assert!(per_frame(mb) < 2e-3, "{} mm/frame", per_frame(mb) * 1e3);
     }
 
     #[stride_test]
@@ -782,7 +873,11 @@ mod tests {
             0.0,
         );
         assert!((same.ankle - leg.ankle).length() < 1e-5);
-        assert!(same.thigh.angle_between(rotations[chain[chain.len() - 3]]) < 1e-3);
+        assert!(
+            same.thigh
+                .angle_between(rotations[chain.joints[chain.joints.len() - 2]])
+                < 1e-3
+        );
     }
 
     #[stride_test]
