@@ -310,8 +310,8 @@ impl HumanoidMap {
 /// nor is the head, above or below it), that stand above the foot, and that are within
 /// [`CONTROL_FOOT_REACH`] thigh lengths of it; the ankle is the foot's bind position in that
 /// shin's frame (an IK chain's end rests on its target: RobotExpressive's and Quaternius' lie
-/// on the shin's axis, and over their walks within 5 and 11 mm on average of the animated
-/// control bone). `None` when no joint qualifies.
+/// on the shin's axis, and over their walks within 4.6 and 10.5 mm on average of the
+/// animated control bone). `None` when no joint qualifies.
 fn control_foot_leg(
     skeleton: &Skeleton,
     world: &[(glam::Quat, glam::Vec3)],
