@@ -250,6 +250,11 @@ fn summary(
     }
     let _ = writeln!(
         s,
+        "{}",
+        abilities_line(&stride_core::motion::abilities::Abilities::measure(db))
+    );
+    let _ = writeln!(
+        s,
         "intervals: {} (k = {}, samples = {}, crossfade {} s)",
         db.intervals.len(),
         db.k,
@@ -403,4 +408,23 @@ fn bench(args: &[String]) -> CliResult {
         }
     }
     Ok(())
+}
+
+/// What the character can do, as its intervals measure it (`motion::abilities`).
+fn abilities_line(a: &stride_core::motion::abilities::Abilities) -> String {
+    let stop = a
+        .stopping_distance_m
+        .map_or("cannot stop within 4 intervals".to_string(), |d| {
+            format!("stops within {d:.2} m")
+        });
+    format!(
+        "abilities: walks {:.2}-{:.2} m/s (typically {:.2}), turns up to {:.0} deg/s while walking (radius {:.2} m at its slowest){}, decides every {:.2} s (median), {stop}",
+        a.slowest_walk_mps,
+        a.top_speed_mps,
+        a.typical_walk_mps,
+        a.max_turn_rate_deg_s,
+        a.turn_radius_m(),
+        if a.turns_on_the_spot { ", turns on the spot" } else { "" },
+        a.decision_interval_s,
+    )
 }

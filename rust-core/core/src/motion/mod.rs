@@ -1,5 +1,6 @@
 //! Skeletons, clips, poses and the motion database of animation intervals.
 
+pub mod abilities;
 pub mod analysis;
 pub mod build;
 pub mod classify;

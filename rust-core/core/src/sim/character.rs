@@ -7,14 +7,13 @@ use glam::{Quat, Vec3};
 use super::animation_player::PoseSample;
 use super::clip_track::ClipTrack;
 use super::lookahead::Lookahead;
+use crate::motion::abilities::Abilities;
 use crate::motion::database::MotionDb;
 use crate::motion::humanoid::{HumanoidMap, LegChain};
 use crate::policy::lookup::PolicyLookup;
 
 /// The speed of the interval an agent starts in, m/s (a normal walk).
 const START_SPEED_MPS: f64 = 1.3;
-/// Intervals slower than this are turns on the spot, not turns while walking, m/s.
-const MOVING_SPEED_MPS: f64 = 0.5;
 
 #[derive(Debug, Clone)]
 pub struct Character {
@@ -26,10 +25,8 @@ pub struct Character {
     /// The interval that follows each one in its own clip.
     successors: Vec<Option<usize>>,
     start_interval: usize,
-    /// The fastest turn of any moving interval, rad/s.
-    max_turn_rate: f64,
-    /// The slowest forward speed of any moving interval, m/s (infinite when none moves).
-    slowest_walk_mps: f64,
+    /// What its intervals let it do: speeds, turn rates, how often it decides.
+    abilities: Abilities,
     /// Whether the start interval can be reached again from each interval, through the
     /// transitions the simulation plays (neighbour, then its continuation). Motion graphs keep
     /// to their largest strongly connected part for this reason (Kovar et al. 2002): the
@@ -55,18 +52,7 @@ impl Character {
             .min_by(|a, b| start_score(a.speed, a.turn_rate).total_cmp(&start_score(b.speed, b.turn_rate)))
             .map_or(0, |it| it.id);
         let successors: Vec<Option<usize>> = (0..db.intervals.len()).map(|id| db.successor(id)).collect();
-        let max_turn_rate = db
-            .intervals
-            .iter()
-            .filter(|it| it.speed >= MOVING_SPEED_MPS)
-            .map(|it| it.turn_rate.abs().to_radians())
-            .fold(0.0, f64::max);
-        let slowest_walk_mps = db
-            .intervals
-            .iter()
-            .map(|it| it.forward_speed())
-            .filter(|&v| v >= MOVING_SPEED_MPS)
-            .fold(f64::INFINITY, f64::min);
+        let abilities = Abilities::measure(&db);
         let can_return = returning_intervals(&db, &successors, start_interval);
         let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
         let lookahead = Lookahead::new(
@@ -90,8 +76,7 @@ impl Character {
             foot_chains,
             successors,
             start_interval,
-            max_turn_rate,
-            slowest_walk_mps,
+            abilities,
             can_return,
             lookahead,
         })
@@ -116,15 +101,22 @@ impl Character {
         &self.lookahead
     }
 
+    /// What the character can do, measured on its intervals (`motion/abilities.rs`).
+    pub fn abilities(&self) -> &Abilities {
+        &self.abilities
+    }
+
     /// The fastest turn the clips can make while moving, rad/s.
     pub fn max_turn_rate(&self) -> f64 {
-        self.max_turn_rate
+        // The largest of the degrees, then converted: the same bits as the largest of the
+        // converted rates (a product by a constant keeps the order).
+        self.abilities.max_turn_rate_deg_s.to_radians()
     }
 
     /// The slowest the clips walk forward, m/s (infinite when none does): below it a
     /// character can only stop or stand.
     pub fn slowest_walk_mps(&self) -> f64 {
-        self.slowest_walk_mps
+        self.abilities.slowest_walk_mps
     }
 
     pub fn start_interval(&self) -> usize {
