@@ -45,13 +45,16 @@ impl Character {
             .map(|c| ClipTrack::new(&db, c))
             .collect::<crate::Result<Vec<_>>>()?;
         let foot_chains = HumanoidMap::find(&db.skeleton)?.leg_chains(&db.skeleton);
+        let successors: Vec<Option<usize>> = (0..db.intervals.len()).map(|id| db.successor(id)).collect();
+        // The start is chosen in the motion graph's largest strongly connected part: the
+        // intervals that can return to it are then all those that can reach that part.
+        let core = largest_strongly_connected(&db, &successors);
         let start_interval = db
             .intervals
             .iter()
-            .filter(|it| !it.neighbors.is_empty())
+            .filter(|it| !it.neighbors.is_empty() && core.get(it.id).copied().unwrap_or(false))
             .min_by(|a, b| start_score(a.speed, a.turn_rate).total_cmp(&start_score(b.speed, b.turn_rate)))
             .map_or(0, |it| it.id);
-        let successors: Vec<Option<usize>> = (0..db.intervals.len()).map(|id| db.successor(id)).collect();
         let abilities = Abilities::measure(&db);
         let can_return = returning_intervals(&db, &successors, start_interval);
         let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
@@ -195,7 +198,127 @@ fn returning_intervals(db: &MotionDb, successors: &[Option<usize>], start: usize
     can
 }
 
+/// Which intervals belong to the largest strongly connected part of the graph of played
+/// transitions (an interval to the continuation of each of its neighbours), of equal parts the
+/// one holding the lowest interval. Started anywhere else, `can_return` would hold only for
+/// the few intervals that lead back there: a CesiumMan database whose straight walk has a
+/// short first interval, reached only as its clip loops round, started there, and every other
+/// neighbour was "no way back" to the look-ahead, which had nothing left to avoid obstacles
+/// with. Kosaraju's two passes, without recursion.
+fn largest_strongly_connected(db: &MotionDb, successors: &[Option<usize>]) -> Vec<bool> {
+    let n = db.intervals.len();
+    let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
+    let outgoing: Vec<Vec<usize>> = db
+        .intervals
+        .iter()
+        .map(|it| {
+            it.neighbors
+                .iter()
+                .map(|nb| continuation(nb.id))
+                .filter(|&to| to < n)
+                .collect()
+        })
+        .collect();
+    let mut incoming: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (from, tos) in outgoing.iter().enumerate() {
+        for &to in tos {
+            incoming[to].push(from);
+        }
+    }
+    // Pass 1: the order in which depth-first searches along the transitions finish.
+    let mut finished = Vec::with_capacity(n);
+    let mut seen = vec![false; n];
+    for root in 0..n {
+        if seen[root] {
+            continue;
+        }
+        seen[root] = true;
+        let mut stack = vec![(root, 0usize)];
+        while let Some(top) = stack.last_mut() {
+            let (x, next) = *top;
+            if let Some(&y) = outgoing[x].get(next) {
+                top.1 += 1;
+                if !seen[y] {
+                    seen[y] = true;
+                    stack.push((y, 0));
+                }
+            } else {
+                finished.push(x);
+                stack.pop();
+            }
+        }
+    }
+    // Pass 2: against the transitions, the last finished first; each search is one part.
+    let mut part = vec![usize::MAX; n];
+    let mut sizes: Vec<usize> = Vec::new();
+    for &root in finished.iter().rev() {
+        if part[root] != usize::MAX {
+            continue;
+        }
+        let label = sizes.len();
+        let mut size = 0;
+        part[root] = label;
+        let mut stack = vec![root];
+        while let Some(x) = stack.pop() {
+            size += 1;
+            for &y in &incoming[x] {
+                if part[y] == usize::MAX {
+                    part[y] = label;
+                    stack.push(y);
+                }
+            }
+        }
+        sizes.push(size);
+    }
+    // The largest part; of equal ones, the one the lowest interval is in.
+    let mut best: Option<usize> = None;
+    for &label in &part {
+        if best.is_none_or(|b| sizes[label] > sizes[b]) {
+            best = Some(label);
+        }
+    }
+    part.iter().map(|&l| Some(l) == best).collect()
+}
+
 /// Lower is a better interval to start in: a straight walk at the usual speed.
 fn start_score(speed: f64, turn_rate: f64) -> f64 {
     (speed - START_SPEED_MPS).abs() + turn_rate.abs() / 90.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::motion::synthetic_db::clip_db;
+    use stride_test::stride_test;
+
+    /// Two intervals that only lead to each other, and that nothing else leads to, are a part
+    /// of their own: the largest part is the rest, and every interval but the pair can return
+    /// into it.
+    #[stride_test]
+    fn the_largest_strongly_connected_part_leaves_out_a_closed_pair() {
+        let mut db = clip_db(3, 4, 3, 7);
+        let n = db.intervals.len();
+        let successors: Vec<Option<usize>> = (0..n).map(|id| db.successor(id)).collect();
+        // Picking a neighbour plays what follows it in its clip.
+        let plays = |id: usize| successors[id].unwrap_or(id);
+        let leading_to = |target: usize| (0..n).find(|&j| plays(j) == target).expect("a way in");
+        let (into_0, into_1) = (leading_to(0), leading_to(1));
+        for it in db.intervals.iter_mut() {
+            if it.id < 2 {
+                it.neighbors.truncate(1);
+                it.neighbors[0].id = if it.id == 0 { into_1 } else { into_0 };
+            } else {
+                it.neighbors.retain(|nb| plays(nb.id) >= 2);
+            }
+        }
+        let core = largest_strongly_connected(&db, &successors);
+        assert_eq!(core.len(), n);
+        assert!(!core[0] && !core[1], "{core:?}");
+        let members = core.iter().filter(|&&c| c).count();
+        assert!(members > 2, "bigger than the pair: {members} of {n}: {core:?}");
+        let start = (0..n).find(|&id| core[id]).expect("a member");
+        let can = returning_intervals(&db, &successors, start);
+        assert!(!can[0] && !can[1], "the pair has no way out: {can:?}");
+        assert!((2..n).filter(|&id| core[id]).all(|id| can[id]), "{can:?}");
+    }
 }
