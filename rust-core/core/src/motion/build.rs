@@ -11,7 +11,7 @@ use super::database::{
     MOTION_DB_VERSION,
 };
 use super::humanoid::HumanoidMap;
-use super::intervals::{detect_cuts, is_locomotion, segments};
+use super::intervals::{detect_cuts, is_locomotion, segments, MIN_INTERVAL_S};
 use super::knn::{neighbors, Search, SearchStats};
 use super::manifest::Manifest;
 pub use super::prepare::ClipOutcome;
@@ -21,7 +21,7 @@ use super::skeleton::Skeleton;
 use super::source::{ImportedMotion, SourceKind, DEFAULT_FPS};
 use super::synthesize::{
     has_several_speeds, is_straight_cycle, mean_motion, missing_in_place_rates, missing_rates,
-    missing_scales, steady_run, SynthKind, Synthesized, IN_PLACE_INTERVAL_S, TURN_IN_PLACE_S,
+    missing_scales, steady_run, SynthKind, Synthesized, IN_PLACE_INTERVAL_S, STOP_HOLD_S, TURN_IN_PLACE_S,
 };
 use super::types::{Interval, Travel};
 use crate::io::import::{file_name, import, import_set, SourceFile};
@@ -517,7 +517,7 @@ fn add_variants(
 /// - a looping cycle's turn or speed variant: cut at its foot plants, as a looping clip;
 /// - the straight steps of a take: at `cuts` (scaled with a speed variant's playback);
 /// - a turn on the spot: into equal intervals of about [`IN_PLACE_INTERVAL_S`];
-/// - a start or a stop: one interval.
+/// - a start: one interval; a stop: its step, then the standing it ends with.
 fn variant(
     source: &PreparedClip,
     clip: Clip,
@@ -549,11 +549,26 @@ fn variant(
             let cuts: Vec<f64> = (0..=n).map(|i| len * i as f64 / n as f64).collect();
             segments(&analysis, fps, &cuts, None)
         }
-        SynthKind::Start | SynthKind::Stop => segments(&analysis, fps, &[0.0, len], None),
+        SynthKind::Start => segments(&analysis, fps, &[0.0, len], None),
+        // The step to standing, then the standing it ends with (`STOP_HOLD_S`).
+        SynthKind::Stop => {
+            let stand = (len - STOP_HOLD_S).max(0.0);
+            if stand >= MIN_INTERVAL_S {
+                segments(&analysis, fps, &[0.0, stand, len], None)
+            } else {
+                segments(&analysis, fps, &[0.0, len], None)
+            }
+        }
     };
+    let last = segs.len().saturating_sub(1);
     let segs: Vec<Interval> = segs
         .into_iter()
-        .filter(|s| is_locomotion(s) && s.travel.is_forward())
+        .enumerate()
+        .filter(|(k, s)| {
+            (is_locomotion(s) && s.travel.is_forward())
+                || (recipe.kind == SynthKind::Stop && *k == last && *k > 0)
+        })
+        .map(|(_, s)| s)
         .collect();
     if segs.is_empty() {
         return None;

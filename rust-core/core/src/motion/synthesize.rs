@@ -579,16 +579,35 @@ fn start_or_stop(step: &Clip, idle: &Clip, start: bool, skeleton: &Skeleton, map
     rotations.extend_from_slice(&second.rotations);
     let mut translations = first.translations.clone();
     translations.extend_from_slice(&second.translations);
+    let mut frames = first.frames + second.frames;
+    if !start {
+        // A stop ends standing for a while, its last pose held: that standing is an
+        // interval of the stop's own clip, so what follows the stop in its clip is standing,
+        // and standing's neighbours are the set's other standing intervals (its turns on the
+        // spot, its start). Ended at the crossfade's last frame, the stop was one walking
+        // interval whose neighbours were walks and runs: of RobotExpressive's 22 moving
+        // intervals, one (a -60 deg/s turn) had a standing neighbour.
+        let hold = (STOP_HOLD_S * fps).round() as usize;
+        let last = (frames - 1) * jc;
+        for _ in 0..hold {
+            rotations.extend_from_within(last..last + jc);
+            translations.extend_from_within(last..last + jc);
+        }
+        frames += hold;
+    }
     Clip {
         name: step.name.clone(),
         fps: step.fps,
-        frames: first.frames + second.frames,
+        frames,
         joint_count: jc,
         rotations,
         translations,
         looping: false,
     }
 }
+
+/// How long a synthesized stop stands at its end, s (at least the shortest interval, 0.2 s).
+pub const STOP_HOLD_S: f64 = 0.5;
 
 /// The foot held through a crossfade at frame `edge` of `step`: for a start (`start`) the
 /// hind foot (along the step's travel), which stays while the body moves over it and the other

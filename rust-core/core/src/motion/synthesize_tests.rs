@@ -268,7 +268,16 @@ fn a_set_with_an_idle_and_no_start_gets_a_start_and_a_stop_holding_a_foot() {
         let standing_frame = if kind == SynthKind::Start { 0 } else { n - 1 };
         let apart = a.feet[standing_frame][0] - a.feet[standing_frame][1];
         assert!((apart.length() - 2.0 * HALF_WIDTH).abs() < 0.05, "{apart}");
-        assert_eq!(intervals_of(&db, c).len(), 1);
+        // A start is one interval; a stop is its step, then the standing it ends with, at rest.
+        let its = intervals_of(&db, c);
+        if kind == SynthKind::Start {
+            assert_eq!(its.len(), 1);
+        } else {
+            assert_eq!(its.len(), 2, "{}: the step and the standing", info.name);
+            let stand = its[1];
+            assert!(stand.speed < 0.05 && stand.turn_rate.abs() < 5.0, "{stand:?}");
+            assert!((stand.duration() - crate::motion::synthesize::STOP_HOLD_S).abs() < 0.05);
+        }
     }
 }
 
