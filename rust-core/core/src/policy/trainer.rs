@@ -519,6 +519,45 @@ mod tests {
         }
     }
 
+    /// A database with what the shipped ones lack: backward and sideways intervals (their
+    /// forward speed is negative or 0), a dead end (an interval without neighbours ends the
+    /// episode) and an interval with fewer neighbours than K.
+    fn varied_db() -> MotionDb {
+        use crate::motion::types::Travel;
+        let mut db = crate::motion::synthetic_db::clip_db(7, 4, 4, 21);
+        for (i, interval) in db.intervals.iter_mut().enumerate() {
+            interval.travel = match i % 7 {
+                3 => Travel::Backward,
+                5 => Travel::Left,
+                6 => Travel::Right,
+                _ => Travel::Forward,
+            };
+        }
+        db.intervals[9].neighbors.clear();
+        db.intervals[14].neighbors.truncate(2);
+        db
+    }
+
+    /// The trained bits on [`varied_db`], natively and as WebAssembly: every path of an episode
+    /// (exploration, dead ends, new sampled states, both bootstraps) reaches these hashes, so a
+    /// faster trainer must leave them as they are.
+    #[stride_test]
+    fn training_output_on_a_varied_database_is_pinned() {
+        let db = varied_db();
+        for (algorithm, expected) in [
+            (Algorithm::Sarsa, 0xf7a1_d100_1838_96d9_u64),
+            (Algorithm::Q, 0x9f63_29fa_6538_af38),
+        ] {
+            let mut hp = quick(&db, 77, algorithm);
+            hp.episodes = 3000;
+            let mut trainer = Trainer::new(db.clone(), hp).unwrap();
+            trainer.train_all();
+            let text = trainer.to_policy().to_json() + &trainer.curve_csv();
+            let hash = crate::policy::fingerprint::fnv1a64(text.as_bytes());
+            assert_eq!(hash, expected, "{algorithm:?}: {hash:#018x}");
+        }
+    }
+
     #[stride_test]
     fn sarsa_and_q_learn_different_tables() {
         let db = synthetic_db(3, 3, 3, 4);
