@@ -125,10 +125,13 @@ impl<S: BitSource> Seeded<S> {
         }
         // A draw is refused with probability (2^64 mod n) / 2^64 < n / 2^64 (below 1e-15 for
         // n up to 18 000), so the rejection almost never takes a second word.
-        let threshold = n.wrapping_neg() % n;
         loop {
             let m = (self.next_u64() as u128) * (n as u128);
-            if (m as u64) >= threshold {
+            // The threshold `2^64 mod n` is below n, so a low word of at least n passes without
+            // computing it: the 64-bit division is only done when the draw might be refused
+            // (Lemire's early exit; the same draws and results, minus a division per call).
+            let low = m as u64;
+            if low >= n || low >= n.wrapping_neg() % n {
                 return (m >> 64) as usize;
             }
         }
