@@ -25,6 +25,10 @@ pub struct CommandSampler {
     hold_max: u32,
     current: Command,
     remaining: u32,
+    /// [`thresholds`] of `TURN_TERMS` and `SPEED_TERMS`, worked out once rather than at
+    /// every draw.
+    turn_thresholds: [f64; 5],
+    speed_thresholds: [f64; 5],
 }
 
 /// The peaks of the planner's output terms (turn: straight, left/right, hard left/right;
@@ -62,6 +66,8 @@ impl CommandSampler {
                 speed_mps: 0.0,
             },
             remaining: 0,
+            turn_thresholds: thresholds(&TURN_TERMS, TURN_UNIFORM_SHARE),
+            speed_thresholds: thresholds(&SPEED_TERMS, SPEED_UNIFORM_SHARE),
         };
         sampler.draw();
         sampler
@@ -84,8 +90,20 @@ impl CommandSampler {
     }
 
     fn draw(&mut self) {
-        let turn = sample_terms(&mut self.rng, &TURN_TERMS, TURN_UNIFORM_SHARE, TURN_RANGE_DEG);
-        let speed = sample_terms(&mut self.rng, &SPEED_TERMS, SPEED_UNIFORM_SHARE, SPEED_RANGE_MPS);
+        let turn = sample_terms(
+            &mut self.rng,
+            &TURN_TERMS,
+            &self.turn_thresholds,
+            TURN_UNIFORM_SHARE,
+            TURN_RANGE_DEG,
+        );
+        let speed = sample_terms(
+            &mut self.rng,
+            &SPEED_TERMS,
+            &self.speed_thresholds,
+            SPEED_UNIFORM_SHARE,
+            SPEED_RANGE_MPS,
+        );
         self.current = Command {
             turn_deg: turn,
             speed_mps: speed,
@@ -95,11 +113,24 @@ impl CommandSampler {
     }
 }
 
+/// The running sums a draw compares with to pick a term: term `i` is picked when a uniform
+/// number less the uniform share is below entry `i` (and no earlier one).
+fn thresholds(terms: &[(f64, f64, f64); 5], uniform_share: f64) -> [f64; 5] {
+    let total: f64 = terms.iter().map(|t| t.2).sum();
+    let mut acc = 0.0;
+    terms.map(|term| {
+        acc += term.2 / total * (1.0 - uniform_share);
+        acc
+    })
+}
+
 /// A triangular draw around one term's peak (the shape of the planner's triangle terms), or a
-/// uniform draw over the whole range, clamped into the range.
+/// uniform draw over the whole range, clamped into the range. `thresholds` are the terms'
+/// [`thresholds`].
 fn sample_terms(
     rng: &mut PolicyRng,
-    terms: &[(f64, f64, f64)],
+    terms: &[(f64, f64, f64); 5],
+    thresholds: &[f64; 5],
     uniform_share: f64,
     range: (f64, f64),
 ) -> f64 {
@@ -108,11 +139,8 @@ fn sample_terms(
         rng.range(range.0, range.1)
     } else {
         u -= uniform_share;
-        let total: f64 = terms.iter().map(|t| t.2).sum();
         let mut pick = terms[terms.len() - 1];
-        let mut acc = 0.0;
-        for term in terms {
-            acc += term.2 / total * (1.0 - uniform_share);
+        for (term, &acc) in terms.iter().zip(thresholds) {
             if u < acc {
                 pick = *term;
                 break;
