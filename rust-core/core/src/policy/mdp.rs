@@ -36,7 +36,7 @@ impl TaskState {
     pub fn from_command(turn_deg: f64, speed_mps: f64, current: &Interval) -> Self {
         Self {
             speed_error_mps: speed_mps - current.forward_speed(),
-            heading_error_deg: wrap_deg(turn_deg),
+            heading_error_deg: wrap_near_deg(turn_deg),
         }
     }
 
@@ -45,13 +45,35 @@ impl TaskState {
     pub fn after(self, current: &Interval, next: &Interval) -> Self {
         Self {
             speed_error_mps: self.speed_error_mps + current.forward_speed() - next.forward_speed(),
-            heading_error_deg: wrap_deg(self.heading_error_deg - next.heading_change),
+            heading_error_deg: wrap_near_deg(self.heading_error_deg - next.heading_change),
         }
     }
 
     /// Normalized task error `|e_v|/σ_v + |e_h|/σ_h` (0 = the command is met).
     pub fn task_error(self, scales: TaskScales) -> f64 {
         self.speed_error_mps.abs() / scales.speed_mps + self.heading_error_deg.abs() / scales.heading_deg
+    }
+}
+
+/// [`wrap_deg`], bit for bit, without its floating-point remainder when `|a| < 360` (every
+/// angle training wraps: a heading error in (-180, 180] less one interval's heading change).
+/// There `a % 360` is `a` itself (the remainder is exact), so `rem_euclid` is `a + 360` for a
+/// negative `a` and `a` otherwise; the rest is `wrap_deg`'s. The remainder is a software
+/// routine natively and in WebAssembly, about 5% of training time.
+#[inline]
+pub fn wrap_near_deg(a: f64) -> f64 {
+    if a.abs() < 360.0 {
+        let r = if a < 0.0 { a + 360.0 } else { a };
+        if r > 180.0 {
+            r - 360.0
+        } else if r <= -180.0 {
+            r + 360.0
+        } else {
+            r
+        }
+    } else {
+        // Larger angles, NaN and the infinities.
+        wrap_deg(a)
     }
 }
 
@@ -162,6 +184,43 @@ mod tests {
             0.375 + 2.0 * (1.2 + 25.0 / 30.0),
             1e-12
         );
+    }
+
+    #[stride_test]
+    fn wrap_near_deg_is_wrap_deg_bit_for_bit() {
+        let edges = [
+            0.0,
+            -0.0,
+            1e-300,
+            -1e-300,
+            -5e-324,
+            -1e-20,
+            179.99999999999997,
+            180.0,
+            180.00000000000003,
+            -180.0,
+            -179.99999999999997,
+            -180.00000000000003,
+            359.99999999999994,
+            -359.99999999999994,
+            360.0,
+            -360.0,
+            540.0,
+            -540.0,
+            1e9,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let mut rng = crate::scene::rng::PolicyRng::new(11);
+        let random = (0..200_000).map(|i| match i % 3 {
+            0 => rng.range(-400.0, 400.0),
+            1 => rng.range(-1.0, 1.0) * 1e-6,
+            _ => rng.range(-180.5, -179.5) * if i % 2 == 0 { 1.0 } else { -1.0 },
+        });
+        for a in edges.into_iter().chain(random) {
+            assert_eq!(wrap_near_deg(a).to_bits(), wrap_deg(a).to_bits(), "{a:e}");
+        }
     }
 
     #[stride_test]
