@@ -58,12 +58,9 @@ impl QTables {
     }
 
     fn cell_of(&self, state: TaskState) -> usize {
-        // Clamp before the float-to-int cast so NaN-free out-of-range values land on an edge.
-        let v = ((state.speed_error_mps + SPEED_ERROR_LIMIT_MPS) / self.cell_mps).floor();
-        let h = ((state.heading_error_deg + HEADING_ERROR_LIMIT_DEG) / self.cell_deg).floor();
-        let v = v.clamp(0.0, (self.cells_v - 1) as f64) as usize;
-        let h = h.clamp(0.0, (self.cells_h - 1) as f64) as usize;
-        v * self.cells_h + h
+        let v = (state.speed_error_mps + SPEED_ERROR_LIMIT_MPS) / self.cell_mps;
+        let h = (state.heading_error_deg + HEADING_ERROR_LIMIT_DEG) / self.cell_deg;
+        floor_within(v, self.cells_v) * self.cells_h + floor_within(h, self.cells_h)
     }
 
     fn centre_of(&self, cell: usize) -> [f64; 2] {
@@ -146,15 +143,35 @@ impl QTables {
     }
 }
 
+/// `x.floor().clamp(0.0, (n - 1) as f64) as usize` (out-of-range values land on an edge, NaN
+/// on 0) without calling `floor`, a library function on baseline x86-64: a value in
+/// `(0, n - 1)` truncates to its floor, and `floor(x) >= n - 1` exactly when `x >= n - 1`.
+#[inline]
+fn floor_within(x: f64, n: usize) -> usize {
+    let last = n - 1;
+    if x >= last as f64 {
+        last
+    } else if x > 0.0 {
+        x as usize
+    } else {
+        0
+    }
+}
+
 /// Index of the largest value, the lowest index on ties (neighbours are sorted by cost, so a
 /// tie goes to the most similar one). `None` for an empty slice.
+#[inline]
 pub fn argmax(values: &[f64]) -> Option<usize> {
-    let mut best: Option<usize> = None;
-    for (i, &v) in values.iter().enumerate() {
-        match best {
-            Some(b) if v <= values[b] => {}
-            _ => best = Some(i),
+    let (&first, rest) = values.split_first()?;
+    // The best value is kept beside its index (not read back from the slice each time), so
+    // the compiler can select instead of branching on each comparison, which it mispredicts.
+    let (mut best, mut best_value) = (0, first);
+    for (i, &v) in rest.iter().enumerate() {
+        // A value replaces the best unless it is `<=` it: so a NaN is taken, as it always was.
+        if v > best_value || v.is_nan() || best_value.is_nan() {
+            best = i + 1;
+            best_value = v;
         }
     }
-    best
+    Some(best)
 }
