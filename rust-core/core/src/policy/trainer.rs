@@ -216,6 +216,9 @@ impl Trainer {
         let epsilon = self.epsilon();
         self.env.reset(&self.db);
         let mut pending: Option<Pending> = None;
+        // The state the last move left and its task error: while a command is held the next
+        // move starts from that very state, and its error need not be divided out again.
+        let mut left: Option<(TaskState, f64)> = None;
         for _ in 0..self.hp.steps_per_episode {
             let (interval, state) = self.env.observe(&self.db);
             if self.db.intervals[interval].neighbors.is_empty() {
@@ -234,7 +237,14 @@ impl Trainer {
             let Some(mv) = self.env.step(&self.db, action) else {
                 break;
             };
-            let t = task_success(mv.before, mv.after, self.scales);
+            // task_success(mv.before, mv.after), its before-error reused when it can be.
+            let before_error = match left {
+                Some((state, error)) if same_bits(state, mv.before) => error,
+                _ => mv.before.task_error(self.scales),
+            };
+            let after_error = mv.after.task_error(self.scales);
+            left = Some((mv.after, after_error));
+            let t = before_error - after_error;
             let r = reward(self.hp.beta, mv.weight, self.hp.delta, t);
             self.block.steps += 1;
             self.block.reward += r;
@@ -364,6 +374,13 @@ impl Trainer {
         }
         out
     }
+}
+
+/// Whether two states are the same numbers, to the bit (so a cached function of one is the
+/// other's).
+fn same_bits(a: TaskState, b: TaskState) -> bool {
+    a.speed_error_mps.to_bits() == b.speed_error_mps.to_bits()
+        && a.heading_error_deg.to_bits() == b.heading_error_deg.to_bits()
 }
 
 /// Equation (5): `Q ← (1 − α)·Q + α·(R + γ·Q_next)`.
