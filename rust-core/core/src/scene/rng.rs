@@ -180,6 +180,46 @@ mod tests {
         assert_ne!(a, PolicyRng::new(5).next_u64());
     }
 
+    /// `below` before its early exit: the threshold `2^64 mod n` computed for every call.
+    fn below_reference<S: BitSource>(rng: &mut Seeded<S>, n: usize) -> usize {
+        let n = n as u64;
+        if n == 0 {
+            return 0;
+        }
+        let threshold = n.wrapping_neg() % n;
+        loop {
+            let m = (rng.next_u64() as u128) * (n as u128);
+            if (m as u64) >= threshold {
+                return (m >> 64) as usize;
+            }
+        }
+    }
+
+    #[stride_test]
+    fn below_draws_what_it_drew_before_its_early_exit() {
+        // Small bounds (the training's), powers of two (no rejection at all) and, where usize
+        // is 64 bits, bounds whose threshold refuses about half the words, so the rejection
+        // loop runs; after each call both generators must be at the same word.
+        let mut bounds: Vec<u64> = vec![1, 2, 3, 5, 6, 7, 8, 10, 122, 1000, 18_000, 1 << 20];
+        bounds.extend([
+            u64::from(u32::MAX),
+            (1 << 32) + 1,
+            (1 << 63) + 1,
+            u64::MAX / 3 * 2,
+            u64::MAX,
+        ]);
+        for n in bounds.into_iter().filter_map(|n| usize::try_from(n).ok()) {
+            let (mut a, mut b) = (Rng::new(n as u64), Rng::new(n as u64));
+            let (mut c, mut d) = (PolicyRng::new(9), PolicyRng::new(9));
+            for _ in 0..2000 {
+                assert_eq!(a.below(n), below_reference(&mut b, n), "n = {n}");
+                assert_eq!(c.below(n), below_reference(&mut d, n), "n = {n}");
+            }
+            assert_eq!(a.next_u64(), b.next_u64(), "n = {n}");
+            assert_eq!(c.next_u64(), d.next_u64(), "n = {n}");
+        }
+    }
+
     #[stride_test]
     fn uniform_ranges_and_moments() {
         let n = 20_000;
