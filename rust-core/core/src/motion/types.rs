@@ -46,6 +46,7 @@ impl Travel {
 
     /// The share of the interval's speed that carries the character the way it faces:
     /// 1 forward, -1 backward, 0 sideways.
+    #[inline(always)]
     pub fn forward_sign(self) -> f64 {
         match self {
             Travel::Forward => 1.0,
@@ -95,6 +96,7 @@ impl Interval {
 
     /// Ground speed the way the character faces, m/s: `speed` forward, `-speed` backward, 0
     /// for a strafe. What a forward command compares with.
+    #[inline(always)]
     pub fn forward_speed(&self) -> f64 {
         self.speed * self.travel.forward_sign()
     }

@@ -74,6 +74,7 @@ impl CommandSampler {
     }
 
     /// The command for the next decision and whether it is new (just changed).
+    #[inline(always)]
     pub fn next_command(&mut self) -> (Command, bool) {
         if self.remaining == 0 {
             self.draw();

@@ -52,6 +52,7 @@ impl TaskEnv {
     /// The state the next decision is taken in: a changed command resets the errors to the
     /// new command seen from the playing interval; a held command keeps the errors the last
     /// move left.
+    #[inline(always)]
     pub fn observe(&mut self, db: &MotionDb) -> (usize, TaskState) {
         let (command, is_new) = self.commands.next_command();
         if is_new {
@@ -68,6 +69,7 @@ impl TaskEnv {
 
     /// Plays neighbour `action` of the current interval. `None` when there is no such
     /// neighbour (an interval without successors ends the episode).
+    #[inline(always)]
     pub fn step(&mut self, db: &MotionDb, action: usize) -> Option<Move> {
         let from = &db.intervals[self.current];
         let neighbor = *from.neighbors.get(action)?;

@@ -42,6 +42,7 @@ impl TaskState {
 
     /// The deterministic transition: `next` plays, so the character moves at its speed and
     /// turns by its heading change; the command is unchanged.
+    #[inline(always)]
     pub fn after(self, current: &Interval, next: &Interval) -> Self {
         Self {
             speed_error_mps: self.speed_error_mps + current.forward_speed() - next.forward_speed(),
@@ -50,6 +51,7 @@ impl TaskState {
     }
 
     /// Normalized task error `|e_v|/σ_v + |e_h|/σ_h` (0 = the command is met).
+    #[inline(always)]
     pub fn task_error(self, scales: TaskScales) -> f64 {
         self.speed_error_mps.abs() / scales.speed_mps + self.heading_error_deg.abs() / scales.heading_deg
     }
@@ -60,7 +62,7 @@ impl TaskState {
 /// There `a % 360` is `a` itself (the remainder is exact), so `rem_euclid` is `a + 360` for a
 /// negative `a` and `a` otherwise; the rest is `wrap_deg`'s. The remainder is a software
 /// routine natively and in WebAssembly, about 5% of training time.
-#[inline]
+#[inline(always)]
 pub fn wrap_near_deg(a: f64) -> f64 {
     if a.abs() < 360.0 {
         let r = if a < 0.0 { a + 360.0 } else { a };
@@ -85,6 +87,7 @@ pub fn task_success(before: TaskState, after: TaskState, scales: TaskScales) -> 
 }
 
 /// Equation (4): `R(s, a_i) = β·w_i + δ·T(s')`.
+#[inline(always)]
 pub fn reward(beta: f64, weight: f64, delta: f64, task_success: f64) -> f64 {
     beta * weight + delta * task_success
 }

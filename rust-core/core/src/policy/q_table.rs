@@ -97,11 +97,13 @@ impl QTables {
         }
     }
 
+    #[inline(always)]
     pub fn q(&self, interval: usize, sample: usize) -> &[f64] {
         let t = &self.tables[interval];
         &t.q[sample * t.actions..(sample + 1) * t.actions]
     }
 
+    #[inline(always)]
     pub fn q_mut(&mut self, interval: usize, sample: usize) -> &mut [f64] {
         let t = &mut self.tables[interval];
         &mut t.q[sample * t.actions..(sample + 1) * t.actions]
@@ -160,7 +162,7 @@ fn floor_within(x: f64, n: usize) -> usize {
 
 /// Index of the largest value, the lowest index on ties (neighbours are sorted by cost, so a
 /// tie goes to the most similar one). `None` for an empty slice.
-#[inline]
+#[inline(always)]
 pub fn argmax(values: &[f64]) -> Option<usize> {
     let (&first, rest) = values.split_first()?;
     // The best value is kept beside its index (not read back from the slice each time), so

@@ -196,6 +196,7 @@ impl Trainer {
         sample
     }
 
+    #[inline(always)]
     fn choose(&mut self, interval: usize, sample: usize, epsilon: f64) -> usize {
         let q = self.tables.q(interval, sample);
         if self.exploration.next_f64() < epsilon {
@@ -206,6 +207,7 @@ impl Trainer {
     }
 
     /// Equation (5) for the pending decision, bootstrapping from `next_value`.
+    #[inline(always)]
     fn update(&mut self, pending: Pending, next_value: f64) {
         let (alpha, gamma) = (self.hp.alpha, self.hp.gamma);
         let q = &mut self.tables.q_mut(pending.interval, pending.sample)[pending.action];
@@ -390,6 +392,7 @@ pub fn equation_5(q: f64, alpha: f64, gamma: f64, reward: f64, next_value: f64) 
 
 /// The `Q(s_t, a_t)` equation (5) bootstraps from: the taken action's value for SARSA, the
 /// largest value for the paper's max form.
+#[inline(always)]
 pub fn bootstrap_value(algorithm: Algorithm, q: &[f64], taken: usize) -> f64 {
     match algorithm {
         Algorithm::Sarsa => q.get(taken).copied().unwrap_or(0.0),

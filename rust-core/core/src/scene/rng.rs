@@ -27,6 +27,7 @@ impl SplitMix64 {
 }
 
 impl BitSource for SplitMix64 {
+    #[inline(always)]
     fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.state;
@@ -102,16 +103,19 @@ impl PolicyRng {
 }
 
 impl<S: BitSource> Seeded<S> {
+    #[inline(always)]
     pub fn next_u64(&mut self) -> u64 {
         self.source.next_u64()
     }
 
     /// Uniform in [0, 1): the top 53 bits as a fraction, so every value is exactly representable.
+    #[inline(always)]
     pub fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
     /// Uniform in [a, b) (or [b, a) when b < a; exactly `a` when they are equal).
+    #[inline(always)]
     pub fn range(&mut self, a: f64, b: f64) -> f64 {
         a + (b - a) * self.next_f64()
     }
