@@ -196,6 +196,7 @@ impl Trainer {
         sample
     }
 
+    #[inline(always)]
     fn choose(&mut self, interval: usize, sample: usize, epsilon: f64) -> usize {
         let q = self.tables.q(interval, sample);
         if self.exploration.next_f64() < epsilon {
@@ -206,6 +207,7 @@ impl Trainer {
     }
 
     /// Equation (5) for the pending decision, bootstrapping from `next_value`.
+    #[inline(always)]
     fn update(&mut self, pending: Pending, next_value: f64) {
         let (alpha, gamma) = (self.hp.alpha, self.hp.gamma);
         let q = &mut self.tables.q_mut(pending.interval, pending.sample)[pending.action];
@@ -216,6 +218,9 @@ impl Trainer {
         let epsilon = self.epsilon();
         self.env.reset(&self.db);
         let mut pending: Option<Pending> = None;
+        // The state the last move left and its task error: while a command is held the next
+        // move starts from that very state, and its error need not be divided out again.
+        let mut left: Option<(TaskState, f64)> = None;
         for _ in 0..self.hp.steps_per_episode {
             let (interval, state) = self.env.observe(&self.db);
             if self.db.intervals[interval].neighbors.is_empty() {
@@ -234,7 +239,14 @@ impl Trainer {
             let Some(mv) = self.env.step(&self.db, action) else {
                 break;
             };
-            let t = task_success(mv.before, mv.after, self.scales);
+            // task_success(mv.before, mv.after), its before-error reused when it can be.
+            let before_error = match left {
+                Some((state, error)) if same_bits(state, mv.before) => error,
+                _ => mv.before.task_error(self.scales),
+            };
+            let after_error = mv.after.task_error(self.scales);
+            left = Some((mv.after, after_error));
+            let t = before_error - after_error;
             let r = reward(self.hp.beta, mv.weight, self.hp.delta, t);
             self.block.steps += 1;
             self.block.reward += r;
@@ -366,6 +378,13 @@ impl Trainer {
     }
 }
 
+/// Whether two states are the same numbers, to the bit (so a cached function of one is the
+/// other's).
+fn same_bits(a: TaskState, b: TaskState) -> bool {
+    a.speed_error_mps.to_bits() == b.speed_error_mps.to_bits()
+        && a.heading_error_deg.to_bits() == b.heading_error_deg.to_bits()
+}
+
 /// Equation (5): `Q ← (1 − α)·Q + α·(R + γ·Q_next)`.
 pub fn equation_5(q: f64, alpha: f64, gamma: f64, reward: f64, next_value: f64) -> f64 {
     (1.0 - alpha) * q + alpha * (reward + gamma * next_value)
@@ -373,6 +392,7 @@ pub fn equation_5(q: f64, alpha: f64, gamma: f64, reward: f64, next_value: f64) 
 
 /// The `Q(s_t, a_t)` equation (5) bootstraps from: the taken action's value for SARSA, the
 /// largest value for the paper's max form.
+#[inline(always)]
 pub fn bootstrap_value(algorithm: Algorithm, q: &[f64], taken: usize) -> f64 {
     match algorithm {
         Algorithm::Sarsa => q.get(taken).copied().unwrap_or(0.0),
@@ -512,6 +532,45 @@ mod tests {
             (Algorithm::Sarsa, 0x7faf_3fe7_0cb3_d826),
         ] {
             let mut trainer = Trainer::new(db.clone(), quick(&db, 2024, algorithm)).unwrap();
+            trainer.train_all();
+            let text = trainer.to_policy().to_json() + &trainer.curve_csv();
+            let hash = crate::policy::fingerprint::fnv1a64(text.as_bytes());
+            assert_eq!(hash, expected, "{algorithm:?}: {hash:#018x}");
+        }
+    }
+
+    /// A database with what the shipped ones lack: backward and sideways intervals (their
+    /// forward speed is negative or 0), a dead end (an interval without neighbours ends the
+    /// episode) and an interval with fewer neighbours than K.
+    fn varied_db() -> MotionDb {
+        use crate::motion::types::Travel;
+        let mut db = crate::motion::synthetic_db::clip_db(7, 4, 4, 21);
+        for (i, interval) in db.intervals.iter_mut().enumerate() {
+            interval.travel = match i % 7 {
+                3 => Travel::Backward,
+                5 => Travel::Left,
+                6 => Travel::Right,
+                _ => Travel::Forward,
+            };
+        }
+        db.intervals[9].neighbors.clear();
+        db.intervals[14].neighbors.truncate(2);
+        db
+    }
+
+    /// The trained bits on [`varied_db`], natively and as WebAssembly: every path of an episode
+    /// (exploration, dead ends, new sampled states, both bootstraps) reaches these hashes, so a
+    /// faster trainer must leave them as they are.
+    #[stride_test]
+    fn training_output_on_a_varied_database_is_pinned() {
+        let db = varied_db();
+        for (algorithm, expected) in [
+            (Algorithm::Sarsa, 0xf7a1_d100_1838_96d9_u64),
+            (Algorithm::Q, 0x9f63_29fa_6538_af38),
+        ] {
+            let mut hp = quick(&db, 77, algorithm);
+            hp.episodes = 3000;
+            let mut trainer = Trainer::new(db.clone(), hp).unwrap();
             trainer.train_all();
             let text = trainer.to_policy().to_json() + &trainer.curve_csv();
             let hash = crate::policy::fingerprint::fnv1a64(text.as_bytes());

@@ -27,6 +27,7 @@ impl SplitMix64 {
 }
 
 impl BitSource for SplitMix64 {
+    #[inline(always)]
     fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.state;
@@ -102,16 +103,19 @@ impl PolicyRng {
 }
 
 impl<S: BitSource> Seeded<S> {
+    #[inline(always)]
     pub fn next_u64(&mut self) -> u64 {
         self.source.next_u64()
     }
 
     /// Uniform in [0, 1): the top 53 bits as a fraction, so every value is exactly representable.
+    #[inline(always)]
     pub fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
     /// Uniform in [a, b) (or [b, a) when b < a; exactly `a` when they are equal).
+    #[inline(always)]
     pub fn range(&mut self, a: f64, b: f64) -> f64 {
         a + (b - a) * self.next_f64()
     }
@@ -125,10 +129,13 @@ impl<S: BitSource> Seeded<S> {
         }
         // A draw is refused with probability (2^64 mod n) / 2^64 < n / 2^64 (below 1e-15 for
         // n up to 18 000), so the rejection almost never takes a second word.
-        let threshold = n.wrapping_neg() % n;
         loop {
             let m = (self.next_u64() as u128) * (n as u128);
-            if (m as u64) >= threshold {
+            // The threshold `2^64 mod n` is below n, so a low word of at least n passes without
+            // computing it: the 64-bit division is only done when the draw might be refused
+            // (Lemire's early exit; the same draws and results, minus a division per call).
+            let low = m as u64;
+            if low >= n || low >= n.wrapping_neg() % n {
                 return (m >> 64) as usize;
             }
         }
@@ -175,6 +182,46 @@ mod tests {
         let b = PolicyRng::derived(5, 2).next_u64();
         assert_ne!(a, b);
         assert_ne!(a, PolicyRng::new(5).next_u64());
+    }
+
+    /// `below` before its early exit: the threshold `2^64 mod n` computed for every call.
+    fn below_reference<S: BitSource>(rng: &mut Seeded<S>, n: usize) -> usize {
+        let n = n as u64;
+        if n == 0 {
+            return 0;
+        }
+        let threshold = n.wrapping_neg() % n;
+        loop {
+            let m = (rng.next_u64() as u128) * (n as u128);
+            if (m as u64) >= threshold {
+                return (m >> 64) as usize;
+            }
+        }
+    }
+
+    #[stride_test]
+    fn below_draws_what_it_drew_before_its_early_exit() {
+        // Small bounds (the training's), powers of two (no rejection at all) and, where usize
+        // is 64 bits, bounds whose threshold refuses about half the words, so the rejection
+        // loop runs; after each call both generators must be at the same word.
+        let mut bounds: Vec<u64> = vec![1, 2, 3, 5, 6, 7, 8, 10, 122, 1000, 18_000, 1 << 20];
+        bounds.extend([
+            u64::from(u32::MAX),
+            (1 << 32) + 1,
+            (1 << 63) + 1,
+            u64::MAX / 3 * 2,
+            u64::MAX,
+        ]);
+        for n in bounds.into_iter().filter_map(|n| usize::try_from(n).ok()) {
+            let (mut a, mut b) = (Rng::new(n as u64), Rng::new(n as u64));
+            let (mut c, mut d) = (PolicyRng::new(9), PolicyRng::new(9));
+            for _ in 0..2000 {
+                assert_eq!(a.below(n), below_reference(&mut b, n), "n = {n}");
+                assert_eq!(c.below(n), below_reference(&mut d, n), "n = {n}");
+            }
+            assert_eq!(a.next_u64(), b.next_u64(), "n = {n}");
+            assert_eq!(c.next_u64(), d.next_u64(), "n = {n}");
+        }
     }
 
     #[stride_test]
