@@ -76,7 +76,7 @@ fn check(bench: &CrowdBench, rotations: &mut [Quat], step: u64) {
             "step {step} agent {i}: {command:?}"
         );
         let mut hips = Vec3::ZERO;
-        assert!(world.pose(i, &mut hips, rotations));
+        assert!(world.pose(i, &mut hips, rotations, &mut []));
         // The hips stay over the root (x left, z forward) at a standing or walking height.
         assert!(
             hips.is_finite() && hips.x.abs() < 0.5 && hips.z.abs() < 0.5 && hips.y > 0.4 && hips.y < 1.4,

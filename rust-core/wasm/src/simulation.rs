@@ -42,7 +42,7 @@ impl RawSimulation {
             ..SimSettings::default()
         };
         let world = World::new(scene, Arc::clone(&character.0), &planner, settings).map_err(js_error)?;
-        let poses = PoseBuffer::new(character.0.joint_count());
+        let poses = PoseBuffer::new(character.0.joint_count(), character.0.translated_joints().len());
         Ok(RawSimulation {
             world,
             poses,
@@ -262,10 +262,20 @@ impl RawSimulation {
 
     /// The pose of agent `i`: each joint's local rotation `[x, y, z, w]` (joint 0: the hips
     /// relative to the character's root frame), then the hips position `[x, y, z]` in that
-    /// frame (x left, y up, z forward). The root frame itself is the agent's ground position
-    /// and heading from `agentStates`.
+    /// frame (x left, y up, z forward), then the local translation `[x, y, z]` of each joint
+    /// of [`RawSimulation::translated_joints`] in that order (none for the default character).
+    /// The root frame itself is the agent's ground position and heading from `agentStates`.
     pub fn pose(&mut self, i: usize) -> Float32Array {
         self.poses.poses(&self.world, i..i + 1)
+    }
+
+    /// The joints (ascending, none of them joint 0) whose local translations end each pose
+    /// ([`RawSimulation::pose`]): those the character's clips move from the bind pose, and
+    /// feet that are IK control bones (the foot lock puts them at their legs' ankles).
+    #[wasm_bindgen(js_name = translatedJoints)]
+    pub fn translated_joints(&self) -> Vec<u32> {
+        let joints = self.world.character().translated_joints();
+        joints.iter().map(|&j| j as u32).collect()
     }
 
     /// Replaces the fuzzy planner's FLL engine of every agent from its next decision on,

@@ -103,6 +103,22 @@ impl AnimationPlayer {
         self.blend(db, tracks, rotations, 1..usize::MAX)
     }
 
+    /// The blended local translations of `joints` (the character's translated joints,
+    /// [`crate::sim::character::Character::translated_joints`]) into `out`, one per joint in
+    /// that order: each clip's translation lerped between its frames, the two intervals of a
+    /// cross-fade lerped by the current one's weight, as rotations blend; a joint a clip lacks
+    /// keeps its bind translation.
+    pub fn translations(&self, db: &MotionDb, tracks: &[ClipTrack], joints: &[usize], out: &mut [Vec3]) {
+        if joints.is_empty() {
+            return;
+        }
+        let sample = self.sample(db, tracks);
+        let bind = &db.skeleton.joints;
+        for (t, &j) in out.iter_mut().zip(joints) {
+            *t = sample.translation(j, bind.get(j).map_or(Vec3::ZERO, |b| b.bind_translation));
+        }
+    }
+
     /// [`Self::pose`] for the hips and the listed joints only (ascending, each at least 1);
     /// the other slots of `rotations` are left as they are. The listed joints get exactly the
     /// rotations `pose` gives them (same operations), so forward kinematics of a few chains,
@@ -208,6 +224,15 @@ impl<'a> FrameSample<'a> {
             )
         })
     }
+
+    /// Joint `j`'s local translation, if the clip has that joint (lerped between the frames).
+    fn translation(&self, j: usize) -> Option<Vec3> {
+        (j < self.clip.joint_count).then(|| {
+            self.clip
+                .translation(self.from, j)
+                .lerp(self.clip.translation(self.to, j), self.s)
+        })
+    }
 }
 
 /// An [`AnimationPlayer`]'s blend at one moment, read one joint at a time: what
@@ -242,6 +267,16 @@ impl PoseSample<'_> {
         match &self.fading {
             None => current,
             Some((out, w)) => out.rotation(j).map_or(current, |old| nlerp(old, current, *w)),
+        }
+    }
+
+    /// Joint `j`'s local translation (`j` at least 1); `otherwise` where a clip lacks the joint.
+    /// The fading interval's and the current one's are lerped by the current one's weight.
+    pub fn translation(&self, j: usize, otherwise: Vec3) -> Vec3 {
+        let current = self.current.translation(j).unwrap_or(otherwise);
+        match &self.fading {
+            None => current,
+            Some((out, w)) => out.translation(j).map_or(current, |old| old.lerp(current, *w)),
         }
     }
 }

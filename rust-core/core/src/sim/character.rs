@@ -23,6 +23,14 @@ pub struct Character {
     pub policy: PolicyLookup,
     /// The legs the lock turns and the foot-skate is measured on: `[left, right]`.
     foot_chains: [LegChain; 2],
+    /// Each foot that is an IK control bone outside its leg (`LegChain::foot` is `None`, the
+    /// leg has a thigh and a shin): the lock places it at the leg's ankle.
+    control_feet: [Option<usize>; 2],
+    /// The joints (ascending, none of them joint 0) whose local translation the pose carries:
+    /// those some clip moves from the bind pose, and the control feet.
+    translated: Vec<usize>,
+    /// For each joint, its index in `translated`.
+    translation_slots: Vec<Option<usize>>,
     /// The interval that follows each one in its own clip.
     successors: Vec<Option<usize>>,
     start_interval: usize,
@@ -47,7 +55,18 @@ impl Character {
         let tracks = (0..db.clips.len())
             .map(|c| ClipTrack::new(&db, c))
             .collect::<crate::Result<Vec<_>>>()?;
-        let foot_chains = HumanoidMap::find(&db.skeleton)?.leg_chains(&db.skeleton);
+        let map = HumanoidMap::find(&db.skeleton)?;
+        let foot_chains = map.leg_chains(&db.skeleton);
+        let control_feet = [map.left_foot, map.right_foot].map(Some);
+        let control_feet = [0, 1].map(|side| {
+            let leg = &foot_chains[side];
+            control_feet[side].filter(|&f| leg.foot.is_none() && leg.has_thigh_and_shin() && f != 0)
+        });
+        let translated = translated_joints(&db, control_feet);
+        let mut translation_slots = vec![None; db.skeleton.len()];
+        for (k, &j) in translated.iter().enumerate() {
+            translation_slots[j] = Some(k);
+        }
         let start_interval = db
             .intervals
             .iter()
@@ -88,6 +107,9 @@ impl Character {
             tracks,
             policy,
             foot_chains,
+            control_feet,
+            translated,
+            translation_slots,
             successors,
             start_interval,
             max_turn_rate,
@@ -146,19 +168,78 @@ impl Character {
         self.foot_chains.get(side).unwrap_or(NONE)
     }
 
+    /// The joints whose local translation the pose carries ([`crate::sim::world::World::pose`]),
+    /// ascending: those whose clips move them from the bind pose (RobotExpressive's and
+    /// Quaternius' `Body` and foot control bones) and the feet that are control bones outside
+    /// their legs ([`Self::control_foot`]). Empty for the default character: its pose is
+    /// rotations and the hips.
+    pub fn translated_joints(&self) -> &[usize] {
+        &self.translated
+    }
+
+    /// Where joint `j`'s translation is among [`Self::translated_joints`].
+    pub fn translation_slot(&self, j: usize) -> Option<usize> {
+        self.translation_slots.get(j).copied().flatten()
+    }
+
+    /// Joint `j`'s local translation in a pose whose translated joints have `translations`
+    /// (laid out as [`Self::translated_joints`]): its bind translation when the pose does not
+    /// carry it.
+    pub fn local_translation(&self, j: usize, translations: &[Vec3]) -> Vec3 {
+        match self.translation_slot(j).and_then(|k| translations.get(k)) {
+            Some(t) => *t,
+            None => self.db.skeleton.joints[j].bind_translation,
+        }
+    }
+
+    /// Foot `side`'s joint when it is an IK control bone outside the leg the lock turns (the
+    /// lock puts it at that leg's ankle, `sim/foot_lock.rs`).
+    pub fn control_foot(&self, side: usize) -> Option<usize> {
+        self.control_feet.get(side).copied().flatten()
+    }
+
     /// Positions of the two ankles in the character's root frame (x left, y up, z forward) for
-    /// a pose given as hips offset plus local rotations (slot 0 = hips relative to the root).
-    pub fn feet_in_root_frame(&self, hips_offset: Vec3, rotations: &[Quat]) -> [Vec3; 2] {
-        let joints = &self.db.skeleton.joints;
+    /// a pose given as hips offset plus local rotations (slot 0 = hips relative to the root)
+    /// and the translations of [`Self::translated_joints`].
+    pub fn feet_in_root_frame(
+        &self,
+        hips_offset: Vec3,
+        rotations: &[Quat],
+        translations: &[Vec3],
+    ) -> [Vec3; 2] {
         self.foot_chains.each_ref().map(|leg| {
             let mut position = hips_offset;
             let mut rotation = rotations[0];
             for &j in &leg.joints {
-                position += rotation * joints[j].bind_translation;
+                position += rotation * self.local_translation(j, translations);
                 rotation *= rotations[j];
             }
             position + rotation * leg.ankle
         })
+    }
+
+    /// Joint `j`'s position and rotation in the root frame, by forward kinematics from joint 0
+    /// of a full pose (hips offset, local rotations, the translated joints' translations).
+    pub fn joint_in_root_frame(
+        &self,
+        j: usize,
+        hips_offset: Vec3,
+        rotations: &[Quat],
+        translations: &[Vec3],
+    ) -> (Vec3, Quat) {
+        let joints = &self.db.skeleton.joints;
+        let mut path = Vec::new();
+        let mut at = Some(j);
+        while let Some(i) = at.filter(|&i| i != 0) {
+            path.push(i);
+            at = joints[i].parent;
+        }
+        let (mut position, mut rotation) = (hips_offset, rotations[0]);
+        for &i in path.iter().rev() {
+            position += rotation * self.local_translation(i, translations);
+            rotation *= rotations[i];
+        }
+        (position, rotation)
     }
 
     /// Position of ankle `side` (0 left, 1 right) in the root frame, from a pose `sample` and
@@ -166,15 +247,50 @@ impl Character {
     /// pose, sampling only the chain's joints (the foot's own rotation turns what lies below
     /// the ankle, not the ankle).
     pub fn foot_in_root_frame(&self, hips: (Vec3, Quat), sample: &PoseSample<'_>, side: usize) -> Vec3 {
-        let joints = &self.db.skeleton.joints;
         let leg = self.foot_chain(side);
         let (mut position, mut rotation) = hips;
         for &j in &leg.joints {
-            position += rotation * joints[j].bind_translation;
+            position += rotation * self.sampled_translation(j, sample);
             rotation *= sample.rotation(j, Quat::IDENTITY);
         }
         position + rotation * leg.ankle
     }
+
+    /// Joint `j`'s local translation as the pose of `sample` has it: the blend's for a
+    /// translated joint, the bind pose's otherwise (bit for bit what
+    /// [`crate::sim::animation_player::AnimationPlayer::translations`] gives).
+    pub fn sampled_translation(&self, j: usize, sample: &PoseSample<'_>) -> Vec3 {
+        let bind = self.db.skeleton.joints[j].bind_translation;
+        match self.translation_slot(j) {
+            Some(_) => sample.translation(j, bind),
+            None => bind,
+        }
+    }
+}
+
+/// A clip translation this far (m, in any axis) from the bind pose's moves the joint.
+const TRANSLATED_M: f32 = 1e-5;
+
+/// The joints other than joint 0 that some clip of `db` moves from their bind translation by
+/// more than [`TRANSLATED_M`], and the control feet, ascending.
+fn translated_joints(db: &MotionDb, control_feet: [Option<usize>; 2]) -> Vec<usize> {
+    let joints = &db.skeleton.joints;
+    let mut moved = vec![false; joints.len()];
+    for clip in &db.clips {
+        let n = clip.joint_count.min(joints.len());
+        for f in 0..clip.frames {
+            for (j, m) in moved.iter_mut().enumerate().take(n).skip(1) {
+                if !*m {
+                    let d = clip.translation(f, j) - joints[j].bind_translation;
+                    *m = d.abs().max_element() > TRANSLATED_M;
+                }
+            }
+        }
+    }
+    for f in control_feet.into_iter().flatten() {
+        moved[f] = true;
+    }
+    (1..joints.len()).filter(|&j| moved[j]).collect()
 }
 
 /// For every interval, whether `start` is reachable from it over the played transitions

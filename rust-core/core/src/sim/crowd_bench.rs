@@ -473,7 +473,7 @@ mod tests {
                 for (j, rotation) in full.iter().enumerate().skip(1) {
                     assert_eq!(sample.rotation(j, glam::Quat::NAN), *rotation, "joint {j}");
                 }
-                let feet = character.feet_in_root_frame(offset, &full);
+                let feet = character.feet_in_root_frame(offset, &full, &[]);
                 for (side, foot) in feet.iter().enumerate() {
                     assert_eq!(character.foot_in_root_frame(hips, &sample, side), *foot);
                 }

@@ -38,7 +38,6 @@ use glam::{DQuat, DVec2, DVec3, Quat, Vec3};
 use super::animation_player::AnimationPlayer;
 use super::character::Character;
 use crate::motion::humanoid::LegChain;
-use crate::motion::skeleton::Joint;
 use crate::motion::two_bone_ik;
 use crate::scene::outcome::AgentMetrics;
 
@@ -110,18 +109,14 @@ impl Moment {
     fn drawn_foot(&self, character: &Character, side: usize) -> Option<DVec2> {
         let sample = self.player.sample(&character.db, &character.tracks);
         let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
+        let offset = |j: usize| character.sampled_translation(j, &sample);
         let hips = sample.hips();
-        let (legs, drop) = lock_legs(character, hips, local, self.targets, true);
+        let (legs, drop) = lock_legs(character, hips, local, offset, self.targets, true);
         let ankle = match legs[side] {
             Some((leg, target)) => leg.reached_ankle(target, drop),
-            None => LegPose::new(
-                &character.db.skeleton.joints,
-                character.foot_chain(side),
-                hips,
-                local,
-            )?
-            .ankle
-            .as_dvec3(),
+            None => LegPose::new(character.foot_chain(side), hips, local, offset)?
+                .ankle
+                .as_dvec3(),
         };
         Some(ground(ankle, self.position, self.heading_sincos))
     }
@@ -134,19 +129,19 @@ const ANIMATED: LegTarget = LegTarget {
     release: 1.0,
 };
 
-/// The legs of a pose (hips and local rotations) as the lock draws them with `targets`: each
-/// turned leg posed with its target (with `free`, a free one too, to the animation, when the
-/// hips come down), and how far the hips come down, m (the most any turned leg needs,
-/// [`LegPose::drop_needed`]).
+/// The legs of a pose (hips, local rotations and translations) as the lock draws them with
+/// `targets`: each turned leg posed with its target (with `free`, a free one too, to the
+/// animation, when the hips come down), and how far the hips come down, m (the most any turned
+/// leg needs, [`LegPose::drop_needed`]).
 fn lock_legs(
     character: &Character,
     hips: (Vec3, Quat),
     local: impl Fn(usize) -> Quat + Copy,
+    offset: impl Fn(usize) -> Vec3 + Copy,
     targets: [Option<LegTarget>; 2],
     free: bool,
 ) -> ([Option<(LegPose, LegTarget)>; 2], f64) {
-    let joints = &character.db.skeleton.joints;
-    let pose = |side: usize| LegPose::new(joints, character.foot_chain(side), hips, local);
+    let pose = |side: usize| LegPose::new(character.foot_chain(side), hips, local, offset);
     let mut legs = [0, 1].map(|side| targets[side].and_then(|t| pose(side).map(|leg| (leg, t))));
     let drop = legs
         .iter()
@@ -228,15 +223,16 @@ impl TurnedLeg {
 
 impl LegPose {
     /// The leg `chain` (joints from joint 0, exclusive, to the shin, and the ankle in the
-    /// shin's frame) of a pose given by its hips `(offset, rotation)` and its joints' local
-    /// rotations (`local`, asked for the chain's joints). `None` for a chain without a thigh
-    /// and a shin. The same operations as [`Character::feet_in_root_frame`]: `ankle` is what it
-    /// gives.
+    /// shin's frame) of a pose given by its hips `(offset, rotation)`, its joints' local
+    /// rotations (`local`) and local translations (`offset`: the bind pose's, or the pose's for
+    /// a translated joint, [`Character::local_translation`]), asked for the chain's joints.
+    /// `None` for a chain without a thigh and a shin. The same operations as
+    /// [`Character::feet_in_root_frame`]: `ankle` is what it gives.
     pub fn new(
-        joints: &[Joint],
         chain: &LegChain,
         hips: (Vec3, Quat),
         local: impl Fn(usize) -> Quat,
+        offset: impl Fn(usize) -> Vec3,
     ) -> Option<LegPose> {
         let n = chain.joints.len();
         if n < 2 {
@@ -245,12 +241,12 @@ impl LegPose {
         let (thigh, shin) = (chain.joints[n - 2], chain.joints[n - 1]);
         let (mut position, mut rotation) = hips;
         for &j in &chain.joints[..n - 2] {
-            position += rotation * joints[j].bind_translation;
+            position += rotation * offset(j);
             rotation *= local(j);
         }
-        let hip = position + rotation * joints[thigh].bind_translation;
+        let hip = position + rotation * offset(thigh);
         let world_thigh = rotation * local(thigh);
-        let (shin_bind, foot_bind) = (joints[shin].bind_translation, chain.ankle);
+        let (shin_bind, foot_bind) = (offset(shin), chain.ankle);
         let knee = hip + world_thigh * shin_bind;
         let world_shin = world_thigh * local(shin);
         let ankle = knee + world_shin * foot_bind;
@@ -415,8 +411,9 @@ impl FootLock {
                     .or_else(|| {
                         let sample = player.sample(&character.db, &character.tracks);
                         let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
+                        let offset = |j: usize| character.sampled_translation(j, &sample);
                         let chain = character.foot_chain(side);
-                        let leg = LegPose::new(&character.db.skeleton.joints, chain, sample.hips(), local)?;
+                        let leg = LegPose::new(chain, sample.hips(), local, offset)?;
                         Some(to_world(leg.ankle.x, leg.ankle.z, position, heading_sincos))
                     });
                 let Some(anchor) = anchor else { continue };
@@ -435,7 +432,8 @@ impl FootLock {
         if measure && targets.iter().any(Option::is_some) {
             let sample = player.sample(&character.db, &character.tracks);
             let local = |j: usize| sample.rotation(j, Quat::IDENTITY);
-            let (legs, drop) = lock_legs(character, sample.hips(), local, targets, false);
+            let offset = |j: usize| character.sampled_translation(j, &sample);
+            let (legs, drop) = lock_legs(character, sample.hips(), local, offset, targets, false);
             drawn = legs
                 .map(|leg| leg.map(|(leg, t)| ground(leg.reached_ankle(t, drop), position, heading_sincos)));
         }
@@ -465,9 +463,20 @@ impl FootLock {
     }
 
     /// Turns the legs of a full pose (hips offset, local rotations with slot 0 the hips
-    /// relative to the root frame) as the step last taken decided, lowering the hips where a
-    /// planted leg needs it.
-    pub fn apply(&self, character: &Character, hips_offset: &mut Vec3, rotations: &mut [Quat]) {
+    /// relative to the root frame, the translations of [`Character::translated_joints`]) as the
+    /// step last taken decided, lowering the hips where a planted leg needs it. A foot that is
+    /// a control bone outside its leg ([`Character::control_foot`]) is moved to the turned
+    /// leg's ankle: its local translation is set so that it sits there, exactly while planted,
+    /// and carried by the animation's offset from the ankle as it is released (so it returns to
+    /// the animation without a jump); its rotation stays the animation's (its parent, which the
+    /// lock does not turn, keeps it oriented as animated in the root frame).
+    pub fn apply(
+        &self,
+        character: &Character,
+        hips_offset: &mut Vec3,
+        rotations: &mut [Quat],
+        translations: &mut [Vec3],
+    ) {
         if self.targets.iter().all(Option::is_none)
             || rotations.len() < character.joint_count()
             || rotations.is_empty()
@@ -475,10 +484,23 @@ impl FootLock {
             return;
         }
         let hips = (*hips_offset, rotations[0]);
-        let (legs, drop) = lock_legs(character, hips, |j| rotations[j], self.targets, true);
+        let offset = |j: usize| character.local_translation(j, translations);
+        let (legs, drop) = lock_legs(character, hips, |j| rotations[j], offset, self.targets, true);
+        // Where each control foot goes (root frame), from the animated pose.
+        let mut control = [None; 2];
+        let mut turned_legs = [None; 2];
         for (side, leg) in legs.iter().enumerate() {
             let Some((leg, target)) = leg else { continue };
             let turned = leg.turn(*target, drop);
+            turned_legs[side] = Some(turned);
+            if let Some(foot) = character.control_foot(side) {
+                let (animated, _) = character.joint_in_root_frame(foot, hips.0, rotations, translations);
+                let carried = (animated - leg.ankle) * target.release as f32;
+                control[side] = Some((foot, turned.ankle + carried));
+            }
+        }
+        for (side, turned) in turned_legs.iter().enumerate() {
+            let Some(turned) = turned else { continue };
             let chain = character.foot_chain(side);
             let n = chain.joints.len();
             if let Some(foot) = chain.foot {
@@ -488,6 +510,18 @@ impl FootLock {
             rotations[chain.joints[n - 1]] = turned.shin;
         }
         hips_offset.y -= drop as f32;
+        for (foot, at) in control.into_iter().flatten() {
+            let (Some(slot), Some(parent)) = (
+                character.translation_slot(foot),
+                character.db.skeleton.joints[foot].parent,
+            ) else {
+                continue;
+            };
+            let (p, r) = character.joint_in_root_frame(parent, *hips_offset, rotations, translations);
+            if let Some(t) = translations.get_mut(slot) {
+                *t = r.inverse() * (at - p);
+            }
+        }
     }
 }
 
@@ -495,6 +529,7 @@ impl FootLock {
 mod tests {
     use super::*;
     use crate::scene::outcome::AgentMetrics;
+    use crate::sim::animation_player::Playback;
     use crate::sim::foot_skate::FootSkate;
     use crate::test_support::default_character;
     use stride_test::stride_test;
@@ -509,6 +544,7 @@ mod tests {
         decisions: usize,
         lock: FootLock,
         rotations: Vec<Quat>,
+        translations: Vec<Vec3>,
         metrics: AgentMetrics,
     }
 
@@ -520,6 +556,7 @@ mod tests {
         fn of(character: std::sync::Arc<Character>) -> Walk {
             let player = AnimationPlayer::new(character.start_interval(), character.db.transition_time);
             let rotations = vec![Quat::IDENTITY; character.joint_count()];
+            let translations = vec![Vec3::ZERO; character.translated_joints().len()];
             Walk {
                 character,
                 player,
@@ -528,6 +565,7 @@ mod tests {
                 decisions: 0,
                 lock: FootLock::default(),
                 rotations,
+                translations,
                 metrics: AgentMetrics::new(),
             }
         }
@@ -562,11 +600,19 @@ mod tests {
         fn drawn_feet(&mut self) -> ([DVec2; 2], Vec3) {
             let (db, tracks) = (&self.character.db, &self.character.tracks);
             let mut hips = self.player.pose(db, tracks, &mut self.rotations);
-            self.lock.apply(&self.character, &mut hips, &mut self.rotations);
+            let translated = self.character.translated_joints();
+            self.player
+                .translations(db, tracks, translated, &mut self.translations);
+            (self.lock).apply(
+                &self.character,
+                &mut hips,
+                &mut self.rotations,
+                &mut self.translations,
+            );
             let sincos = libm::sincos(self.heading);
             let feet = self
                 .character
-                .feet_in_root_frame(hips, &self.rotations)
+                .feet_in_root_frame(hips, &self.rotations, &self.translations)
                 .map(|f| to_world(f.x, f.z, self.position, sincos));
             (feet, hips)
         }
@@ -606,13 +652,9 @@ mod tests {
                 }
                 let anchor = *anchors[side].get_or_insert(feet[side]);
                 faded[side] |= fading;
-                let leg = LegPose::new(
-                    &c.db.skeleton.joints,
-                    c.foot_chain(side),
-                    (hips, animated[0]),
-                    |j| animated[j],
-                )
-                .unwrap();
+                let offset = |j: usize| c.local_translation(j, &[]);
+                let leg =
+                    LegPose::new(c.foot_chain(side), (hips, animated[0]), |j| animated[j], offset).unwrap();
                 let target = walk.lock.targets()[side].expect("a planted foot is locked");
                 let goal = Vec3::new(target.anchor.x as f32, leg.ankle.y, target.anchor.y as f32);
                 let reach = (leg.knee - leg.hip).length() + (leg.ankle - leg.knee).length();
@@ -706,7 +748,7 @@ mod tests {
             let hips = walk.player.pose(db, tracks, &mut animated);
             let mut drawn = animated.clone();
             let mut drawn_hips = hips;
-            walk.lock.apply(&character, &mut drawn_hips, &mut drawn);
+            walk.lock.apply(&character, &mut drawn_hips, &mut drawn, &mut []);
             for side in 0..2 {
                 if walk.lock.targets()[side].is_none() {
                     continue;
@@ -759,6 +801,22 @@ mod tests {
             .left_foot;
         let world = db.skeleton.bind_world();
         let (r0, t0) = world[0];
+        // Its clips move it by translation where the foot is, relative to joint 0 (the leg's
+        // forward kinematics, as the simulation poses it), and turn it as the foot turns.
+        let chain = character.foot_chain(0).clone();
+        let joints = db.skeleton.joints.clone();
+        for clip in &mut db.clips {
+            for f in 0..clip.frames {
+                let (mut p, mut r) = (Vec3::ZERO, Quat::IDENTITY);
+                for &j in &chain.joints {
+                    p += r * joints[j].bind_translation;
+                    r *= clip.rotation(f, j);
+                }
+                let at = f * clip.joint_count + foot;
+                clip.translations[at] = p + r * joints[foot].bind_translation;
+                clip.rotations[at] = (r * clip.rotations[at]).normalize();
+            }
+        }
         let joint = &mut db.skeleton.joints[foot];
         joint.parent = Some(0);
         joint.bind_translation = r0.inverse() * (world[foot].1 - t0);
@@ -800,8 +858,10 @@ mod tests {
             let mut ha = a.player.pose(&default.db, &default.tracks, &mut ra);
             let mut hb = b.player.pose(&control.db, &control.tracks, &mut rb);
             let animated_foot = rb[foot];
-            a.lock.apply(&default, &mut ha, &mut ra);
-            b.lock.apply(&control, &mut hb, &mut rb);
+            let mut tb = vec![Vec3::ZERO; control.translated_joints().len()];
+            (b.player).translations(&control.db, &control.tracks, control.translated_joints(), &mut tb);
+            a.lock.apply(&default, &mut ha, &mut ra, &mut []);
+            b.lock.apply(&control, &mut hb, &mut rb, &mut tb);
             assert!((ha - hb).length() < 1e-5);
             for &j in &own.joints {
                 assert!(
@@ -822,6 +882,118 @@ mod tests {
         assert!(per_frame(mb) < 2e-3, "{} mm/frame", per_frame(mb) * 1e3);
     }
 
+    /// Joint `j`'s local translation in interval playback `p`, sampled from its clip by hand
+    /// (lerped between the frames at its clip time).
+    fn playback_translation(character: &Character, p: Playback, j: usize) -> Vec3 {
+        let it = &character.db.intervals[p.interval];
+        let clip = &character.db.clips[it.clip];
+        let (from, to, s) = clip.frame_at((it.start + p.time).min(f64::from(clip.duration())));
+        clip.translation(from, j).lerp(clip.translation(to, j), s)
+    }
+
+    /// Joint `j`'s local translation in `player`'s blend, by hand: the fading interval's and the
+    /// current one's lerped by the current one's weight.
+    fn clip_translation(character: &Character, player: &AnimationPlayer, j: usize) -> Vec3 {
+        let current = playback_translation(character, player.current(), j);
+        match player.fading() {
+            Some(out) => {
+                playback_translation(character, out, j).lerp(current, player.current_weight() as f32)
+            }
+            None => current,
+        }
+    }
+
+    #[stride_test]
+    fn a_foot_control_bone_is_drawn_at_the_locked_ankle_and_translations_follow_the_clips() {
+        // The pose carries the control bone's translation: as its clips have it (through
+        // cross-fades, blended as rotations are), and, where the lock turns its leg, moved to
+        // the turned leg's ankle (exactly while planted; carried by its animated offset from
+        // the ankle as it is released). The default character's pose has no translated joints.
+        assert!(default_character().translated_joints().is_empty());
+        let character = with_a_left_foot_control_bone();
+        let foot = character
+            .control_foot(0)
+            .expect("the left foot is a control bone");
+        assert_eq!(character.control_foot(1), None);
+        assert_eq!(character.translated_joints(), &[foot]);
+        let slot = character.translation_slot(foot).unwrap();
+        let mut walk = Walk::of(std::sync::Arc::clone(&character));
+        let (db, tracks) = (&character.db, &character.tracks);
+        let n = character.translated_joints().len();
+        let (mut planted, mut released, mut blended) = (0, 0, 0);
+        let (mut worst_planted, mut worst, mut animated_off) = (0.0_f32, 0.0_f32, 0.0_f32);
+        let (mut lowest, mut highest) = (f32::INFINITY, f32::NEG_INFINITY);
+        for _ in 0..1500 {
+            walk.step();
+            // The animated pose: the translation is the clips'.
+            let mut rotations = vec![Quat::IDENTITY; character.joint_count()];
+            let mut translations = vec![Vec3::NAN; n];
+            let hips = walk.player.pose(db, tracks, &mut rotations);
+            walk.player
+                .translations(db, tracks, character.translated_joints(), &mut translations);
+            let by_hand = clip_translation(&character, &walk.player, foot);
+            assert!(
+                (translations[slot] - by_hand).length() < 1e-6,
+                "{} vs {by_hand}",
+                translations[slot]
+            );
+            let current_only = playback_translation(&character, walk.player.current(), foot);
+            let w = walk.player.current_weight();
+            if walk.player.fading().is_some()
+                && w > 0.2
+                && w < 0.8
+                && (by_hand - current_only).length() > 1e-3
+            {
+                blended += 1;
+            }
+            lowest = lowest.min(translations[slot].y);
+            highest = highest.max(translations[slot].y);
+            let animated_foot = character
+                .joint_in_root_frame(foot, hips, &rotations, &translations)
+                .0;
+            let animated_ankle = character.feet_in_root_frame(hips, &rotations, &translations)[0];
+            // The drawn pose.
+            let mut drawn_hips = hips;
+            walk.lock
+                .apply(&character, &mut drawn_hips, &mut rotations, &mut translations);
+            let drawn_foot = character
+                .joint_in_root_frame(foot, drawn_hips, &rotations, &translations)
+                .0;
+            let drawn_ankle = character.feet_in_root_frame(drawn_hips, &rotations, &translations)[0];
+            let release = walk.lock.targets()[0].map_or(1.0, |t| t.release as f32);
+            let expected = drawn_ankle + (animated_foot - animated_ankle) * release;
+            let off = (drawn_foot - expected).length();
+            worst = worst.max(off);
+            if release == 0.0 {
+                planted += 1;
+                worst_planted = worst_planted.max((drawn_foot - drawn_ankle).length());
+                animated_off = animated_off.max((animated_foot - drawn_ankle).length());
+            } else if release < 1.0 {
+                released += 1;
+            }
+        }
+        assert!(
+            planted > 300 && released > 20,
+            "{planted} planted, {released} released steps"
+        );
+        assert!(
+            worst_planted < 1e-5,
+            "a planted control foot {worst_planted} m from its ankle"
+        );
+        assert!(
+            worst < 1e-5,
+            "a control foot {worst} m from where it should be drawn"
+        );
+        // Left where the animation has it, the control foot would not be at the locked ankle.
+        assert!(animated_off > 2e-3, "{animated_off}");
+        // The clips move it (the foot rises and falls in the root frame), and cross-fades blend it.
+        assert!(highest - lowest > 0.05, "{lowest}..{highest}");
+        assert!(
+            blended > 10,
+            "{blended} steps of a cross-fade that moves the translation"
+        );
+    }
+
     #[stride_test]
     fn a_target_out_of_reach_straightens_the_leg_without_nan() {
         let character = default_character();
@@ -831,7 +1003,8 @@ mod tests {
         let mut rotations = vec![Quat::IDENTITY; character.joint_count()];
         let hips = player.pose(db, tracks, &mut rotations);
         let chain = character.foot_chain(0);
-        let leg = LegPose::new(joints, chain, (hips, rotations[0]), |j| rotations[j]).unwrap();
+        let offset = |j: usize| joints[j].bind_translation;
+        let leg = LegPose::new(chain, (hips, rotations[0]), |j| rotations[j], offset).unwrap();
         let reach = f64::from((leg.knee - leg.hip).length() + (leg.ankle - leg.knee).length());
         for anchor in [DVec2::new(3.0, 2.0), DVec2::new(0.0, -1.5), DVec2::new(1e6, -1e6)] {
             let turned = leg.turn(LegTarget { anchor, release: 0.0 }, 0.0);
@@ -904,7 +1077,7 @@ mod tests {
         for _ in 0..300 {
             a.step();
             b.step();
-            assert!(a.pose(0, &mut ha, &mut ra) && b.pose(0, &mut hb, &mut rb));
+            assert!(a.pose(0, &mut ha, &mut ra, &mut []) && b.pose(0, &mut hb, &mut rb, &mut []));
             let bits = |h: Vec3, r: &[Quat]| {
                 let mut v: Vec<u32> = h.to_array().map(f32::to_bits).to_vec();
                 v.extend(r.iter().flat_map(|q| q.to_array().map(f32::to_bits)));

@@ -155,7 +155,7 @@ mod tests {
             let (sin, cos) = libm::sincos(heading);
             let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
             let feet = character
-                .feet_in_root_frame(offset, &rotations)
+                .feet_in_root_frame(offset, &rotations, &[])
                 .map(|f| position + forward * f64::from(f.z) + left * f64::from(f.x));
             let planted = player.contacts(db, tracks);
             if let Some(previous) = reference_previous {

@@ -600,19 +600,25 @@ impl World {
     }
 
     /// The pose of agent `i` for drawing: writes the hips offset (root frame: x left, y up,
-    /// z forward) into `hips` and every joint's local rotation into `rotations` (slot 0: the
-    /// hips relative to the root frame). With foot locking on, the legs of planted feet are
-    /// turned as the last step decided (`sim/foot_lock.rs`).
-    pub fn pose(&self, i: usize, hips: &mut Vec3, rotations: &mut [Quat]) -> bool {
+    /// z forward) into `hips`, every joint's local rotation into `rotations` (slot 0: the
+    /// hips relative to the root frame) and the local translation of each of the character's
+    /// translated joints ([`Character::translated_joints`], in that order; none for the default
+    /// character) into `translations`. With foot locking on, the legs of planted feet are
+    /// turned as the last step decided, and a foot control bone is put at its leg's ankle
+    /// (`sim/foot_lock.rs`). `false` (and nothing written) when there is no agent `i` or a
+    /// buffer is too short.
+    pub fn pose(&self, i: usize, hips: &mut Vec3, rotations: &mut [Quat], translations: &mut [Vec3]) -> bool {
         let Some(a) = self.agents.get(i) else { return false };
-        if rotations.len() < self.character.joint_count() {
+        let character = &*self.character;
+        let translated = character.translated_joints();
+        if rotations.len() < character.joint_count() || translations.len() < translated.len() {
             return false;
         }
-        *hips = a
-            .player
-            .pose(&self.character.db, &self.character.tracks, rotations);
+        *hips = a.player.pose(&character.db, &character.tracks, rotations);
+        a.player
+            .translations(&character.db, &character.tracks, translated, translations);
         if self.settings.foot_lock {
-            a.foot_lock.apply(&self.character, hips, rotations);
+            a.foot_lock.apply(character, hips, rotations, translations);
         }
         true
     }

@@ -270,7 +270,7 @@ fn crowd_agents_see_each_other_and_bad_edits_are_refused() {
     assert!(err.message().contains("obstacles[0].radius"), "{err}");
     let mut hips = Vec3::ZERO;
     let mut rotations = vec![Quat::IDENTITY; world.character().joint_count()];
-    assert!(world.pose(0, &mut hips, &mut rotations));
+    assert!(world.pose(0, &mut hips, &mut rotations, &mut []));
     assert!(hips.y > 0.5 && hips.y < 1.3, "hips height {}", hips.y);
     assert!(rotations.iter().all(|q| (q.length() - 1.0).abs() < 1e-3));
 }
