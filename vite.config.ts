@@ -1,5 +1,6 @@
 /// <reference types="vitest/config" />
 import { existsSync, readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
 import { defineConfig, type Plugin } from 'vite';
 import { playwright } from '@vitest/browser-playwright';
 
@@ -22,6 +23,12 @@ export const CHROMIUM_ARGS = [
 const NAV_BENCH = '../shared/fuzzy-reference/nav_bench.fll';
 const NAV_BENCH_FLL =
   process.env.VITE_STRIDE_FUZZY_BENCH === '1' && existsSync(NAV_BENCH) ? readFileSync(NAV_BENCH, 'utf8') : '';
+
+/**
+ * The shared characters beside the project (absolute, for the browser tests to fetch through the
+ * dev server's `/@fs/`), or '' where they are absent (the tests that need them skip).
+ */
+const SHARED_MOTION = existsSync('../shared/motion-data') ? resolve('../shared/motion-data') : '';
 
 export const CHROMIUM_PATH = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 
@@ -71,7 +78,7 @@ export default defineConfig({
       },
       {
         extends: true,
-        define: { __STRIDE_NAV_BENCH_FLL__: JSON.stringify(NAV_BENCH_FLL) },
+        define: { __STRIDE_NAV_BENCH_FLL__: JSON.stringify(NAV_BENCH_FLL), __STRIDE_SHARED_MOTION__: JSON.stringify(SHARED_MOTION) },
         test: {
           name: 'browser',
           include: ['tests/browser/**/*.test.ts'],

@@ -172,6 +172,8 @@ export class PureRlPlanner {
 /** The full simulation: agents walking with the fuzzy planner and the learned interval policy. */
 export class Simulation {
   #raw: RawSimulation | undefined;
+  /** The joints whose translations end each pose (`RawSimulation.translatedJoints`). */
+  readonly translatedJoints: Uint32Array;
 
   /**
    * Throws the core's Error naming the field for a bad scene (or the line for a bad engine).
@@ -180,6 +182,7 @@ export class Simulation {
    */
   constructor(sceneJson: string, character: WalkingCharacter, pureRl?: PureRlPlanner, engineFll?: string) {
     this.#raw = new RawSimulation(sceneJson, character.raw, engineFll);
+    this.translatedJoints = this.#raw.translatedJoints();
     if (pureRl) {
       try {
         this.#raw.usePureRl(pureRl.raw);
@@ -206,7 +209,7 @@ export class Simulation {
   poses(count: number, into = new PoseBuffer()): PoseBuffer {
     const raw = this.#live();
     const n = Math.max(0, Math.min(count, raw.agentCount()));
-    return into.assign(raw.poses(n), n);
+    return into.assign(raw.poses(n), n, this.translatedJoints);
   }
 
   /** Shortest collision-free path for the agents' disk among the obstacles, m (NaN: none). */
@@ -328,7 +331,7 @@ export class Simulation {
 
   /** Agent `i`'s pose, read into `into` (as its only pose, index 0). */
   pose(i = 0, into = new PoseBuffer()): PoseBuffer {
-    return into.assign(this.#live().pose(i), 1);
+    return into.assign(this.#live().pose(i), 1, this.translatedJoints);
   }
 
   /** What the planner and the animation controller last did, and the walk's measurements. */

@@ -9,7 +9,7 @@
  * `Shoulder.L` are not three's bone names. Each bone is therefore also known by its node's name
  * in the file, found through the loader's node index (`parser.associations`).
  */
-import { type Bone, type Object3D, type SkinnedMesh, Group } from 'three';
+import { type Bone, type Object3D, type SkinnedMesh, Group, Matrix4, Quaternion, Vector3 } from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { fetchAsset } from '../bridge/assets';
 import type { PoseBuffer } from '../bridge/pose-buffer';
@@ -25,6 +25,18 @@ export class Character {
   readonly clipNames: string[];
   /** For each core joint (in the order last given to `bindJoints`), its bone or undefined. */
   #jointBones: (Bone | undefined)[] = [];
+  /**
+   * For each core joint, 1 over the scale its bone's parent applies to it (the product of the
+   * node scales above the bone in the file, each the mean of its three, as the core folds them
+   * into translations): what turns the core's translation in metres into the bone's position.
+   */
+  #unscale: number[] = [];
+  /**
+   * The inverse of the transform above the first joint's bone in the file (an armature's
+   * rotation and scale, which the core folds into that joint: RobotExpressive's is 100x and a
+   * quarter turn), and of its rotation; undefined where there is none (the default character).
+   */
+  #belowRoot: { matrix: Matrix4; rotation: Quaternion } | undefined;
   /** Bones by their node's name in the file, where three renamed them. */
   readonly #byFileName = new Map<string, Bone>();
 
@@ -66,13 +78,34 @@ export class Character {
    */
   bindJoints(jointNames: readonly string[]): string[] {
     this.#jointBones = jointNames.map((n) => this.#byFileName.get(n) ?? this.bones.get(n));
+    this.#unscale = this.#jointBones.map((bone) => {
+      let scale = 1;
+      for (let o = bone?.parent; o && o !== this.root; o = o.parent) scale *= (o.scale.x + o.scale.y + o.scale.z) / 3;
+      return 1 / scale;
+    });
+    const above = new Matrix4();
+    for (let o = this.#jointBones[0]?.parent; o && o !== this.root; o = o.parent) {
+      o.updateMatrix();
+      above.premultiply(o.matrix);
+    }
+    const rotation = new Quaternion();
+    above.decompose(new Vector3(), rotation, new Vector3());
+    this.#belowRoot = above.equals(new Matrix4()) ? undefined : { matrix: above.clone().invert(), rotation: rotation.invert() };
     return jointNames.filter((_, i) => this.#jointBones[i] === undefined);
+  }
+
+  /** The bone of core joint `joint` (as last bound by `bindJoints`), if it has one. */
+  boneOf(joint: number): Bone | undefined {
+    return this.#jointBones[joint];
   }
 
   /**
    * Poses the bones from `agent`'s pose in `pose` (the core's simulation): each bound joint's
-   * local rotation, and the first joint (the hips) placed in the character's root frame (x left,
-   * y up, z forward: glTF's own). Nothing when `pose` does not hold that agent.
+   * local rotation, the first joint (the hips) placed in the character's root frame (x left,
+   * y up, z forward: glTF's own), and the local translation of each joint the pose carries one
+   * for (a rig's animated `Body`, or a foot that is an IK control bone, which the core's foot
+   * lock puts at its leg's ankle; none for the default character). Nothing when `pose` does
+   * not hold that agent.
    */
   applyPose(pose: PoseBuffer, agent = 0): void {
     if (!pose.has(agent)) return;
@@ -82,7 +115,22 @@ export class Character {
       if (bone) pose.quaternion(agent, j, bone.quaternion);
     }
     const hips = this.#jointBones[0];
-    if (hips) pose.hips(agent, hips.position);
+    if (hips) {
+      pose.hips(agent, hips.position);
+      // The core's hips are in the character's root frame: under the file's armature, undo it.
+      if (this.#belowRoot) {
+        hips.position.applyMatrix4(this.#belowRoot.matrix);
+        hips.quaternion.premultiply(this.#belowRoot.rotation);
+      }
+    }
+    for (let k = 0; k < pose.translatedCount; k++) {
+      const j = pose.translatedJoint(k);
+      const bone = j > 0 && j < n ? this.#jointBones[j] : undefined;
+      if (!bone) continue;
+      pose.translation(agent, k, bone.position);
+      const unscale = this.#unscale[j]!;
+      if (unscale !== 1) bone.position.multiplyScalar(unscale);
+    }
   }
 
   /** Sets the bones' local rotations from `[x, y, z, w]` per joint (the core's order; a motion database's sampled pose). */
