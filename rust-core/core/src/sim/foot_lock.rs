@@ -465,11 +465,12 @@ impl FootLock {
     /// Turns the legs of a full pose (hips offset, local rotations with slot 0 the hips
     /// relative to the root frame, the translations of [`Character::translated_joints`]) as the
     /// step last taken decided, lowering the hips where a planted leg needs it. A foot that is
-    /// a control bone outside its leg ([`Character::control_foot`]) is moved to the turned
-    /// leg's ankle: its local translation is set so that it sits there, exactly while planted,
-    /// and carried by the animation's offset from the ankle as it is released (so it returns to
-    /// the animation without a jump); its rotation stays the animation's (its parent, which the
-    /// lock does not turn, keeps it oriented as animated in the root frame).
+    /// a control bone outside its leg ([`Character::control_foot`]) is put at that leg's ankle
+    /// as drawn, at every step (planted, released or free): its local translation is set so that
+    /// it sits there; its rotation stays the animation's (its parent, which the lock does not
+    /// turn, keeps it oriented as animated in the root frame). The animated control bone is
+    /// not quite there: a few millimetres within a clip, up to 4 cm in a cross-fade, where its
+    /// translation is blended in a straight line and the ankle by the blended rotations.
     pub fn apply(
         &self,
         character: &Character,
@@ -477,40 +478,36 @@ impl FootLock {
         rotations: &mut [Quat],
         translations: &mut [Vec3],
     ) {
-        if self.targets.iter().all(Option::is_none)
-            || rotations.len() < character.joint_count()
-            || rotations.is_empty()
-        {
+        if rotations.len() < character.joint_count() || rotations.is_empty() {
             return;
         }
-        let hips = (*hips_offset, rotations[0]);
-        let offset = |j: usize| character.local_translation(j, translations);
-        let (legs, drop) = lock_legs(character, hips, |j| rotations[j], offset, self.targets, true);
-        // Where each control foot goes (root frame), from the animated pose.
-        let mut control = [None; 2];
-        let mut turned_legs = [None; 2];
-        for (side, leg) in legs.iter().enumerate() {
-            let Some((leg, target)) = leg else { continue };
-            let turned = leg.turn(*target, drop);
-            turned_legs[side] = Some(turned);
-            if let Some(foot) = character.control_foot(side) {
-                let (animated, _) = character.joint_in_root_frame(foot, hips.0, rotations, translations);
-                let carried = (animated - leg.ankle) * target.release as f32;
-                control[side] = Some((foot, turned.ankle + carried));
+        let controlled = (0..2).any(|side| character.control_foot(side).is_some());
+        if self.targets.iter().any(Option::is_some) {
+            let hips = (*hips_offset, rotations[0]);
+            let offset = |j: usize| character.local_translation(j, translations);
+            let (legs, drop) = lock_legs(character, hips, |j| rotations[j], offset, self.targets, true);
+            let turned = legs.map(|leg| leg.map(|(leg, target)| leg.turn(target, drop)));
+            for (side, turned) in turned.iter().enumerate() {
+                let Some(turned) = turned else { continue };
+                let chain = character.foot_chain(side);
+                let n = chain.joints.len();
+                if let Some(foot) = chain.foot {
+                    rotations[foot] = turned.foot(rotations[foot]);
+                }
+                rotations[chain.joints[n - 2]] = turned.thigh;
+                rotations[chain.joints[n - 1]] = turned.shin;
             }
+            hips_offset.y -= drop as f32;
         }
-        for (side, turned) in turned_legs.iter().enumerate() {
-            let Some(turned) = turned else { continue };
-            let chain = character.foot_chain(side);
-            let n = chain.joints.len();
-            if let Some(foot) = chain.foot {
-                rotations[foot] = turned.foot(rotations[foot]);
-            }
-            rotations[chain.joints[n - 2]] = turned.thigh;
-            rotations[chain.joints[n - 1]] = turned.shin;
+        if !controlled {
+            return;
         }
-        hips_offset.y -= drop as f32;
-        for (foot, at) in control.into_iter().flatten() {
+        // Each control foot at its leg's ankle as drawn (its parent is not in the leg).
+        let ankles = character.feet_in_root_frame(*hips_offset, rotations, translations);
+        for (side, ankle) in ankles.into_iter().enumerate() {
+            let Some(foot) = character.control_foot(side) else {
+                continue;
+            };
             let (Some(slot), Some(parent)) = (
                 character.translation_slot(foot),
                 character.db.skeleton.joints[foot].parent,
@@ -519,7 +516,7 @@ impl FootLock {
             };
             let (p, r) = character.joint_in_root_frame(parent, *hips_offset, rotations, translations);
             if let Some(t) = translations.get_mut(slot) {
-                *t = r.inverse() * (at - p);
+                *t = r.inverse() * (ankle - p);
             }
         }
     }
@@ -906,9 +903,9 @@ mod tests {
     #[stride_test]
     fn a_foot_control_bone_is_drawn_at_the_locked_ankle_and_translations_follow_the_clips() {
         // The pose carries the control bone's translation: as its clips have it (through
-        // cross-fades, blended as rotations are), and, where the lock turns its leg, moved to
-        // the turned leg's ankle (exactly while planted; carried by its animated offset from
-        // the ankle as it is released). The default character's pose has no translated joints.
+        // cross-fades, blended as rotations are), and, drawn, moved to its leg's ankle: the
+        // locked ankle while planted, the turned or animated one otherwise. The default
+        // character's pose has no translated joints.
         assert!(default_character().translated_joints().is_empty());
         let character = with_a_left_foot_control_bone();
         let foot = character
@@ -921,7 +918,7 @@ mod tests {
         let (db, tracks) = (&character.db, &character.tracks);
         let n = character.translated_joints().len();
         let (mut planted, mut released, mut blended) = (0, 0, 0);
-        let (mut worst_planted, mut worst, mut animated_off) = (0.0_f32, 0.0_f32, 0.0_f32);
+        let (mut worst, mut animated_off) = (0.0_f32, 0.0_f32);
         let (mut lowest, mut highest) = (f32::INFINITY, f32::NEG_INFINITY);
         for _ in 0..1500 {
             walk.step();
@@ -951,7 +948,6 @@ mod tests {
             let animated_foot = character
                 .joint_in_root_frame(foot, hips, &rotations, &translations)
                 .0;
-            let animated_ankle = character.feet_in_root_frame(hips, &rotations, &translations)[0];
             // The drawn pose.
             let mut drawn_hips = hips;
             walk.lock
@@ -960,16 +956,14 @@ mod tests {
                 .joint_in_root_frame(foot, drawn_hips, &rotations, &translations)
                 .0;
             let drawn_ankle = character.feet_in_root_frame(drawn_hips, &rotations, &translations)[0];
-            let release = walk.lock.targets()[0].map_or(1.0, |t| t.release as f32);
-            let expected = drawn_ankle + (animated_foot - animated_ankle) * release;
-            let off = (drawn_foot - expected).length();
-            worst = worst.max(off);
-            if release == 0.0 {
-                planted += 1;
-                worst_planted = worst_planted.max((drawn_foot - drawn_ankle).length());
-                animated_off = animated_off.max((animated_foot - drawn_ankle).length());
-            } else if release < 1.0 {
-                released += 1;
+            worst = worst.max((drawn_foot - drawn_ankle).length());
+            match walk.lock.targets()[0].map(|t| t.release) {
+                Some(0.0) => {
+                    planted += 1;
+                    animated_off = animated_off.max((animated_foot - drawn_ankle).length());
+                }
+                Some(_) => released += 1,
+                None => {}
             }
         }
         assert!(
@@ -977,12 +971,8 @@ mod tests {
             "{planted} planted, {released} released steps"
         );
         assert!(
-            worst_planted < 1e-5,
-            "a planted control foot {worst_planted} m from its ankle"
-        );
-        assert!(
             worst < 1e-5,
-            "a control foot {worst} m from where it should be drawn"
+            "a drawn control foot {worst} m from its leg's ankle"
         );
         // Left where the animation has it, the control foot would not be at the locked ankle.
         assert!(animated_off > 2e-3, "{animated_off}");
