@@ -430,3 +430,31 @@ fn a_set_without_turns_gets_turning_variants_made_again_on_attach() {
     let (plain, _) = MotionDb::build_from_bytes(&bytes, &path, None, &options).unwrap();
     assert!(plain.clip_info.iter().all(|c| c.synthesized.is_none()));
 }
+
+/// RobotExpressive's walk is in place, its root inferred from its feet. Its feet are IK
+/// targets that land still swinging forward; taken as the stance foot at once, such a foot
+/// carried the root back in 8 of the walk's 59 frames (two cycles), by up to 10.4 cm. A switch to a
+/// foot still moving forward by more than a frame's mean travel now waits (`motion/root_motion.rs`,
+/// `SWING_SHARE`): 6 frames, up to 8.3 cm (at a quarter of a frame's travel, none).
+#[test]
+fn an_inferred_root_does_not_step_back_where_a_landing_foot_still_swings() {
+    let Some((bytes, path)) = shared_file("threejs-robotexpressive/RobotExpressive.glb") else {
+        return;
+    };
+    let (db, _) = MotionDb::build_from_bytes(&bytes, &path, None, &BuildOptions::default()).unwrap();
+    let c = (db.clip_info.iter())
+        .position(|c| c.name == "Walking" && c.synthesized.is_none())
+        .expect("the walk is kept");
+    let clip = &db.clips[c];
+    let root: Vec<glam::Vec3> = (0..clip.frames)
+        .map(|f| clip.translation(f, 0).with_y(0.0))
+        .collect();
+    let travel = (root[clip.frames - 1] - root[0]).normalize();
+    let back: Vec<f32> = root
+        .windows(2)
+        .map(|w| (w[1] - w[0]).dot(travel))
+        .filter(|&d| d < -1e-4)
+        .collect();
+    assert!(back.len() <= 6, "{} frames step back: {back:?}", back.len());
+    assert!(back.iter().all(|&d| d > -0.09), "{back:?}");
+}

@@ -56,44 +56,90 @@ pub fn is_in_place(clip: &Clip) -> bool {
     travel_ok && super::heading::yaw_of(turn).to_degrees().abs() < IN_PLACE_MAX_TURN_DEG
 }
 
+/// How far a landing foot may still move forward in a frame, as a share of the clip's mean
+/// travel per frame, and be taken as the stance foot at once. Measured (`--runs 60 --seed 1`,
+/// docs/walk.md section 9): at 0.25 RobotExpressive's path-length ratio fell to 1.15 / 1.33 /
+/// 1.46, but KayKit's walks, whose landing feet creep forward by up to a frame's travel, changed
+/// speed by up to 11%, lost their speed variants, and their trained policy no longer beat the
+/// greedy baseline; at 1.0 KayKit's clips are inferred as before.
+const SWING_SHARE: f32 = 1.0;
+
 /// Adds to joint 0 the travel that keeps the stance foot still. The stance foot is the lower
 /// ankle, switching only when the other one is lower by more than 1 cm (hysteresis, so two
-/// nearly level feet in double support do not flicker); in flight (both ankles well above the
-/// ground) the last travel continues.
+/// nearly level feet in double support do not flicker) and no longer moving the way the
+/// character travels; in flight (both ankles well above the ground) the last travel continues.
+///
+/// Why the second condition: a foot that lands still swinging forward (a stylised walk, feet
+/// that are IK targets), while the other still pushes back, is the lower one before it bears
+/// the weight, and taking it as the stance carried the root back by up to 0.24 m within a step
+/// (RobotExpressive's walk, Quaternius' and CesiumMan's): the character was seen to jump back at
+/// every step. The way it travels is what the lower-foot rule alone infers over the whole clip;
+/// a clip that ends where it began (a turn, a shuffle) keeps that rule's result. The stance foot
+/// is still planted exactly, so contacts and cuts are found as before.
 pub fn infer_from_feet(skeleton: &Skeleton, map: &HumanoidMap, clip: &Clip) -> Clip {
-    const SWITCH_M: f32 = 0.01;
     let tracks = joint_tracks(skeleton, clip, &[map.left_foot, map.right_foot]);
+    let lower_only = stance_travel(skeleton, map, clip, &tracks, None);
+    let total = lower_only.iter().fold(Vec3::ZERO, |a, &s| a + s);
+    let per_frame = total.length() / clip.frames.max(2) as f32;
+    // Travel of under a millimetre a frame has no direction to keep to.
+    let steps = if per_frame > 1e-3 {
+        // A landing foot that creeps forward by less than a frame's mean travel is taken as it
+        // lands, as before: only a swing carries the root back.
+        let dir = total / total.length();
+        stance_travel(skeleton, map, clip, &tracks, Some((dir, SWING_SHARE * per_frame)))
+    } else {
+        lower_only
+    };
+    let mut out = clip.clone();
+    let mut offset = Vec3::ZERO;
+    for (f, step) in (1..clip.frames).zip(steps) {
+        offset += step;
+        out.translations[f * clip.joint_count] += offset;
+    }
+    out
+}
+
+/// The root's step at each frame from 1 on, keeping the stance foot still (see
+/// [`infer_from_feet`]); with `travel`, the direction the character travels and a distance, a
+/// switch to a foot still moving that way by more than the distance in a frame waits.
+fn stance_travel(
+    skeleton: &Skeleton,
+    map: &HumanoidMap,
+    clip: &Clip,
+    tracks: &[Vec<(glam::Quat, Vec3)>],
+    travel: Option<(Vec3, f32)>,
+) -> Vec<Vec3> {
+    const SWITCH_M: f32 = 0.01;
     let ground = tracks
         .iter()
         .flat_map(|t| [t[0].1.y, t[1].1.y])
         .fold(f32::INFINITY, f32::min);
     let flight = 0.15 * map.leg_length(skeleton);
-    let mut out = clip.clone();
     let mut stance = if tracks.first().is_some_and(|t| t[0].1.y <= t[1].1.y) {
         0
     } else {
         1
     };
-    let mut offset = Vec3::ZERO;
+    let step_of = |f: usize, foot: usize| {
+        let d = tracks[f - 1][foot].1 - tracks[f][foot].1;
+        Vec3::new(d.x, 0.0, d.z)
+    };
     let mut last_step = Vec3::ZERO;
+    let mut steps = Vec::with_capacity(clip.frames.saturating_sub(1));
     for f in 1..clip.frames {
         let other = 1 - stance;
-        if tracks[f][other].1.y + SWITCH_M < tracks[f][stance].1.y {
+        let lower = tracks[f][other].1.y + SWITCH_M < tracks[f][stance].1.y;
+        // Standing on it would move the root against the travel: it is not bearing weight yet.
+        let swinging = travel.is_some_and(|(dir, least)| step_of(f, other).dot(dir) < -least);
+        if lower && !swinging {
             stance = other;
         }
         let in_flight = tracks[f][0].1.y - ground > flight && tracks[f][1].1.y - ground > flight;
-        let step = if in_flight {
-            last_step
-        } else {
-            let d = tracks[f - 1][stance].1 - tracks[f][stance].1;
-            Vec3::new(d.x, 0.0, d.z)
-        };
+        let step = if in_flight { last_step } else { step_of(f, stance) };
         last_step = step;
-        offset += step;
-        let i = f * clip.joint_count;
-        out.translations[i] += offset;
+        steps.push(step);
     }
-    out
+    steps
 }
 
 /// Replaces the root's travel by motion at `speed` m/s along the clip's initial heading,
