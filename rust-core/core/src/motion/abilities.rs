@@ -125,16 +125,16 @@ fn stopping_distance(db: &MotionDb) -> Option<f64> {
     let mut answer = f64::INFINITY;
     for _ in 0..=STOP_SEARCH_DEPTH {
         let mut next = best.clone();
-        for id in 0..n {
-            if !best[id].is_finite() {
+        for (id, &so_far) in best.iter().enumerate() {
+            if !so_far.is_finite() {
                 continue;
             }
             if resting(id) {
                 // The stop itself still travels a little: to its end, where it stands.
-                answer = answer.min(best[id] + travel(id));
+                answer = answer.min(so_far + travel(id));
                 continue;
             }
-            let reached = best[id] + travel(id);
+            let reached = so_far + travel(id);
             for c in next_of(id) {
                 next[c] = next[c].min(reached);
             }

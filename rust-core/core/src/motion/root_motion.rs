@@ -126,15 +126,15 @@ fn stance_travel(
     };
     let mut last_step = Vec3::ZERO;
     let mut steps = Vec::with_capacity(clip.frames.saturating_sub(1));
-    for f in 1..clip.frames {
+    for (f, now) in tracks.iter().enumerate().take(clip.frames).skip(1) {
         let other = 1 - stance;
-        let lower = tracks[f][other].1.y + SWITCH_M < tracks[f][stance].1.y;
+        let lower = now[other].1.y + SWITCH_M < now[stance].1.y;
         // Standing on it would move the root against the travel: it is not bearing weight yet.
         let swinging = travel.is_some_and(|(dir, least)| step_of(f, other).dot(dir) < -least);
         if lower && !swinging {
             stance = other;
         }
-        let in_flight = tracks[f][0].1.y - ground > flight && tracks[f][1].1.y - ground > flight;
+        let in_flight = now[0].1.y - ground > flight && now[1].1.y - ground > flight;
         let step = if in_flight { last_step } else { step_of(f, stance) };
         last_step = step;
         steps.push(step);
