@@ -35,6 +35,10 @@ pub struct Character {
     start_interval: usize,
     /// What its intervals let it do: speeds, turn rates, how often it decides.
     abilities: Abilities,
+    /// The standing intervals an agent may start in when its start is blocked: slower than a
+    /// resting pace, in the motion graph's largest strongly connected part, those that turn
+    /// least first (a plain stand, then turns on the spot), then by id.
+    standing_starts: Vec<usize>,
     /// Whether the start interval can be reached again from each interval, through the
     /// transitions the simulation plays (neighbour, then its continuation). Motion graphs keep
     /// to their largest strongly connected part for this reason (Kovar et al. 2002): the
@@ -75,6 +79,20 @@ impl Character {
             .min_by(|a, b| start_score(a.speed, a.turn_rate).total_cmp(&start_score(b.speed, b.turn_rate)))
             .map_or(0, |it| it.id);
         let abilities = Abilities::measure(&db);
+        let mut standing_starts: Vec<usize> = db
+            .intervals
+            .iter()
+            .filter(|it| {
+                it.speed < crate::motion::abilities::RESTING_SPEED_MPS
+                    && !it.neighbors.is_empty()
+                    && core.get(it.id).copied().unwrap_or(false)
+            })
+            .map(|it| it.id)
+            .collect();
+        crate::geometry::sort::sort_by(&mut standing_starts, |&a, &b| {
+            let turn = |id: usize| db.intervals[id].turn_rate.abs();
+            turn(a).total_cmp(&turn(b)).then(a.cmp(&b))
+        });
         let can_return = returning_intervals(&db, &successors, start_interval);
         let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
         let lookahead = Lookahead::new(
@@ -102,6 +120,7 @@ impl Character {
             successors,
             start_interval,
             abilities,
+            standing_starts,
             can_return,
             lookahead,
         })
@@ -142,6 +161,11 @@ impl Character {
     /// character can only stop or stand.
     pub fn slowest_walk_mps(&self) -> f64 {
         self.abilities.slowest_walk_mps
+    }
+
+    /// Where an agent whose start is blocked may stand instead (`World::standing_start`).
+    pub fn standing_starts(&self) -> &[usize] {
+        &self.standing_starts
     }
 
     pub fn start_interval(&self) -> usize {

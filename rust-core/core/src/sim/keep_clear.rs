@@ -56,10 +56,31 @@ impl World {
     /// this check a character whose start walks two metres (a start out of an idle, at a tall
     /// robot's pace) walked into an obstacle beside its start before its first decision.
     pub(super) fn start_keeps_clear(&mut self, i: usize) -> bool {
+        let start = self.character.start_interval();
+        self.keeps_clear_from_rest(i, start)
+    }
+
+    /// The first of the character's standing intervals ([`crate::sim::character::Character::standing_starts`]) that
+    /// keeps agent `i` clear played from where it stands, if any: where the start decision
+    /// finds no walk out that keeps clear, the character stands (and turns on the spot, or
+    /// starts, at the next decision). RobotExpressive, whose walks cover 1.5-3 m per interval,
+    /// walked into what stood beside its start within a second in 4 of 60 cluttered layouts.
+    pub(super) fn standing_start(&mut self, i: usize) -> Option<usize> {
+        let character = Arc::clone(&self.character);
+        character
+            .standing_starts()
+            .iter()
+            .copied()
+            .find(|&s| self.keeps_clear_from_rest(i, s))
+    }
+
+    /// Whether `interval`, played from agent `i`'s pose as nothing before it (the start), keeps
+    /// clear as [`Self::keep_clear`] asks of a choice.
+    pub(super) fn keeps_clear_from_rest(&mut self, i: usize, interval: usize) -> bool {
         let mut near = std::mem::take(&mut self.near_buffer);
         let others = self.surroundings(i, &mut near);
         let character = Arc::clone(&self.character);
-        let start = character.start_interval();
+        let start = interval;
         let from = self.agents[i].ground_pose();
         let clear = {
             let clearance = self.clearance_among(&near, &others);

@@ -505,6 +505,17 @@ impl World {
                 self.deciding_at_start = true;
                 self.decide(i);
                 self.deciding_at_start = false;
+                // Nothing has played yet: what starts plays as it is, with no cross-fade out
+                // of the start interval (its path is its own, as the look-ahead played it).
+                // Where even the decision's choice runs into something, the character stands.
+                let chosen = self.agents[i].player.current().interval;
+                let first = if self.keeps_clear_from_rest(i, chosen) {
+                    chosen
+                } else {
+                    self.standing_start(i).unwrap_or(chosen)
+                };
+                let fade = self.character.db.transition_time;
+                self.agents[i].player = super::animation_player::AnimationPlayer::new(first, fade);
             }
         }
 

@@ -812,3 +812,36 @@ fn a_start_interval_that_would_run_into_something_is_replaced_at_the_first_step(
     let (at, _) = first_decision_s(open, 3);
     assert!(at.is_some_and(|t| t > 0.0), "{at:?}");
 }
+
+/// Boxed in at the start (a wall 5 cm beyond its disk ahead, walls 0.45 m beyond it to either
+/// side), not even the start decision's choice keeps clear (a stop, whose standing end still
+/// creeps 9 cm: it walked into the wall within 3 s): the character stands (a standing interval,
+/// played from rest) and does not touch the wall.
+#[stride_test]
+fn a_start_boxed_in_stands_instead_of_walking_into_the_wall() {
+    let character = default_character();
+    let scene = r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[-8,0],
+        "obstacles":[{"shape":"box","center":[0.5,0],"size":[0.3,3],"rotation_deg":0},
+                     {"shape":"box","center":[0,0.9],"size":[1.4,0.3],"rotation_deg":0},
+                     {"shape":"box","center":[0,-0.9],"size":[1.4,0.3],"rotation_deg":0}]}"#;
+    let mut world = World::new(
+        Scene::from_json(scene).unwrap(),
+        Arc::clone(&character),
+        &FuzzyPlanner::default(),
+        SimSettings::default(),
+    )
+    .unwrap();
+    world.step();
+    let first = world.agents()[0].player.current().interval;
+    let it = &character.db.intervals[first];
+    assert!(
+        character.standing_starts().contains(&first),
+        "starts in interval {first} at {} m/s, {} deg/s",
+        it.speed,
+        it.turn_rate
+    );
+    while !world.finished() && world.time() < 3.0 {
+        world.step();
+    }
+    assert_ne!(world.agents()[0].outcome(), Some(Outcome::Collision));
+}
