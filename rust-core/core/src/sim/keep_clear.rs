@@ -60,11 +60,12 @@ impl World {
         self.keeps_clear_from_rest(i, start)
     }
 
-    /// The first of the character's standing intervals ([`crate::sim::character::Character::standing_starts`]) that
-    /// keeps agent `i` clear played from where it stands, if any: where the start decision
-    /// finds no walk out that keeps clear, the character stands (and turns on the spot, or
-    /// starts, at the next decision). RobotExpressive, whose walks cover 1.5-3 m per interval,
-    /// walked into what stood beside its start within a second in 4 of 60 cluttered layouts.
+    /// The first of the character's standing intervals
+    /// ([`crate::sim::character::Character::standing_starts`]) that keeps agent `i` clear,
+    /// played from where it stands, if any: where the start decision finds no walk out that
+    /// keeps clear, the character stands (and turns on the spot, or starts, at the next
+    /// decision). RobotExpressive, whose walks cover 1.5-3 m per interval, walked into what
+    /// stood beside its start within 1.5 s in 4 of 60 cluttered layouts (1 with this).
     pub(super) fn standing_start(&mut self, i: usize) -> Option<usize> {
         let character = Arc::clone(&self.character);
         character
@@ -80,7 +81,6 @@ impl World {
         let mut near = std::mem::take(&mut self.near_buffer);
         let others = self.surroundings(i, &mut near);
         let character = Arc::clone(&self.character);
-        let start = interval;
         let from = self.agents[i].ground_pose();
         let clear = {
             let clearance = self.clearance_among(&near, &others);
@@ -91,7 +91,7 @@ impl World {
             let open = near.is_empty() && others.is_empty();
             open || character.lookahead().keeps_clear(
                 Lookahead::FROM_REST,
-                start,
+                interval,
                 from,
                 0.0,
                 self.settings.lookahead_depth,
