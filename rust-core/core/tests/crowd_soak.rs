@@ -36,6 +36,11 @@ const CHECK_EVERY: u64 = 100;
 const MAX_GROWTH_BYTES: isize = 256 * 1024;
 /// And over the second half of the run alone, by when every buffer has long reached its size.
 const MAX_LATE_GROWTH_BYTES: isize = 64 * 1024;
+/// What one more shared field may add to that: the cache keeps the fields it built (up to its
+/// capacity), and a re-drawn goal may still fall in a tile no goal fell in before (two tiles in
+/// the second half once the crowd's walk changed, 71,856 bytes with the tiles' 1 m cells and
+/// 24 m reach: 36 KB each).
+const FIELD_BYTES: isize = 64 * 1024;
 
 fn default_character() -> Arc<Character> {
     let glb = include_bytes!("../../../public/models/character.glb");
@@ -106,6 +111,7 @@ fn a_million_agent_steps_stay_finite_attached_and_flat_in_memory() {
     let mut rotations = vec![Quat::IDENTITY; character.joint_count()];
     let mut region = None;
     let mut late = None;
+    let mut fields_at_half = None;
     let mut agent_steps = 0u64;
     for step in 1..=STEPS {
         agent_steps += bench.step() as u64;
@@ -114,6 +120,7 @@ fn a_million_agent_steps_stay_finite_attached_and_flat_in_memory() {
         }
         if step == STEPS / 2 {
             late = Some(Region::new(GLOBAL));
+            fields_at_half = Some(fields_built(&bench));
         }
         if step % CHECK_EVERY == 0 {
             check(&bench, &mut rotations, step);
@@ -123,6 +130,7 @@ fn a_million_agent_steps_stay_finite_attached_and_flat_in_memory() {
     // `bytes_deallocated`) already: the difference is the net change of live heap bytes.
     let net = |stats: stats_alloc::Stats| stats.bytes_allocated as isize - stats.bytes_deallocated as isize;
     let late_stats = late.expect("half-way").change();
+    let fields_late = fields_built(&bench) - fields_at_half.expect("half-way");
     let stats = region.expect("warm-up ended").change();
     let (growth, late_growth) = (net(stats), net(late_stats));
     assert!(
@@ -131,10 +139,11 @@ fn a_million_agent_steps_stay_finite_attached_and_flat_in_memory() {
         STEPS - WARM_UP_STEPS
     );
     assert!(
-        late_growth <= MAX_LATE_GROWTH_BYTES,
-        "the heap grew by {late_growth} bytes over the last {} steps: {late_stats:?}",
+        late_growth <= MAX_LATE_GROWTH_BYTES + FIELD_BYTES * fields_late as isize,
+        "the heap grew by {late_growth} bytes over the last {} steps, {fields_late} fields built: {late_stats:?}",
         STEPS / 2
     );
+    assert!(fields_late <= 4, "{fields_late} fields built in the second half");
     assert!(agent_steps >= 990_000, "{agent_steps} walking agent-steps");
     // Goals keep changing: many are reached (or given up) and new ones drawn.
     assert!(
@@ -149,4 +158,9 @@ fn a_million_agent_steps_stay_finite_attached_and_flat_in_memory() {
         bench.collisions(),
         stats.allocations
     );
+}
+
+/// New fields built so far, for a goal or tile the cache did not hold.
+fn fields_built(bench: &CrowdBench) -> u64 {
+    bench.world().field_counts().built
 }

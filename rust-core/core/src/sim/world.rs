@@ -206,6 +206,11 @@ impl World {
         &self.character
     }
 
+    /// How many navigation fields the world has built, rebuilt, grown and dropped so far.
+    pub fn field_counts(&self) -> super::field_cache::FieldCacheCounts {
+        self.fields.counts()
+    }
+
     pub fn settings(&self) -> &SimSettings {
         &self.settings
     }
