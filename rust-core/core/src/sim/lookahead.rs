@@ -36,8 +36,9 @@ const PATH_SAMPLES: usize = 4;
 const SAMPLE_SPACING_M: f64 = 0.3;
 /// No more than this many samples per interval, whatever its length.
 const MAX_PATH_SAMPLES: usize = 64;
-/// Intervals slower than this end a look-ahead sequence: the character can stand there, m/s.
-const RESTING_SPEED_MPS: f64 = 0.25;
+// Intervals slower than the resting pace (the one a character's abilities are measured with)
+// end a look-ahead sequence: the character can stand there.
+use crate::motion::abilities::RESTING_SPEED_MPS;
 
 /// A root pose on the ground: position and heading (radians from +x, positive = left).
 #[derive(Debug, Clone, Copy, PartialEq)]
