@@ -25,7 +25,8 @@ const RIGS = [
 ];
 
 describe('foot control bones', () => {
-  it.for(RIGS)('draws $label\u2019s feet at the ankles of the legs they rest on while it walks', async ({ label, file }, ctx) => {
+  for (const { label, file } of RIGS) {
+  it(`draws ${label}\u2019s feet at the ankles of the legs they rest on while it walks`, async (ctx) => {
     if (__STRIDE_SHARED_MOTION__ === '') {
       console.log('skipped: ../shared/motion-data (the shared characters) is absent');
       ctx.skip();
@@ -107,4 +108,5 @@ describe('foot control bones', () => {
     session.dispose();
     walking.dispose();
   }, 180_000);
+  }
 });
