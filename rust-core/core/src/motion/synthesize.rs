@@ -30,7 +30,8 @@
 //!   (class `idle`; the stillest, by joint rotation per frame, so a standing idle and not an
 //!   emote), one start into and one stop out of the slowest source: a crossfade from the idle's
 //!   first pose into the step's first (easing in from standing) holding the hind foot, then the
-//!   step played from half the walk's rate up to it; a stop the mirror, holding the front foot.
+//!   step played from half the walk's rate up to it; a stop the mirror, holding the front foot,
+//!   then standing 0.5 s in its last pose, an interval of its own ([`STOP_HOLD_S`]).
 //!   One each: a start and a stop for every walk and run filled each other's rows (they all
 //!   begin or end standing) and Quaternius went from stop to stop.
 //! - **Turn on the spot** (`turn_in_place`): when no kept interval slower than the still speed
