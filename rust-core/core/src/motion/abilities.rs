@@ -103,14 +103,20 @@ fn median(values: &mut [f64]) -> f64 {
 /// over at most [`STOP_SEARCH_DEPTH`] intervals played in between.
 fn stopping_distance(db: &MotionDb) -> Option<f64> {
     let n = db.intervals.len();
-    let next_of = |id: usize| -> Vec<usize> {
-        db.intervals[id]
-            .neighbors
-            .iter()
-            .map(|nb| db.successor(nb.id).unwrap_or(nb.id))
-            .filter(|&c| c < n)
-            .collect()
-    };
+    // What each interval's neighbours play (their continuations), found once: `successor`
+    // searches the intervals, and the rounds below ask again and again.
+    let played: Vec<Vec<usize>> = db
+        .intervals
+        .iter()
+        .map(|it| {
+            it.neighbors
+                .iter()
+                .map(|nb| db.successor(nb.id).unwrap_or(nb.id))
+                .filter(|&c| c < n)
+                .collect()
+        })
+        .collect();
+    let next_of = |id: usize| played[id].iter().copied();
     let travel = |id: usize| db.intervals[id].speed * db.intervals[id].duration();
     let resting = |id: usize| db.intervals[id].speed < RESTING_SPEED_MPS;
     // Bellman-Ford by rounds: `best[i]` = least travel from a walk's end to the start of `i`.
