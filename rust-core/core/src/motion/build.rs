@@ -476,7 +476,8 @@ fn add_variants(
         }
         for recipe in recipes {
             let clip = recipe.make(&p.clip, idle.map(|i| &i.clip), skeleton, map)?;
-            if let Some(v) = variant(p, clip, recipe, &src.cuts, skeleton, map) {
+            let analysis = synthesized_analysis(&recipe, &clip, p, idle, skeleton, map)?;
+            if let Some(v) = variant(p, clip, analysis, recipe, &src.cuts) {
                 variants[src.clip].push(v);
             }
         }
@@ -487,7 +488,8 @@ fn add_variants(
         for &rate in &in_place {
             let recipe = Synthesized::turn_in_place(rate, span);
             let clip = recipe.make(&idle.clip, None, skeleton, map)?;
-            if let Some(v) = variant(idle, clip, recipe, &[], skeleton, map) {
+            let analysis = synthesized_analysis(&recipe, &clip, idle, None, skeleton, map)?;
+            if let Some(v) = variant(idle, clip, analysis, recipe, &[]) {
                 last.push(v);
             }
         }
@@ -521,12 +523,10 @@ fn add_variants(
 fn variant(
     source: &PreparedClip,
     clip: Clip,
+    analysis: ClipAnalysis,
     recipe: Synthesized,
     cuts: &[f64],
-    skeleton: &Skeleton,
-    map: &HumanoidMap,
 ) -> Option<(PreparedClip, Vec<Interval>)> {
-    let analysis = ClipAnalysis::new(skeleton, map, &clip);
     let fps = clip.fps;
     let len = f64::from(clip.duration());
     let whole_loop = recipe.span.is_none() && clip.looping;
@@ -588,9 +588,38 @@ fn variant(
             info,
             analysis,
             facts,
+            planted: None,
         },
         segs,
     ))
+}
+
+/// The analysis of `clip`, made by `recipe` from `source` (and `idle`), with its contacts
+/// found on the same recipe made from the sources' exactly planted clips
+/// ([`PreparedClip::planted`]): under an averaged root a planted foot slides a little, and a
+/// turn's or a speed variant's steps would no longer be found. The same at build and at attach
+/// time ([`MotionDb::attach_source`](super::database::MotionDb::attach_source)).
+pub(crate) fn synthesized_analysis(
+    recipe: &Synthesized,
+    clip: &Clip,
+    source: &PreparedClip,
+    idle: Option<&PreparedClip>,
+    skeleton: &Skeleton,
+    map: &HumanoidMap,
+) -> crate::Result<ClipAnalysis> {
+    let mut analysis = ClipAnalysis::new(skeleton, map, clip);
+    if source.planted.is_some() || idle.is_some_and(|i| i.planted.is_some()) {
+        let exact = recipe.make(
+            source.planted_clip(),
+            idle.map(PreparedClip::planted_clip),
+            skeleton,
+            map,
+        )?;
+        if exact.frames == clip.frames {
+            analysis.contacts = ClipAnalysis::new(skeleton, map, &exact).contacts;
+        }
+    }
+    Ok(analysis)
 }
 
 /// The stillest idle: the least joint rotation from frame to frame (a standing idle, not an
@@ -646,7 +675,17 @@ fn at_rest(p: &PreparedClip, at_start: bool) -> bool {
 
 /// The clip's measured class, or the manifest's `class` over it (the measures are kept).
 fn class_of(p: &PreparedClip, skeleton: &Skeleton, map: &HumanoidMap, period: Option<f64>) -> Classification {
-    let mut c = classify(skeleton, map, &p.clip, &p.analysis, period);
+    // Measured as the clip was inferred, its stance foot planted exactly: how far a planted
+    // foot slides is the animation's, not the averaged root's.
+    let planted;
+    let (clip, analysis) = match &p.planted {
+        Some(exact) => {
+            planted = ClipAnalysis::new(skeleton, map, exact);
+            (exact, &planted)
+        }
+        None => (&p.clip, &p.analysis),
+    };
+    let mut c = classify(skeleton, map, clip, analysis, period);
     if let Some(forced) = p.facts.class {
         if forced != c.class {
             c.why = format!(

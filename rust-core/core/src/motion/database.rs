@@ -471,7 +471,7 @@ impl MotionDb {
             if let Some(synth) = info.synthesized {
                 let idle = match synth.idle_index {
                     Some(i) => match prepared.iter().find(|p| p.info.source_index == i) {
-                        Some(idle) => Some(&idle.clip),
+                        Some(idle) => Some(idle),
                         None => crate::bail!(
                             "{}: the idle clip {i} of '{}' is missing",
                             self.source.file,
@@ -480,7 +480,7 @@ impl MotionDb {
                     },
                     None => None,
                 };
-                let clip = synth.make(&p.clip, idle, &imported.skeleton, &map)?;
+                let clip = synth.make(&p.clip, idle.map(|i| &i.clip), &imported.skeleton, &map)?;
                 if clip.name != info.name || clip.frames != info.frames {
                     crate::bail!(
                         "{}: synthesized clip '{}' came out as '{}' with {} frames, the database expects {}",
@@ -491,7 +491,14 @@ impl MotionDb {
                         info.frames
                     );
                 }
-                analyses.push(ClipAnalysis::new(&imported.skeleton, &map, &clip));
+                analyses.push(super::build::synthesized_analysis(
+                    &synth,
+                    &clip,
+                    p,
+                    idle,
+                    &imported.skeleton,
+                    &map,
+                )?);
                 clips.push(clip);
                 continue;
             }

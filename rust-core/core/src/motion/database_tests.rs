@@ -91,12 +91,13 @@ fn kaykit_walks_and_runs_become_intervals() {
         .iter()
         .all(|c| c.root_motion == RootMotionSource::Feet && c.looping));
     let skate = db.skate_report().unwrap();
-    // The file's clips: none. The turning variants bend the root's path under legs that still
-    // step straight: their planted feet slide 3-4 mm a frame in the clip's own data, which the
-    // run time's foot lock pins (sim/foot_lock.rs).
+    // The travel inferred from the feet is averaged over 0.1 s (`motion/root_motion.rs`,
+    // `SMOOTHING_S`), so a planted foot slides under the root in the clip's own data: 1.3-9.7 mm
+    // a frame in the file's clips (Running_A the most), up to 10.3 in the turning variants,
+    // whose root's path is bent under legs that still step straight. The run time's foot lock
+    // pins them (sim/foot_lock.rs): what is drawn slides 0.03-0.07 mm a frame (docs/walk.md).
     for (s, info) in skate.clips.iter().zip(&db.clip_info) {
-        let most = if info.synthesized.is_some() { 6.0 } else { 1.0 };
-        assert!(s.count > 0 && s.mean_mm < most, "{}: {s:?}", info.name);
+        assert!(s.count > 0 && s.mean_mm < 12.0, "{}: {s:?}", info.name);
     }
     // Walking_A's two steps follow each other around the loop.
     let walk: Vec<usize> = db
@@ -457,4 +458,45 @@ fn an_inferred_root_does_not_step_back_where_a_landing_foot_still_swings() {
         .collect();
     assert!(back.len() <= 6, "{} frames step back: {back:?}", back.len());
     assert!(back.iter().all(|&d| d > -0.09), "{back:?}");
+}
+
+/// Why the inferred travel is averaged: inferred exactly from whichever foot is lower, KayKit's
+/// in-place walks surge and stop within each step and step back (MovementAdvanced's root, walked
+/// through a sparse layout, covered 24.9 m where its path averaged over 1 s is 19.4 m). Averaged
+/// over 0.1 s: Walking_A and Running_A go forward at every frame on a path as long as its chord,
+/// Walking_B steps back by at most 1.7 mm once a step (path 0.9% over its chord), no frame's
+/// step is over 2.1 times the mean, and the contacts, found where the stance foot is planted
+/// exactly, cut the same two steps.
+#[test]
+fn an_averaged_inferred_root_goes_steadily_forward() {
+    let Some((db, _, _)) = kaykit() else {
+        return;
+    };
+    for name in ["Walking_A", "Walking_B", "Running_A"] {
+        let c = (db.clip_info.iter())
+            .position(|c| c.name == name && c.synthesized.is_none())
+            .expect("the clip is kept");
+        let clip = &db.clips[c];
+        let root: Vec<glam::Vec3> = (0..clip.frames)
+            .map(|f| clip.translation(f, 0).with_y(0.0))
+            .collect();
+        let chord = root[clip.frames - 1] - root[0];
+        let travel = chord.normalize();
+        let steps: Vec<f32> = root.windows(2).map(|w| (w[1] - w[0]).dot(travel)).collect();
+        let path: f32 = root.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+        let mean = chord.length() / steps.len() as f32;
+        let fastest = steps.iter().copied().fold(0.0, f32::max);
+        let back = steps.iter().copied().fold(0.0, f32::min);
+        assert!(back > -0.002, "{name}: {steps:?}");
+        assert!(
+            path <= 1.01 * chord.length(),
+            "{name}: path {path} m, chord {}",
+            chord.length()
+        );
+        assert!(
+            fastest < 2.5 * mean,
+            "{name}: fastest step {fastest} m, mean {mean}"
+        );
+        assert_eq!(db.intervals.iter().filter(|i| i.clip == c).count(), 2, "{name}");
+    }
 }

@@ -7,7 +7,7 @@ use super::clip::Clip;
 use super::database::ClipInfo;
 use super::humanoid::HumanoidMap;
 use super::manifest::{ClipManifest, Manifest};
-use super::root_motion::{apply_speed, infer_from_feet, is_in_place, RootMotionSource};
+use super::root_motion::{apply_speed, infer_from_feet_smoothed, is_in_place, RootMotionSource};
 use super::source::ImportedMotion;
 
 /// What happened to each clip during a build, for `stride motion inspect`.
@@ -31,6 +31,16 @@ pub(crate) struct PreparedClip {
     pub(crate) info: ClipInfo,
     pub(crate) analysis: ClipAnalysis,
     pub(crate) facts: ClipManifest,
+    /// The clip with its stance foot planted exactly, when `clip`'s travel inferred from the
+    /// feet is averaged ([`infer_from_feet_smoothed`]): contacts are found on it.
+    pub(crate) planted: Option<Clip>,
+}
+
+impl PreparedClip {
+    /// [`Self::planted`], or the clip itself when its root is its own.
+    pub(crate) fn planted_clip(&self) -> &Clip {
+        self.planted.as_ref().unwrap_or(&self.clip)
+    }
 }
 
 /// Whether the first and last frames match (a loop): every joint's local rotation within
@@ -94,6 +104,7 @@ pub(crate) fn prepare(
         clip.looping = looping;
         let duration = clip.duration() as f64;
         // A clip's own root motion wins; a given speed only drives clips that stay in place.
+        let mut planted = None;
         let root_motion = if !is_in_place(&clip) {
             RootMotionSource::Clip
         } else if let Some(speed) = facts
@@ -105,13 +116,20 @@ pub(crate) fn prepare(
             clip = apply_speed(&clip, h0, speed, facts.turn_rate.unwrap_or(0.0));
             RootMotionSource::Given
         } else {
-            clip = infer_from_feet(skeleton, map, &clip);
+            let (played, exact) = infer_from_feet_smoothed(skeleton, map, &clip);
+            clip = played;
+            planted = Some(exact);
             RootMotionSource::Feet
         };
         if looping {
             clip = clip.unrolled_twice();
         }
-        let analysis = ClipAnalysis::new(skeleton, map, &clip);
+        let mut analysis = ClipAnalysis::new(skeleton, map, &clip);
+        // Contacts where the stance foot is planted exactly, not under the averaged root.
+        let planted = planted.map(|exact| if looping { exact.unrolled_twice() } else { exact });
+        if let Some(exact) = &planted {
+            analysis.contacts = ClipAnalysis::new(skeleton, map, exact).contacts;
+        }
         let info = ClipInfo {
             name: name.clone(),
             source_index: index,
@@ -134,6 +152,7 @@ pub(crate) fn prepare(
             info,
             analysis,
             facts,
+            planted,
         });
     }
     (prepared, outcomes)

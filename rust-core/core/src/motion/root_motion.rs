@@ -90,13 +90,74 @@ pub fn infer_from_feet(skeleton: &Skeleton, map: &HumanoidMap, clip: &Clip) -> C
     } else {
         lower_only
     };
+    with_travel(clip, &steps)
+}
+
+/// [`infer_from_feet`] with the inferred travel averaged over [`SMOOTHING_S`] each way:
+/// `(played, exact)`, the clip to play and the one whose stance foot is planted exactly, on
+/// which contacts are found (`motion/prepare.rs`).
+///
+/// Why: frame by frame the lower foot is not always the one bearing the weight, and each
+/// switch of the stance foot makes the root surge and stop: KayKit's in-place walks inferred
+/// exactly move their root at up to 2.5 m/s and back by 4 cm within a 0.7 m/s step, which
+/// added a fifth to the length of every walk. Averaged, the travel keeps its length over the
+/// clip (exactly, round a loop) and its pace within the step; a planted foot then slides a
+/// little under the averaged root, which is what the foot lock holds (`sim/foot_lock.rs`).
+pub fn infer_from_feet_smoothed(skeleton: &Skeleton, map: &HumanoidMap, clip: &Clip) -> (Clip, Clip) {
+    let exact = infer_from_feet(skeleton, map, clip);
+    let steps: Vec<Vec3> = (1..clip.frames)
+        .map(|f| {
+            let i = f * clip.joint_count;
+            let step = (exact.translations[i] - clip.translations[i])
+                - (exact.translations[i - clip.joint_count] - clip.translations[i - clip.joint_count]);
+            Vec3::new(step.x, 0.0, step.z)
+        })
+        .collect();
+    let half = (SMOOTHING_S * clip.fps).round() as usize;
+    let played = with_travel(clip, &smoothed(&steps, half, clip.looping));
+    (played, exact)
+}
+
+/// `clip` with `steps` (the root's travel at each frame from 1 on) added to joint 0.
+fn with_travel(clip: &Clip, steps: &[Vec3]) -> Clip {
     let mut out = clip.clone();
     let mut offset = Vec3::ZERO;
     for (f, step) in (1..clip.frames).zip(steps) {
-        offset += step;
+        offset += *step;
         out.translations[f * clip.joint_count] += offset;
     }
     out
+}
+
+/// Half the width of the window the inferred travel is averaged over, s.
+pub const SMOOTHING_S: f32 = 0.05;
+
+/// `steps` averaged over `half` steps each way: round the loop when `looping` (so the sum is
+/// kept), else over the steps there are at the ends.
+fn smoothed(steps: &[Vec3], half: usize, looping: bool) -> Vec<Vec3> {
+    let n = steps.len();
+    if n == 0 || half == 0 {
+        return steps.to_vec();
+    }
+    (0..n)
+        .map(|k| {
+            let mut sum = Vec3::ZERO;
+            let mut count = 0.0f32;
+            for d in 0..=2 * half {
+                let j = k as isize + d as isize - half as isize;
+                let j = if looping {
+                    j.rem_euclid(n as isize) as usize
+                } else if j < 0 || j >= n as isize {
+                    continue;
+                } else {
+                    j as usize
+                };
+                sum += steps[j];
+                count += 1.0;
+            }
+            sum / count
+        })
+        .collect()
 }
 
 /// The root's step at each frame from 1 on, keeping the stance foot still (see
