@@ -18,6 +18,8 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
                   [--stop-margin M] [--progress-after S] [--foot-lock on|off]
                   [--agent-avoidance on|off] [--avoid-horizon S] [--avoid-margin M] [--keep-right DEG]
                   [--right-of-way F] [--avoid-stop F] [--planner-sees-agents on|off]
+                  [--agent-plans on|off] [--plan-horizon S] [--plan-margin M] [--longest-clear on|off]
+                  [--plan-keep-right DEG]
   --planner pure-rl       the paper's baseline: a planner from `stride train-pure-rl` (--pure-rl),
                           or one trained now on --train-density (default sparse, a few seconds)
   --lookahead N           intervals the animation controller looks ahead (0: the paper's as is; 3)
@@ -38,7 +40,14 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
   --keep-right DEG        degrees to the right a wish that heads for another agent is turned (10)
   --right-of-way F        share of the avoidance taken on beyond half for agents listed earlier (0)
   --avoid-stop F          a reciprocal speed below F x the slowest walk is a stop (0: never)
-  --planner-sees-agents on|off  the fuzzy planner also sees the nearest agent as an obstacle (off)";
+  --planner-sees-agents on|off  the fuzzy planner also sees the nearest agent as an obstacle (off)
+  --agent-plans on|off    the look-ahead sees other agents along their committed intervals' root
+                          paths (off: walking on at their speed for 1 s; docs/crowds.md); with it on:
+  --plan-horizon S        seconds from now another agent walks on beyond its committed interval (1)
+  --plan-margin M         metres kept from another agent's committed path beyond the margins (0.1)
+  --longest-clear on|off  with no way clear, the neighbour that stays clear the longest (on)
+  --plan-keep-right DEG   degrees added to the right of the turn with another agent ahead coming
+                          nearer (0)";
 
 pub fn run(args: &[String]) -> CliResult {
     let mut value_flags = vec!["--planner", "--pure-rl", "--train-density"];
@@ -215,6 +224,13 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
             stop_fraction: args.parsed("--avoid-stop", defaults.avoidance.stop_fraction)?,
             ..defaults.avoidance
         },
+        plans: stride_core::sim::plans::PlanSettings {
+            enabled: on_off(args, "--agent-plans", defaults.plans.enabled)?,
+            horizon_s: args.parsed("--plan-horizon", defaults.plans.horizon_s)?,
+            committed_margin_m: args.parsed("--plan-margin", defaults.plans.committed_margin_m)?,
+            longest_clear: on_off(args, "--longest-clear", defaults.plans.longest_clear)?,
+            keep_right_deg: args.parsed("--plan-keep-right", defaults.plans.keep_right_deg)?,
+        },
         guidance: match args.value("--guidance") {
             Some(name) => {
                 Guidance::from_name(name).map_err(|e| CliError::Usage(format!("--guidance: {e}")))?
@@ -267,6 +283,18 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
             "--keep-right must be between -45 and 45 degrees".into(),
         ));
     }
+    let p = settings.plans;
+    if !(p.horizon_s.is_finite() && (0.0..=10.0).contains(&p.horizon_s)) {
+        return Err(CliError::Usage("--plan-horizon must be between 0 and 10 s".into()));
+    }
+    if !(p.committed_margin_m.is_finite() && (0.0..=2.0).contains(&p.committed_margin_m)) {
+        return Err(CliError::Usage("--plan-margin must be between 0 and 2 m".into()));
+    }
+    if !(p.keep_right_deg.is_finite() && (-45.0..=45.0).contains(&p.keep_right_deg)) {
+        return Err(CliError::Usage(
+            "--plan-keep-right must be between -45 and 45 degrees".into(),
+        ));
+    }
     Ok(settings)
 }
 
@@ -281,7 +309,12 @@ fn on_off(args: &Args, flag: &str, default: bool) -> CliResult<bool> {
 }
 
 /// Value flags read by [`sim_settings`].
-pub const WALK_FLAGS: [&str; 15] = [
+pub const WALK_FLAGS: [&str; 20] = [
+    "--agent-plans",
+    "--plan-horizon",
+    "--plan-margin",
+    "--longest-clear",
+    "--plan-keep-right",
     "--right-of-way",
     "--avoid-stop",
     "--agent-avoidance",

@@ -81,6 +81,9 @@ pub struct Agent {
     pub played_skate: Vec<f64>,
     /// `(skate_sum_m, skate_samples)` at the last logged decision.
     pub(super) skate_mark: (f64, u64),
+    /// What the agent plays until its next decision, for the others' look-ahead
+    /// (`sim/plans.rs`).
+    pub(super) plan: super::plans::Plan,
 }
 
 /// The animation controller's last choice: from which interval, in which task state, what
@@ -189,6 +192,15 @@ impl Agent {
             played: Vec::new(),
             played_skate: Vec::new(),
             skate_mark: (0.0, 0),
+            plan: super::plans::Plan {
+                start_s: 0.0,
+                from: super::lookahead::GroundPose {
+                    position,
+                    heading: heading_deg.to_radians(),
+                },
+                previous: super::lookahead::Lookahead::FROM_REST,
+                interval: character.start_interval(),
+            },
         }
     }
 

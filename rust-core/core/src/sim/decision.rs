@@ -288,6 +288,19 @@ impl World {
             agent.metrics.transition_cost_sum += n.cost;
         }
         agent.metrics.transitions += 1;
-        agent.player.start(character.continuation(next));
+        let playing = character.continuation(next);
+        agent.player.start(playing);
+        // Decided at the end of the step's play (or, at an agent's first step, before it).
+        let start_s = if self.deciding_at_start {
+            self.time
+        } else {
+            self.time + self.settings.dt
+        };
+        agent.plan = super::plans::Plan {
+            start_s,
+            from: agent.ground_pose(),
+            previous: current,
+            interval: playing,
+        };
     }
 }

@@ -10,6 +10,7 @@ use glam::DVec2;
 use super::agent::Reason;
 use super::lookahead::{GroundPose, Lookahead, Margins};
 use super::perceive::{predicted_velocity, AGENT_MARGIN_M, AGENT_PREDICTION_S};
+use super::plans::{Track, Tracks};
 use super::world::World;
 use crate::geometry::convex_polygon::nearest_on_segment;
 use crate::policy::mdp::TaskState;
@@ -26,6 +27,26 @@ const RELAXED_MARGINS_M: [f64; 2] = [0.05, 0.0];
 const CROWD_SPEED_ALLOWANCE_MPS: f64 = 0.3;
 /// How far ahead of a sequence's end pose its progress is read from the field, m.
 const PROGRESS_NOSE_M: f64 = 0.3;
+
+/// How long another agent's committed interval may still play, s, for gathering the agents a
+/// look-ahead could meet.
+const PLAN_GATHER_S: f64 = 2.0;
+/// Room for the spacing of a track's points in that gathering, m.
+const PLAN_GATHER_SLACK_M: f64 = 0.3;
+
+/// The other agents a look-ahead could meet: walking on at a velocity (position, velocity), or
+/// along their committed plans (`sim/plans.rs`, with [`super::plans::PlanSettings::enabled`]).
+#[derive(Debug, Default)]
+struct Others {
+    velocity: Vec<(DVec2, DVec2)>,
+    tracks: Tracks,
+}
+
+impl Others {
+    fn is_empty(&self) -> bool {
+        self.velocity.is_empty() && self.tracks.is_empty()
+    }
+}
 
 impl World {
     /// The policy's choice `preferred` among the neighbours of `ended` if the look-ahead finds
@@ -45,7 +66,13 @@ impl World {
         state: TaskState,
     ) -> (usize, Reason) {
         let mut near = std::mem::take(&mut self.near_buffer);
-        let others = self.surroundings(i, &mut near);
+        // Decided at the end of the step's play (at an agent's first step, before it).
+        let now_s = if self.deciding_at_start {
+            self.time
+        } else {
+            self.time + self.settings.dt
+        };
+        let others = self.surroundings(i, &mut near, now_s);
         let choice = self.keep_clear_among(i, ended, preferred, state, &near, &others);
         self.near_buffer = near;
         choice
@@ -79,7 +106,8 @@ impl World {
     /// clear as [`Self::keep_clear`] asks of a choice.
     pub(super) fn keeps_clear_from_rest(&mut self, i: usize, interval: usize) -> bool {
         let mut near = std::mem::take(&mut self.near_buffer);
-        let others = self.surroundings(i, &mut near);
+        // Only at an agent's first step, before it plays.
+        let others = self.surroundings(i, &mut near, self.time);
         let character = Arc::clone(&self.character);
         let from = self.agents[i].ground_pose();
         let clear = {
@@ -105,7 +133,7 @@ impl World {
 
     /// The obstacles (into `near`) and the other agents (position and velocity, returned) that
     /// a look-ahead sequence of agent `i` could touch.
-    fn surroundings(&self, i: usize, near: &mut Vec<usize>) -> Vec<(DVec2, DVec2)> {
+    fn surroundings(&self, i: usize, near: &mut Vec<usize>, now_s: f64) -> Others {
         let character = &*self.character;
         let look = character.lookahead();
         let settings = self.settings;
@@ -115,8 +143,10 @@ impl World {
         // Everything the sequences could touch, gathered once: a few obstacles and agents
         // (those that can walk into reach within the prediction, below).
         self.grid.query_circle(from, reach + radius, near);
-        let mut others: Vec<(DVec2, DVec2)> = Vec::new();
-        if self.agents.len() > 1 {
+        let mut others = Others::default();
+        if self.agents.len() > 1 && settings.plans.enabled {
+            self.plan_tracks(i, reach, now_s, &mut others.tracks);
+        } else if self.agents.len() > 1 {
             let agents = &self.agents;
             let db = &character.db;
             // Within reach of the sequences, with room for the agent's own size and margin: an
@@ -131,22 +161,87 @@ impl World {
                 let velocity = predicted_velocity(other, db);
                 let track_end = other.position + velocity * AGENT_PREDICTION_S;
                 if (nearest_on_segment(other.position, track_end, from) - from).length() <= touch {
-                    others.push((other.position, velocity));
+                    others.velocity.push((other.position, velocity));
                 }
             });
         }
         others
     }
 
+    /// The other agents whose committed plans (`sim/plans.rs`) come within `reach` (plus room
+    /// for both disks and the margin) of agent `i`, as tracks from `now_s` (simulated time).
+    fn plan_tracks(&self, i: usize, reach: f64, now_s: f64, out: &mut Tracks) {
+        let character = &*self.character;
+        let look = character.lookahead();
+        let plans = self.settings.plans;
+        let radius = self.perception_settings.agent_radius;
+        let from = self.agents[i].position;
+        let touch = reach + 2.0 * radius + AGENT_MARGIN_M.max(plans.committed_margin_m);
+        // A committed interval plays at most a couple of seconds; its walk on ends at the horizon.
+        let gather = touch + look.top_speed_mps() * (plans.horizon_s.max(0.0) + PLAN_GATHER_S);
+        let agents = &self.agents;
+        let db = &character.db;
+        self.agent_grid.for_each_near(from, gather, |j| {
+            let other = &agents[j];
+            if j == i || other.outcome == Some(Outcome::Reached) {
+                return;
+            }
+            let first = out.points.len();
+            let track = if other.outcome.is_some() {
+                out.points.push((0.0, other.position));
+                Track {
+                    first,
+                    end: first + 1,
+                    after: DVec2::ZERO,
+                    stop_s: 0.0,
+                }
+            } else {
+                let plan = other.plan;
+                match look.committed_path(plan.previous, plan.interval, plan.from, &mut out.points) {
+                    Some((end, resting)) => {
+                        let offset = plan.start_s - now_s;
+                        for p in &mut out.points[first..] {
+                            p.0 += offset;
+                        }
+                        let speed = if resting {
+                            0.0
+                        } else {
+                            db.intervals.get(plan.interval).map_or(0.0, |it| it.speed)
+                        };
+                        let (sin, cos) = libm::sincos(end.heading);
+                        let end_s = out.points[out.points.len() - 1].0;
+                        Track {
+                            first,
+                            end: out.points.len(),
+                            after: DVec2::new(cos, sin) * speed,
+                            stop_s: end_s.max(plans.horizon_s),
+                        }
+                    }
+                    None => {
+                        out.points.push((0.0, other.position));
+                        Track {
+                            first,
+                            end: first + 1,
+                            after: predicted_velocity(other, db),
+                            stop_s: AGENT_PREDICTION_S,
+                        }
+                    }
+                }
+            };
+            if out.nearest_distance(&track, from) <= touch + PLAN_GATHER_SLACK_M {
+                out.tracks.push(track);
+            } else {
+                out.points.truncate(first);
+            }
+        });
+    }
+
     /// The clearance of an agent's disk at `p`, `t` s from now, from the obstacles `near` and
     /// the agents `others`.
-    fn clearance_among<'a>(
-        &'a self,
-        near: &'a [usize],
-        others: &'a [(DVec2, DVec2)],
-    ) -> impl Fn(DVec2, f64) -> f64 + 'a {
+    fn clearance_among<'a>(&'a self, near: &'a [usize], others: &'a Others) -> impl Fn(DVec2, f64) -> f64 + 'a {
         let obstacles = &self.obstacles;
         let radius = self.perception_settings.agent_radius;
+        let committed_margin = self.settings.plans.committed_margin_m;
         // Other agents where they will be `t` s from now if they keep walking as they walk
         // now (at most [`AGENT_PREDICTION_S`] ahead): two agents walking into each other's
         // path then both see it coming, where agents seen standing still walked into each
@@ -160,11 +255,21 @@ impl World {
             // The least squared distance, then one square root: the same value to the bit
             // (sqrt and the subtraction are monotonic), without a root per agent per sample.
             let mut nearest_squared = f64::INFINITY;
-            for (o, v) in others {
+            for (o, v) in &others.velocity {
                 let d = (*o + *v * ahead - p).length_squared();
                 nearest_squared = if d < nearest_squared { d } else { nearest_squared };
             }
-            best.min(nearest_squared.sqrt() - 2.0 * radius - AGENT_MARGIN_M)
+            best = best.min(nearest_squared.sqrt() - 2.0 * radius - AGENT_MARGIN_M);
+            for track in &others.tracks.tracks {
+                let (q, committed) = others.tracks.at(track, t);
+                let margin = if committed {
+                    committed_margin
+                } else {
+                    AGENT_MARGIN_M
+                };
+                best = best.min((q - p).length() - 2.0 * radius - margin);
+            }
+            best
         }
     }
 
@@ -176,7 +281,7 @@ impl World {
         preferred: usize,
         state: TaskState,
         near: &[usize],
-        others: &[(DVec2, DVec2)],
+        others: &Others,
     ) -> (usize, Reason) {
         let character = Arc::clone(&self.character);
         let look = character.lookahead();
@@ -336,6 +441,35 @@ impl World {
             let choice = std::iter::once(margin)
                 .chain(RELAXED_MARGINS_M.iter().map(|&m| margin.at_most(m)))
                 .find_map(choose)
+                .or_else(|| {
+                    // Among committed plans (`sim/plans.rs`): the way that stays clear of
+                    // contact the longest (a stand among them), most room first at a tie.
+                    let longest = settings.plans.enabled && settings.plans.longest_clear && !others.is_empty();
+                    longest.then(|| {
+                        candidates
+                            .iter()
+                            .map(|&id| {
+                                let (t, least) = look.clear_time(
+                                    after,
+                                    character.continuation(id),
+                                    from,
+                                    0.0,
+                                    depth,
+                                    0.0,
+                                    &clearance,
+                                );
+                                (t, least, id)
+                            })
+                            .fold((f64::NEG_INFINITY, f64::NEG_INFINITY, preferred), |best, c| {
+                                if c.0 > best.0 || (c.0 == best.0 && c.1 > best.1) {
+                                    c
+                                } else {
+                                    best
+                                }
+                            })
+                            .2
+                    })
+                })
                 .unwrap_or_else(|| {
                     candidates
                         .iter()

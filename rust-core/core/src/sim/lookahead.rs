@@ -220,6 +220,75 @@ impl Lookahead {
         (least, from.moved(path[path.len() - 1]))
     }
 
+    /// The root positions of `interval` played from `from` as `previous` ends, into `out`:
+    /// `(s after its start, position)`, the start itself first. Returns where it ends, whether
+    /// it ends standing and its speed, m/s; `None` (and nothing written) for an unknown interval.
+    pub fn committed_path(
+        &self,
+        previous: usize,
+        interval: usize,
+        from: GroundPose,
+        out: &mut Vec<(f64, DVec2)>,
+    ) -> Option<(GroundPose, bool)> {
+        let path = self.path(previous, interval)?;
+        let duration = self.duration(interval);
+        out.push((0.0, from.position));
+        for (k, d) in path.iter().enumerate() {
+            out.push((sample_time(duration, k, path.len()), from.moved(*d).position));
+        }
+        let resting = self.resting.get(interval).copied().unwrap_or(false);
+        Some((from.moved(path[path.len() - 1]), resting))
+    }
+
+    /// How long a sequence that starts with `interval` (played from `from` as `previous` ends,
+    /// `from_s` s from now, at most `depth` intervals) keeps clearance `needed`: the time of
+    /// its first sample closer than that, the best over the sequences (infinite when one keeps
+    /// it to its end or to a stand), and the least clearance before it.
+    #[allow(clippy::too_many_arguments)] // the search's state, as in best_end
+    pub fn clear_time(
+        &self,
+        previous: usize,
+        interval: usize,
+        from: GroundPose,
+        from_s: f64,
+        depth: u32,
+        needed: f64,
+        clearance: &impl Fn(DVec2, f64) -> f64,
+    ) -> (f64, f64) {
+        let Some(path) = self.path(previous, interval) else {
+            return (from_s, f64::NEG_INFINITY);
+        };
+        let duration = self.duration(interval);
+        let mut least = f64::INFINITY;
+        for (k, d) in path.iter().enumerate() {
+            let t = from_s + sample_time(duration, k, path.len());
+            let c = clearance(from.moved(*d).position, t);
+            if c.is_nan() || c < needed {
+                return (t, least);
+            }
+            least = least.min(c);
+        }
+        let resting = self.resting.get(interval).copied().unwrap_or(false);
+        if depth <= 1 || resting {
+            return (f64::INFINITY, least);
+        }
+        let end = from.moved(path[path.len() - 1]);
+        let end_s = from_s + duration;
+        self.options[interval]
+            .iter()
+            .map(|&next| {
+                let (t, l) = self.clear_time(interval, next, end, end_s, depth - 1, needed, clearance);
+                (t, l.min(least))
+            })
+            .fold((end_s, least), |best, c| {
+                if c.0 > best.0 || (c.0 == best.0 && c.1 > best.1) {
+                    c
+                } else {
+                    best
+                }
+            })
+    }
+
     /// How long `interval` plays, s (0 for one that does not exist).
     fn duration(&self, interval: usize) -> f64 {
         self.durations.get(interval).copied().unwrap_or(0.0)

@@ -22,6 +22,7 @@ mod keep_clear;
 pub mod lookahead;
 pub mod pair_contacts;
 mod perceive;
+pub mod plans;
 pub mod planner_choice;
 pub mod point_agent_world;
 pub mod reciprocal;

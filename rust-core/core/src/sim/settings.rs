@@ -84,6 +84,9 @@ pub struct SimSettings {
     pub safety_override: bool,
     /// Reciprocal avoidance between agents (`sim/reciprocal.rs`).
     pub avoidance: super::reciprocal::AvoidanceSettings,
+    /// How the look-ahead sees other agents: along their committed plans, or (off, the
+    /// default) walking on as they walk now (`sim/plans.rs`).
+    pub plans: super::plans::PlanSettings,
 }
 
 impl Default for SimSettings {
@@ -127,6 +130,7 @@ impl Default for SimSettings {
             progress_depth: 5,
             safety_override: true,
             avoidance: super::reciprocal::AvoidanceSettings::default(),
+            plans: super::plans::PlanSettings::default(),
         }
     }
 }

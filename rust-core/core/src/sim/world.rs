@@ -305,6 +305,12 @@ impl World {
         a.started = false;
         a.command = Command::default();
         a.planned_at_s = f64::NAN;
+        a.plan = super::plans::Plan {
+            start_s: self.time,
+            from: a.ground_pose(),
+            previous: super::lookahead::Lookahead::FROM_REST,
+            interval: self.character.start_interval(),
+        };
         self.set_goal(i, goal);
     }
 
@@ -521,6 +527,12 @@ impl World {
                 };
                 let fade = self.character.db.transition_time;
                 self.agents[i].player = super::animation_player::AnimationPlayer::new(first, fade);
+                self.agents[i].plan = super::plans::Plan {
+                    start_s: self.time,
+                    from: self.agents[i].ground_pose(),
+                    previous: super::lookahead::Lookahead::FROM_REST,
+                    interval: first,
+                };
             }
         }
 
