@@ -107,6 +107,7 @@ impl World {
                 };
                 self.command(i, &character);
                 self.avoid_agents(i);
+                self.keep_right(i);
                 let agent = &self.agents[i];
                 let state = TaskState::from_command(
                     agent.command.turn_deg,
@@ -145,6 +146,42 @@ impl World {
                 goal_bearing,
                 character.max_turn_rate(),
             );
+        }
+    }
+
+    /// With plans on and a keep-right bias (`sim/plans.rs`): agent `i`'s commanded turn given
+    /// [`super::plans::PlanSettings::keep_right_deg`] more to the right when another walking
+    /// agent is ahead (within [`super::plans::KEEP_RIGHT_RANGE_M`] and
+    /// [`super::plans::KEEP_RIGHT_CONE_DEG`] of the heading) and coming nearer: two agents
+    /// head-on then both step to their right, and a circle of them turns one way round.
+    fn keep_right(&mut self, i: usize) {
+        let plans = self.settings.plans;
+        if !plans.enabled || plans.keep_right_deg == 0.0 || self.agents.len() < 2 {
+            return;
+        }
+        let db = &self.character.db;
+        let me = &self.agents[i];
+        let (position, facing) = (me.position, me.facing());
+        let velocity = super::perceive::predicted_velocity(me, db);
+        let cos_cone = libm::cos(super::plans::KEEP_RIGHT_CONE_DEG.to_radians());
+        let range = super::plans::KEEP_RIGHT_RANGE_M;
+        let agents = &self.agents;
+        let mut ahead = false;
+        self.agent_grid.for_each_near(position, range + self.step_drift_m, |j| {
+            let other = &agents[j];
+            if ahead || j == i || other.outcome.is_some() {
+                return;
+            }
+            let to = other.position - position;
+            let d = to.length();
+            if d > range || d <= 1e-9 || to.dot(facing) < d * cos_cone {
+                return;
+            }
+            let closing = (super::perceive::predicted_velocity(other, db) - velocity).dot(to);
+            ahead = closing < 0.0;
+        });
+        if ahead {
+            self.agents[i].command.turn_deg -= plans.keep_right_deg;
         }
     }
 
