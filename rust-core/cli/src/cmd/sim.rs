@@ -44,10 +44,10 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
   --agent-plans on|off    the look-ahead sees other agents along their committed intervals' root
                           paths (off: walking on at their speed for 1 s; docs/crowds.md); with it on:
   --plan-horizon S        seconds from now another agent walks on beyond its committed interval (1)
-  --plan-margin M         metres kept from another agent's committed path beyond the margins (0.1)
+  --plan-margin M         metres kept from another agent's committed path beyond the margins (0)
   --longest-clear on|off  with no way clear, the neighbour that stays clear the longest (on)
   --plan-keep-right DEG   degrees added to the right of the turn with another agent ahead coming
-                          nearer (0)";
+                          nearer (10)";
 
 pub fn run(args: &[String]) -> CliResult {
     let mut value_flags = vec!["--planner", "--pure-rl", "--train-density"];

@@ -41,9 +41,9 @@ impl Default for PlanSettings {
         PlanSettings {
             enabled: false,
             horizon_s: 1.0,
-            committed_margin_m: 0.1,
+            committed_margin_m: 0.0,
             longest_clear: true,
-            keep_right_deg: 0.0,
+            keep_right_deg: 10.0,
         }
     }
 }
