@@ -42,7 +42,8 @@ usage: stride sim SCENE.json [--planner fuzzy-rl|pure-rl] [--json] [--time-limit
   --avoid-stop F          a reciprocal speed below F x the slowest walk is a stop (0: never)
   --planner-sees-agents on|off  the fuzzy planner also sees the nearest agent as an obstacle (off)
   --agent-plans on|off    the look-ahead sees other agents along their committed intervals' root
-                          paths (off: walking on at their speed for 1 s; docs/crowds.md); with it on:
+                          paths (on; off: walking on at their speed for 1 s, the walk before;
+                          docs/crowds.md; never with --agent-avoidance on); with it on:
   --plan-horizon S        seconds from now another agent walks on beyond its committed interval (1)
   --plan-margin M         metres kept from another agent's committed path beyond the margins (0)
   --longest-clear on|off  with no way clear, the neighbour that stays clear the longest (on)
@@ -285,7 +286,9 @@ pub fn sim_settings(args: &Args) -> CliResult<SimSettings> {
     }
     let p = settings.plans;
     if !(p.horizon_s.is_finite() && (0.0..=10.0).contains(&p.horizon_s)) {
-        return Err(CliError::Usage("--plan-horizon must be between 0 and 10 s".into()));
+        return Err(CliError::Usage(
+            "--plan-horizon must be between 0 and 10 s".into(),
+        ));
     }
     if !(p.committed_margin_m.is_finite() && (0.0..=2.0).contains(&p.committed_margin_m)) {
         return Err(CliError::Usage("--plan-margin must be between 0 and 2 m".into()));

@@ -156,7 +156,7 @@ impl World {
     /// head-on then both step to their right, and a circle of them turns one way round.
     fn keep_right(&mut self, i: usize) {
         let plans = self.settings.plans;
-        if !plans.enabled || plans.keep_right_deg == 0.0 || self.agents.len() < 2 {
+        if !self.sees_plans() || plans.keep_right_deg == 0.0 {
             return;
         }
         let db = &self.character.db;
@@ -167,19 +167,20 @@ impl World {
         let range = super::plans::KEEP_RIGHT_RANGE_M;
         let agents = &self.agents;
         let mut ahead = false;
-        self.agent_grid.for_each_near(position, range + self.step_drift_m, |j| {
-            let other = &agents[j];
-            if ahead || j == i || other.outcome.is_some() {
-                return;
-            }
-            let to = other.position - position;
-            let d = to.length();
-            if d > range || d <= 1e-9 || to.dot(facing) < d * cos_cone {
-                return;
-            }
-            let closing = (super::perceive::predicted_velocity(other, db) - velocity).dot(to);
-            ahead = closing < 0.0;
-        });
+        self.agent_grid
+            .for_each_near(position, range + self.step_drift_m, |j| {
+                let other = &agents[j];
+                if ahead || j == i || other.outcome.is_some() {
+                    return;
+                }
+                let to = other.position - position;
+                let d = to.length();
+                if d > range || d <= 1e-9 || to.dot(facing) < d * cos_cone {
+                    return;
+                }
+                let closing = (super::perceive::predicted_velocity(other, db) - velocity).dot(to);
+                ahead = closing < 0.0;
+            });
         if ahead {
             self.agents[i].command.turn_deg -= plans.keep_right_deg;
         }

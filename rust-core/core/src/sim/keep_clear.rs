@@ -28,9 +28,6 @@ const CROWD_SPEED_ALLOWANCE_MPS: f64 = 0.3;
 /// How far ahead of a sequence's end pose its progress is read from the field, m.
 const PROGRESS_NOSE_M: f64 = 0.3;
 
-/// How long another agent's committed interval may still play, s, for gathering the agents a
-/// look-ahead could meet.
-const PLAN_GATHER_S: f64 = 2.0;
 /// Room for the spacing of a track's points in that gathering, m.
 const PLAN_GATHER_SLACK_M: f64 = 0.3;
 
@@ -144,7 +141,7 @@ impl World {
         // (those that can walk into reach within the prediction, below).
         self.grid.query_circle(from, reach + radius, near);
         let mut others = Others::default();
-        if self.agents.len() > 1 && settings.plans.enabled {
+        if self.sees_plans() {
             self.plan_tracks(i, reach, now_s, &mut others.tracks);
         } else if self.agents.len() > 1 {
             let agents = &self.agents;
@@ -177,14 +174,25 @@ impl World {
         let radius = self.perception_settings.agent_radius;
         let from = self.agents[i].position;
         let touch = reach + 2.0 * radius + AGENT_MARGIN_M.max(plans.committed_margin_m);
-        // A committed interval plays at most a couple of seconds; its walk on ends at the horizon.
-        let gather = touch + look.top_speed_mps() * (plans.horizon_s.max(0.0) + PLAN_GATHER_S);
+        // A committed path stays within a step's reach of where it started, which is within a
+        // step's reach of where the agent is; beyond it, the walk on ends at the horizon.
+        let step = look.step_reach_m();
+        let walk_on = look.top_speed_mps() * plans.horizon_s.max(0.0);
+        let gather = touch + 2.0 * step + walk_on + PLAN_GATHER_SLACK_M;
         let agents = &self.agents;
         let db = &character.db;
         self.agent_grid.for_each_near(from, gather, |j| {
             let other = &agents[j];
             if j == i || other.outcome == Some(Outcome::Reached) {
                 return;
+            }
+            if other.outcome.is_none() {
+                // Too far for its plan to come within touch: skipped before its path is built.
+                let speed = db.intervals.get(other.plan.interval).map_or(0.0, |it| it.speed);
+                let bound = touch + step + speed * plans.horizon_s.max(0.0) + PLAN_GATHER_SLACK_M;
+                if other.plan.from.position.distance_squared(from) > bound * bound {
+                    return;
+                }
             }
             let first = out.points.len();
             let track = if other.outcome.is_some() {
@@ -194,6 +202,8 @@ impl World {
                     end: first + 1,
                     after: DVec2::ZERO,
                     stop_s: 0.0,
+                    centre: other.position,
+                    radius: 0.0,
                 }
             } else {
                 let plan = other.plan;
@@ -210,21 +220,25 @@ impl World {
                         };
                         let (sin, cos) = libm::sincos(end.heading);
                         let end_s = out.points[out.points.len() - 1].0;
-                        Track {
+                        out.bound(Track {
                             first,
                             end: out.points.len(),
                             after: DVec2::new(cos, sin) * speed,
                             stop_s: end_s.max(plans.horizon_s),
-                        }
+                            centre: DVec2::ZERO,
+                            radius: 0.0,
+                        })
                     }
                     None => {
                         out.points.push((0.0, other.position));
-                        Track {
+                        out.bound(Track {
                             first,
                             end: first + 1,
                             after: predicted_velocity(other, db),
                             stop_s: AGENT_PREDICTION_S,
-                        }
+                            centre: DVec2::ZERO,
+                            radius: 0.0,
+                        })
                     }
                 }
             };
@@ -234,11 +248,21 @@ impl World {
                 out.points.truncate(first);
             }
         });
+        // Nearest first: the clearance's least distance falls soonest and the tracks farther
+        // off are passed over by their bounding circles (the least is the same in any order).
+        let key = |t: &Track| (t.centre - from).length() - t.radius;
+        crate::geometry::sort::sort_by(&mut out.tracks, |a, b| {
+            key(a).total_cmp(&key(b)).then(a.first.cmp(&b.first))
+        });
     }
 
     /// The clearance of an agent's disk at `p`, `t` s from now, from the obstacles `near` and
     /// the agents `others`.
-    fn clearance_among<'a>(&'a self, near: &'a [usize], others: &'a Others) -> impl Fn(DVec2, f64) -> f64 + 'a {
+    fn clearance_among<'a>(
+        &'a self,
+        near: &'a [usize],
+        others: &'a Others,
+    ) -> impl Fn(DVec2, f64) -> f64 + 'a {
         let obstacles = &self.obstacles;
         let radius = self.perception_settings.agent_radius;
         let committed_margin = self.settings.plans.committed_margin_m;
@@ -261,13 +285,24 @@ impl World {
             }
             best = best.min(nearest_squared.sqrt() - 2.0 * radius - AGENT_MARGIN_M);
             for track in &others.tracks.tracks {
+                // Nowhere on the track is nearer than its bounding circle allows.
+                let far = best + 2.0 * radius + committed_margin.max(AGENT_MARGIN_M) + track.radius;
+                if far > 0.0 && (track.centre - p).length_squared() >= far * far {
+                    continue;
+                }
                 let (q, committed) = others.tracks.at(track, t);
                 let margin = if committed {
                     committed_margin
                 } else {
                     AGENT_MARGIN_M
                 };
-                best = best.min((q - p).length() - 2.0 * radius - margin);
+                // A root only where it could beat the best so far.
+                let d2 = (q - p).length_squared();
+                let beat = best + 2.0 * radius + margin;
+                if beat > 0.0 && d2 >= beat * beat {
+                    continue;
+                }
+                best = best.min(d2.sqrt() - 2.0 * radius - margin);
             }
             best
         }
@@ -444,7 +479,7 @@ impl World {
                 .or_else(|| {
                     // Among committed plans (`sim/plans.rs`): the way that stays clear of
                     // contact the longest (a stand among them), most room first at a tie.
-                    let longest = settings.plans.enabled && settings.plans.longest_clear && !others.is_empty();
+                    let longest = self.sees_plans() && settings.plans.longest_clear && !others.is_empty();
                     longest.then(|| {
                         candidates
                             .iter()

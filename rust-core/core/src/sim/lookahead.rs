@@ -175,6 +175,11 @@ impl Lookahead {
         self.step_reach_m * f64::from(depth)
     }
 
+    /// The farthest any interval's root gets from where it started, m.
+    pub fn step_reach_m(&self) -> f64 {
+        self.step_reach_m
+    }
+
     /// The fastest any interval walks, m/s: how far another agent can come in a given time.
     pub fn top_speed_mps(&self) -> f64 {
         self.top_speed_mps
@@ -233,8 +238,12 @@ impl Lookahead {
         let path = self.path(previous, interval)?;
         let duration = self.duration(interval);
         out.push((0.0, from.position));
+        let (sin, cos) = libm::sincos(from.heading);
+        let (forward, left) = (DVec2::new(cos, sin), DVec2::new(-sin, cos));
         for (k, d) in path.iter().enumerate() {
-            out.push((sample_time(duration, k, path.len()), from.moved(*d).position));
+            // As `from.moved(d).position`, the heading's sine and cosine found once.
+            let p = from.position + forward * d.forward + left * d.left;
+            out.push((sample_time(duration, k, path.len()), p));
         }
         let resting = self.resting.get(interval).copied().unwrap_or(false);
         Some((from.moved(path[path.len() - 1]), resting))

@@ -1,4 +1,5 @@
-//! Other agents seen along their committed plans (`--agent-plans on`, off by default).
+//! Other agents seen along their committed plans (`--agent-plans on|off`, on by default; not
+//! with `--agent-avoidance on`, whose ORCA keeps the prediction it was measured with).
 //!
 //! A character changes what it plays only at a foot plant, so between two of its decisions its
 //! walk is known: the root path of the interval it plays, cross-faded out of the one before, as
@@ -9,8 +10,15 @@
 //! speed along the heading it ends with (nothing for an interval that ends standing) until
 //! [`PlanSettings::horizon_s`] from now, then to stand.
 //!
-//! Without this (the default) another agent is seen walking on at its playing interval's speed
-//! along its heading for [`super::perceive::AGENT_PREDICTION_S`] (docs/walk.md, section 7).
+//! With no way clear, the look-ahead's last resort is the neighbour whose sequence stays clear of
+//! contact the longest ([`PlanSettings::longest_clear`]), and an agent with another walking
+//! agent ahead coming nearer turns a little to its right ([`PlanSettings::keep_right_deg`]), so
+//! head-on pairs and circle swaps break their symmetry the same way.
+//!
+//! Without plans (`--agent-plans off`, the walk before issue #17's work) another agent is seen
+//! walking on at its playing interval's speed along its heading for
+//! [`super::perceive::AGENT_PREDICTION_S`] (docs/walk.md, section 7). Measured on the crowd
+//! scenarios in `docs/crowds.md`, "Committed plans".
 //! A world with one agent never reads a plan: it walks exactly as without them.
 
 use glam::DVec2;
@@ -39,7 +47,7 @@ pub struct PlanSettings {
 impl Default for PlanSettings {
     fn default() -> Self {
         PlanSettings {
-            enabled: false,
+            enabled: true,
             horizon_s: 1.0,
             committed_margin_m: 0.0,
             longest_clear: true,
@@ -71,6 +79,10 @@ pub struct Track {
     pub end: usize,
     pub after: DVec2,
     pub stop_s: f64,
+    /// A circle holding every place on the track ([`Tracks::bound`]): a point farther from it
+    /// than the best clearance so far needs no look along the track.
+    pub centre: DVec2,
+    pub radius: f64,
 }
 
 /// The tracks of the agents a decision's look-ahead could meet, their points in one buffer.
@@ -107,6 +119,29 @@ impl Tracks {
         (pe + track.after * walked, false)
     }
 
+    /// `track` with its bounding circle set: centred between the extremes of its points and
+    /// the end of its walk on, through the farthest of them.
+    pub fn bound(&self, mut track: Track) -> Track {
+        let points = &self.points[track.first..track.end];
+        let Some(&(te, pe)) = points.last() else {
+            return track;
+        };
+        let end = pe + track.after * (track.stop_s - te).max(0.0);
+        let (mut lo, mut hi) = (end, end);
+        for &(_, q) in points {
+            lo = lo.min(q);
+            hi = hi.max(q);
+        }
+        let centre = (lo + hi) * 0.5;
+        let mut radius = (end - centre).length();
+        for &(_, q) in points {
+            radius = radius.max((q - centre).length());
+        }
+        track.centre = centre;
+        track.radius = radius;
+        track
+    }
+
     /// The least distance from `p` to anything on `track` (its points and its walk beyond).
     pub fn nearest_distance(&self, track: &Track, p: DVec2) -> f64 {
         let points = &self.points[track.first..track.end];
@@ -126,17 +161,119 @@ impl Tracks {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::planner::FuzzyPlanner;
+    use crate::scene::document::Scene;
+    use crate::scene::outcome::Outcome;
+    use crate::sim::settings::SimSettings;
+    use crate::sim::world::World;
+    use crate::test_support::default_character;
     use stride_test::stride_test;
+
+    fn with_plans(enabled: bool) -> SimSettings {
+        let mut settings = SimSettings::default();
+        settings.plans.enabled = enabled;
+        settings
+    }
+
+    fn run(scene: &str, settings: SimSettings) -> World {
+        let scene = Scene::from_json(scene).unwrap();
+        let mut w = World::new(scene, default_character(), &FuzzyPlanner::default(), settings).unwrap();
+        while !w.finished() {
+            w.step();
+        }
+        w
+    }
+
+    /// FNV-1a over the bits of every agent's trajectory.
+    fn trajectory_hash(w: &World) -> u64 {
+        let mut hash = 0xcbf2_9ce4_8422_2325u64;
+        for a in w.agents() {
+            for v in a.trajectory.iter().flatten() {
+                for byte in v.to_bits().to_le_bytes() {
+                    hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+        hash
+    }
+
+    /// A circle swap of `n` agents on a circle of `radius` m, each to the opposite point.
+    fn circle(n: usize, radius: f64) -> String {
+        let place = |k: usize| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            let (s, c) = libm::sincos(a);
+            (
+                [radius * c, radius * s],
+                a.to_degrees() + 180.0,
+                [-radius * c, -radius * s],
+            )
+        };
+        let agents: Vec<String> = (1..n)
+            .map(|k| {
+                let (p, h, g) = place(k);
+                format!(
+                    r#"{{"position":[{},{}],"heading_deg":{h},"goal":[{},{}]}}"#,
+                    p[0], p[1], g[0], g[1]
+                )
+            })
+            .collect();
+        let (p, h, g) = place(0);
+        format!(
+            r#"{{"version":1,"agent":{{"position":[{},{}],"heading_deg":{h}}},"goal":[{},{}],"agents":[{}]}}"#,
+            p[0],
+            p[1],
+            g[0],
+            g[1],
+            agents.join(",")
+        )
+    }
+
+    #[stride_test]
+    fn alone_an_agent_walks_as_without_plans() {
+        let scene = r#"{"version":1,"agent":{"position":[0,0],"heading_deg":0},"goal":[9,3]}"#;
+        let on = run(scene, with_plans(true));
+        let off = run(scene, with_plans(false));
+        assert_eq!(on.agents()[0].trajectory, off.agents()[0].trajectory);
+    }
+
+    #[stride_test]
+    fn a_head_on_pair_passes_without_touching() {
+        let scene = r#"{"version":1,"agent":{"position":[-4,0],"heading_deg":0},"goal":[8,0],
+            "agents":[{"position":[4,0],"heading_deg":180,"goal":[-8,0]}]}"#;
+        let w = run(scene, with_plans(true));
+        for a in w.agents() {
+            assert_eq!(a.outcome(), Some(Outcome::Reached), "ended at {}", a.position);
+            assert!(a.metrics.min_clearance_m > 0.0, "{}", a.metrics.min_clearance_m);
+        }
+    }
+
+    #[stride_test]
+    fn a_circle_swap_with_plans_walks_the_same_natively_and_in_webassembly() {
+        // The hash was taken natively; in Chromium the same walk must give it to the bit.
+        let mut settings = with_plans(true);
+        settings.time_limit_s = 30.0;
+        let scene = circle(8, 4.0);
+        let w = run(&scene, settings);
+        let again = run(&scene, settings);
+        assert_eq!(trajectory_hash(&w), trajectory_hash(&again));
+        assert_eq!(format!("{:016x}", trajectory_hash(&w)), "61f600cc2b2e7469");
+    }
 
     #[stride_test]
     fn a_track_is_its_points_then_a_walk_on_then_a_stand() {
         let tracks = Tracks {
-            points: vec![(-0.1, DVec2::ZERO), (0.4, DVec2::new(0.5, 0.0)), (0.9, DVec2::new(0.5, 0.5))],
+            points: vec![
+                (-0.1, DVec2::ZERO),
+                (0.4, DVec2::new(0.5, 0.0)),
+                (0.9, DVec2::new(0.5, 0.5)),
+            ],
             tracks: vec![Track {
                 first: 0,
                 end: 3,
                 after: DVec2::new(0.0, 1.0),
                 stop_s: 1.4,
+                centre: DVec2::ZERO,
+                radius: f64::INFINITY,
             }],
         };
         let t = tracks.tracks[0];
@@ -148,5 +285,11 @@ mod tests {
         assert!(!committed && (beyond - DVec2::new(0.5, 0.7)).length() < 1e-12);
         assert!((tracks.at(&t, 9.0).0 - DVec2::new(0.5, 1.0)).length() < 1e-12);
         assert!((tracks.nearest_distance(&t, DVec2::new(1.5, 1.0)) - 1.0).abs() < 1e-12);
+        // The bounding circle holds every place on the track.
+        let b = tracks.bound(t);
+        for k in 0..60 {
+            let (q, _) = tracks.at(&b, -0.5 + 0.05 * f64::from(k));
+            assert!((q - b.centre).length() <= b.radius + 1e-12, "{q:?}");
+        }
     }
 }

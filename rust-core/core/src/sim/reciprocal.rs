@@ -83,6 +83,13 @@ impl World {
             && !matches!(self.chooser, Chooser::PureRl(_) | Chooser::PureRlAssisted(_))
     }
 
+    /// Whether the look-ahead sees the other agents along their committed plans
+    /// (`sim/plans.rs`): plans on, other agents, and no reciprocal avoidance (which keeps the
+    /// prediction it was measured with, walking on for 1 s).
+    pub(super) fn sees_plans(&self) -> bool {
+        self.settings.plans.enabled && self.agents.len() > 1 && !self.avoids_reciprocally()
+    }
+
     /// Agent `i`'s command (just planned), made reciprocal with the walking agents within
     /// [`AvoidanceSettings::range_m`]; unchanged when there are none.
     pub(super) fn avoid_agents(&mut self, i: usize) {
