@@ -23,6 +23,7 @@ pub mod lookahead;
 pub mod pair_contacts;
 mod perceive;
 pub mod planner_choice;
+pub mod plans;
 pub mod point_agent_world;
 pub mod reciprocal;
 mod report;
