@@ -256,7 +256,7 @@ mod tests {
         let w = run(&scene, settings);
         let again = run(&scene, settings);
         assert_eq!(trajectory_hash(&w), trajectory_hash(&again));
-        assert_eq!(format!("{:016x}", trajectory_hash(&w)), "61f600cc2b2e7469");
+        assert_eq!(format!("{:016x}", trajectory_hash(&w)), "5b387564c3b83d39");
     }
 
     #[stride_test]

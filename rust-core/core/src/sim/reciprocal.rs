@@ -321,6 +321,6 @@ mod tests {
         let w = run(world(&scene, settings));
         let again = run(world(&scene, settings));
         assert_eq!(trajectory_hash(&w), trajectory_hash(&again));
-        assert_eq!(format!("{:016x}", trajectory_hash(&w)), "f0982fa2de5656d8");
+        assert_eq!(format!("{:016x}", trajectory_hash(&w)), "7b661ccaadf18aeb");
     }
 }

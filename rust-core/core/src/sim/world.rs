@@ -38,6 +38,10 @@ use super::planner_choice::chooser_kind;
 pub use super::scene_change::SceneChange;
 pub use super::settings::{Guidance, SimSettings, STEP_S};
 
+/// Centre to centre, m: an agent without progress with another walking agent this near is
+/// waiting for it, not stuck (two disks of 0.3 m with 0.9 m between them).
+pub const WAITING_RANGE_M: f64 = 1.5;
+
 #[derive(Debug, Clone)]
 pub struct World {
     pub(super) scene: Scene,
@@ -284,6 +288,27 @@ impl World {
     fn crowd_entry(&self, i: usize) -> (DVec2, bool) {
         let a = &self.agents[i];
         (a.position, a.outcome == Some(Outcome::Reached))
+    }
+
+    /// Whether agent `i`, without progress for the stuck rule's time, is waiting for others
+    /// rather than stuck: another agent still walking (no outcome) stands within
+    /// [`WAITING_RANGE_M`] of it, so the way may open when that one moves on. Checked only when
+    /// the rule would end the walk, so a crowd's step costs no more; a world with one agent is
+    /// never waiting. A crowd that never unjams ends at the time limit (`Outcome::Timeout`).
+    pub(super) fn waiting_for_others(&self, i: usize) -> bool {
+        let p = self.agents[i].position;
+        let mut waiting = false;
+        self.agent_grid
+            .for_each_near(p, WAITING_RANGE_M + self.step_drift_m, |j| {
+                let other = &self.agents[j];
+                if j != i
+                    && other.outcome.is_none()
+                    && (other.position - p).length_squared() <= WAITING_RANGE_M * WAITING_RANGE_M
+                {
+                    waiting = true;
+                }
+            });
+        waiting
     }
 
     /// Puts agent `i` down afresh at `position` facing `heading_deg` with a new goal, whatever
@@ -611,9 +636,13 @@ impl World {
             agent.best_goal_distance = to_go;
             agent.last_progress_time = self.time;
         }
-        if agent.outcome.is_none() && self.time - agent.last_progress_time > settings.stuck_after_s {
-            agent.outcome = Some(Outcome::Stuck);
+        if agent.outcome.is_none()
+            && self.time - agent.last_progress_time > settings.stuck_after_s
+            && !self.waiting_for_others(i)
+        {
+            self.agents[i].outcome = Some(Outcome::Stuck);
         }
+        let agent = &mut self.agents[i];
         if agent.outcome.is_none() && self.time + dt >= settings.time_limit_s {
             agent.outcome = Some(Outcome::Timeout);
         }

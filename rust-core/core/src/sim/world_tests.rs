@@ -845,3 +845,23 @@ fn a_start_boxed_in_stands_instead_of_walking_into_the_wall() {
     }
     assert_ne!(world.agents()[0].outcome(), Some(Outcome::Collision));
 }
+
+/// An agent without progress is waiting, not stuck, while another agent still walking stands
+/// within `WAITING_RANGE_M` of it: not one that has reached its goal, nor one farther off.
+#[stride_test]
+fn an_agent_next_to_another_walking_one_is_waiting_not_stuck() {
+    let character = default_character();
+    let scene = Scene::from_json(
+        r#"{"version":1,"agent":{"position":[0,0]},"goal":[10,0],
+            "agents":[{"position":[0,1.2],"goal":[10,1.2]},
+                      {"position":[0,-5],"goal":[10,-5]},
+                      {"position":[0,-6.2],"goal":[0,-6.2]}]}"#,
+    )
+    .unwrap();
+    let mut world = World::new(scene, character, &FuzzyPlanner::default(), SimSettings::default()).unwrap();
+    world.step();
+    assert_eq!(world.agents()[3].outcome, Some(Outcome::Reached));
+    assert!(world.waiting_for_others(0) && world.waiting_for_others(1));
+    // Agent 2's only neighbour within range has reached its goal.
+    assert!(!world.waiting_for_others(2));
+}
