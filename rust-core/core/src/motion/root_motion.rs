@@ -98,11 +98,13 @@ pub fn infer_from_feet(skeleton: &Skeleton, map: &HumanoidMap, clip: &Clip) -> C
 /// which contacts are found (`motion/prepare.rs`).
 ///
 /// Why: frame by frame the lower foot is not always the one bearing the weight, and each
-/// switch of the stance foot makes the root surge and stop: KayKit's in-place walks inferred
-/// exactly move their root at up to 2.5 m/s and back by 4 cm within a 0.7 m/s step, which
-/// added a fifth to the length of every walk. Averaged, the travel keeps its length over the
-/// clip (exactly, round a loop) and its pace within the step; a planted foot then slides a
-/// little under the averaged root, which is what the foot lock holds (`sim/foot_lock.rs`).
+/// switch of the stance foot makes the root surge and stop: KayKit MovementAdvanced's walk,
+/// inferred exactly, moved its root at up to 2.7 m/s and back by 4 cm in 0.1 s within a
+/// 0.7 m/s walk, and a walk through a sparse layout covered 24.9 m where its path averaged over
+/// 1 s is 19.4 m. Averaged, the travel keeps its sum (exactly round a loop; a take that does not
+/// loop averages over fewer steps at its ends) and its pace within the step; a planted foot
+/// then slides a little under the averaged root, which is what the foot lock holds
+/// (`sim/foot_lock.rs`).
 pub fn infer_from_feet_smoothed(skeleton: &Skeleton, map: &HumanoidMap, clip: &Clip) -> (Clip, Clip) {
     let exact = infer_from_feet(skeleton, map, clip);
     let steps: Vec<Vec3> = (1..clip.frames)
