@@ -65,3 +65,51 @@ pub fn walled_in_goal() -> (Vec<crate::geometry::Shape>, glam::DVec2) {
         .collect();
     (ring, DVec2::new(10.0, 0.0))
 }
+
+/// FNV-1a over the bits of every agent's trajectory: a crowd walk's fingerprint, the same
+/// natively and as WebAssembly when the walk is.
+#[allow(dead_code)]
+pub fn trajectory_hash(w: &crate::sim::world::World) -> u64 {
+    let mut hash = 0xcbf2_9ce4_8422_2325u64;
+    for a in w.agents() {
+        for v in a.trajectory.iter().flatten() {
+            for byte in v.to_bits().to_le_bytes() {
+                hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+            }
+        }
+    }
+    hash
+}
+
+/// A circle swap scene of `n` agents on a circle of `radius` m, each walking to the opposite
+/// point (the main agent at angle 0).
+#[allow(dead_code)]
+pub fn circle_swap(n: usize, radius: f64) -> String {
+    let place = |k: usize| {
+        let a = std::f64::consts::TAU * k as f64 / n as f64;
+        let (s, c) = libm::sincos(a);
+        (
+            [radius * c, radius * s],
+            a.to_degrees() + 180.0,
+            [-radius * c, -radius * s],
+        )
+    };
+    let agents: Vec<String> = (1..n)
+        .map(|k| {
+            let (p, h, g) = place(k);
+            format!(
+                r#"{{"position":[{},{}],"heading_deg":{h},"goal":[{},{}]}}"#,
+                p[0], p[1], g[0], g[1]
+            )
+        })
+        .collect();
+    let (p, h, g) = place(0);
+    format!(
+        r#"{{"version":1,"agent":{{"position":[{},{}],"heading_deg":{h}}},"goal":[{},{}],"agents":[{}]}}"#,
+        p[0],
+        p[1],
+        g[0],
+        g[1],
+        agents.join(",")
+    )
+}

@@ -166,7 +166,7 @@ mod tests {
     use crate::scene::outcome::Outcome;
     use crate::sim::settings::SimSettings;
     use crate::sim::world::World;
-    use crate::test_support::default_character;
+    use crate::test_support::{circle_swap, default_character, trajectory_hash};
     use stride_test::stride_test;
 
     fn with_plans(enabled: bool) -> SimSettings {
@@ -182,50 +182,6 @@ mod tests {
             w.step();
         }
         w
-    }
-
-    /// FNV-1a over the bits of every agent's trajectory.
-    fn trajectory_hash(w: &World) -> u64 {
-        let mut hash = 0xcbf2_9ce4_8422_2325u64;
-        for a in w.agents() {
-            for v in a.trajectory.iter().flatten() {
-                for byte in v.to_bits().to_le_bytes() {
-                    hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
-                }
-            }
-        }
-        hash
-    }
-
-    /// A circle swap of `n` agents on a circle of `radius` m, each to the opposite point.
-    fn circle(n: usize, radius: f64) -> String {
-        let place = |k: usize| {
-            let a = std::f64::consts::TAU * k as f64 / n as f64;
-            let (s, c) = libm::sincos(a);
-            (
-                [radius * c, radius * s],
-                a.to_degrees() + 180.0,
-                [-radius * c, -radius * s],
-            )
-        };
-        let agents: Vec<String> = (1..n)
-            .map(|k| {
-                let (p, h, g) = place(k);
-                format!(
-                    r#"{{"position":[{},{}],"heading_deg":{h},"goal":[{},{}]}}"#,
-                    p[0], p[1], g[0], g[1]
-                )
-            })
-            .collect();
-        let (p, h, g) = place(0);
-        format!(
-            r#"{{"version":1,"agent":{{"position":[{},{}],"heading_deg":{h}}},"goal":[{},{}],"agents":[{}]}}"#,
-            p[0],
-            p[1],
-            g[0],
-            g[1],
-            agents.join(",")
-        )
     }
 
     #[stride_test]
@@ -252,7 +208,7 @@ mod tests {
         // The hash was taken natively; in Chromium the same walk must give it to the bit.
         let mut settings = with_plans(true);
         settings.time_limit_s = 30.0;
-        let scene = circle(8, 4.0);
+        let scene = circle_swap(8, 4.0);
         let w = run(&scene, settings);
         let again = run(&scene, settings);
         assert_eq!(trajectory_hash(&w), trajectory_hash(&again));

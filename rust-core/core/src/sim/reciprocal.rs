@@ -198,7 +198,7 @@ mod tests {
     use crate::scene::document::Scene;
     use crate::scene::outcome::Outcome;
     use crate::sim::settings::SimSettings;
-    use crate::test_support::default_character;
+    use crate::test_support::{circle_swap, default_character, trajectory_hash};
 
     fn with_avoidance(enabled: bool) -> SimSettings {
         let mut settings = SimSettings::default();
@@ -216,19 +216,6 @@ mod tests {
             w.step();
         }
         w
-    }
-
-    /// FNV-1a over the bits of every agent's trajectory.
-    fn trajectory_hash(w: &World) -> u64 {
-        let mut hash = 0xcbf2_9ce4_8422_2325u64;
-        for a in w.agents() {
-            for v in a.trajectory.iter().flatten() {
-                for byte in v.to_bits().to_le_bytes() {
-                    hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
-                }
-            }
-        }
-        hash
     }
 
     const HEAD_ON: &str = r#"{"version":1,"agent":{"position":[-3,0],"heading_deg":0},"goal":[8,0],
@@ -292,30 +279,7 @@ mod tests {
     fn a_crowd_with_avoidance_walks_the_same_natively_and_in_webassembly() {
         // A small circle swap: every agent goes to the opposite point. The hash was taken
         // natively; in Chromium the same walk must give it to the bit.
-        let n = 6;
-        let place = |k: usize| {
-            let a = std::f64::consts::TAU * k as f64 / n as f64;
-            let (s, c) = libm::sincos(a);
-            ([4.0 * c, 4.0 * s], a.to_degrees() + 180.0, [-4.0 * c, -4.0 * s])
-        };
-        let agents: Vec<String> = (1..n)
-            .map(|k| {
-                let (p, h, g) = place(k);
-                format!(
-                    r#"{{"position":[{},{}],"heading_deg":{h},"goal":[{},{}]}}"#,
-                    p[0], p[1], g[0], g[1]
-                )
-            })
-            .collect();
-        let (p, h, g) = place(0);
-        let scene = format!(
-            r#"{{"version":1,"agent":{{"position":[{},{}],"heading_deg":{h}}},"goal":[{},{}],"agents":[{}]}}"#,
-            p[0],
-            p[1],
-            g[0],
-            g[1],
-            agents.join(",")
-        );
+        let scene = circle_swap(6, 4.0);
         let mut settings = with_avoidance(true);
         settings.time_limit_s = 30.0;
         let w = run(world(&scene, settings));
