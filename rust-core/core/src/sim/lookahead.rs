@@ -226,8 +226,8 @@ impl Lookahead {
     }
 
     /// The root positions of `interval` played from `from` as `previous` ends, into `out`:
-    /// `(s after its start, position)`, the start itself first. Returns where it ends, whether
-    /// it ends standing and its speed, m/s; `None` (and nothing written) for an unknown interval.
+    /// `(s after its start, position)`, the start itself first. Returns where it ends and
+    /// whether it ends standing; `None` (and nothing written) for an unknown interval.
     pub fn committed_path(
         &self,
         previous: usize,
