@@ -677,15 +677,7 @@ fn at_rest(p: &PreparedClip, at_start: bool) -> bool {
 fn class_of(p: &PreparedClip, skeleton: &Skeleton, map: &HumanoidMap, period: Option<f64>) -> Classification {
     // Measured as the clip was inferred, its stance foot planted exactly: how far a planted
     // foot slides is the animation's, not the averaged root's.
-    let planted;
-    let (clip, analysis) = match &p.planted {
-        Some(exact) => {
-            planted = ClipAnalysis::new(skeleton, map, exact);
-            (exact, &planted)
-        }
-        None => (&p.clip, &p.analysis),
-    };
-    let mut c = classify(skeleton, map, clip, analysis, period);
+    let mut c = classify(skeleton, map, p.planted_clip(), p.planted_analysis(), period);
     if let Some(forced) = p.facts.class {
         if forced != c.class {
             c.why = format!(

@@ -33,13 +33,26 @@ pub(crate) struct PreparedClip {
     pub(crate) facts: ClipManifest,
     /// The clip with its stance foot planted exactly, when `clip`'s travel inferred from the
     /// feet is averaged ([`infer_from_feet_smoothed`]): contacts are found on it.
-    pub(crate) planted: Option<Clip>,
+    pub(crate) planted: Option<Planted>,
+}
+
+/// A clip as inferred with its stance foot planted exactly, and its analysis (whose contacts
+/// the played clip's analysis takes, and on which the clip is classified).
+#[derive(Debug, Clone)]
+pub(crate) struct Planted {
+    pub(crate) clip: Clip,
+    pub(crate) analysis: ClipAnalysis,
 }
 
 impl PreparedClip {
-    /// [`Self::planted`], or the clip itself when its root is its own.
+    /// [`Self::planted`]'s clip, or the clip itself when its root is its own.
     pub(crate) fn planted_clip(&self) -> &Clip {
-        self.planted.as_ref().unwrap_or(&self.clip)
+        self.planted.as_ref().map_or(&self.clip, |p| &p.clip)
+    }
+
+    /// [`Self::planted`]'s analysis, or the clip's own.
+    pub(crate) fn planted_analysis(&self) -> &ClipAnalysis {
+        self.planted.as_ref().map_or(&self.analysis, |p| &p.analysis)
     }
 }
 
@@ -126,9 +139,13 @@ pub(crate) fn prepare(
         }
         let mut analysis = ClipAnalysis::new(skeleton, map, &clip);
         // Contacts where the stance foot is planted exactly, not under the averaged root.
-        let planted = planted.map(|exact| if looping { exact.unrolled_twice() } else { exact });
+        let planted = planted.map(|exact: Clip| {
+            let clip = if looping { exact.unrolled_twice() } else { exact };
+            let analysis = ClipAnalysis::new(skeleton, map, &clip);
+            Planted { clip, analysis }
+        });
         if let Some(exact) = &planted {
-            analysis.contacts = ClipAnalysis::new(skeleton, map, exact).contacts;
+            analysis.contacts = exact.analysis.contacts.clone();
         }
         let info = ClipInfo {
             name: name.clone(),
