@@ -69,9 +69,11 @@ impl Character {
             translation_slots[j] = Some(k);
         }
         let successors: Vec<Option<usize>> = (0..db.intervals.len()).map(|id| db.successor(id)).collect();
+        let played = played_transitions(&db, &successors);
+        let incoming = reversed(&played);
         // The start is chosen in the motion graph's largest strongly connected part: the
         // intervals that can return to it are then all those that can reach that part.
-        let core = largest_strongly_connected(&db, &successors);
+        let core = largest_strongly_connected(&played, &incoming);
         let start_interval = db
             .intervals
             .iter()
@@ -93,16 +95,14 @@ impl Character {
             let turn = |id: usize| db.intervals[id].turn_rate.abs();
             turn(a).total_cmp(&turn(b)).then(a.cmp(&b))
         });
-        let can_return = returning_intervals(&db, &successors, start_interval);
-        let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
+        let can_return = returning_intervals(&incoming, start_interval);
         let lookahead = Lookahead::new(
             &db,
             &tracks,
             |id| {
-                db.intervals[id]
-                    .neighbors
+                played[id]
                     .iter()
-                    .map(|n| continuation(n.id))
+                    .copied()
                     .filter(|&next| can_return.get(next).copied().unwrap_or(false))
                     .collect()
             },
@@ -312,20 +312,38 @@ fn translated_joints(db: &MotionDb, control_feet: [Option<usize>; 2]) -> Vec<usi
     (1..joints.len()).filter(|&j| moved[j]).collect()
 }
 
-/// For every interval, whether `start` is reachable from it over the played transitions
-/// (interval -> continuation of each neighbour): a backwards search from `start`.
-fn returning_intervals(db: &MotionDb, successors: &[Option<usize>], start: usize) -> Vec<bool> {
+/// The transitions the simulation plays, interval by interval: to the continuation of each
+/// of its neighbours ([`Character::continuation`]), in the neighbours' order.
+fn played_transitions(db: &MotionDb, successors: &[Option<usize>]) -> Vec<Vec<usize>> {
     let n = db.intervals.len();
     let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
-    let mut incoming: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for it in &db.intervals {
-        for nb in &it.neighbors {
-            let to = continuation(nb.id);
-            if to < n {
-                incoming[to].push(it.id);
-            }
+    db.intervals
+        .iter()
+        .map(|it| {
+            it.neighbors
+                .iter()
+                .map(|nb| continuation(nb.id))
+                .filter(|&to| to < n)
+                .collect()
+        })
+        .collect()
+}
+
+/// The transitions into each interval, from `outgoing`'s.
+fn reversed(outgoing: &[Vec<usize>]) -> Vec<Vec<usize>> {
+    let mut incoming: Vec<Vec<usize>> = vec![Vec::new(); outgoing.len()];
+    for (from, tos) in outgoing.iter().enumerate() {
+        for &to in tos {
+            incoming[to].push(from);
         }
     }
+    incoming
+}
+
+/// For every interval, whether `start` is reachable from it over the played transitions
+/// (`incoming`, [`reversed`] [`played_transitions`]): a backwards search from `start`.
+fn returning_intervals(incoming: &[Vec<usize>], start: usize) -> Vec<bool> {
+    let n = incoming.len();
     let mut can = vec![false; n];
     let mut stack = vec![start.min(n.saturating_sub(1))];
     while let Some(x) = stack.pop() {
@@ -345,26 +363,8 @@ fn returning_intervals(db: &MotionDb, successors: &[Option<usize>], start: usize
 /// short first interval, reached only as its clip loops round, started there, and every other
 /// neighbour was "no way back" to the look-ahead, which had nothing left to avoid obstacles
 /// with. Kosaraju's two passes, without recursion.
-fn largest_strongly_connected(db: &MotionDb, successors: &[Option<usize>]) -> Vec<bool> {
-    let n = db.intervals.len();
-    let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
-    let outgoing: Vec<Vec<usize>> = db
-        .intervals
-        .iter()
-        .map(|it| {
-            it.neighbors
-                .iter()
-                .map(|nb| continuation(nb.id))
-                .filter(|&to| to < n)
-                .collect()
-        })
-        .collect();
-    let mut incoming: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for (from, tos) in outgoing.iter().enumerate() {
-        for &to in tos {
-            incoming[to].push(from);
-        }
-    }
+fn largest_strongly_connected(outgoing: &[Vec<usize>], incoming: &[Vec<usize>]) -> Vec<bool> {
+    let n = outgoing.len();
     // Pass 1: the order in which depth-first searches along the transitions finish.
     let mut finished = Vec::with_capacity(n);
     let mut seen = vec![false; n];
@@ -451,13 +451,15 @@ mod tests {
                 it.neighbors.retain(|nb| plays(nb.id) >= 2);
             }
         }
-        let core = largest_strongly_connected(&db, &successors);
+        let played = played_transitions(&db, &successors);
+        let incoming = reversed(&played);
+        let core = largest_strongly_connected(&played, &incoming);
         assert_eq!(core.len(), n);
         assert!(!core[0] && !core[1], "{core:?}");
         let members = core.iter().filter(|&&c| c).count();
         assert!(members > 2, "bigger than the pair: {members} of {n}: {core:?}");
         let start = (0..n).find(|&id| core[id]).expect("a member");
-        let can = returning_intervals(&db, &successors, start);
+        let can = returning_intervals(&incoming, start);
         assert!(!can[0] && !can[1], "the pair has no way out: {can:?}");
         assert!((2..n).filter(|&id| core[id]).all(|id| can[id]), "{can:?}");
     }
