@@ -38,6 +38,12 @@ pub struct Abilities {
 
 impl Abilities {
     pub fn measure(db: &MotionDb) -> Abilities {
+        Abilities::measure_played(db, &db.played_transitions(&db.successors()))
+    }
+
+    /// [`Self::measure`] with the database's played transitions
+    /// ([`MotionDb::played_transitions`]) already found.
+    pub fn measure_played(db: &MotionDb, played: &[Vec<usize>]) -> Abilities {
         let walking: Vec<&crate::motion::types::Interval> = db
             .intervals
             .iter()
@@ -64,7 +70,7 @@ impl Abilities {
                 .iter()
                 .any(|it| it.speed < RESTING_SPEED_MPS && it.turn_rate.abs() >= SPOT_TURN_DEG_S),
             decision_interval_s: median(&mut durations),
-            stopping_distance_m: stopping_distance(db),
+            stopping_distance_m: stopping_distance(db, played),
         }
     }
 
@@ -101,21 +107,8 @@ fn median(values: &mut [f64]) -> f64 {
 
 /// The least root travel from the end of a walking interval to the end of a standing one,
 /// over at most [`STOP_SEARCH_DEPTH`] intervals played in between.
-fn stopping_distance(db: &MotionDb) -> Option<f64> {
+fn stopping_distance(db: &MotionDb, played: &[Vec<usize>]) -> Option<f64> {
     let n = db.intervals.len();
-    // What each interval's neighbours play (their continuations), found once: `successor`
-    // searches the intervals, and the rounds below ask again and again.
-    let played: Vec<Vec<usize>> = db
-        .intervals
-        .iter()
-        .map(|it| {
-            it.neighbors
-                .iter()
-                .map(|nb| db.successor(nb.id).unwrap_or(nb.id))
-                .filter(|&c| c < n)
-                .collect()
-        })
-        .collect();
     let next_of = |id: usize| played[id].iter().copied();
     let travel = |id: usize| db.intervals[id].speed * db.intervals[id].duration();
     let resting = |id: usize| db.intervals[id].speed < RESTING_SPEED_MPS;

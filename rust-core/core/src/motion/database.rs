@@ -626,6 +626,29 @@ impl MotionDb {
             .map(|j| j.id)
     }
 
+    /// [`Self::successor`] of every interval.
+    pub fn successors(&self) -> Vec<Option<usize>> {
+        (0..self.intervals.len()).map(|id| self.successor(id)).collect()
+    }
+
+    /// The transitions the simulation plays, interval by interval: to what follows each of its
+    /// neighbours in its clip (the neighbour itself when nothing does), in the neighbours'
+    /// order; `successors` is [`Self::successors`], found once by the caller.
+    pub fn played_transitions(&self, successors: &[Option<usize>]) -> Vec<Vec<usize>> {
+        let n = self.intervals.len();
+        let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
+        self.intervals
+            .iter()
+            .map(|it| {
+                it.neighbors
+                    .iter()
+                    .map(|nb| continuation(nb.id))
+                    .filter(|&to| to < n)
+                    .collect()
+            })
+            .collect()
+    }
+
     /// Foot-skate of every clip (over its intervals) and of every stored transition.
     pub fn skate_report(&self) -> crate::Result<SkateReport> {
         self.require_clips()?;

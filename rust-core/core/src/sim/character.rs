@@ -68,8 +68,8 @@ impl Character {
         for (k, &j) in translated.iter().enumerate() {
             translation_slots[j] = Some(k);
         }
-        let successors: Vec<Option<usize>> = (0..db.intervals.len()).map(|id| db.successor(id)).collect();
-        let played = played_transitions(&db, &successors);
+        let successors = db.successors();
+        let played = db.played_transitions(&successors);
         let incoming = reversed(&played);
         // The start is chosen in the motion graph's largest strongly connected part: the
         // intervals that can return to it are then all those that can reach that part.
@@ -80,7 +80,7 @@ impl Character {
             .filter(|it| !it.neighbors.is_empty() && core.get(it.id).copied().unwrap_or(false))
             .min_by(|a, b| start_score(a.speed, a.turn_rate).total_cmp(&start_score(b.speed, b.turn_rate)))
             .map_or(0, |it| it.id);
-        let abilities = Abilities::measure(&db);
+        let abilities = Abilities::measure_played(&db, &played);
         let mut standing_starts: Vec<usize> = db
             .intervals
             .iter()
@@ -312,23 +312,6 @@ fn translated_joints(db: &MotionDb, control_feet: [Option<usize>; 2]) -> Vec<usi
     (1..joints.len()).filter(|&j| moved[j]).collect()
 }
 
-/// The transitions the simulation plays, interval by interval: to the continuation of each
-/// of its neighbours ([`Character::continuation`]), in the neighbours' order.
-fn played_transitions(db: &MotionDb, successors: &[Option<usize>]) -> Vec<Vec<usize>> {
-    let n = db.intervals.len();
-    let continuation = |id: usize| successors.get(id).copied().flatten().unwrap_or(id);
-    db.intervals
-        .iter()
-        .map(|it| {
-            it.neighbors
-                .iter()
-                .map(|nb| continuation(nb.id))
-                .filter(|&to| to < n)
-                .collect()
-        })
-        .collect()
-}
-
 /// The transitions into each interval, from `outgoing`'s.
 fn reversed(outgoing: &[Vec<usize>]) -> Vec<Vec<usize>> {
     let mut incoming: Vec<Vec<usize>> = vec![Vec::new(); outgoing.len()];
@@ -341,7 +324,7 @@ fn reversed(outgoing: &[Vec<usize>]) -> Vec<Vec<usize>> {
 }
 
 /// For every interval, whether `start` is reachable from it over the played transitions
-/// (`incoming`, [`reversed`] [`played_transitions`]): a backwards search from `start`.
+/// (`incoming`, [`reversed`] [`MotionDb::played_transitions`]): a backwards search from `start`.
 fn returning_intervals(incoming: &[Vec<usize>], start: usize) -> Vec<bool> {
     let n = incoming.len();
     let mut can = vec![false; n];
@@ -438,7 +421,7 @@ mod tests {
     fn the_largest_strongly_connected_part_leaves_out_a_closed_pair() {
         let mut db = clip_db(3, 4, 3, 7);
         let n = db.intervals.len();
-        let successors: Vec<Option<usize>> = (0..n).map(|id| db.successor(id)).collect();
+        let successors = db.successors();
         // Picking a neighbour plays what follows it in its clip.
         let plays = |id: usize| successors[id].unwrap_or(id);
         let leading_to = |target: usize| (0..n).find(|&j| plays(j) == target).expect("a way in");
@@ -451,7 +434,7 @@ mod tests {
                 it.neighbors.retain(|nb| plays(nb.id) >= 2);
             }
         }
-        let played = played_transitions(&db, &successors);
+        let played = db.played_transitions(&successors);
         let incoming = reversed(&played);
         let core = largest_strongly_connected(&played, &incoming);
         assert_eq!(core.len(), n);
