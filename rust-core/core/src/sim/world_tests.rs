@@ -16,15 +16,19 @@ use crate::sim::lookahead::GroundPose;
 use crate::sim::point_agent_world::PointAgentWorld;
 use crate::test_support::default_character;
 
-fn walk(scene: &str, character: &Arc<Character>) -> World {
-    let scene = Scene::from_json(scene).unwrap();
-    let mut world = World::new(
-        scene,
+/// A world of `scene` (JSON) with the default planner and settings, not yet stepped.
+fn world_of(scene: &str, character: &Arc<Character>) -> World {
+    World::new(
+        Scene::from_json(scene).unwrap(),
         Arc::clone(character),
         &FuzzyPlanner::default(),
         SimSettings::default(),
     )
-    .unwrap();
+    .unwrap()
+}
+
+fn walk(scene: &str, character: &Arc<Character>) -> World {
+    let mut world = world_of(scene, character);
     while !world.finished() {
         world.step();
     }
@@ -483,13 +487,7 @@ fn every_decision_has_one_reason_and_the_random_chooser_is_seeded() {
     let scene = r#"{"version":1,"seed":7,"agent":{"position":[0,0],"heading_deg":0},"goal":[9,1],
         "obstacles":[{"shape":"cylinder","center":[4.5,0.5],"radius":0.8}]}"#;
     let run = |chooser: Chooser, scene: &str| {
-        let mut world = World::new(
-            Scene::from_json(scene).unwrap(),
-            Arc::clone(&character),
-            &FuzzyPlanner::default(),
-            SimSettings::default(),
-        )
-        .unwrap();
+        let mut world = world_of(scene, &character);
         world.use_chooser(chooser);
         while !world.finished() {
             world.step();
@@ -824,13 +822,7 @@ fn a_start_boxed_in_stands_instead_of_walking_into_the_wall() {
         "obstacles":[{"shape":"box","center":[0.5,0],"size":[0.3,3],"rotation_deg":0},
                      {"shape":"box","center":[0,0.9],"size":[1.4,0.3],"rotation_deg":0},
                      {"shape":"box","center":[0,-0.9],"size":[1.4,0.3],"rotation_deg":0}]}"#;
-    let mut world = World::new(
-        Scene::from_json(scene).unwrap(),
-        Arc::clone(&character),
-        &FuzzyPlanner::default(),
-        SimSettings::default(),
-    )
-    .unwrap();
+    let mut world = world_of(scene, &character);
     world.step();
     let first = world.agents()[0].player.current().interval;
     let it = &character.db.intervals[first];
@@ -851,14 +843,11 @@ fn a_start_boxed_in_stands_instead_of_walking_into_the_wall() {
 #[stride_test]
 fn an_agent_next_to_another_walking_one_is_waiting_not_stuck() {
     let character = default_character();
-    let scene = Scene::from_json(
-        r#"{"version":1,"agent":{"position":[0,0]},"goal":[10,0],
-            "agents":[{"position":[0,1.2],"goal":[10,1.2]},
-                      {"position":[0,-5],"goal":[10,-5]},
-                      {"position":[0,-6.2],"goal":[0,-6.2]}]}"#,
-    )
-    .unwrap();
-    let mut world = World::new(scene, character, &FuzzyPlanner::default(), SimSettings::default()).unwrap();
+    let scene = r#"{"version":1,"agent":{"position":[0,0]},"goal":[10,0],
+        "agents":[{"position":[0,1.2],"goal":[10,1.2]},
+                  {"position":[0,-5],"goal":[10,-5]},
+                  {"position":[0,-6.2],"goal":[0,-6.2]}]}"#;
+    let mut world = world_of(scene, &character);
     world.step();
     assert_eq!(world.agents()[3].outcome, Some(Outcome::Reached));
     assert!(world.waiting_for_others(0) && world.waiting_for_others(1));
